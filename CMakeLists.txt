@@ -45,19 +45,21 @@ zs_module(expr   SOURCES src/expr/opcodes.cpp src/expr/parser.cpp src/expr/graph
 file(GLOB zs_roots_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/roots/*.cpp)
 zs_module(roots  SOURCES ${zs_roots_sources} DEPS zs_expr Boost::headers)
 zs_module(geom   SOURCES src/geom/bounds.cpp src/geom/implicit.cpp src/geom/mesh.cpp src/geom/off_reader.cpp
-                 src/geom/mesh_import.cpp DEPS zs_roots assimp::assimp)
+                 src/geom/mesh_import.cpp
+                 src/geom/inr_reader.cpp src/geom/volume.cpp DEPS zs_roots assimp::assimp)
 zs_module(image  SOURCES src/image/film.cpp src/image/image_io.cpp src/image/compare.cpp
                  src/image/film_metrics.cpp src/image/heatmap.cpp
                  DEPS zs_core glm::glm OpenImageIO::OpenImageIO)
 zs_module(scene  SOURCES src/scene/scene_file.cpp src/scene/toml_reader.cpp src/scene/scene.cpp
                  src/scene/jsurf.cpp src/scene/scene_input.cpp
                  src/scene/transform_reader.cpp src/scene/object_reader.cpp src/scene/catalog.cpp
+                 src/scene/volume_scene.cpp src/scene/stereo_reader.cpp
                  DEPS zs_geom tomlplusplus::tomlplusplus)
 target_compile_definitions(zs_scene PRIVATE ZS_CATALOG_DIR="${PROJECT_SOURCE_DIR}/surfaces")
 zs_module(accel  SOURCES src/accel/embree_scene.cpp src/accel/user_geometry.cpp DEPS zs_geom embree)
 zs_module(render SOURCES src/render/camera.cpp src/render/phong.cpp src/render/integrator.cpp
                  src/render/environment.cpp src/render/texture.cpp
-                 src/render/progress.cpp DEPS zs_scene zs_accel zs_image TBB::tbb)
+                 src/render/progress.cpp src/render/volume.cpp src/render/stereo.cpp DEPS zs_scene zs_accel zs_image TBB::tbb)
 
 zs_module(app    SOURCES src/app/render_command.cpp src/app/info_command.cpp
                  src/app/compare_command.cpp src/app/compare_report.cpp

@@ -9,6 +9,7 @@
 #include "core/text.h"
 #include "image/image_io.h"
 #include "render/integrator.h"
+#include "render/stereo.h"
 #include "scene/scene.h"
 #include "scene/scene_input.h"
 
@@ -17,6 +18,28 @@ namespace {
 
 std::string default_output(const std::string& scene_path) {
   return std::filesystem::path(scene_path).stem().string() + ".png";
+}
+
+/// The "volumes" entry of --stats ("" for a scene without volumes): samples are the cost, the
+/// step-doubling difference shows what halving the sampling would change.
+std::string volume_stats(const Scene& scene, const RenderStats& s) {
+  if (scene.volumes.empty()) return {};
+  const VolumeStats& v = s.volumes;
+  std::string steps;
+  for (const Volume& volume : scene.volumes) {
+    if (!steps.empty()) steps += ", ";
+    steps += fmt::format("{{\"name\": {}, \"step\": {:.6g}}}", json_quote(volume.name()),
+                         volume.step());
+  }
+  return fmt::format(
+      "  \"volumes\": {{\"rays\": {}, \"samples\": {}, \"samples_per_ray\": {:.2f}, "
+      "\"early_terminations\": {}, \"shadow_rays\": {}, \"shadow_samples\": {}, "
+      "\"nonfinite_densities\": {},\n"
+      "    \"step_doubling_difference\": {{\"mean\": {:.6f}, \"max\": {:.6f}}},\n"
+      "    \"steps\": [{}]}},\n",
+      v.rays, v.samples, v.rays ? static_cast<double>(v.samples) / static_cast<double>(v.rays) : 0.0,
+      v.early_terminations, v.shadow_rays, v.shadow_samples, v.nonfinite,
+      v.rays ? v.doubling_sum / static_cast<double>(v.rays) : 0.0, v.doubling_max, steps);
 }
 
 void print_stats(const RenderArgs& args, const std::string& output, const Scene& scene,
@@ -47,6 +70,7 @@ void print_stats(const RenderArgs& args, const std::string& output, const Scene&
       "  \"steps\": {}, \"refine_iterations\": {}, \"brackets\": {},\n"
       "  \"nonfinite_evaluations\": {}, \"budget_exhausted_rays\": {}, \"singular_normals\": {},\n"
       "  \"mesh_prototypes\": {}, \"texture_system\": {},\n"
+      "{}"
       "  \"objects\": [{}\n  ]\n"
       "}}\n",
       json_quote(args.scene), json_quote(output), scene.desc.render.width,
@@ -55,7 +79,7 @@ void print_stats(const RenderArgs& args, const std::string& output, const Scene&
       rays ? static_cast<double>(evaluations) / static_cast<double>(rays) : 0.0, s.eval.evals,
       s.eval.gradient_evals, s.hits, s.misses, s.eval.steps, s.eval.refine_iterations,
       s.eval.brackets, s.eval.nonfinite, s.eval.budget_exhausted, s.singular_normals,
-      s.mesh_prototypes, s.texture_system, objects);
+      s.mesh_prototypes, s.texture_system, volume_stats(scene, s), objects);
 }
 
 /// Per-object warnings about work that may have cost accuracy.
@@ -92,6 +116,13 @@ void report_warnings(const Scene& scene, const RenderStats& stats) {
   }
 }
 
+/// Volume densities that were not finite.
+void report_volume_warnings(const RenderStats& stats) {
+  if (stats.volumes.nonfinite > 0)
+    fmt::print(stderr, "warning: {} volume density samples were NaN or infinite (taken as 0)\n",
+               stats.volumes.nonfinite);
+}
+
 /// Renders each frame to its numbered file. The first and last frames are built before any is
 /// traced, so a bad value fails early; each frame's scene lives only while it renders.
 int render_frames(const RenderArgs& args, const std::vector<SceneDesc>& frames,
@@ -102,7 +133,7 @@ int render_frames(const RenderArgs& args, const std::vector<SceneDesc>& frames,
   options.progress = args.progress;
   for (size_t k = 0; k < frames.size(); ++k) {
     const Scene scene = build_scene(frames[k], overrides);
-    const RenderResult result = render(scene, options);
+    const RenderResult result = render_view(scene, options);
     const std::string path = frame_path(output, static_cast<int>(k));
     write_image(path, result.film);
     report_warnings(scene, result.stats);
@@ -141,10 +172,11 @@ int run_render(const RenderArgs& args) {
   RenderOptions options;
   options.threads = args.threads.value_or(0);
   options.progress = args.progress;
-  const RenderResult result = render(scene, options);
+  const RenderResult result = render_view(scene, options);
   write_image(output, result.film);
 
   report_warnings(scene, result.stats);
+  report_volume_warnings(result.stats);
   if (args.stats) print_stats(args, output, scene, result.stats, load_seconds);
   else fmt::print(stderr, "wrote {} ({}x{}, {:.2f} s)\n", output, scene.desc.render.width,
                   scene.desc.render.height, result.stats.seconds);

@@ -18,8 +18,16 @@ Camera::Camera(const CameraDesc& desc, int width, int height)
   half_height_ = orthographic_ ? 0.5 * desc.height : std::tan(0.5 * desc.fov * M_PI / 180.0);
 }
 
+Camera::Camera(const CameraDesc& desc, int width, int height, double eye_offset, double convergence)
+    : Camera(desc, width, height) {
+  // From eye + e·u, the point at depth D seen by the centre camera at fx lies at
+  // fx·D·u − e·u: its direction at unit depth is fx − e/D.
+  eye_ += eye_offset * u_;
+  shift_ = -eye_offset / convergence;
+}
+
 CameraRay Camera::ray(double px, double py) const {
-  const double fx = (2 * px / width_ - 1) * half_height_ * aspect_;
+  const double fx = (2 * px / width_ - 1) * half_height_ * aspect_ + shift_;
   const double fy = (1 - 2 * py / height_) * half_height_;
   if (orthographic_) return {eye_ + fx * u_ + fy * v_, -w_};
   return {eye_, glm::normalize(fx * u_ + fy * v_ - w_)};

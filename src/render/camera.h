@@ -17,6 +17,10 @@ struct CameraRay {
 class Camera {
  public:
   Camera(const CameraDesc& desc, int width, int height);
+  /// One eye of a stereo pair: the eye moved by `eye_offset` along the right vector u, looking
+  /// the same way, its image window shifted so that the plane at distance `convergence` is seen
+  /// the same as from the centre (an off-axis, asymmetric frustum: no toe-in).
+  Camera(const CameraDesc& desc, int width, int height, double eye_offset, double convergence);
 
   /// The ray through image position (px, py) in pixels: x from the left edge, y from the top
   /// edge; the centre of pixel (i, j) is (i + 0.5, j + 0.5).
@@ -30,6 +34,7 @@ class Camera {
   glm::dvec3 eye_, u_, v_, w_;
   bool orthographic_;
   double half_height_;  ///< tan(fov/2), or view height / 2 when orthographic
+  double shift_ = 0;    ///< horizontal window shift of a stereo eye: −offset / convergence
   double aspect_;
   int width_, height_;
 };

@@ -16,6 +16,7 @@
 #include "render/environment.h"
 #include "render/phong.h"
 #include "render/progress.h"
+#include "render/volume.h"
 
 namespace zs {
 namespace {
@@ -54,20 +55,35 @@ glm::dvec3 escaped(const Context& c, const glm::dvec3& direction) {
   return c.environment ? c.environment->radiance(direction) : c.scene.desc.render.background;
 }
 
+/// The volumes between o and the first opaque surface along d (render/volume); nothing to
+/// march, and no work, when the scene has no volume.
+VolumeSegment volumes_along(const Context& c, const glm::dvec3& o, const glm::dvec3& d,
+                            const std::optional<SceneHit>& hit, TileStats& stats) {
+  if (!c.shading.volumes) return {};
+  return c.shading.volumes->march(o, d, 0, hit ? hit->root.t : std::numeric_limits<double>::infinity(),
+                                  stats.shade.volume);
+}
+
+/// What a sample added to `color` since `before`, seen through `fog`.
+void through_volumes(const VolumeSegment& fog, const glm::dvec3& before, glm::dvec3& color) {
+  color = before + fog.color + fog.transmittance * (color - before);
+}
+
 /// Colour seen along a mirror-reflection ray, following up to `depth` more reflections.
 glm::dvec3 reflected(const Context& c, const glm::dvec3& origin, const glm::dvec3& direction,
                      int depth, TileStats& stats) {
   ++stats.render.reflection_rays;
   auto hit = c.accel.intersect(origin, direction, 0, std::numeric_limits<double>::infinity(),
                                stats.objects);
-  if (!hit) return escaped(c, direction);
+  const VolumeSegment fog = volumes_along(c, origin, direction, hit, stats);
+  if (!hit) return fog.color + fog.transmittance * escaped(c, direction);
   const ShadedSample s = shade(c.shading, *hit, direction, stats.objects, stats.shade);
   glm::dvec3 color = s.color;
   if (depth > 0 && s.reflect != glm::dvec3(0)) {
     const glm::dvec3 r = direction - 2 * glm::dot(direction, s.normal) * s.normal;
     color += s.reflect * reflected(c, s.spawn_origin, r, depth - 1, stats);
   }
-  return color;
+  return fog.color + fog.transmittance * color;
 }
 
 void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, TileStats& stats) {
@@ -101,9 +117,12 @@ void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, T
         auto hit = accel.intersect(ray.origin, ray.direction, 0,
                                    std::numeric_limits<double>::infinity(), stats.objects,
                                    camera.pixel_spread());
+        const glm::dvec3 color_before = color;
+        const VolumeSegment fog = volumes_along(c, ray.origin, ray.direction, hit, stats);
         if (!hit) {
           ++stats.render.misses;
           color += c.environment ? c.environment->radiance(ray.direction) : background;
+          if (c.shading.volumes) through_volumes(fog, color_before, color);
           continue;
         }
         ++stats.render.hits;
@@ -115,6 +134,7 @@ void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, T
           const glm::dvec3 r = ray.direction - 2 * glm::dot(ray.direction, s.normal) * s.normal;
           color += s.reflect * reflected(c, s.spawn_origin, r, max_depth - 1, stats);
         }
+        if (c.shading.volumes) through_volumes(fog, color_before, color);
         normal += s.normal;
         depth = std::min(depth, s.depth);
       }
@@ -141,6 +161,11 @@ void sample_offset(int k, int n, double& sx, double& sy) {
 }
 
 RenderResult render(const Scene& scene, const RenderOptions& options) {
+  return render(scene, Camera(scene.desc.camera, scene.desc.render.width, scene.desc.render.height),
+                options);
+}
+
+RenderResult render(const Scene& scene, const Camera& camera, const RenderOptions& options) {
   using clock = std::chrono::steady_clock;
   const RenderDesc& settings = scene.desc.render;
   RenderResult result;
@@ -152,7 +177,6 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
   std::vector<MeshInstance> meshes;
   for (const auto& m : scene.meshes) meshes.push_back({m.mesh.get(), m.world_from_object});
   const EmbreeScene accel(objects, meshes);
-  const Camera camera(scene.desc.camera, settings.width, settings.height);
   // Pay only for what the scene uses: no image anywhere, no texture system.
   const bool environment_images = scene.desc.environment.kind == EnvironmentDesc::Kind::latlong ||
                                   scene.desc.environment.kind == EnvironmentDesc::Kind::cubemap;
@@ -165,6 +189,9 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
   if (scene.desc.environment.kind != EnvironmentDesc::Kind::none)
     environment = std::make_unique<Environment>(scene.desc.environment, textures.get());
   ShadeContext shading{scene, accel, textures.get(), {}};
+  std::unique_ptr<VolumeSet> volumes;
+  if (!scene.volumes.empty()) volumes = std::make_unique<VolumeSet>(scene.volumes);
+  shading.volumes = volumes.get();
   for (const Material& m : scene.materials)
     shading.material_texture.push_back(
         m.diffuse_texture ? textures->open(m.diffuse_texture->path.value, m.diffuse_texture->path.loc)
@@ -202,6 +229,7 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
     total.shadow_rays += t.shade.shadow_rays;
     total.reflection_rays += t.render.reflection_rays;
     total.singular_normals += t.shade.singular_normals;
+    total.volumes += t.shade.volume;
   }
   for (const auto& o : total.per_object) total.eval += o;
   total.threads = arena.max_concurrency();

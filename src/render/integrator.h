@@ -7,6 +7,8 @@
 
 #include "core/stats.h"
 #include "image/film.h"
+#include "render/camera.h"
+#include "render/volume.h"
 #include "scene/scene.h"
 
 namespace zs {
@@ -32,6 +34,7 @@ struct RenderStats {
   uint64_t singular_normals = 0;
   EvalStats eval;                     ///< all objects together
   std::vector<EvalStats> per_object;  ///< indexed like the scene's objects
+  VolumeStats volumes;                ///< ray marching through [[volume]]s
 };
 
 struct RenderResult {
@@ -41,6 +44,8 @@ struct RenderResult {
 
 /// Renders `scene` into a film of the scene's size.
 RenderResult render(const Scene& scene, const RenderOptions& options = {});
+/// Renders `scene` as `camera` sees it (a stereo eye, see render/stereo).
+RenderResult render(const Scene& scene, const Camera& camera, const RenderOptions& options = {});
 
 /// Sample k of n in the unit square: a Hammersley point set shifted to be centred, so one
 /// sample sits at the pixel centre and n = 4 gives four rooks.

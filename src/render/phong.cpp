@@ -173,10 +173,14 @@ ShadedSample shade(const ShadeContext& context, const SceneHit& hit, const glm::
     if (n_dot_l <= 0 || glm::dot(ng, to_light) <= 0) continue;
     ++stats.shadow_rays;
     if (accel.occluded(spawn, to_light, 0, distance, eval)) continue;
+    // Lambert–Beer: volumes on the way to the light let e^(−∫μ ds) of it through.
+    glm::dvec3 radiance = light.radiance;
+    if (context.volumes)
+      radiance *= context.volumes->transmittance(spawn, to_light, 0, distance, stats.volume);
     const glm::dvec3 reflected = 2 * n_dot_l * n - to_light;
     const double r_dot_v = std::max(0.0, glm::dot(reflected, view));
     const double specular = m.shininess > 0 ? std::pow(r_dot_v, m.shininess) : 1.0;
-    color += light.radiance * (diffuse * n_dot_l + m.specular * specular);
+    color += radiance * (diffuse * n_dot_l + m.specular * specular);
   }
   return {color, n, hit.root.t, m.reflect, spawn};
 }

@@ -9,6 +9,7 @@
 #include "accel/embree_scene.h"
 #include "core/stats.h"
 #include "render/texture.h"
+#include "render/volume.h"
 #include "scene/scene.h"
 
 namespace zs {
@@ -26,6 +27,7 @@ struct ShadedSample {
 struct ShadeStats {
   uint64_t shadow_rays = 0;
   uint64_t singular_normals = 0;  ///< hits where ∇f vanished and the normal is a fallback
+  VolumeStats volume;             ///< marching, for camera rays and shadow rays alike
 };
 
 /// What shading reads besides the hit: the scene, its acceleration structure, and the opened
@@ -35,6 +37,7 @@ struct ShadeContext {
   const EmbreeScene& accel;
   const TextureCache* textures = nullptr;
   std::vector<int> material_texture;  ///< texture id per material, −1 for none
+  const VolumeSet* volumes = nullptr;  ///< null when the scene has no volume
 };
 
 /// Shades `hit` seen along `direction` (unit). Shadow rays start from the hit moved off the

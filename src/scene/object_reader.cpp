@@ -13,6 +13,7 @@
 
 #include "core/text.h"
 #include "scene/catalog.h"
+#include "scene/stereo_reader.h"
 #include "scene/transform_reader.h"
 
 // The object half of the scene schema, moved out of scene_file.cpp when catalog surfaces came.
@@ -125,7 +126,11 @@ CameraDesc read_camera(const TomlDocument& doc, const toml::table& table) {
     }
     camera.height = height->value;
   }
+  read_stereo(reader, camera);
   reader.reject_unknown();
+  if (camera.stereo && camera.orthographic)
+    fail(reader.key_loc("stereo"), "stereo needs a perspective camera: two orthographic views "
+                                   "of a scene are the same image");
 
   const glm::dvec3 view = camera.target - camera.eye;
   if (view == glm::dvec3(0)) {

@@ -8,6 +8,7 @@
 
 #include "core/text.h"
 #include "math/transform.h"
+#include "scene/volume_scene.h"
 
 namespace zs {
 namespace {
@@ -201,6 +202,7 @@ Scene build_scene(SceneDesc desc, const SceneOverrides& overrides) {
     materials_of(o, object->front_material, object->back_material);
     scene.objects.push_back(std::move(object));
   }
+  scene.volumes = build_volumes(desc.volumes, scene.warnings);
   scene.desc = std::move(desc);
   return scene;
 }

@@ -13,6 +13,7 @@
 
 #include "geom/implicit.h"
 #include "geom/mesh.h"
+#include "geom/volume.h"
 #include "scene/scene_desc.h"
 
 namespace zs {
@@ -67,6 +68,7 @@ struct Scene {
   std::vector<Light> lights;
   std::vector<std::unique_ptr<ImplicitObject>> objects;
   std::vector<MeshObject> meshes;
+  std::vector<Volume> volumes;  ///< [[volume]]s: densities seen through transfer functions
   std::vector<std::string> warnings;  ///< choices made while building, e.g. estimated bounds
 };
 

@@ -63,6 +63,14 @@ struct CameraDesc {
   bool orthographic = false;   ///< `projection = "orthographic"`
   double height = 4;           ///< view height in world units (orthographic)
   SourceLoc loc;
+  /// `stereo = { separation, convergence }`: a left and a right view (render/stereo).
+  struct Stereo {
+    double separation = 0;   ///< distance between the two eyes, world units
+    double convergence = 0;  ///< distance along the view where the two views coincide
+    bool anaglyph = false;   ///< `stereo_output = "anaglyph"` (red–cyan); else a side-by-side pair
+    SourceLoc loc;
+  };
+  std::optional<Stereo> stereo;
 };
 
 /// [[light]]: a point light (position) or a directional light (direction it shines along).
@@ -127,6 +135,28 @@ struct ObjectDesc {
   SourceLoc loc;                         ///< the [[object]] header
 };
 
+/// One point of a [[volume]]'s transfer function: density → colour and opacity.
+struct TransferPointDesc {
+  double density = 0;
+  glm::dvec3 color{1};
+  double opacity = 0;  ///< extinction per world unit of length
+  SourceLoc loc;
+};
+
+/// [[volume]]: a density field — an expression of x, y, z or a voxel grid file — inside bounds,
+/// seen through a transfer function.
+struct VolumeDesc {
+  std::string name;                      ///< `name`, or "volume N" (1-based)
+  Located<std::string> density;          ///< the expression (loc inside the quotes); empty: grid
+  std::map<std::string, Located<double>> params;
+  std::optional<Located<std::string>> grid;  ///< an INRIMAGE-4 file, resolved against the scene
+  BoundsDesc bounds;
+  std::vector<TransferPointDesc> transfer;   ///< strictly increasing density
+  std::optional<Located<double>> step;   ///< marching step, world units; unset: diagonal / 256
+  glm::dmat4 world_from_object{1.0};
+  SourceLoc loc;                         ///< the [[volume]] header
+};
+
 /// A whole scene file.
 struct SceneDesc {
   std::string path;
@@ -136,6 +166,7 @@ struct SceneDesc {
   std::vector<LightDesc> lights;   ///< empty in the file: two default lights are supplied
   std::map<std::string, MaterialDesc> materials;
   std::vector<ObjectDesc> objects;
+  std::vector<VolumeDesc> volumes;
 };
 
 }  // namespace zs

@@ -13,6 +13,7 @@
 #include "core/text.h"
 #include "scene/object_reader.h"
 #include "scene/toml_reader.h"
+#include "scene/volume_scene.h"
 
 // The zeroset schema on top of toml_reader. Each read_* function first reads every key it knows
 // (type and range errors at the value), then rejects unknown keys, then checks the combinations
@@ -268,6 +269,7 @@ SceneDesc parse_scene(std::string_view text, const std::string& path) {
   const toml::node* light = top.get("light");
   const toml::node* material = top.get("material");
   const toml::node* object = top.get("object");
+  const toml::node* volume = top.get("volume");
   if (const auto unknown = top.unknown_keys(); !unknown.empty()) {
     const toml::key& key = *unknown.front();
     const std::string name(key.str());
@@ -295,6 +297,10 @@ SceneDesc parse_scene(std::string_view text, const std::string& path) {
     for (size_t i = 0; i < tables.size(); ++i) {
       scene.objects.push_back(read_object(doc, *tables[i], i, scene.materials));
     }
+  }
+  if (volume != nullptr) {
+    const auto tables = array_of_tables(doc, *volume, "volume");
+    for (size_t i = 0; i < tables.size(); ++i) scene.volumes.push_back(read_volume(doc, *tables[i], i));
   }
   // No [camera]: the first catalog surface that recommends a view frames the scene.
   if (camera == nullptr) {

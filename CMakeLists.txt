@@ -62,7 +62,10 @@ zs_module(render SOURCES src/render/camera.cpp src/render/phong.cpp src/render/i
 zs_module(app    SOURCES src/app/render_command.cpp src/app/info_command.cpp
                  src/app/compare_command.cpp src/app/compare_report.cpp
                  src/app/gallery_command.cpp src/app/gallery_page.cpp
-                 src/app/import_command.cpp src/app/frames.cpp DEPS zs_render)
+                 src/app/import_command.cpp src/app/frames.cpp
+                 src/app/batch_command.cpp src/app/batch_manifest.cpp src/app/batch_results.cpp
+                 src/app/batch_report.cpp src/app/junit.cpp src/app/batch_merge.cpp
+                 DEPS zs_render nlohmann_json::nlohmann_json)
 add_executable(zeroset src/app/main.cpp)
 target_link_libraries(zeroset PRIVATE zs_app CLI11::CLI11)
 

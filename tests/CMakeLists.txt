@@ -37,3 +37,12 @@ zs_test_suite(realdata LINK zs_render)
 if(TARGET zs_app_tests)
   add_dependencies(zs_app_tests zeroset)
 endif()
+
+# zeroset batch over tests/scenes against the committed references (issue 7), as the README runs
+# it; label "batch". The Slurm job array test (label "slurm") installs and starts a one-node Slurm
+# when run as root, and skips otherwise.
+add_test(NAME batch_scenes
+  COMMAND zeroset batch tests/scenes --references tests/references
+          -o ${CMAKE_CURRENT_BINARY_DIR}/batch_scenes --jobs 2
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(batch_scenes PROPERTIES LABELS batch TIMEOUT 300)

@@ -53,12 +53,36 @@ struct ImportArgs {
   std::string output;
 };
 
+/// `zeroset batch (DIR | MANIFEST.toml) [--references DIR] [--update] [-o OUT] [--jobs N]
+/// [--shard I/N] [--junit FILE]` and the thresholds every scene gets unless its manifest says.
+struct BatchArgs {
+  std::string input;  ///< a directory of scene files or a manifest
+  std::optional<std::string> references;
+  bool update = false;
+  std::string output = "batch";
+  int jobs = 1;
+  std::optional<int> threads;  ///< all scenes together (default: all cores)
+  std::optional<std::string> shard;
+  std::optional<std::string> junit;  ///< default OUT/junit.xml
+  std::optional<double> fail, fail_percent, hard_fail, warn, warn_percent, hard_warn;
+};
+
+/// `zeroset batch merge OUT1 OUT2 … -o OUT [--junit FILE]`
+struct BatchMergeArgs {
+  std::vector<std::string> inputs;
+  std::string output;
+  std::optional<std::string> junit;
+};
+
 /// Each returns the process exit code; errors in the input are thrown as zs::Error.
 int run_render(const RenderArgs& args);
 int run_info(const InfoArgs& args);
 int run_compare(const CompareArgs& args);
 int run_gallery(const GalleryArgs& args);
 int run_import(const ImportArgs& args);
+/// 0 when every scene passed, batch_exit_differences (3) or batch_exit_errors (4) otherwise.
+int run_batch(const BatchArgs& args);
+int run_batch_merge(const BatchMergeArgs& args);
 /// `zeroset strategies`: every root finder with what it serves and its options (markdown).
 int run_strategies();
 

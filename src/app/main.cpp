@@ -71,6 +71,39 @@ void add_import(CLI::App& app, zs::ImportArgs& args) {
   import->add_option("-o,--output", args.output, "the scene file to write (.toml)")->required();
 }
 
+CLI::App* add_batch(CLI::App& app, zs::BatchArgs& args, zs::BatchMergeArgs& merge_args) {
+  CLI::App* batch = app.add_subcommand(
+      "batch", "render scenes and compare them with reference images (exit 0: all passed, "
+               "3: differences, 4: errors)");
+  batch->add_option("input", args.input, "a directory of scene files (*.toml) or a manifest (.toml)");
+  batch->add_option("--references", args.references, "directory of reference images NAME.png");
+  batch->add_flag("--update", args.update, "write the result as the reference for each scene that failed or had none");
+  batch->add_option("-o,--output", args.output, "output directory: report.html, results.json, junit.xml, images/");
+  batch->add_option("--jobs", args.jobs, "scenes rendered at a time (the threads are shared out)")
+      ->check(CLI::Range(1, 1024));
+  batch->add_option("--threads", args.threads, "threads for all scenes together (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  batch->add_option("--shard", args.shard, "render only shard I of N (0 <= I < N), e.g. 0/4");
+  batch->add_option("--junit", args.junit, "JUnit XML file (default: OUT/junit.xml)");
+  batch->add_option("--fail", args.fail, "a pixel fails when a channel differs by more (default 2.5/255)")
+      ->check(CLI::NonNegativeNumber);
+  batch->add_option("--failpercent", args.fail_percent, "failing pixels allowed, percent (default 0)")
+      ->check(CLI::Range(0.0, 100.0));
+  batch->add_option("--hardfail", args.hard_fail, "any difference above this fails (default: none)")
+      ->check(CLI::NonNegativeNumber);
+  batch->add_option("--warn", args.warn, "a pixel warns when a channel differs by more (default 0.5/255)")
+      ->check(CLI::NonNegativeNumber);
+  batch->add_option("--warnpercent", args.warn_percent, "warning pixels allowed, percent (default 0)")
+      ->check(CLI::Range(0.0, 100.0));
+  batch->add_option("--hardwarn", args.hard_warn, "any difference above this warns (default: none)")
+      ->check(CLI::NonNegativeNumber);
+  CLI::App* merge = batch->add_subcommand("merge", "combine the output directories of shard runs");
+  merge->add_option("inputs", merge_args.inputs, "the shards' output directories")->required();
+  merge->add_option("-o,--output", merge_args.output, "output directory of the merged report")->required();
+  merge->add_option("--junit", merge_args.junit, "JUnit XML file (default: OUT/junit.xml)");
+  return batch;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -86,6 +119,9 @@ int main(int argc, char** argv) {
   add_gallery(app, gallery_args);
   zs::ImportArgs import_args;
   add_import(app, import_args);
+  zs::BatchArgs batch_args;
+  zs::BatchMergeArgs batch_merge_args;
+  CLI::App* batch = add_batch(app, batch_args, batch_merge_args);
   app.add_subcommand("strategies", "list every root-finding strategy with its options");
   try {
     app.parse(argc, argv);
@@ -104,6 +140,12 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("strategies")) return zs::run_strategies();
     if (app.got_subcommand("gallery")) return zs::run_gallery(gallery_args);
     if (app.got_subcommand("import")) return zs::run_import(import_args);
+    if (batch->got_subcommand("merge")) return zs::run_batch_merge(batch_merge_args);
+    if (app.got_subcommand("batch")) {
+      if (batch_args.input.empty())
+        zs::fail(zs::SourceLoc{"batch"}, "give a directory of scene files or a manifest");
+      return zs::run_batch(batch_args);
+    }
   } catch (const zs::Error& e) {
     std::fprintf(stderr, "%s\n", e.report().c_str());
     return e.exit_code();

@@ -62,7 +62,9 @@ zs_module(render SOURCES src/render/camera.cpp src/render/phong.cpp src/render/i
 zs_module(app    SOURCES src/app/render_command.cpp src/app/info_command.cpp
                  src/app/compare_command.cpp src/app/compare_report.cpp
                  src/app/gallery_command.cpp src/app/gallery_page.cpp
-                 src/app/import_command.cpp src/app/frames.cpp DEPS zs_render)
+                 src/app/import_command.cpp src/app/frames.cpp
+                 src/app/stress_command.cpp src/app/stress_cases.cpp src/app/stress_reference.cpp
+                 src/app/stress_run.cpp src/app/stress_report.cpp DEPS zs_render)
 add_executable(zeroset src/app/main.cpp)
 target_link_libraries(zeroset PRIVATE zs_app CLI11::CLI11)
 

@@ -53,12 +53,22 @@ struct ImportArgs {
   std::string output;
 };
 
+/// `zeroset stress [-o DIR] [--case ID…] [--strategies a,b] [--size N]`
+struct StressArgs {
+  std::string output = "stress";
+  std::vector<std::string> cases;       ///< case ids; empty: all
+  std::vector<std::string> strategies;  ///< empty: every strategy
+  int size = 49;                        ///< image edge in pixels (odd: a pixel centre on the axis)
+  std::optional<int> threads;
+};
+
 /// Each returns the process exit code; errors in the input are thrown as zs::Error.
 int run_render(const RenderArgs& args);
 int run_info(const InfoArgs& args);
 int run_compare(const CompareArgs& args);
 int run_gallery(const GalleryArgs& args);
 int run_import(const ImportArgs& args);
+int run_stress(const StressArgs& args);
 /// `zeroset strategies`: every root finder with what it serves and its options (markdown).
 int run_strategies();
 

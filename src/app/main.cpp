@@ -71,6 +71,16 @@ void add_import(CLI::App& app, zs::ImportArgs& args) {
   import->add_option("-o,--output", args.output, "the scene file to write (.toml)")->required();
 }
 
+void add_stress(CLI::App& app, zs::StressArgs& args) {
+  CLI::App* stress = app.add_subcommand(
+      "stress", "the extremes suite: every case, strategy and precision against a long-double reference");
+  stress->add_option("-o,--output", args.output, "directory for stress.md and stress.json");
+  stress->add_option("--case", args.cases, "case ids (default: all)")->delimiter(',');
+  stress->add_option("--strategies", args.strategies, "strategies (default: all)")->delimiter(',');
+  stress->add_option("--size", args.size, "image edge in pixels")->check(CLI::Range(9, 1024));
+  stress->add_option("--threads", args.threads, "worker threads")->check(CLI::Range(1, 1024));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -86,6 +96,8 @@ int main(int argc, char** argv) {
   add_gallery(app, gallery_args);
   zs::ImportArgs import_args;
   add_import(app, import_args);
+  zs::StressArgs stress_args;
+  add_stress(app, stress_args);
   app.add_subcommand("strategies", "list every root-finding strategy with its options");
   try {
     app.parse(argc, argv);
@@ -104,6 +116,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("strategies")) return zs::run_strategies();
     if (app.got_subcommand("gallery")) return zs::run_gallery(gallery_args);
     if (app.got_subcommand("import")) return zs::run_import(import_args);
+    if (app.got_subcommand("stress")) return zs::run_stress(stress_args);
   } catch (const zs::Error& e) {
     std::fprintf(stderr, "%s\n", e.report().c_str());
     return e.exit_code();

@@ -94,6 +94,8 @@ T Tape::eval(const T& x, const T& y, const T& z) const {
   template __VA_ARGS__ Tape::eval(const __VA_ARGS__&, const __VA_ARGS__&, const __VA_ARGS__&) const;
 ZS_INSTANTIATE(float)
 ZS_INSTANTIATE(double)
+// long double: the high-precision reference of `zeroset stress` (app/stress_reference).
+ZS_INSTANTIATE(long double)
 ZS_INSTANTIATE(Dual<float, 1>)
 ZS_INSTANTIATE(Dual<double, 1>)
 ZS_INSTANTIATE(Dual<float, 3>)

@@ -20,6 +20,7 @@ struct EmbreeScene::Impl {
   std::vector<ImplicitGeometry> geometries;  ///< Embree's user data; never reallocated after build
   std::unordered_map<unsigned, int> object_of_geometry;
   std::unordered_map<unsigned, int> mesh_of_instance;
+  glm::dvec3 frame_origin{0};
 };
 
 namespace {
@@ -83,8 +84,10 @@ void set_embree_thread_state() {
 }
 
 EmbreeScene::EmbreeScene(const std::vector<const ImplicitObject*>& objects,
-                         const std::vector<MeshInstance>& meshes)
+                         const std::vector<MeshInstance>& meshes,
+                         const glm::dvec3& frame_origin)
     : impl_(std::make_unique<Impl>()) {
+  impl_->frame_origin = frame_origin;
   // ZS_EMBREE_CONFIG passes an Embree configuration, e.g. "isa=avx2" to pin the kernels for
   // benchmark figures compared over time (Embree 3 reads no configuration of its own).
   const char* config = std::getenv("ZS_EMBREE_CONFIG");
@@ -100,7 +103,7 @@ EmbreeScene::EmbreeScene(const std::vector<const ImplicitObject*>& objects,
   rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
   impl_->geometries.reserve(objects.size());
   for (size_t i = 0; i < objects.size(); ++i) {
-    impl_->geometries.push_back({objects[i], static_cast<int>(i)});
+    impl_->geometries.push_back({objects[i], static_cast<int>(i), frame_origin});
     const unsigned id = attach_implicit(impl_->device, impl_->scene, impl_->geometries.back());
     impl_->object_of_geometry[id] = static_cast<int>(i);
   }
@@ -114,9 +117,12 @@ EmbreeScene::EmbreeScene(const std::vector<const ImplicitObject*>& objects,
     }
     RTCGeometry instance = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_INSTANCE);
     rtcSetGeometryInstancedScene(instance, prototype);
+    // The placement relative to the frame origin, composed in double before rounding to float.
+    glm::dmat4 placed = meshes[i].world_from_object;
+    placed[3] -= glm::dvec4(frame_origin, 0.0);
     float m[12];  // 3×4, column-major
     for (int c = 0; c < 4; ++c)
-      for (int r = 0; r < 3; ++r) m[c * 3 + r] = static_cast<float>(meshes[i].world_from_object[c][r]);
+      for (int r = 0; r < 3; ++r) m[c * 3 + r] = static_cast<float>(placed[c][r]);
     rtcSetGeometryTransform(instance, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, m);
     rtcCommitGeometry(instance);
     const unsigned id = rtcAttachGeometry(impl_->scene, instance);
@@ -133,6 +139,7 @@ EmbreeScene::EmbreeScene(const std::vector<const ImplicitObject*>& objects,
 
 size_t EmbreeScene::object_count() const { return impl_->geometries.size(); }
 size_t EmbreeScene::mesh_prototype_count() const { return impl_->mesh_scenes.size(); }
+const glm::dvec3& EmbreeScene::frame_origin() const { return impl_->frame_origin; }
 
 EmbreeScene::~EmbreeScene() {
   if (impl_->scene) rtcReleaseScene(impl_->scene);
@@ -149,7 +156,7 @@ std::optional<SceneHit> EmbreeScene::intersect(const glm::dvec3& o, const glm::d
   context.object_stats = object_stats.data();
   context.spread = spread;
   RTCRayHit rayhit{};
-  rayhit.ray = make_ray(o, d, t_min, t_max);
+  rayhit.ray = make_ray(o - impl_->frame_origin, d, t_min, t_max);
   rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rayhit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(impl_->scene, &context.embree, &rayhit);
@@ -167,7 +174,7 @@ std::optional<SceneHit> EmbreeScene::intersect(const glm::dvec3& o, const glm::d
     // Every accepted hit lowers tfar, so the last root our callback stored is the closest one.
     hit.root = context.root;
   }
-  hit.origin = {rayhit.ray.org_x, rayhit.ray.org_y, rayhit.ray.org_z};
+  hit.origin = glm::dvec3(rayhit.ray.org_x, rayhit.ray.org_y, rayhit.ray.org_z) + impl_->frame_origin;
   hit.direction = {rayhit.ray.dir_x, rayhit.ray.dir_y, rayhit.ray.dir_z};
   return hit;
 }
@@ -177,7 +184,7 @@ bool EmbreeScene::occluded(const glm::dvec3& o, const glm::dvec3& d, double t_mi
   RayContext context;
   rtcInitIntersectContext(&context.embree);
   context.object_stats = object_stats.data();
-  RTCRay ray = make_ray(o, d, t_min, t_max);
+  RTCRay ray = make_ray(o - impl_->frame_origin, d, t_min, t_max);
   rtcOccluded1(impl_->scene, &context.embree, &ray);
   return ray.tfar < 0;
 }

@@ -37,10 +37,13 @@ struct SceneHit {
 
 /// Embree device + scene over fixed lists of implicit objects and mesh instances (not owned;
 /// they must outlive it). Meshes go in as instances of one triangle scene per distinct mesh.
+/// Embree works in float, in a frame centred on `frame_origin` (the camera, for a render):
+/// float then keeps its digits where the rays are, however far the scene is from the origin.
 class EmbreeScene {
  public:
   EmbreeScene(const std::vector<const ImplicitObject*>& objects,
-              const std::vector<MeshInstance>& meshes = {});
+              const std::vector<MeshInstance>& meshes = {},
+              const glm::dvec3& frame_origin = glm::dvec3(0));
   ~EmbreeScene();
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
@@ -56,6 +59,8 @@ class EmbreeScene {
                 ObjectStats& object_stats) const;
 
   size_t object_count() const;
+  /// The world point Embree's float coordinates are relative to.
+  const glm::dvec3& frame_origin() const;
   /// Triangle scenes built: one per distinct mesh, however many instances use it.
   size_t mesh_prototype_count() const;
 

@@ -18,7 +18,10 @@ glm::dvec3 ray_direction(RTCRayN* ray, unsigned n, unsigned i) {
 
 void implicit_bounds(const RTCBoundsFunctionArguments* args) {
   const auto& object = *static_cast<const ImplicitGeometry*>(args->geometryUserPtr)->object;
+  const glm::dvec3 frame = static_cast<const ImplicitGeometry*>(args->geometryUserPtr)->frame_origin;
   auto [lo, hi] = object.world_box();
+  lo -= frame;
+  hi -= frame;
   // Round outward so the float box still contains the double one.
   RTCBounds* b = args->bounds_o;
   b->lower_x = std::nextafter(static_cast<float>(lo.x), -INFINITY);
@@ -41,7 +44,7 @@ void implicit_intersect(const RTCIntersectFunctionNArguments* args) {
     if (args->valid[i] != -1) continue;
     const float tnear = RTCRayN_tnear(ray, n, i);
     float& tfar = RTCRayN_tfar(ray, n, i);
-    auto root = object.first_hit(ray_origin(ray, n, i), ray_direction(ray, n, i), tnear, tfar,
+    auto root = object.first_hit(ray_origin(ray, n, i) + geometry.frame_origin, ray_direction(ray, n, i), tnear, tfar,
                                  stats, context->spread);
     if (!root) continue;
     // Embree keeps t in float: accept only if the rounded t is still inside (tnear, tfar).
@@ -70,7 +73,7 @@ void implicit_occluded(const RTCOccludedFunctionNArguments* args) {
   for (unsigned i = 0; i < n; ++i) {
     if (args->valid[i] != -1) continue;
     float& tfar = RTCRayN_tfar(ray, n, i);
-    if (object.occluded(ray_origin(ray, n, i), ray_direction(ray, n, i), RTCRayN_tnear(ray, n, i),
+    if (object.occluded(ray_origin(ray, n, i) + geometry.frame_origin, ray_direction(ray, n, i), RTCRayN_tnear(ray, n, i),
                         tfar, stats))
       tfar = -std::numeric_limits<float>::infinity();
   }

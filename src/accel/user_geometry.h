@@ -23,6 +23,9 @@ struct RayContext {
 struct ImplicitGeometry {
   const ImplicitObject* object = nullptr;
   int index = 0;  ///< the object's index, for its statistics
+  /// The world point Embree's coordinates are relative to (EmbreeScene's frame origin): rays
+  /// and boxes reach Embree as world − frame_origin, so float keeps digits near the camera.
+  glm::dvec3 frame_origin{0};
 };
 
 /// Creates, commits and attaches a user geometry for `geometry` (which must outlive the scene);

@@ -151,7 +151,8 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
   for (const auto& o : scene.objects) objects.push_back(o.get());
   std::vector<MeshInstance> meshes;
   for (const auto& m : scene.meshes) meshes.push_back({m.mesh.get(), m.world_from_object});
-  const EmbreeScene accel(objects, meshes);
+  // Embree's float frame is centred on the camera: a scene far from the origin keeps its digits.
+  const EmbreeScene accel(objects, meshes, scene.desc.camera.eye);
   const Camera camera(scene.desc.camera, settings.width, settings.height);
   // Pay only for what the scene uses: no image anywhere, no texture system.
   const bool environment_images = scene.desc.environment.kind == EnvironmentDesc::Kind::latlong ||

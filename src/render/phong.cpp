@@ -38,7 +38,7 @@ ShadingPoint implicit_point(const Scene& scene, const SceneHit& hit, ObjectStats
   return p;
 }
 
-ShadingPoint mesh_point(const Scene& scene, const SceneHit& hit) {
+ShadingPoint mesh_point(const Scene& scene, const SceneHit& hit, const glm::dvec3& frame_origin) {
   const MeshObject& object = scene.meshes[hit.object];
   const TriangleMesh& mesh = *object.mesh;
   const uint32_t* corner = &mesh.indices[3 * static_cast<size_t>(hit.triangle)];
@@ -57,9 +57,10 @@ ShadingPoint mesh_point(const Scene& scene, const SceneHit& hit) {
     if (glm::length(world) > 0) s.shading_normal = glm::normalize(world);
   }
   // Embree intersects in float: t and the hit are good to a few float ulps of the coordinates
-  // involved (the hit and the ray's travel to it); 32 ulps leaves room for the instance transform.
+  // involved (the hit in Embree's frame and the ray's travel to it); 32 ulps leaves room for the
+  // instance transform.
   constexpr double float_epsilon = 1.0 / (1 << 24);
-  const glm::dvec3 a = glm::abs(s.position);
+  const glm::dvec3 a = glm::abs(s.position - frame_origin);
   s.position_error = 32 * float_epsilon *
                      (std::max({a.x, a.y, a.z}) + hit.root.t * glm::length(hit.direction));
   s.front_material = object.front_material;
@@ -131,7 +132,7 @@ ShadedSample shade(const ShadeContext& context, const SceneHit& hit, const glm::
   const Scene& scene = context.scene;
   const EmbreeScene& accel = context.accel;
   const ShadingPoint surface =
-      hit.kind == SceneHit::Kind::mesh ? mesh_point(scene, hit) : implicit_point(scene, hit, eval);
+      hit.kind == SceneHit::Kind::mesh ? mesh_point(scene, hit, accel.frame_origin()) : implicit_point(scene, hit, eval);
   if (surface.singular) ++stats.singular_normals;
 
   // The side the viewer sees: for implicits f < 0 is the inside, seen when the ray runs along
@@ -154,7 +155,9 @@ ShadedSample shade(const ShadeContext& context, const SceneHit& hit, const glm::
   const glm::dvec3 p = surface.position;
   // Spawned rays leave along the geometric normal, by the hit's error bound: an interpolated
   // normal can point into the surface.
-  const glm::dvec3 spawn = p + offset_distance(p, ng, surface.position_error) * ng;
+  // Embree rounds the spawned origin to float in its frame (centred on the camera), so the
+  // rounding to step over is that of p − frame origin.
+  const glm::dvec3 spawn = p + offset_distance(p - accel.frame_origin(), ng, surface.position_error) * ng;
   const glm::dvec3 view = -direction;
 
   glm::dvec3 color = ambient;

@@ -48,6 +48,7 @@ void spherical_coordinates(const glm::dvec3& p, double scale, double& s, double&
 
 /// Distance to move a point off a surface with normal n so that rounding it to float (as Embree
 /// stores ray origins) cannot put it on the other side: Σ|n_i|·(error_i + 1 float ulp of p_i).
+/// `p` is in Embree's frame (world − EmbreeScene::frame_origin), where the rounding happens.
 double offset_distance(const glm::dvec3& p, const glm::dvec3& n, double position_error);
 
 }  // namespace zs

@@ -6,6 +6,8 @@
 
 #include <glm/matrix.hpp>
 
+#include "math/dual.h"
+
 namespace zs {
 
 TransferFunction::TransferFunction(std::vector<TransferPoint> points) : points_(std::move(points)) {
@@ -55,7 +57,8 @@ Volume::Volume(std::string name, expr::Tape density, Bounds bounds, TransferFunc
       bounds_(bounds),
       transfer_(std::move(transfer)),
       step_(step),
-      object_from_world_(glm::inverse(world_from_object)) {}
+      object_from_world_(glm::inverse(world_from_object)),
+      normal_to_world_(glm::transpose(glm::dmat3(object_from_world_))) {}
 
 Volume::Volume(std::string name, std::shared_ptr<const VoxelGrid> grid, Bounds bounds,
                TransferFunction transfer, double step, const glm::dmat4& world_from_object)
@@ -64,7 +67,8 @@ Volume::Volume(std::string name, std::shared_ptr<const VoxelGrid> grid, Bounds b
       bounds_(bounds),
       transfer_(std::move(transfer)),
       step_(step),
-      object_from_world_(glm::inverse(world_from_object)) {}
+      object_from_world_(glm::inverse(world_from_object)),
+      normal_to_world_(glm::transpose(glm::dmat3(object_from_world_))) {}
 
 double Volume::density(const glm::dvec3& p, bool& nonfinite) const {
   if (grid_) return trilinear(*grid_, bounds_.lo, bounds_.hi, p);
@@ -72,6 +76,26 @@ double Volume::density(const glm::dvec3& p, bool& nonfinite) const {
   if (std::isfinite(value)) return value;
   nonfinite = true;
   return 0;
+}
+
+glm::dvec3 Volume::gradient(const glm::dvec3& p) const {
+  if (grid_) {
+    const glm::dvec3 cell = (bounds_.hi - bounds_.lo) /
+                            glm::dvec3(grid_->nx, grid_->ny, grid_->nz);
+    glm::dvec3 g;
+    for (int a = 0; a < 3; ++a) {
+      glm::dvec3 step(0);
+      step[a] = cell[a];
+      g[a] = (trilinear(*grid_, bounds_.lo, bounds_.hi, p + step) -
+              trilinear(*grid_, bounds_.lo, bounds_.hi, p - step)) /
+             (2 * cell[a]);
+    }
+    return g;
+  }
+  using D = Dual<double, 3>;
+  const D f = density_.eval<D>(D::variable(p.x, 0), D::variable(p.y, 1), D::variable(p.z, 2));
+  const glm::dvec3 g(f.d[0], f.d[1], f.d[2]);
+  return std::isfinite(g.x + g.y + g.z) ? g : glm::dvec3(0);
 }
 
 void Volume::to_object(const glm::dvec3& o, const glm::dvec3& d, glm::dvec3& local_o,

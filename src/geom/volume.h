@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
@@ -60,6 +61,11 @@ class Volume {
   /// Density at an object-space point inside the bounds. An expression that is not finite
   /// there (log of a negative, 0/0) gives 0 and sets `nonfinite`.
   double density(const glm::dvec3& object_point, bool& nonfinite) const;
+  /// ∇density at an object-space point: dual numbers for an expression, central differences
+  /// one voxel wide for a grid.
+  glm::dvec3 gradient(const glm::dvec3& object_point) const;
+  /// An object-space gradient as a world-space normal direction (not normalised).
+  glm::dvec3 normal_to_world(const glm::dvec3& g) const { return normal_to_world_ * g; }
   /// The world ray o + t·d in object space (same t; the transform is affine).
   void to_object(const glm::dvec3& o, const glm::dvec3& d, glm::dvec3& local_o,
                  glm::dvec3& local_d) const;
@@ -73,6 +79,10 @@ class Volume {
   const VoxelGrid* grid() const { return grid_.get(); }
   const expr::Tape& expression() const { return density_; }
 
+  /// `shading = "lit"`: samples are lit by the scene's lights with −∇density as the normal
+  /// (Levoy 1988); otherwise the transfer colour is emitted as it is.
+  bool lit = false;
+
  private:
   std::string name_;
   expr::Tape density_;
@@ -81,6 +91,7 @@ class Volume {
   TransferFunction transfer_;
   double step_;
   glm::dmat4 object_from_world_;
+  glm::dmat3 normal_to_world_;
 };
 
 }  // namespace zs

@@ -190,7 +190,7 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
     environment = std::make_unique<Environment>(scene.desc.environment, textures.get());
   ShadeContext shading{scene, accel, textures.get(), {}};
   std::unique_ptr<VolumeSet> volumes;
-  if (!scene.volumes.empty()) volumes = std::make_unique<VolumeSet>(scene.volumes);
+  if (!scene.volumes.empty()) volumes = std::make_unique<VolumeSet>(scene.volumes, scene.lights);
   shading.volumes = volumes.get();
   for (const Material& m : scene.materials)
     shading.material_texture.push_back(

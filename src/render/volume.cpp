@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <glm/geometric.hpp>
+
 namespace zs {
 namespace {
 
@@ -23,7 +25,8 @@ VolumeStats& VolumeStats::operator+=(const VolumeStats& o) {
   return *this;
 }
 
-VolumeSet::VolumeSet(const std::vector<Volume>& volumes) {
+VolumeSet::VolumeSet(const std::vector<Volume>& volumes, const std::vector<Light>& lights)
+    : lights_(lights) {
   for (const Volume& v : volumes) volumes_.push_back(&v);
 }
 
@@ -39,6 +42,28 @@ void VolumeSet::spans(const glm::dvec3& o, const glm::dvec3& d, double t_min, do
     s.t1 = range->second;
     out.push_back(s);
   }
+}
+
+glm::dvec3 VolumeSet::lit_color(const Volume& volume, const glm::dvec3& local,
+                                const glm::dvec3& world, const glm::dvec3& d,
+                                const glm::dvec3& albedo) const {
+  // As the scene's materials: ambient 0.15 × diffuse, specular 0.3 with shininess 40.
+  glm::dvec3 color = 0.15 * albedo;
+  glm::dvec3 n = volume.normal_to_world(volume.gradient(local));
+  const double length = glm::length(n);
+  if (!(length > 0)) return color;
+  n /= -length;  // density grows inwards: −∇ points out
+  if (glm::dot(n, d) > 0) n = -n;
+  for (const Light& light : lights_) {
+    const glm::dvec3 l =
+        light.directional ? -light.direction : glm::normalize(light.position - world);
+    const double n_dot_l = glm::dot(n, l);
+    if (n_dot_l <= 0) continue;
+    const glm::dvec3 r = 2 * n_dot_l * n - l;
+    const double r_dot_v = std::max(0.0, -glm::dot(r, d));
+    color += light.radiance * (albedo * n_dot_l + 0.3 * std::pow(r_dot_v, 40.0));
+  }
+  return color;
 }
 
 template <bool with_color>
@@ -84,12 +109,17 @@ VolumeSegment VolumeSet::integrate(const glm::dvec3& o, const glm::dvec3& d, dou
       for (const Span& s : active) {
         if (!(s.t0 <= a && s.t1 >= b)) continue;
         bool nonfinite = false;
-        const double density = s.volume->density(s.origin + t * s.direction, nonfinite);
+        const glm::dvec3 local = s.origin + t * s.direction;
+        const double density = s.volume->density(local, nonfinite);
         ++samples;
         if (nonfinite) ++stats.nonfinite;
         const TransferPoint p = s.volume->transfer().at(density);
         mu += p.opacity;
-        if constexpr (with_color) emitted += p.opacity * p.color;
+        if constexpr (with_color) {
+          if (p.opacity > 0)
+            emitted += p.opacity * (s.volume->lit ? lit_color(*s.volume, local, o + t * d, d, p.color)
+                                                  : p.color);
+        }
       }
       if (mu <= 0) continue;
       const double alpha = 1 - std::exp(-mu * ds);

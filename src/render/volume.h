@@ -8,6 +8,7 @@
 #include <glm/vec3.hpp>
 
 #include "geom/volume.h"
+#include "scene/scene.h"
 
 namespace zs {
 
@@ -36,7 +37,8 @@ struct VolumeSegment {
 /// The volumes of a scene, marched together (overlapping volumes add their opacities).
 class VolumeSet {
  public:
-  explicit VolumeSet(const std::vector<Volume>& volumes);
+  /// `lights` light the volumes with `shading = "lit"`.
+  VolumeSet(const std::vector<Volume>& volumes, const std::vector<Light>& lights);
 
   /// Marches o + t·d (d unit, so t is distance) over [t_min, t_max]: in each stretch where the
   /// same volumes overlap, equal steps no longer than the smallest of their steps, one sample at
@@ -65,7 +67,13 @@ class VolumeSet {
   VolumeSegment integrate(const glm::dvec3& o, const glm::dvec3& d, double t_min, double t_max,
                           VolumeStats& stats) const;
 
+  /// A lit sample's colour: Phong with −∇density as the normal, turned to face the viewer;
+  /// no shadows inside volumes (a shadow ray per sample would multiply the cost by the steps).
+  glm::dvec3 lit_color(const Volume& volume, const glm::dvec3& local, const glm::dvec3& world,
+                       const glm::dvec3& d, const glm::dvec3& albedo) const;
+
   std::vector<const Volume*> volumes_;
+  const std::vector<Light>& lights_;
 };
 
 }  // namespace zs

@@ -154,6 +154,7 @@ struct VolumeDesc {
   std::vector<TransferPointDesc> transfer;   ///< strictly increasing density
   std::optional<Located<double>> step;   ///< marching step, world units; unset: diagonal / 256
   glm::dmat4 world_from_object{1.0};
+  bool lit = false;                      ///< `shading = "lit"` (gradient-lit) or "emission"
   SourceLoc loc;                         ///< the [[volume]] header
 };
 

@@ -9,6 +9,7 @@
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 
+#include "core/text.h"
 #include "scene/object_reader.h"
 #include "scene/transform_reader.h"
 
@@ -99,6 +100,13 @@ VolumeDesc read_volume(const TomlDocument& doc, const toml::table& table, size_t
   const toml::node* transfer = reader.get("transfer");
   if (transfer != nullptr) volume.transfer = read_transfer(doc, *transfer);
   volume.step = reader.number("step");
+  if (auto shading = reader.string("shading")) {
+    if (shading->value != "emission" && shading->value != "lit")
+      fail(shading->loc, fmt::format("unknown shading '{}'{}: use \"emission\" or \"lit\"",
+                                     shading->value,
+                                     did_you_mean(shading->value, {"emission", "lit"})));
+    volume.lit = shading->value == "lit";
+  }
   if (const toml::node* transform = reader.get("transform"))
     volume.world_from_object = read_transform(doc, *transform);
   reader.reject_unknown();
@@ -166,12 +174,14 @@ std::vector<Volume> build_volumes(const std::vector<VolumeDesc>& descs,
             d.name, physical.x, physical.y, physical.z, box.x, box.y, box.z, spread));
       volumes.emplace_back(d.name, grid, bounds, TransferFunction(points), step,
                            d.world_from_object);
+      volumes.back().lit = d.lit;
       continue;
     }
     expr::Params params;
     for (const auto& [name, value] : d.params) params[name] = value.value;
     volumes.emplace_back(d.name, expr::compile(d.density.value, d.density.loc, params), bounds,
                          TransferFunction(points), step, d.world_from_object);
+    volumes.back().lit = d.lit;
   }
   return volumes;
 }

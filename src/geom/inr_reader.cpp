@@ -15,7 +15,9 @@
 
 // INRIMAGE-4 (INRIA's image format, as CGAL's ImageIO reads and writes it): the file starts
 // with "#INRIMAGE-4#{\n", then one KEY=VALUE per line, lines starting with '#' being comments,
-// then newlines as padding and "##}\n" so that the header is a multiple of 256 bytes long.
+// then newlines as padding and "##}\n" so that the header is a multiple of 256 bytes long —
+// usually: CGAL's own small-scalar.inr has a 240-byte header, and CGAL's ImageIO reads it, so
+// the header ends at "##}\n" whatever its length, and the voxel count checks the rest.
 // The voxels follow, x fastest, then y, then z.
 
 namespace zs {
@@ -122,9 +124,6 @@ VoxelGrid parse_inr(std::string_view bytes, const std::string& path) {
     p = eol + 1;
     ++line;
   }
-  if (header_size % 256 != 0)
-    fail(SourceLoc{path, line, 1},
-         fmt::format("INRIMAGE header is {} bytes long; it must be a multiple of 256", header_size));
 
   VoxelGrid grid;
   grid.nx = positive_dimension(fields, "XDIM", path);

@@ -1,5 +1,5 @@
 // geom/inr_reader: 3D voxel grids from INRIMAGE-4 files (.inr), the format of CGAL's sample
-// volumes: a text header padded to a multiple of 256 bytes, then the raw voxels.
+// volumes: a text header (padded to 256 bytes or a multiple), then the raw voxels.
 #pragma once
 
 #include <cstddef>

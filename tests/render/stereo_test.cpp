@@ -1,0 +1,149 @@
+// Stereo (render/stereo, Camera's eye offset): the two eyes are parallel cameras with off-axis
+// frusta — a point on the convergence plane lands on the same pixel in both, a nearer point
+// has the crossed disparity the frustum geometry gives, and no point has vertical disparity
+// (no toe-in keystone). Then the pair and anaglyph films are made of the two views.
+#include <cmath>
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+#include "render/stereo.h"
+#include "scene/scene.h"
+#include "scene/scene_file.h"
+
+namespace zs {
+namespace {
+
+constexpr int W = 96, H = 72;
+constexpr double fov = 30, separation = 0.5, convergence = 6;
+
+CameraDesc stereo_desc() {
+  CameraDesc c;
+  c.eye = {0, 0, 6};
+  c.target = {0, 0, 0};
+  c.fov = fov;
+  c.stereo = CameraDesc::Stereo{separation, convergence, false, {}};
+  return c;
+}
+
+/// Where eye `e` (offset along u = +x) sees a point p = (X, Y, 6 − Z) at depth Z: on its image
+/// plane at unit depth the ray through the point is ((X − e)/Z, Y/Z), and its window is shifted
+/// by e/D so that the convergence plane keeps the centre camera's framing. In pixels.
+glm::dvec2 predicted_pixel(const glm::dvec3& p, double e) {
+  const double t = std::tan(fov * M_PI / 360), aspect = static_cast<double>(W) / H;
+  const double Z = 6 - p.z;
+  const double fx = (p.x - e) / Z + e / convergence, fy = p.y / Z;
+  return {(fx / (t * aspect) + 1) * W / 2, (1 - fy / t) * H / 2};
+}
+
+double distance_to_ray(const CameraRay& ray, const glm::dvec3& p) {
+  const glm::dvec3 v = p - ray.origin;
+  return glm::length(v - glm::dot(v, ray.direction) * ray.direction);
+}
+
+TEST(Stereo, EyesSitApartAndSeeThePredictedPixels) {
+  const CameraDesc desc = stereo_desc();
+  const Camera left = stereo_camera(desc, W, H, false), right = stereo_camera(desc, W, H, true);
+  // The eyes: ∓separation/2 along +x, looking the same way (parallel: no toe-in).
+  EXPECT_NEAR(left.ray(0, 0).origin.x, -separation / 2, 1e-15);
+  EXPECT_NEAR(right.ray(0, 0).origin.x, separation / 2, 1e-15);
+  for (const glm::dvec3 p : {glm::dvec3(0.7, -0.4, 0), glm::dvec3(-1.1, 0.9, 2.5),
+                             glm::dvec3(0.2, 0.3, -4)}) {
+    const glm::dvec2 l = predicted_pixel(p, -separation / 2), r = predicted_pixel(p, separation / 2);
+    EXPECT_LT(distance_to_ray(left.ray(l.x, l.y), p), 1e-12);
+    EXPECT_LT(distance_to_ray(right.ray(r.x, r.y), p), 1e-12);
+    // No vertical disparity anywhere, which toed-in cameras would give off the axis.
+    EXPECT_NEAR(l.y, r.y, 1e-12);
+  }
+}
+
+TEST(Stereo, ConvergencePlaneHasNoDisparityNearerPointsCross) {
+  // On the convergence plane (depth 6: z = 0) both eyes see a point at the same pixel.
+  const glm::dvec3 on_plane(0.8, -0.5, 0);
+  EXPECT_NEAR(predicted_pixel(on_plane, -separation / 2).x,
+              predicted_pixel(on_plane, separation / 2).x, 1e-12);
+  // Nearer (depth 4): x_right − x_left = s·(1/D − 1/Z)·W / (2·tan(fov/2)·aspect) < 0, crossed.
+  const glm::dvec3 near_point(-0.3, 0.2, 2);
+  const double t = std::tan(fov * M_PI / 360), aspect = static_cast<double>(W) / H;
+  const double disparity = separation * (1 / convergence - 1.0 / 4) * W / (2 * t * aspect);
+  EXPECT_LT(disparity, -5);
+  EXPECT_NEAR(predicted_pixel(near_point, separation / 2).x -
+                  predicted_pixel(near_point, -separation / 2).x,
+              disparity, 1e-12);
+}
+
+/// The coverage-weighted centre of the pixels in columns [x0, x1) of a film.
+glm::dvec2 centroid(const Film& film, int x0, int x1) {
+  glm::dvec2 sum(0);
+  double weight = 0;
+  for (int y = 0; y < film.height(); ++y)
+    for (int x = x0; x < x1; ++x) {
+      const double a = film.rgba(x, y)[3];
+      sum += a * glm::dvec2(x + 0.5, y + 0.5);
+      weight += a;
+    }
+  return weight > 0 ? sum / weight : glm::dvec2(-1);
+}
+
+const std::string scene_text = R"toml(
+[render]
+width = 96
+height = 72
+samples = 16
+[camera]
+eye = [0, 0, 6]
+fov = 30
+stereo = { separation = 0.5, convergence = 6 }
+[[object]]
+name = "on the convergence plane"
+equation = "(x - 0.9)^2 + (y - 0.2)^2 + z^2 - 0.02"
+bounds = { box = [[0.7, 0, -0.2], [1.1, 0.4, 0.2]] }
+[[object]]
+name = "nearer"
+equation = "(x + 0.7)^2 + (y + 0.1)^2 + (z - 2)^2 - 0.01"
+bounds = { box = [[-0.85, -0.25, 1.85], [-0.55, 0.05, 2.15]] }
+)toml";
+
+TEST(Stereo, RenderedPairShowsTheDisparities) {
+  const Scene scene = build_scene(parse_scene_text(scene_text, "stereo.toml"));
+  const RenderResult pair = render_view(scene);
+  ASSERT_EQ(pair.film.width(), 2 * W);
+  ASSERT_EQ(pair.film.height(), H);
+  // The left half is the left view, exactly as the left camera renders it.
+  const RenderResult left = render(scene, stereo_camera(scene.desc.camera, W, H, false));
+  for (int y = 0; y < H; y += 7)
+    for (int x = 0; x < W; x += 5) EXPECT_EQ(pair.film.rgba(x, y), left.film.rgba(x, y));
+  EXPECT_EQ(pair.stats.primary_rays, 2u * W * H * 16);
+
+  // The far sphere sits right of centre, the near one left: split each view at its middle.
+  const glm::dvec2 far_l = centroid(pair.film, W / 2, W), far_r = centroid(pair.film, W + W / 2, 2 * W);
+  const glm::dvec2 near_l = centroid(pair.film, 0, W / 2), near_r = centroid(pair.film, W, W + W / 2);
+  EXPECT_NEAR(far_r.x - W, far_l.x, 0.05);
+  EXPECT_NEAR(far_r.y, far_l.y, 0.05);
+  const double expected = predicted_pixel({-0.7, -0.1, 2}, separation / 2).x -
+                          predicted_pixel({-0.7, -0.1, 2}, -separation / 2).x;
+  EXPECT_NEAR((near_r.x - W) - near_l.x, expected, 0.1);
+  EXPECT_NEAR(near_r.y, near_l.y, 0.05);
+}
+
+TEST(Stereo, AnaglyphTakesRedFromTheLeftAndCyanFromTheRight) {
+  std::string text = scene_text;
+  text.replace(text.find("stereo = {"), 0, "stereo_output = \"anaglyph\"\n");
+  const Scene scene = build_scene(parse_scene_text(text, "stereo.toml"));
+  const RenderResult anaglyph = render_view(scene);
+  ASSERT_EQ(anaglyph.film.width(), W);
+  const RenderResult left = render(scene, stereo_camera(scene.desc.camera, W, H, false));
+  const RenderResult right = render(scene, stereo_camera(scene.desc.camera, W, H, true));
+  int differing = 0;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      EXPECT_EQ(anaglyph.film.rgba(x, y)[0], left.film.rgba(x, y)[0]);
+      EXPECT_EQ(anaglyph.film.rgba(x, y)[1], right.film.rgba(x, y)[1]);
+      EXPECT_EQ(anaglyph.film.rgba(x, y)[2], right.film.rgba(x, y)[2]);
+      differing += left.film.rgba(x, y) != right.film.rgba(x, y);
+    }
+  EXPECT_GT(differing, 20);  // the views do differ (the near sphere moves)
+}
+
+}  // namespace
+}  // namespace zs

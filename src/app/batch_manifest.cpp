@@ -74,16 +74,15 @@ void read_settings(TableReader& table, BatchScene& scene) {
   read_threshold(table, "hardwarn", t.hard_warn, false);
 }
 
-/// A name usable as a file name and a JUnit test name: letters, digits, '-', '_', '.'.
+/// A name usable as the reference's file name: not empty, no '/', not hidden, no control
+/// characters.
 void check_name(const std::string& name, const SourceLoc& loc) {
   const bool ok = !name.empty() && name[0] != '.' &&
-                  std::all_of(name.begin(), name.end(), [](char c) {
-                    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ||
-                           c == '.';
+                  std::none_of(name.begin(), name.end(), [](char c) {
+                    return c == '/' || static_cast<unsigned char>(c) < 0x20;
                   });
   if (!ok)
-    fail(loc, fmt::format("scene name '{}' must be letters, digits, '-', '_' or '.' (it names the "
-                          "reference file)",
+    fail(loc, fmt::format("scene name '{}' cannot name a reference file: no '/', no leading '.'",
                           name));
 }
 

@@ -1,7 +1,7 @@
 // report.html of a batch run: a summary, then per scene its reference, its result and the
 // amplified difference side by side with the numbers and the render time. Images are linked
-// from images/ beside the page; times sit in <span class="time"> so that two runs' pages can be
-// compared with the times taken out.
+// from images/ beside the page; times sit in <span class="time"> and the shard list in
+// <span class="shards">, so that two runs' pages can be compared with those taken out.
 #include <cmath>
 
 #include <fmt/format.h>
@@ -109,7 +109,7 @@ std::string batch_report_html(const BatchRun& run) {
       "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
       "<title>zeroset batch: {0}</title>\n<style>{1}</style>\n</head>\n<body>\n"
       "<h1>zeroset batch: <code>{0}</code></h1>\n"
-      "<p>{2} of {3} scenes (shards {4}) against the references in <code>{5}</code>; "
+      "<p>{2} of {3} scenes (shards <span class=\"shards\">{4}</span>) against the references in <code>{5}</code>; "
       "wall time <span class=\"time\">{6:.2f} s</span>.</p>\n<p class=\"summary\">"
       "<span class=\"pass\">{7} pass</span><span class=\"warn\">{8} warn</span>"
       "<span class=\"fail\">{9} fail</span><span class=\"missing-reference\">{10} missing "

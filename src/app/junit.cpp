@@ -50,8 +50,8 @@ std::string class_name(const std::string& source) {
 }
 
 std::string numbers(const BatchOutcome& o) {
-  std::string out = fmt::format("scene: {}\nsize: {}x{}\nrender time: {:.3f} s\n", o.file, o.width,
-                                o.height, o.render_seconds);
+  // No time here: it is the testcase's time attribute, and runs differ only in their times.
+  std::string out = fmt::format("scene: {}\nsize: {}x{}\n", o.file, o.width, o.height);
   if (o.status == BatchStatus::pass || o.status == BatchStatus::warn ||
       o.status == BatchStatus::fail) {
     const CompareResult& c = o.compare;

@@ -46,3 +46,7 @@ add_test(NAME batch_scenes
           -o ${CMAKE_CURRENT_BINARY_DIR}/batch_scenes --jobs 2
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(batch_scenes PROPERTIES LABELS batch TIMEOUT 300)
+add_test(NAME slurm_job_array
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/slurm-test $<TARGET_FILE:zeroset> 3
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_job_array PROPERTIES LABELS slurm TIMEOUT 600 SKIP_RETURN_CODE 77)

@@ -50,3 +50,9 @@ add_test(NAME slurm_job_array
   COMMAND ${PROJECT_SOURCE_DIR}/scripts/slurm-test $<TARGET_FILE:zeroset> 3
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(slurm_job_array PROPERTIES LABELS slurm TIMEOUT 600 SKIP_RETURN_CODE 77)
+# examples/batch/k8s-indexed-job.yaml: schema-valid batch/v1 Job, and its command run per index.
+add_test(NAME k8s_indexed_job
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/app/k8s_job_check.py $<TARGET_FILE:zeroset>
+          examples/batch/k8s-indexed-job.yaml ${CMAKE_CURRENT_SOURCE_DIR}/app/k8s_job.schema.json
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(k8s_indexed_job PROPERTIES LABELS batch TIMEOUT 300)

@@ -19,7 +19,8 @@ h1 { font-weight: normal; margin: 0 0 0.3em; }
 .pass { background: #2a7d3a; color: #fff; } .warn { background: #d9a21b; color: #111; }
 .fail { background: #c62828; color: #fff; } .missing-reference { background: #6a4c9c; color: #fff; }
 .error { background: #111; color: #fff; }
-section.scene { background: #fff; border: 1px solid #ddd; margin: 1.2em 0; padding: 0.8em 1em; }
+main { display: grid; grid-template-columns: repeat(auto-fill, minmax(640px, 1fr)); gap: 1em; }
+section.scene { background: #fff; border: 1px solid #ddd; padding: 0.8em 1em; }
 section.scene h2 { font-size: 1.1em; margin: 0 0 0.5em; }
 section.scene h2 .badge { font-size: 0.8em; padding: 0.1em 0.5em; border-radius: 3px; margin-left: 0.6em; }
 .images { display: flex; gap: 1em; flex-wrap: wrap; }
@@ -34,11 +35,11 @@ pre.message { background: #fff3f3; border-left: 3px solid #c62828; padding: 0.5e
 code { font-family: "DejaVu Sans Mono", monospace; }
 )css";
 
-/// Shown at up to 4× the image, at least 192 px wide.
+/// Small images are shown enlarged (whole pixels, up to 4×) so that three fit side by side.
 int display_width(int width) {
-  if (width <= 0) return 192;
+  if (width <= 0) return 160;
   int scale = 1;
-  while (width * (scale + 1) <= 256 && scale < 4) ++scale;
+  while (width * (scale + 1) <= 180 && scale < 4) ++scale;
   return width * scale;
 }
 
@@ -92,10 +93,11 @@ std::string scene_section(const BatchOutcome& o) {
         number(t.fail), number(t.fail_percent), c.warning_pixels, percent(c.warning_pixels),
         number(t.warn), number(t.warn_percent));
   }
+  const std::string size = o.width > 0 ? fmt::format("{}×{}", o.width, o.height) : "—";
   out += fmt::format(
-      "<tr><th>size</th><td>{}×{}</td><th>render time</th><td><span class=\"time\">{:.3f} s</span>"
+      "<tr><th>size</th><td>{}</td><th>render time</th><td><span class=\"time\">{:.3f} s</span>"
       "</td></tr>\n</table>\n</section>\n",
-      o.width, o.height, o.render_seconds);
+      size, o.render_seconds);
   return out;
 }
 
@@ -122,8 +124,9 @@ std::string batch_report_html(const BatchRun& run) {
       problems += fmt::format("<li><a href=\"#scene-{0}\">{0}</a>: {1}</li>\n", html_escape(o.name),
                               status_name(o.status));
   if (!problems.empty()) out += "<ul class=\"problems\">\n" + problems + "</ul>\n";
+  out += "<main>\n";
   for (const BatchOutcome& o : run.scenes) out += scene_section(o);
-  return out + "</body>\n</html>\n";
+  return out + "</main>\n</body>\n</html>\n";
 }
 
 }  // namespace zs

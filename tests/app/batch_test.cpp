@@ -188,7 +188,7 @@ TEST_F(Batch, PerturbedReferenceFailsWithTheNumbersOfThePerturbation) {
 
 TEST_F(Batch, BrokenSceneIsAnErrorWhileTheOthersRun) {
   const fs::path in = scenes({"tiny", "cat_sphere_closed_form", "cat_kummer_sturm"});
-  fs::copy_file(scenes_dir / "bad" / "unknown_key.toml", in / "broken.toml");
+  { std::ofstream(in / "broken.toml") << "[render]\nwidth = 32\nwidht = 32\n"; }
   const fs::path refs = references({"tiny", "cat_sphere_closed_form"});  // kummer: none
   const fs::path out = dir_ / "out";
   const CommandResult r = run("batch " + in.string() + " --references " + refs.string() + " -o " +
@@ -199,12 +199,8 @@ TEST_F(Batch, BrokenSceneIsAnErrorWhileTheOthersRun) {
   const json& broken = scene(j, "broken");
   EXPECT_EQ(broken.at("status"), "error");
   // The scene reader's own located message, as `zeroset render` prints it.
-  std::ifstream bad(scenes_dir / "bad" / "unknown_key.toml");
-  std::string expect;
-  std::getline(bad, expect);
-  const std::string location = expect.substr(10, expect.find(": ", 10) - 10);
-  EXPECT_NE(broken.at("message").get<std::string>().find((in / "broken.toml").string() + ":" +
-                                                         location + ": error"),
+  EXPECT_NE(broken.at("message").get<std::string>().find(
+                (in / "broken.toml").string() + ":3:1: error: unknown key 'widht' in [render]"),
             std::string::npos)
       << broken.at("message");
   EXPECT_EQ(scene(j, "tiny").at("status"), "pass");

@@ -74,6 +74,15 @@ struct BatchMergeArgs {
   std::optional<std::string> junit;
 };
 
+/// `zeroset stress [-o DIR] [--case ID…] [--strategies a,b] [--size N]`
+struct StressArgs {
+  std::string output = "stress";
+  std::vector<std::string> cases;       ///< case ids; empty: all
+  std::vector<std::string> strategies;  ///< empty: every strategy
+  int size = 49;                        ///< image edge in pixels (odd: a pixel centre on the axis)
+  std::optional<int> threads;
+};
+
 /// Each returns the process exit code; errors in the input are thrown as zs::Error.
 int run_render(const RenderArgs& args);
 int run_info(const InfoArgs& args);
@@ -83,6 +92,7 @@ int run_import(const ImportArgs& args);
 /// 0 when every scene passed, batch_exit_differences (3) or batch_exit_errors (4) otherwise.
 int run_batch(const BatchArgs& args);
 int run_batch_merge(const BatchMergeArgs& args);
+int run_stress(const StressArgs& args);
 /// `zeroset strategies`: every root finder with what it serves and its options (markdown).
 int run_strategies();
 

@@ -104,6 +104,16 @@ CLI::App* add_batch(CLI::App& app, zs::BatchArgs& args, zs::BatchMergeArgs& merg
   return batch;
 }
 
+void add_stress(CLI::App& app, zs::StressArgs& args) {
+  CLI::App* stress = app.add_subcommand(
+      "stress", "the extremes suite: every case, strategy and precision against a long-double reference");
+  stress->add_option("-o,--output", args.output, "directory for stress.md and stress.json");
+  stress->add_option("--case", args.cases, "case ids (default: all)")->delimiter(',');
+  stress->add_option("--strategies", args.strategies, "strategies (default: all)")->delimiter(',');
+  stress->add_option("--size", args.size, "image edge in pixels")->check(CLI::Range(9, 1024));
+  stress->add_option("--threads", args.threads, "worker threads")->check(CLI::Range(1, 1024));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -122,6 +132,8 @@ int main(int argc, char** argv) {
   zs::BatchArgs batch_args;
   zs::BatchMergeArgs batch_merge_args;
   CLI::App* batch = add_batch(app, batch_args, batch_merge_args);
+  zs::StressArgs stress_args;
+  add_stress(app, stress_args);
   app.add_subcommand("strategies", "list every root-finding strategy with its options");
   try {
     app.parse(argc, argv);
@@ -146,6 +158,7 @@ int main(int argc, char** argv) {
         zs::fail(zs::SourceLoc{"batch"}, "give a directory of scene files or a manifest");
       return zs::run_batch(batch_args);
     }
+    if (app.got_subcommand("stress")) return zs::run_stress(stress_args);
   } catch (const zs::Error& e) {
     std::fprintf(stderr, "%s\n", e.report().c_str());
     return e.exit_code();

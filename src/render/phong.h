@@ -9,6 +9,7 @@
 #include "accel/embree_scene.h"
 #include "core/stats.h"
 #include "render/texture.h"
+#include "render/volume.h"
 #include "scene/scene.h"
 
 namespace zs {
@@ -26,6 +27,7 @@ struct ShadedSample {
 struct ShadeStats {
   uint64_t shadow_rays = 0;
   uint64_t singular_normals = 0;  ///< hits where ∇f vanished and the normal is a fallback
+  VolumeStats volume;             ///< marching, for camera rays and shadow rays alike
 };
 
 /// What shading reads besides the hit: the scene, its acceleration structure, and the opened
@@ -35,6 +37,7 @@ struct ShadeContext {
   const EmbreeScene& accel;
   const TextureCache* textures = nullptr;
   std::vector<int> material_texture;  ///< texture id per material, −1 for none
+  const VolumeSet* volumes = nullptr;  ///< null when the scene has no volume
 };
 
 /// Shades `hit` seen along `direction` (unit). Shadow rays start from the hit moved off the
@@ -48,6 +51,7 @@ void spherical_coordinates(const glm::dvec3& p, double scale, double& s, double&
 
 /// Distance to move a point off a surface with normal n so that rounding it to float (as Embree
 /// stores ray origins) cannot put it on the other side: Σ|n_i|·(error_i + 1 float ulp of p_i).
+/// `p` is in Embree's frame (world − EmbreeScene::frame_origin), where the rounding happens.
 double offset_distance(const glm::dvec3& p, const glm::dvec3& n, double position_error);
 
 }  // namespace zs

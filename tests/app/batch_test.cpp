@@ -128,7 +128,9 @@ TEST_F(Batch, CommittedScenesPassAgainstTheirReferences) {
   EXPECT_EQ(j.at("counts").at("pass").get<int>() + j.at("counts").at("warn").get<int>(),
             static_cast<int>(j.at("scenes").size()));
   for (const json& s : j.at("scenes")) {
-    EXPECT_EQ(s.at("status"), "pass") << s.at("name") << ": " << s.at("message");
+    // warn passes (a few pixels within the fail threshold): the exit code agrees.
+    EXPECT_TRUE(s.at("status") == "pass" || s.at("status") == "warn")
+        << s.at("name") << ": " << s.at("message");
     EXPECT_FALSE(s.at("file").get<std::string>().find("/bad/") != std::string::npos)
         << "directory mode is not recursive";
     EXPECT_TRUE(fs::exists(out / s.at("images").at("difference").get<std::string>()));

@@ -34,6 +34,8 @@ zs_test_suite(app)
 # Real data no one here wrote (Debian packages' meshes and images, fetched by scripts/fetch-data);
 # label "realdata". The tests skip, saying why, when the data is absent.
 zs_test_suite(realdata LINK zs_render)
+# The extremes suite (issue 5): the cases of `zeroset stress` with their acceptance criteria.
+zs_test_suite(extremes LINK zs_app)
 if(TARGET zs_app_tests)
   add_dependencies(zs_app_tests zeroset)
 endif()

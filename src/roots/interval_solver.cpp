@@ -35,9 +35,13 @@ struct SpanField {
 
   Interval<T> over(double a, double b) const {
     ++stats.evals;
-    return q.field->eval<Interval<T>>(coordinate(q.origin.x, q.direction.x, a, b),
-                                      coordinate(q.origin.y, q.direction.y, a, b),
-                                      coordinate(q.origin.z, q.direction.z, a, b));
+    const Interval<T> g = q.field->eval<Interval<T>>(coordinate(q.origin.x, q.direction.x, a, b),
+                                                     coordinate(q.origin.y, q.direction.y, a, b),
+                                                     coordinate(q.origin.z, q.direction.z, a, b));
+    // An enclosure that is undefined somewhere (log, sqrt of negatives) or unbounded (overflow)
+    // counts as a non-finite evaluation, so the per-object warning reports it as for points.
+    if (g.maybe_nan || !std::isfinite(g.lo) || !std::isfinite(g.hi)) ++stats.nonfinite;
+    return g;
   }
 
   IntervalDual<T> over_with_slope(double a, double b) const {

@@ -1,5 +1,6 @@
 #include "geom/implicit.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -23,6 +24,24 @@ glm::dvec3 transform_vector(const glm::dmat4& m, const glm::dvec3& v) {
 
 bool is_finite(const glm::dvec3& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+/// Whether a root bracket [t, t + t_err] of a non-polynomial field encloses a pole (1/x across
+/// 0) rather than a zero: |g| peaks at the bracket, smaller a step δ outside it on both sides,
+/// where at a zero it is smallest. Two evaluations beyond the bracket ends; undecided (NaN) is
+/// not a pole.
+bool encloses_pole(const RayQuery& q, const Root& root, EvalStats& stats) {
+  if (!(root.t_err > 0)) return false;  // an exact zero
+  auto g = [&](double t) {
+    const glm::dvec3 p = q.origin + t * q.direction;
+    ++stats.evals;
+    return std::abs(q.field->eval<double>(p.x, p.y, p.z));
+  };
+  const double a = root.t, b = root.t + root.t_err;
+  const double delta = std::max(4 * root.t_err, 1e-6 * (q.t1 - q.t0));
+  const double ga = g(a), gb = g(b);
+  if (!(ga > 0) || !(gb > 0)) return false;
+  return g(a - delta) < ga && g(b + delta) < gb;
 }
 
 }  // namespace
@@ -67,6 +86,13 @@ std::optional<Root> ImplicitObject::first_hit(const glm::dvec3& o, const glm::dv
   if (!q) return std::nullopt;
   q->spread = spread;
   auto root = finder_->first_root(*q, stats);
+  // A sign change across a pole is no surface: look on past it (a few poles per ray at most).
+  for (int pole = 0; root && pole < 8 && !field_.is_polynomial() && encloses_pole(*q, *root, stats); ++pole) {
+    RayQuery rest = *q;
+    rest.t0 = std::nextafter(root->t + root->t_err, q->t1);
+    if (!(rest.t0 < rest.t1)) return std::nullopt;
+    root = finder_->first_root(rest, stats);
+  }
   if (!root) return std::nullopt;
   root->t += offset;
   return root;

@@ -93,6 +93,20 @@ TEST(Extremes, UndefinedFieldsWarnPerObjectWithACount) {
   }
 }
 
+TEST(Extremes, APoleIsNoSurface) {
+  // 1/x − y changes sign across x = 0; every bracketing strategy used to converge onto the pole
+  // and call it a hit (7.5% of the pixels). The reference knows a pole from a zero.
+  constexpr int size = 49;
+  const StressCase& c = by_id("pole-1/x");
+  const StressReference reference = make_stress_reference(c, size);
+  ASSERT_GT(reference.hits, 300);
+  for (const char* s : {"march-bisect", "march-illinois", "adaptive-march", "interval"}) {
+    const StressCell cell = run_stress_cell(c, reference, size, s, "double");
+    EXPECT_EQ(cell.false_hits, 0) << s;
+    EXPECT_EQ(cell.false_misses, 0) << s;
+  }
+}
+
 TEST(Extremes, SingularPointsHaveADefinedUnitNormal) {
   constexpr int size = 49;  // odd: the centre pixel's ray meets the singular point
   for (const char* id : {"cone-apex", "whitney-umbrella", "cayley-node", "kummer-node"}) {

@@ -16,6 +16,10 @@ std::optional<Root> SphereTrace::trace(const RayQuery& q, EvalStats& stats, bool
   const double slope_bound = options_.lipschitz * static_cast<double>(g.direction_length());
   const T scale = static_cast<T>(slope_bound);  // |g′| ≤ scale, so |g|/scale is a safe step
   const T epsilon = static_cast<T>(options_.epsilon);
+  // The hit band: |g| < epsilon, and the distance bound |g|/scale < epsilon too. Where L < 1
+  // (a polynomial at scale 1e-6: |g| ~ 1e-24 against a bounds-scaled epsilon ~ 1e-12) |g| alone
+  // made every sample a hit; for L ≥ 1, distance fields included, nothing changes.
+  const T band = scale < 1 && scale > 0 ? epsilon * scale : epsilon;
   // No distance from a NaN sample: the finest uniform step that still fits the step budget.
   const T nan_step = (t1 - t0) / static_cast<T>(options_.max_steps);
   const RefineOptions refine_options{options_.tolerance, options_.max_iterations};
@@ -41,7 +45,7 @@ std::optional<Root> SphereTrace::trace(const RayQuery& q, EvalStats& stats, bool
         continue;
       }
       // An exact zero is inside the ε-band too: its error covers twice the band (see below).
-      if (gt == 0) return Root{static_cast<double>(t), 2 * static_cast<double>(epsilon / scale)};
+      if (gt == 0) return Root{static_cast<double>(t), 2 * static_cast<double>(band / scale)};
       if (have_prev && (gt < 0) != (g_prev < 0)) {
         // The last step crossed the surface (L too small, or across NaN samples).
         ++stats.brackets;
@@ -52,11 +56,11 @@ std::optional<Root> SphereTrace::trace(const RayQuery& q, EvalStats& stats, bool
           Root root = to_root(*refined);
           const double secant = std::abs((static_cast<double>(gt) - static_cast<double>(g_prev)) /
                                          (static_cast<double>(t) - static_cast<double>(t_prev)));
-          if (secant > 0) root.t_err += 2 * static_cast<double>(epsilon) / secant;
+          if (secant > 0) root.t_err += 2 * static_cast<double>(band) / secant;
           return root;
         }
         // Narrowed onto a NaN boundary: no root there; trace on from t.
-      } else if (std::abs(gt) < epsilon) {
+      } else if (std::abs(gt) < band) {
         // g still has the sign of every sample before: t is on the origin side. |g|/(L·|d|) is
         // only a lower bound on the distance to the surface; the secant slope of the last step
         // gives the first-order distance, which is larger wherever |g′| < L·|d|. Neither is a
@@ -68,11 +72,11 @@ std::optional<Root> SphereTrace::trace(const RayQuery& q, EvalStats& stats, bool
                            (static_cast<double>(t) - static_cast<double>(t_prev)));
           distance = std::max(distance, std::abs(static_cast<double>(gt)) / slope);
         }
-        // The error also covers the ε-band, |g| < epsilon, that this strategy calls "on the
+        // The error also covers the ε-band, |g| < band, that this strategy calls "on the
         // surface": a ray spawned from the hit (a shadow ray) must start outside the band, or
         // its first sample is a hit again (surface acne). Twice the band, so that a spawn
         // point does not land on its edge, where rounding decides.
-        return Root{static_cast<double>(t), distance + 2 * static_cast<double>(epsilon) / slope};
+        return Root{static_cast<double>(t), distance + 2 * static_cast<double>(band) / slope};
       }
       have_prev = adjacent = true;
       t_prev = t;
@@ -169,7 +173,8 @@ StrategyInfo sphere_trace_strategy(bool relaxed) {
       {"safety", 1.5, 1, 1e6, OptionScale::absolute,
        "factor applied to an estimated Lipschitz bound (unused when lipschitz is given)", false},
       {"epsilon", 1e-6, 1e-15, 1e12, OptionScale::bounds,
-       "a sample with |f| below this is a hit (default: bounds diagonal × 1e-6)", false},
+       "a sample with |f| below this, and |f|/L below it too, is a hit (default: bounds diagonal × 1e-6)",
+       false},
       {"max_steps", 1000, 1, 1e9, OptionScale::absolute,
        "steps per ray; when used up the ray is a miss (and counted)", true},
       {"tolerance", 1e-9, 0, 1e12, OptionScale::bounds,

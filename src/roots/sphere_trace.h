@@ -12,7 +12,7 @@ namespace zs {
 /// Options of sphere-trace and relaxed-sphere-trace (resolved: lipschitz > 0).
 struct SphereTraceOptions {
   double lipschitz = 1;       ///< L ≥ |∇f| inside the bounds; |g|/(L·|d|) is a safe step
-  double epsilon = 1e-6;      ///< a sample with |g| < epsilon is a hit
+  double epsilon = 1e-6;      ///< a sample with |g| < epsilon and |g|/(L·|d|) < epsilon is a hit
   long max_steps = 1000;      ///< steps per ray; when used up the ray is a miss (and counted)
   double omega = 1;           ///< over-relaxation factor in [1, 2); 1 = plain sphere tracing
   double tolerance = 1e-9;    ///< refinement of a crossed sign change stops at this width

@@ -75,6 +75,20 @@ TEST(Extremes, ExactStrategiesMatchTheReferenceInDouble) {
   }
 }
 
+TEST(Extremes, SphereTracingHitsOnlyTheSurfaceInTinyScenes) {
+  // Sphere tracing's hit test compared |g| with a bounds-scaled (length) epsilon: for the torus
+  // at scale 1e-6, |g| ~ 1e-24 made every sample a hit (13% of the pixels false hits).
+  constexpr int size = 49;
+  for (const char* id : {"scale-1e-6", "scale-1e-4", "scale-1e-2"}) {
+    const StressCase& c = by_id(id);
+    const StressReference reference = make_stress_reference(c, size);
+    for (const char* s : {"sphere-trace", "relaxed-sphere-trace"}) {
+      const StressCell cell = run_stress_cell(c, reference, size, s, "double");
+      EXPECT_EQ(cell.mismatches(), 0) << id << " " << s;
+    }
+  }
+}
+
 TEST(Extremes, UndefinedFieldsWarnPerObjectWithACount) {
   constexpr int size = 25;
   for (const char* id : {"log-negative", "sqrt-negative", "overflow-x40"}) {

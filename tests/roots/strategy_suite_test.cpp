@@ -126,11 +126,13 @@ const std::map<std::string, Row>& table() {
   const Row lipschitz = {hit, hit, hit, hit, hit, hit, miss, unresolved_miss, miss};
   // sphere-trace (sphere_trace.h): "sees tangent roots as hits when they get within epsilon
   // … grazing rays can use up max_steps". Towards a double root, g = k·e² at distance e, each
-  // step k·e²/L adds k/L to 1/e, and |g| < ε needs e < √(ε/k): n ≈ L/√(k·ε) steps, with L the
-  // estimate 1.5·max|g′| over the box. The tangent case (k = 0.1, L ≈ 0.41) takes ≈ 650 of the
-  // 1000 default steps; the pair 2e-4 apart looks like a double root with k = 1/3 (L ≈ 1.35)
-  // down to e ≈ 1e-3 and would take ≈ 1200: the budget runs out first.
-  const Row sphere = {hit, hit, hit, budget_miss, hit, hit, miss, hit, miss};
+  // step k·e²/L adds k/L to 1/e, and the hit band |g| < ε·min(1, L) needs e < √(ε·min(1, L)/k):
+  // n ≈ L/√(k·ε·min(1, L)) steps, with L the estimate 1.5·max|g′| over the box. The tangent case
+  // (k = 0.1, L ≈ 0.41) would take ≈ 1040 of the 1000 default steps (≈ 650 before the band was
+  // tied to L < 1, which made every sample of a tiny scene a hit); the pair 2e-4 apart looks like
+  // a double root with k = 1/3 (L ≈ 1.35) down to e ≈ 1e-3 and would take ≈ 1200: the budget
+  // runs out first in both.
+  const Row sphere = {hit, hit, hit, budget_miss, hit, hit, miss, budget_miss, miss};
   // interval (interval_solver.h): a tangent leaf "is reported as a hit and counted in
   // EvalStats::unresolved".
   const Row interval = {hit, hit, hit, hit, hit, hit, miss, unresolved_hit, miss};

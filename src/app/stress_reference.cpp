@@ -138,6 +138,18 @@ std::optional<LD> bisect(const RayField& rf, LD a, LD b, LD ga, LD gb) {
   return a;
 }
 
+/// The point between `inside` (g finite there) and `outside` (not) nearest the edge of f's
+/// domain, on the finite side: bisection on finiteness.
+LD domain_edge(const RayField& rf, LD inside, LD outside) {
+  for (int i = 0; i < 200; ++i) {
+    const LD m = 0.5L * (inside + outside);
+    if (m == inside || m == outside) break;
+    if (finite(rf.g(m))) inside = m;
+    else outside = m;
+  }
+  return inside;
+}
+
 /// Golden-section search for the minimum of |g| on [a, b].
 LD golden_min(const RayField& rf, LD a, LD b) {
   const LD r = 0.6180339887498948482L;
@@ -168,7 +180,21 @@ ObjectHit first_root(const expr::Tape& f, V3 o, V3 d, LD t0, LD t1, const Footpr
     const LD t = i == n ? t1 : t0 + i * dt;
     const LD g = rf.g(t);
     const double s = finite(g) ? rf.slope(t) : 0;
-    if (finite(g) && finite(g_prev)) {
+    if (finite(g) != finite(g_prev)) {
+      // Into or out of f's domain (log, sqrt of negatives): a root may lie between the domain's
+      // edge and the finite sample. Sample the edge itself.
+      const LD edge = finite(g_prev) ? domain_edge(rf, t_prev, t) : domain_edge(rf, t, t_prev);
+      const LD ge = rf.g(edge);
+      if (finite(ge)) {
+        const LD a = finite(g_prev) ? t_prev : edge, b = finite(g_prev) ? edge : t;
+        const LD ga = finite(g_prev) ? g_prev : ge, gb = finite(g_prev) ? ge : g;
+        if (ga == 0 || gb == 0 || opposite(ga, gb))
+          if (auto r = bisect(rf, a, b, ga, gb)) {
+            hit.t = *r;
+            return hit;
+          }
+      }
+    } else if (finite(g) && finite(g_prev)) {
       if (g == 0 || opposite(g_prev, g)) {
         if (auto r = bisect(rf, t_prev, t, g_prev, g)) {
           hit.t = *r;

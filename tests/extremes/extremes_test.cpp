@@ -103,6 +103,11 @@ TEST(Extremes, UndefinedFieldsWarnPerObjectWithACount) {
                                std::string::npos;
       EXPECT_TRUE(warned) << id << " " << s;
       EXPECT_EQ(cell.nonfinite_pixels, 0) << id << " " << s;
+      // Interval arithmetic is certified where f is defined and finite: it agrees with the
+      // reference up to the edge of f's domain, and through the overflow.
+      if (std::string(s) == "interval") {
+        EXPECT_EQ(cell.mismatches(), 0) << id;
+      }
     }
   }
 }

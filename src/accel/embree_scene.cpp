@@ -57,6 +57,9 @@ RTCRay make_ray(const glm::dvec3& o, const glm::dvec3& d, double t_min, double t
 /// A committed scene holding one triangle geometry over `mesh`'s arrays (shared, not copied).
 RTCScene build_triangles(RTCDevice device, const TriangleMesh& mesh) {
   RTCScene scene = rtcNewScene(device);
+  // Watertight: without ROBUST a ray exactly along a shared edge (a grid line seen edge-on by a
+  // column of pixels) slips between the two triangles (stress case mesh-degenerate-nan).
+  rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
   RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
   // Embree may read 16 bytes at the last vertex; glm::vec3 arrays end at 12, so copy the
   // positions into a padded buffer Embree owns.

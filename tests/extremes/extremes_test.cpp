@@ -112,6 +112,23 @@ TEST(Extremes, UndefinedFieldsWarnPerObjectWithACount) {
   }
 }
 
+TEST(Extremes, MeshesMatchTheSurfaceTheyTessellate) {
+  // A million triangles, NaN/inf and degenerate junk, a radius of 1e6, an offset of 1e6: every
+  // pixel outside the silhouettes agrees with the analytic surface. The grid plane's centre
+  // column of rays runs exactly along a grid line: without Embree's robust mode those rays
+  // slipped between the two triangles of each edge.
+  constexpr int size = 49;
+  for (const char* id : {"mesh-1e6-triangles", "mesh-degenerate-nan", "mesh-huge-radius", "mesh-offset-1e6"}) {
+    const StressCase& c = by_id(id);
+    const StressReference reference = make_stress_reference(c, size);
+    ASSERT_GT(reference.hits, 300) << id;
+    const StressCell cell = run_stress_cell(c, reference, size, "", "");
+    ASSERT_TRUE(cell.error.empty()) << id << ": " << cell.error;
+    EXPECT_EQ(cell.false_hits, 0) << id;
+    EXPECT_EQ(cell.false_misses, 0) << id;
+  }
+}
+
 TEST(Extremes, APoleIsNoSurface) {
   // 1/x − y changes sign across x = 0; every bracketing strategy used to converge onto the pole
   // and call it a hit (7.5% of the pixels). The reference knows a pole from a zero.

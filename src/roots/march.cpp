@@ -13,7 +13,7 @@ template <class T>
 class UniformBrackets {
  public:
   UniformBrackets(const RayFunction<T>& g, const RayQuery& q, const MarchOptions& opt)
-      : g_(g), t0_(static_cast<T>(q.t0)), t1_(static_cast<T>(q.t1)) {
+      : g_(g), t0_(static_cast<T>(q.t0)), t1_(static_cast<T>(q.t1)), tolerance_(static_cast<T>(opt.tolerance)) {
     const double span = q.t1 - q.t0;
     if (!(span > 0)) return;
     double steps = std::ceil(span / opt.step);
@@ -42,12 +42,22 @@ class UniformBrackets {
       ++g_.stats().steps;
       if (std::isnan(gb)) {
         skipped_ = true;
+        t_nan_ = tb;
         continue;
       }
       if (std::isnan(ga_)) {
+        // Entering f's domain (log, sqrt of negatives): a root may lie between its edge and
+        // this first finite sample, closer than a step. Find the edge by bisection on NaN.
+        const T t_nan = i_ == 1 ? t0_ : t_nan_;
+        std::optional<Bracket<T>> entry = domain_entry(t_nan, tb, gb);
         ta_ = tb;
         ga_ = gb;
         skipped_ = false;
+        if (entry) {
+          ++g_.stats().brackets;
+          ++i_;
+          return entry;
+        }
         if (ga_ == 0) {
           ++i_;
           return Bracket<T>{ta_, ta_, ga_, ga_};
@@ -68,11 +78,30 @@ class UniformBrackets {
   }
 
  private:
+  /// The sign change between the edge of f's domain in (t_nan, tb] and the finite sample at tb,
+  /// if there is one.
+  std::optional<Bracket<T>> domain_entry(T t_nan, T tb, T gb) const {
+    T lo = t_nan, hi = tb;  // g(lo) NaN, g(hi) finite
+    for (int k = 0; k < 64 && hi - lo > tolerance_; ++k) {
+      const T m = lo + (hi - lo) / 2;
+      if (!(m > lo && m < hi)) break;
+      if (std::isnan(g_(m))) lo = m;
+      else hi = m;
+    }
+    if (hi == tb) return std::nullopt;
+    const T ge = g_(hi);
+    if (ge == 0) return Bracket<T>{hi, hi, ge, ge};
+    if (std::isnan(ge) || !changes_sign(ge, gb)) return std::nullopt;
+    return Bracket<T>{hi, tb, ge, gb};
+  }
+
   const RayFunction<T>& g_;
   T t0_, t1_;
+  T tolerance_;  ///< how closely the edge of f's domain is located
   long n_ = 0, i_ = 0;
   T h_ = 0;
   T ta_ = 0, ga_ = 0;
+  T t_nan_ = 0;  ///< the last NaN sample
   bool skipped_ = false;
 };
 

@@ -121,7 +121,9 @@ TEST(MarchBisect, NaNSamplesAreSkippedAndCounted) {
   auto root = finder(0.1, 1e-12).first_root(g.query, stats);
   ASSERT_TRUE(root);
   EXPECT_NEAR(root->t, 0.75, 1e-11);
-  EXPECT_EQ(stats.nonfinite, 5u);  // t = 0, 0.1, 0.2, 0.3, 0.4
+  // t = 0, 0.1, 0.2, 0.3, 0.4, and the search for the domain's edge between 0.4 and 0.5 (a root
+  // could lie between the edge and the first finite sample).
+  EXPECT_GT(stats.nonfinite, 5u);
 }
 
 TEST(StrategyRegistry, MarchBisectIsRegisteredWithScaledDefaults) {

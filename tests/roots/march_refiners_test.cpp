@@ -113,7 +113,19 @@ TEST_P(MarchRefiners, NaNRegionIsSkipped) {
   auto root = finder(0.1, 1e-12).first_root(g.query, stats);
   ASSERT_TRUE(root);
   EXPECT_NEAR(root->t, 0.75, accuracy(1e-11));
-  EXPECT_EQ(stats.nonfinite, 5u);  // t = 0, 0.1, 0.2, 0.3, 0.4
+  // t = 0, 0.1, 0.2, 0.3, 0.4, and the search for the domain's edge between 0.4 and 0.5.
+  EXPECT_GT(stats.nonfinite, 5u);
+}
+
+TEST_P(MarchRefiners, RootJustInsideTheDomainIsFound) {
+  // NaN for x < 0.45, root at 0.4501: between the domain's edge and the first finite sample,
+  // 0.5, where g is already positive — no two samples bracket it. Found by locating the edge
+  // (stress case log-negative: every march missed such roots).
+  Univariate g("sqrt(x - 0.45) - 0.01", 0, 1);
+  EvalStats stats;
+  auto root = finder(0.1, 1e-12).first_root(g.query, stats);
+  ASSERT_TRUE(root);
+  EXPECT_NEAR(root->t, 0.4501, accuracy(1e-9));
 }
 
 TEST_P(MarchRefiners, SignChangeAcrossNaNIsNoHitAndTheMarchGoesOn) {

@@ -108,6 +108,16 @@ TEST(AdaptiveMarch, NaNRegionIsSkipped) {
   EXPECT_FALSE(adaptive(1e-3, 0.1).any_root(gap.query, stats));
 }
 
+TEST(AdaptiveMarch, RootJustInsideTheDomainIsFound) {
+  // NaN for x < 0.45, root at 0.4501, first finite sample at 0.5 already positive: found by
+  // locating the domain's edge (stress case log-negative: 14% of the pixels were missed).
+  Univariate g("sqrt(x - 0.45) - 0.01", 0, 1);
+  EvalStats stats;
+  auto root = adaptive(0.1, 0.1).first_root(g.query, stats);
+  ASSERT_TRUE(root);
+  EXPECT_NEAR(root->t, 0.4501, 1e-9);
+}
+
 TEST(AdaptiveMarch, MaxStepsMakesAMissAndCountsIt) {
   Univariate g("x - 5", 0, 10);
   AdaptiveMarchOptions o;

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include <fmt/format.h>
+#include <tbb/global_control.h>
 
 #include "app/batch.h"
 #include "app/commands.h"
@@ -92,7 +93,7 @@ BatchOutcome run_scene(const BatchScene& scene, const BatchPlaces& places, int t
     o.reference_image = "images/reference/" + png;
     write_file_atomically((places.output / o.reference_image).string(),
                           read_file(reference.string()));
-    o.compare = compare_images(result.string(), reference.string(), scene.thresholds);
+    o.compare = compare_images(result.string(), reference.string(), scene.thresholds, threads);
     if (!o.compare.size_matches) {
       const LoadedImage ref = read_image_values(reference.string());
       o.status = BatchStatus::fail;
@@ -102,7 +103,8 @@ BatchOutcome run_scene(const BatchScene& scene, const BatchPlaces& places, int t
     }
     o.difference_image = "images/difference/" + png;
     write_difference_image(result.string(), reference.string(),
-                           (places.output / o.difference_image).string(), batch_difference_gain);
+                           (places.output / o.difference_image).string(), batch_difference_gain,
+                           threads);
     if (!o.compare.passed) {
       o.status = BatchStatus::fail;
       o.message = failure_message(o.compare, scene.thresholds);
@@ -135,9 +137,11 @@ void print_outcome(const BatchOutcome& o, size_t done, size_t total) {
     std::fprintf(stderr, "       %s\n", o.message.c_str());
 }
 
-/// Runs the scenes `jobs` at a time, each render on threads/jobs threads, so that the batch
-/// never asks for more threads than `threads`. Outcomes come back in the scenes' order, and
-/// each image depends only on its scene (renders are deterministic for any thread count).
+/// Runs the scenes `jobs` at a time, each render (and comparison) on threads/jobs threads, so
+/// that the batch never runs more than `threads` threads: `jobs` threads of our own, each the
+/// master of its render's TBB arena, and TBB capped to the workers those arenas need (Embree's
+/// BVH builds run in the same TBB). Outcomes come back in the scenes' order, and each image
+/// depends only on its scene (renders are deterministic for any thread count).
 std::vector<BatchOutcome> run_scenes(const std::vector<BatchScene>& scenes,
                                      const BatchPlaces& places, int jobs, int threads) {
   std::vector<BatchOutcome> outcomes(scenes.size());
@@ -145,6 +149,8 @@ std::vector<BatchOutcome> run_scenes(const std::vector<BatchScene>& scenes,
   size_t done = 0;
   std::mutex print;
   const int per_scene = std::max(1, threads / jobs);
+  const tbb::global_control cap(tbb::global_control::max_allowed_parallelism,
+                                static_cast<size_t>(std::max(1, jobs * per_scene - jobs + 1)));
   auto worker = [&] {
     for (size_t i; (i = next++) < scenes.size();) {
       outcomes[i] = run_scene(scenes[i], places, per_scene);

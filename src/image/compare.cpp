@@ -26,7 +26,7 @@ OIIO::ImageBuf wrap(LoadedImage& image) {
 }  // namespace
 
 CompareResult compare_images(const std::string& result_path, const std::string& reference_path,
-                             const CompareThresholds& thresholds) {
+                             const CompareThresholds& thresholds, int threads) {
   // Read through our own ImageInput rather than ImageBuf(filename): the latter goes through
   // OIIO's shared ImageCache, which would hand back stale pixels for a file rewritten in place.
   LoadedImage result = read_image_values(result_path);
@@ -44,7 +44,7 @@ CompareResult compare_images(const std::string& result_path, const std::string& 
   const auto fail = static_cast<float>(thresholds.fail);
   const auto warn = static_cast<float>(std::min(thresholds.warn, thresholds.fail));
   const OIIO::ImageBufAlgo::CompareResults stats =
-      OIIO::ImageBufAlgo::compare(a, b, fail, warn, roi);
+      OIIO::ImageBufAlgo::compare(a, b, fail, warn, roi, threads);
   // OIIO 2.4 also sets `error` whenever some pixel fails (compare_ returns nfail == 0, with no
   // error text), so only an error without failures is a failure to compare.
   if (stats.error && stats.nfail == 0) {
@@ -70,7 +70,7 @@ CompareResult compare_images(const std::string& result_path, const std::string& 
 }
 
 bool write_difference_image(const std::string& result_path, const std::string& reference_path,
-                            const std::string& out_path, double gain) {
+                            const std::string& out_path, double gain, int threads) {
   LoadedImage result = read_image_values(result_path);
   LoadedImage reference = read_image_values(reference_path);
   if (result.width != reference.width || result.height != reference.height) return false;
@@ -78,15 +78,15 @@ bool write_difference_image(const std::string& result_path, const std::string& r
   const OIIO::ROI roi(0, result.width, 0, result.height, 0, 1, 0, channels);
   const OIIO::ImageBuf a = wrap(result);
   const OIIO::ImageBuf b = wrap(reference);
-  OIIO::ImageBuf difference = OIIO::ImageBufAlgo::absdiff(a, b, roi);
-  difference = OIIO::ImageBufAlgo::mul(difference, static_cast<float>(gain));
-  difference = OIIO::ImageBufAlgo::clamp(difference, 0.0f, 1.0f);
+  OIIO::ImageBuf difference = OIIO::ImageBufAlgo::absdiff(a, b, roi, threads);
+  difference = OIIO::ImageBufAlgo::mul(difference, static_cast<float>(gain), {}, threads);
+  difference = OIIO::ImageBufAlgo::clamp(difference, 0.0f, 1.0f, false, {}, threads);
   // Written beside the target, then renamed over it: never a partial file.
   const std::filesystem::path target(out_path);
   const std::filesystem::path temp =
       target.parent_path() / (".tmp." + std::to_string(getpid()) + "." + target.filename().string());
   OIIO::ImageBuf out(OIIO::ImageSpec(result.width, result.height, channels, OIIO::TypeDesc::UINT8));
-  OIIO::ImageBufAlgo::copy(out, difference);
+  OIIO::ImageBufAlgo::copy(out, difference, OIIO::TypeUnknown, {}, threads);
   if (!out.write(temp.string(), OIIO::TypeDesc::UINT8, "png")) {
     std::error_code ignored;
     std::filesystem::remove(temp, ignored);

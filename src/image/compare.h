@@ -41,13 +41,14 @@ struct CompareResult {
 };
 
 /// Compares `result` with `reference` in the encoded values of their files (as idiff does), via
-/// OpenImageIO's ImageBufAlgo::compare.
+/// OpenImageIO's ImageBufAlgo::compare, on `threads` threads (0: OpenImageIO's default).
 CompareResult compare_images(const std::string& result_path, const std::string& reference_path,
-                             const CompareThresholds& thresholds);
+                             const CompareThresholds& thresholds, int threads = 0);
 
 /// Writes |result − reference| × `gain` (values as stored, clamped to [0, 1]) as an 8-bit PNG at
-/// `out_path`, atomically. Returns false, writing nothing, when the sizes differ.
+/// `out_path`, atomically, on `threads` threads (0: OpenImageIO's default). Returns false,
+/// writing nothing, when the sizes differ.
 bool write_difference_image(const std::string& result_path, const std::string& reference_path,
-                            const std::string& out_path, double gain);
+                            const std::string& out_path, double gain, int threads = 0);
 
 }  // namespace zs

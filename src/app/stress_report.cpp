@@ -23,7 +23,7 @@ std::string rate(const StressCell& c) {
 
 std::string cell_text(const StressCell* c) {
   if (!c || !c->error.empty()) return "—";
-  return fmt::format("{} · {} · {:.0f}", rate(*c), c->nonfinite_pixels, c->evals_per_pixel);
+  return fmt::format("{} · {} · {:.0f}", rate(*c), c->nonfinite_pixels, c->evals_per_ray);
 }
 
 std::string case_label(const StressRow& row) { return fmt::format("`{}`", row.c->id); }
@@ -47,7 +47,8 @@ std::string markdown(const StressSetup& setup, const std::vector<StressRow>& row
   md += "No strategy computes in `long double`; the polynomial strategies (sturm, descartes, closed-form) "
         "compute in double even when asked for float, so their float columns repeat the double ones.\n\n";
   md += "Cell: **hit-mismatch rate** (false hits + false misses over the pixels outside the tangent set) "
-        "· **NaN/Inf pixels** · **evaluations per pixel** (primary and shadow rays). — : the strategy "
+        "· **NaN/Inf pixels** · **evaluations per ray** (of f and ∇f, over primary and shadow rays; "
+        "the JSON also has them per pixel). — : the strategy "
         "cannot serve the case (a polynomial-only strategy on a non-polynomial f, or a degree above its "
         "limit).\n\n";
 
@@ -144,12 +145,12 @@ std::string json(const StressSetup& setup, const std::vector<StressRow>& rows) {
       out += fmt::format(
           "{}\n       {{\"strategy\": {}, \"precision\": {}, \"error\": {}, \"pixels\": {}, \"compared\": {}, "
           "\"false_hits\": {}, \"false_misses\": {}, \"mismatch_rate\": {:.6g}, \"tangent_pixels\": {}, "
-          "\"tangent_mismatches\": {}, \"nonfinite_pixels\": {}, \"evals_per_pixel\": {:.3f}, "
+          "\"tangent_mismatches\": {}, \"nonfinite_pixels\": {}, \"evals_per_pixel\": {:.3f}, \"evals_per_ray\": {:.3f}, "
           "\"nonfinite_evals\": {}, \"singular_normals\": {}, \"depth_error_max\": {:.6g}, \"seconds\": {:.4f}, "
           "\"warnings\": [{}]}}",
           k ? "," : "", json_quote(c.strategy), json_quote(c.precision), c.error.empty() ? "null" : json_quote(c.error),
           c.pixels, c.compared, c.false_hits, c.false_misses, c.mismatch_rate(), c.tangent_pixels, c.tangent_mismatches,
-          c.nonfinite_pixels, c.evals_per_pixel, c.nonfinite_evals, c.singular_normals, c.depth_error_max, c.seconds,
+          c.nonfinite_pixels, c.evals_per_pixel, c.evals_per_ray, c.nonfinite_evals, c.singular_normals, c.depth_error_max, c.seconds,
           warnings);
     }
     out += "\n     ]}";

@@ -72,6 +72,8 @@ StressCell run_stress_cell(const StressCase& c, const StressReference& reference
   cell.tangent_mismatches = cmp.tangent_mismatches;
   cell.nonfinite_pixels = count_nonfinite_pixels(cell.result.film);
   cell.evals_per_pixel = cmp.evals_per_pixel_mean;
+  const uint64_t rays = s.primary_rays + s.shadow_rays + s.reflection_rays;
+  cell.evals_per_ray = rays ? static_cast<double>(s.eval.evals + s.eval.gradient_evals) / static_cast<double>(rays) : 0;
   cell.nonfinite_evals = s.eval.nonfinite;
   cell.singular_normals = s.singular_normals;
   cell.depth_error_max = cmp.depth_error_max / c.scale;

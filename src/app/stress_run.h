@@ -31,6 +31,7 @@ struct StressCell {
   long tangent_pixels = 0, tangent_mismatches = 0;
   long nonfinite_pixels = 0;  ///< any NaN or ±inf in colour or normal, NaN in depth
   double evals_per_pixel = 0;
+  double evals_per_ray = 0;   ///< evaluations of f (and ∇f) over primary + shadow rays
   uint64_t nonfinite_evals = 0;  ///< evaluations of f that gave NaN or ±inf (all objects)
   uint64_t singular_normals = 0;
   double depth_error_max = 0;    ///< max |Δt| where both hit, over the scene's length scale

@@ -35,6 +35,20 @@ int run_info(const InfoArgs& args) {
     fmt::print("  materials:  {} front, {} back\n", scene.materials[m.front_material].name,
                scene.materials[m.back_material].name);
   }
+  for (const Volume& v : scene.volumes) {
+    fmt::print("\nvolume '{}'\n", v.name());
+    if (const VoxelGrid* g = v.grid())
+      fmt::print("  grid:       {} × {} × {} voxels of {} × {} × {}\n", g->nx, g->ny, g->nz,
+                 g->spacing.x, g->spacing.y, g->spacing.z);
+    else
+      fmt::print("  density:    {}\n", v.expression().to_string());
+    fmt::print("  bounds:     {}\n", v.bounds().to_string());
+    fmt::print("  step:       {:.6g} ({}), {} transfer points, max opacity {:g}\n", v.step(),
+               v.lit ? "lit" : "emission", v.transfer().points().size(), v.transfer().max_opacity());
+  }
+  if (const auto& s = scene.desc.camera.stereo)
+    fmt::print("\nstereo: separation {:g}, convergence {:g}, {}\n", s->separation, s->convergence,
+               s->anaglyph ? "red-cyan anaglyph" : "side-by-side pair");
   return 0;
 }
 

@@ -82,6 +82,10 @@ class Volume {
   /// `shading = "lit"`: samples are lit by the scene's lights with −∇density as the normal
   /// (Levoy 1988); otherwise the transfer colour is emitted as it is.
   bool lit = false;
+  /// Samples at a per-ray offset within each step (a hash of the ray, so still deterministic)
+  /// instead of at the midpoints: the bands of a fixed step pattern become fine noise that
+  /// sampling averages out. Off: the midpoint rule.
+  bool jitter = true;
 
  private:
   std::string name_;

@@ -1,6 +1,7 @@
 #include "render/volume.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include <glm/geometric.hpp>
@@ -10,6 +11,23 @@ namespace {
 
 /// Early termination: below this transmittance what lies behind adds under 0.1%.
 constexpr double opaque_transmittance = 1e-3;
+
+uint64_t mix(uint64_t h, double v) {
+  // splitmix64's finaliser over the bits of each coordinate.
+  h ^= std::bit_cast<uint64_t>(v) + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
+  h ^= h >> 30;
+  h *= 0xbf58476d1ce4e5b9ull;
+  h ^= h >> 27;
+  h *= 0x94d049bb133111ebull;
+  return h ^ (h >> 31);
+}
+
+/// A number in [0, 1) that depends only on the ray.
+double ray_hash(const glm::dvec3& o, const glm::dvec3& d) {
+  uint64_t h = 0;
+  for (int i = 0; i < 3; ++i) h = mix(mix(h, o[i]), d[i]);
+  return static_cast<double>(h >> 11) * 0x1p-53;
+}
 
 }  // namespace
 
@@ -92,6 +110,9 @@ VolumeSegment VolumeSet::integrate(const glm::dvec3& o, const glm::dvec3& d, dou
   double transmittance2 = 1;
   glm::dvec3 color2(0);
   bool terminated = false;
+  bool jitter = false;
+  for (const Span& s : active) jitter = jitter || s.volume->jitter;
+  const double offset = jitter ? ray_hash(o, d) : 0.5;
   for (size_t e = 0; e + 1 < ends.size() && !terminated; ++e) {
     const double a = ends[e], b = ends[e + 1];
     if (!(b > a)) continue;
@@ -103,7 +124,7 @@ VolumeSegment VolumeSet::integrate(const glm::dvec3& o, const glm::dvec3& d, dou
     const auto n = static_cast<uint64_t>(steps);
     const double ds = (b - a) / steps;
     for (uint64_t k = 0; k < n; ++k) {
-      const double t = a + (static_cast<double>(k) + 0.5) * ds;
+      const double t = a + (static_cast<double>(k) + offset) * ds;
       double mu = 0;
       glm::dvec3 emitted(0);  // Σ μ_v·c_v
       for (const Span& s : active) {

@@ -41,8 +41,8 @@ class VolumeSet {
   VolumeSet(const std::vector<Volume>& volumes, const std::vector<Light>& lights);
 
   /// Marches o + t·d (d unit, so t is distance) over [t_min, t_max]: in each stretch where the
-  /// same volumes overlap, equal steps no longer than the smallest of their steps, one sample at
-  /// each step's midpoint, α_i = 1 − e^(−μ_i·Δs), and front to back
+  /// same volumes overlap, equal steps no longer than the smallest of their steps, one sample in
+  /// each step (at its midpoint, or at an offset fixed per ray when a volume jitters), α_i = 1 − e^(−μ_i·Δs), and front to back
   /// c ← c + (1 − α_acc)·α_i·c_i, α_acc ← α_acc + (1 − α_acc)·α_i, stopping when α_acc > 0.999.
   VolumeSegment march(const glm::dvec3& o, const glm::dvec3& d, double t_min, double t_max,
                       VolumeStats& stats) const;

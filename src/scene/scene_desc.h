@@ -155,6 +155,7 @@ struct VolumeDesc {
   std::optional<Located<double>> step;   ///< marching step, world units; unset: diagonal / 256
   glm::dmat4 world_from_object{1.0};
   bool lit = false;                      ///< `shading = "lit"` (gradient-lit) or "emission"
+  bool jitter = true;                    ///< `jitter = false`: samples at step midpoints
   SourceLoc loc;                         ///< the [[volume]] header
 };
 

@@ -100,6 +100,11 @@ VolumeDesc read_volume(const TomlDocument& doc, const toml::table& table, size_t
   const toml::node* transfer = reader.get("transfer");
   if (transfer != nullptr) volume.transfer = read_transfer(doc, *transfer);
   volume.step = reader.number("step");
+  if (const toml::node* jitter = reader.get("jitter")) {
+    if (!jitter->is_boolean())
+      fail(doc.loc(*jitter), fmt::format("expected true or false for 'jitter', got {}", type_name(*jitter)));
+    volume.jitter = jitter->as_boolean()->get();
+  }
   if (auto shading = reader.string("shading")) {
     if (shading->value != "emission" && shading->value != "lit")
       fail(shading->loc, fmt::format("unknown shading '{}'{}: use \"emission\" or \"lit\"",
@@ -175,6 +180,7 @@ std::vector<Volume> build_volumes(const std::vector<VolumeDesc>& descs,
       volumes.emplace_back(d.name, grid, bounds, TransferFunction(points), step,
                            d.world_from_object);
       volumes.back().lit = d.lit;
+      volumes.back().jitter = d.jitter;
       continue;
     }
     expr::Params params;
@@ -182,6 +188,7 @@ std::vector<Volume> build_volumes(const std::vector<VolumeDesc>& descs,
     volumes.emplace_back(d.name, expr::compile(d.density.value, d.density.loc, params), bounds,
                          TransferFunction(points), step, d.world_from_object);
     volumes.back().lit = d.lit;
+    volumes.back().jitter = d.jitter;
   }
   return volumes;
 }

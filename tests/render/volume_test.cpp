@@ -29,8 +29,10 @@ const std::vector<Light> no_lights;
 /// density 0 → opacity 0, density 1 → opacity `mu`, both of colour `color`.
 Volume slab(const std::string& expression, const glm::dvec3& lo, const glm::dvec3& hi, double mu,
             const glm::dvec3& color, double step) {
-  return Volume("slab", expr::compile(expression, SourceLoc{"test"}), Bounds::box(lo, hi),
-                TransferFunction({{0, color, 0}, {1, color, mu}}), step, glm::dmat4(1.0));
+  Volume v("slab", expr::compile(expression, SourceLoc{"test"}), Bounds::box(lo, hi),
+           TransferFunction({{0, color, 0}, {1, color, mu}}), step, glm::dmat4(1.0));
+  v.jitter = false;  // the midpoint rule, whose error is known exactly
+  return v;
 }
 
 TEST(VolumeMarch, ConstantSlabTransmittanceIsLambertBeer) {

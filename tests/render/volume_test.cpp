@@ -254,6 +254,26 @@ transfer = [{ density = 0, color = [0.2, 0.5, 1], opacity = 0 },
   EXPECT_GT(red(from_grid, 20, 20), 0.5f);
 }
 
+TEST(VolumeRender, JitteredLitVolumesAreTheSameForAnyThreadCount) {
+  const Scratch scratch;
+  const std::string text = header + plane + R"toml(
+[[volume]]
+density = "exp(-4*abs(x^2 + y^2 + z^2 - 0.5))"
+bounds = { sphere = 1.2 }
+shading = "lit"
+transfer = [{ density = 0.2, opacity = 0 }, { density = 1, color = [1, 0.6, 0.3], opacity = 8 }]
+)toml";
+  const Scene scene = build_scene(parse_scene_text(text, (scratch.dir / "scene.toml").string()));
+  RenderOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const RenderResult a = render(scene, one), b = render(scene, two);
+  EXPECT_EQ(a.stats.volumes.samples, b.stats.volumes.samples);
+  EXPECT_GT(a.stats.volumes.samples, 0u);
+  for (int y = 0; y < 41; ++y)
+    for (int x = 0; x < 41; ++x) ASSERT_EQ(a.film.rgba(x, y), b.film.rgba(x, y)) << x << ", " << y;
+}
+
 TEST(VolumeRender, ASceneWithoutVolumesMarchesNothing) {
   const Scratch scratch;
   const RenderResult r = scratch.render_text(header + plane);

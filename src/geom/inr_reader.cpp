@@ -99,6 +99,8 @@ float decode(const char* p, Sample s, bool swap) {
 }  // namespace
 
 VoxelGrid parse_inr(std::string_view bytes, const std::string& path) {
+  if (bytes.size() >= 2 && bytes[0] == '\x1f' && bytes[1] == '\x8b')
+    fail(SourceLoc{path}, "the file is gzip-compressed (.inr.gz): unpack it with gunzip first");
   if (bytes.substr(0, magic.size()) != magic)
     fail(SourceLoc{path, 1, 1}, "not an INRIMAGE-4 file: it must begin with \"#INRIMAGE-4#{\" "
                                 "and a newline");

@@ -93,6 +93,7 @@ TEST(InrReader, BadHeadersAreErrorsAtTheField) {
   const std::string ok = "XDIM=2\nYDIM=1\nZDIM=1\nTYPE=float\nPIXSIZE=32 bits\n";
   const std::string data(8, '\0');
   expect_error("#INRIMAGE-5#{\n", "not an INRIMAGE-4 file", 1, 1);
+  expect_error("\x1f\x8b\x08\x00", "gzip-compressed", 0, 0);
   expect_error("#INRIMAGE-4#{\nXDIM=2\n", "header has no end", 1, 1);
   expect_error(header("XDIM=two\nYDIM=1\nZDIM=1\nTYPE=float\nPIXSIZE=32 bits\n") + data,
                "XDIM must be a whole number from 1 to 65536, got 'two'", 2, 6);

@@ -34,6 +34,30 @@ zs_test_suite(app)
 # Real data no one here wrote (Debian packages' meshes and images, fetched by scripts/fetch-data);
 # label "realdata". The tests skip, saying why, when the data is absent.
 zs_test_suite(realdata LINK zs_render)
+# The extremes suite (issue 5): the cases of `zeroset stress` with their acceptance criteria.
+zs_test_suite(extremes LINK zs_app)
+if(TARGET zs_extremes_tests)
+  add_dependencies(zs_extremes_tests zeroset)
+endif()
 if(TARGET zs_app_tests)
   add_dependencies(zs_app_tests zeroset)
 endif()
+
+# zeroset batch over tests/scenes against the committed references (issue 7), as the README runs
+# it; label "batch". The Slurm job array test (label "slurm") installs and starts a one-node Slurm
+# when run as root, and skips otherwise.
+add_test(NAME batch_scenes
+  COMMAND zeroset batch tests/scenes --references tests/references
+          -o ${CMAKE_CURRENT_BINARY_DIR}/batch_scenes --jobs 2
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(batch_scenes PROPERTIES LABELS batch TIMEOUT 300)
+add_test(NAME slurm_job_array
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/slurm-test $<TARGET_FILE:zeroset> 3
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_job_array PROPERTIES LABELS slurm TIMEOUT 600 SKIP_RETURN_CODE 77)
+# examples/batch/k8s-indexed-job.yaml: schema-valid batch/v1 Job, and its command run per index.
+add_test(NAME k8s_indexed_job
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/app/k8s_job_check.py $<TARGET_FILE:zeroset>
+          examples/batch/k8s-indexed-job.yaml ${CMAKE_CURRENT_SOURCE_DIR}/app/k8s_job.schema.json
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(k8s_indexed_job PROPERTIES LABELS batch TIMEOUT 300)

@@ -21,7 +21,8 @@ VolumeDesc read_volume(const TomlDocument& doc, const toml::table& table, size_t
 std::vector<Volume> build_volumes(const std::vector<VolumeDesc>& volumes,
                                   std::vector<std::string>& warnings);
 
-/// The marching step a volume gets when the file gives none: its world-space diagonal / 256.
+/// The marching step a volume gets when the file gives none: the diagonal of its bounds' box
+/// (a sphere's enclosing cube) carried into the world by the transform, / 256.
 double default_volume_step(const BoundsDesc& bounds, const glm::dmat4& world_from_object);
 
 }  // namespace zs

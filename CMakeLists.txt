@@ -5,6 +5,8 @@ option(ZS_BUILD_TESTS "Build the gtest suites" ON)
 option(ZS_BUILD_BENCH "Build the Google Benchmark programs" OFF)
 option(ZS_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(ZS_NATIVE "Tune for this CPU (-march=native)" OFF)
+option(ZS_TSAN "Build with ThreadSanitizer (the tsan preset)" OFF)
+option(ZS_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; ASan+UBSan)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -27,6 +29,18 @@ if(ZS_SANITIZE)
   target_compile_options(zs_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(zs_options INTERFACE -fsanitize=address,undefined)
 endif()
+if(ZS_TSAN)
+  target_compile_options(zs_options INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
+  target_link_options(zs_options INTERFACE -fsanitize=thread)
+endif()
+if(ZS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "ZS_FUZZ needs clang (libFuzzer): use the fuzz preset")
+  endif()
+  target_compile_options(zs_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+    -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(zs_options INTERFACE -fsanitize=address,undefined)
+endif()
 
 # One static library per module; the dependency rule of DESIGN.md §2 is the link graph here.
 function(zs_module name)
@@ -47,7 +61,7 @@ zs_module(roots  SOURCES ${zs_roots_sources} DEPS zs_expr Boost::headers)
 zs_module(geom   SOURCES src/geom/bounds.cpp src/geom/implicit.cpp src/geom/mesh.cpp src/geom/off_reader.cpp
                  src/geom/mesh_import.cpp DEPS zs_roots assimp::assimp)
 zs_module(image  SOURCES src/image/film.cpp src/image/image_io.cpp src/image/compare.cpp
-                 src/image/film_metrics.cpp src/image/heatmap.cpp
+                 src/image/film_metrics.cpp src/image/heatmap.cpp src/image/image_check.cpp
                  DEPS zs_core glm::glm OpenImageIO::OpenImageIO)
 zs_module(scene  SOURCES src/scene/scene_file.cpp src/scene/toml_reader.cpp src/scene/scene.cpp
                  src/scene/jsurf.cpp src/scene/scene_input.cpp
@@ -72,4 +86,7 @@ if(ZS_BUILD_TESTS)
 endif()
 if(ZS_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(ZS_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
 #include <numbers>
 #include <string_view>
@@ -50,6 +51,10 @@ struct Token {
 // Parentheses, calls and unary signs each count one level; far beyond any real equation, and it
 // keeps a hostile "((((…" from overflowing the stack.
 constexpr int max_depth = 256;
+// The tree's height (a chain "a + b + c + …" is one level per operator): printing and lowering
+// recurse over it, so it is bounded too, and the text's length with it (docs/scene-format.md).
+constexpr int max_height = 4096;
+constexpr size_t max_length = 65536;
 
 class Parser {
  public:
@@ -57,6 +62,12 @@ class Parser {
       : graph_(graph), text_(text), where_(where), params_(params) {}
 
   NodeId parse_all() {
+    if (text_.size() > max_length) {  // no excerpt: the line is too long to show
+      const Position p = position_of(0);
+      throw Error(SourceLoc{where_.file, p.line, p.column},
+                  fmt::format("equation is {} characters long, above the limit of {}",
+                              text_.size(), max_length));
+    }
     advance();
     if (cur_.kind == Kind::end) fail_at(cur_.pos, "empty equation");
     const NodeId root = expr();
@@ -203,14 +214,30 @@ class Parser {
   }
   void leave() { --depth_; }
 
+  /// graph_.make, keeping the height of every node made (leaves are 1) below max_height; `at`
+  /// is the operator or function token, where the error points.
+  NodeId make(const Token& at, Op op, NodeId a, NodeId b = no_node, NodeId c = no_node) {
+    int h = 0;
+    for (NodeId child : {a, b, c})
+      if (child != no_node && child < height_.size()) h = std::max(h, height_[child]);
+    const NodeId id = graph_.make(op, a, b, c);
+    if (++h > max_height)
+      fail_at(at.pos, fmt::format("equation nests more than {} operations deep", max_height));
+    if (id >= height_.size()) height_.resize(id + 1, 0);
+    height_[id] = std::max(height_[id], h);
+    return id;
+  }
+
   // ---- grammar ----
 
   NodeId expr() {
     NodeId lhs = term();
     while (is_symbol(cur_, '+') || is_symbol(cur_, '-')) {
       const Op op = text_[cur_.pos] == '+' ? Op::ADD : Op::SUB;
+      const Token at = cur_;
       advance();
-      lhs = graph_.make(op, lhs, term());
+      const NodeId rhs = term();
+      lhs = make(at, op, lhs, rhs);
     }
     return lhs;
   }
@@ -219,8 +246,10 @@ class Parser {
     NodeId lhs = unary();
     while (is_symbol(cur_, '*') || is_symbol(cur_, '/')) {
       const Op op = text_[cur_.pos] == '*' ? Op::MUL : Op::DIV;
+      const Token at = cur_;
       advance();
-      lhs = graph_.make(op, lhs, unary());
+      const NodeId rhs = unary();
+      lhs = make(at, op, lhs, rhs);
     }
     return lhs;
   }
@@ -232,7 +261,7 @@ class Parser {
       advance();
       const NodeId operand = unary();
       leave();
-      return text_[sign.pos] == '-' ? graph_.make(Op::NEG, operand) : operand;
+      return text_[sign.pos] == '-' ? make(sign, Op::NEG, operand) : operand;
     }
     return power();
   }
@@ -240,8 +269,12 @@ class Parser {
   NodeId power() {
     const NodeId base = primary();
     if (!is_symbol(cur_, '^')) return base;
+    const Token at = cur_;
+    enter(at);  // x^x^x^… recurses once per '^'
     advance();
-    return graph_.make(Op::POW, base, unary());  // unary → power: right-associative
+    const NodeId exponent = unary();  // unary → power: right-associative
+    leave();
+    return make(at, Op::POW, base, exponent);
   }
 
   NodeId primary() {
@@ -315,7 +348,7 @@ class Parser {
     for (Op op : candidates) {
       if (arity(op) != static_cast<int>(args.size())) continue;
       args.resize(3, no_node);
-      return graph_.make(op, args[0], args[1], args[2]);
+      return make(name_token, op, args[0], args[1], args[2]);
     }
     std::string arities;
     for (size_t i = 0; i < candidates.size(); ++i) {
@@ -354,6 +387,7 @@ class Parser {
   Token cur_;
   Token prev_;
   int depth_ = 0;
+  std::vector<int> height_;  ///< by NodeId; 0 = a leaf (or not made here)
 };
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <glm/geometric.hpp>
 #include <system_error>
 
@@ -106,6 +107,29 @@ void check_mesh_size(std::size_t vertices, std::size_t triangles, const SourceLo
   if (triangles > kMaxMeshTriangles) {
     throw Error(where, fmt::format("the mesh has {} triangles, more than the limit of {}",
                                    triangles, kMaxMeshTriangles));
+  }
+}
+
+void check_mesh_memory(std::size_t vertices, std::size_t triangles, const SourceLoc& where) {
+  std::size_t available = 0;
+  std::ifstream meminfo("/proc/meminfo");
+  std::string key;
+  std::size_t kib = 0;
+  while (meminfo >> key >> kib) {
+    if (key == "MemAvailable:") {
+      available = kib * 1024;
+      break;
+    }
+    meminfo.ignore(256, '\n');
+  }
+  if (available == 0) return;  // unknown: the other limits still hold
+  const double need = static_cast<double>(vertices) * kMeshBytesPerVertex +
+                      static_cast<double>(triangles) * kMeshBytesPerTriangle;
+  if (need > static_cast<double>(available)) {
+    throw Error(where, fmt::format("a mesh of {} vertices and {} faces needs about {:.1f} GB, more "
+                                   "than the {:.1f} GB of memory available",
+                                   vertices, triangles, need / 1e9,
+                                   static_cast<double>(available) / 1e9));
   }
 }
 

@@ -59,6 +59,15 @@ void finish_mesh(TriangleMesh& mesh, const std::string& file_name);
 /// Throws an input error at `where` if the counts exceed kMaxMeshVertices / kMaxMeshTriangles.
 void check_mesh_size(std::size_t vertices, std::size_t triangles, const SourceLoc& where);
 
+/// What a loaded and built mesh costs, roughly: position, normal, uv and colour per vertex;
+/// indices, Embree's build primitives and BVH per triangle.
+inline constexpr std::size_t kMeshBytesPerVertex = 48;
+inline constexpr std::size_t kMeshBytesPerTriangle = 160;
+
+/// Throws an input error at `where` when a mesh of the declared size would need more memory
+/// than the machine has available (MemAvailable of /proc/meminfo) — before any of it is read.
+void check_mesh_memory(std::size_t vertices, std::size_t triangles, const SourceLoc& where);
+
 /// Whether triangle (a, b, c) has no usable normal: a repeated index, a non-finite corner, or a
 /// height below one float ulp of its longest edge (|e1 × e2| ≤ FLT_EPSILON · max edge²).
 bool is_degenerate_triangle(const TriangleMesh& mesh, uint32_t a, uint32_t b, uint32_t c);

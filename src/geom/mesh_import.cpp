@@ -170,6 +170,7 @@ TriangleMesh import_mesh(const std::string& path) {
   PlyHeader ply;
   if (ext == ".ply") {
     ply = read_ply_header(path);
+    check_mesh_memory(ply.vertices.value_or(0), ply.faces.value_or(0), where);
     if (ply.faces && *ply.faces == 0) {
       throw Error(where, fmt::format("the PLY header declares {} vertices and no faces (a point "
                                      "cloud?): there is no surface to render",

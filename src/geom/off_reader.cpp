@@ -216,6 +216,11 @@ class OffParser {
     }
     vertex_count_ = static_cast<std::size_t>(counts[0]);
     face_count_ = static_cast<std::size_t>(counts[1]);
+    try {
+      check_mesh_memory(vertex_count_, face_count_, {});
+    } catch (const Error& e) {
+      in_.fail_at(tokens[first], e.message());
+    }
   }
 
   float coordinate(const Token& t, const char* what) const {

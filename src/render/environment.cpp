@@ -13,6 +13,7 @@
 #include <OpenImageIO/imagebufalgo.h>
 
 #include "core/error.h"
+#include "image/image_check.h"
 #include "math/transform.h"
 
 namespace zs {
@@ -102,6 +103,16 @@ Environment::Environment(const EnvironmentDesc& desc, TextureCache* textures)
     for (int f = 0; f < 6; ++f) {
       files[f] = desc.path.value;
       files[f].replace(at, 6, face_names[f]);
+      const ImageExtent e = image_extent(files[f], desc.path.loc);
+      const ImageExtent first = f == 0 ? e : image_extent(files[0], desc.path.loc);
+      if (e.width != e.height)
+        texture_error(desc, fmt::format("cube face '{}' is {}×{}, not square", files[f], e.width,
+                                        e.height));
+      if (e.width != first.width)
+        texture_error(desc, fmt::format("cube face '{}' is {}×{}, but '{}' is {}×{}: the faces "
+                                        "must be the same size",
+                                        files[f], e.width, e.height, files[0], first.width,
+                                        first.height));
     }
   }
   for (int f = 0; f < 6; ++f) faces_[f] = textures_->open(files[f], desc.path.loc);

@@ -9,6 +9,7 @@
 #include <OpenImageIO/Imath.h>
 #include <OpenImageIO/texture.h>
 
+#include "image/image_check.h"
 #include "image/image_io.h"
 
 namespace zs {
@@ -43,6 +44,7 @@ TextureCache::~TextureCache() {
 int TextureCache::open(const std::string& path, const SourceLoc& where) {
   for (size_t i = 0; i < impl_->entries.size(); ++i)
     if (impl_->entries[i].name == path) return static_cast<int>(i);
+  check_image_file(path, where);  // the TextureSystem reads lazily and hides truncation
   Impl::Entry entry{OIIO::ustring(path), false};
   OIIO::ImageSpec spec;
   if (!impl_->system->get_imagespec(entry.name, 0, spec))

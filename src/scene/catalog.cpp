@@ -237,7 +237,7 @@ std::map<std::string, Located<double>> resolve_located_params(
     out[name] = Located<double>{param.default_value, param.loc};
   for (const auto& [name, value] : overrides) {
     const auto derived = std::find_if(entry.derived.begin(), entry.derived.end(),
-                                      [&](const auto& d) { return d.first == name; });
+                                      [&key = name](const auto& d) { return d.first == key; });
     if (derived != entry.derived.end())
       fail(value.loc, fmt::format("'{}' of surface '{}' is derived from its parameters ({} = {}); "
                                   "set those instead",

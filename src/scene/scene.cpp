@@ -8,6 +8,7 @@
 
 #include "core/text.h"
 #include "math/transform.h"
+#include "scene/scene_file.h"
 
 namespace zs {
 namespace {
@@ -118,6 +119,10 @@ Scene build_scene(SceneDesc desc, const SceneOverrides& overrides) {
   if (overrides.width) desc.render.width = *overrides.width;
   if (overrides.height) desc.render.height = *overrides.height;
   if (overrides.samples) desc.render.samples = *overrides.samples;
+  if ((overrides.width || overrides.height) &&
+      std::int64_t{desc.render.width} * desc.render.height > kMaxImagePixels)
+    fail(SourceLoc{overrides.width ? "--width" : "--height"},
+         pixel_limit_message(desc.render.width, desc.render.height));
 
   std::unordered_map<std::string, int> material_index;
   // Index 0 and 1: what an object without a material shows outside and inside, warm against

@@ -81,6 +81,10 @@ RenderDesc read_render(const TomlDocument& doc, const toml::table& table) {
   render.loc = reader.loc();
   render.width = image_size(reader, "width", render.width);
   render.height = image_size(reader, "height", render.height);
+  if (std::int64_t{render.width} * render.height > kMaxImagePixels) {
+    const auto height = reader.integer("height");
+    fail(height ? height->loc : render.loc, pixel_limit_message(render.width, render.height));
+  }
   render.samples = ranged_integer(reader, "samples", 1, max_samples, render.samples);
   if (const auto* node = reader.get("strategy")) render.strategy = read_strategy(doc, *node);
   if (auto background = nonnegative_vec3(reader, "background")) render.background = *background;
@@ -308,6 +312,12 @@ SceneDesc parse_scene(std::string_view text, const std::string& path) {
 }
 
 }  // namespace
+
+std::string pixel_limit_message(int width, int height) {
+  return fmt::format("image of {} x {} pixels ({:.0f} million) is above the limit of {} pixels "
+                     "(8192 x 8192; the film keeps 40 bytes a pixel)",
+                     width, height, static_cast<double>(width) * height / 1e6, kMaxImagePixels);
+}
 
 SceneDesc parse_scene_text(std::string_view text, const std::string& path) {
   try {

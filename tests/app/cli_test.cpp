@@ -1,5 +1,5 @@
-// The zeroset program as a user runs it: bad scene files give located errors and exit code 2
-// without touching an existing output, and a small scene renders to its committed reference.
+// The zeroset program as a user runs it: bad command lines exit with code 2 (bad files: the
+// catalogue in bad_inputs_test.cpp), and a small scene renders to its committed reference.
 #include <sys/wait.h>
 
 #include <array>
@@ -36,61 +36,11 @@ CommandResult run(const std::string& arguments) {
   return r;
 }
 
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 fs::path scratch_dir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("zeroset_cli_" + name + "_" + std::to_string(getpid()));
   fs::create_directories(dir);
   return dir;
 }
-
-/// Each file in tests/scenes/bad starts with "# expect: LINE:COL: message": the error must
-/// name the file at that line and column and contain the message.
-class BadScene : public testing::TestWithParam<std::string> {};
-
-TEST_P(BadScene, ExitsTwoWithLocationAndLeavesOutputAlone) {
-  const fs::path scene = fs::path(ZS_TEST_DIR) / "scenes" / "bad" / GetParam();
-  std::ifstream in(scene);
-  std::string first;
-  std::getline(in, first);
-  const std::string prefix = "# expect: ";
-  ASSERT_EQ(first.rfind(prefix, 0), 0u) << scene << " lacks its expectation line";
-  const std::string expected = first.substr(prefix.size());
-  const std::string location = expected.substr(0, expected.find(": "));
-  const std::string message = expected.substr(location.size() + 2);
-
-  const fs::path dir = scratch_dir("bad");
-  const fs::path output = dir / "existing.png";
-  { std::ofstream(output) << "an older image"; }
-  const CommandResult r = run("render " + scene.string() + " -o " + output.string());
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find(scene.string() + ":" + location + ": error"), std::string::npos)
-      << "expected location " << location << " in:\n" << r.output;
-  EXPECT_NE(r.output.find(message), std::string::npos) << "expected '" << message << "' in:\n" << r.output;
-  EXPECT_EQ(read_file(output), "an older image");
-  fs::remove_all(dir);
-}
-
-std::vector<std::string> bad_scene_files() {
-  std::vector<std::string> names;
-  for (const auto& entry : fs::directory_iterator(fs::path(ZS_TEST_DIR) / "scenes" / "bad"))
-    if (entry.path().extension() == ".toml") names.push_back(entry.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
-
-INSTANTIATE_TEST_SUITE_P(Catalogue, BadScene, testing::ValuesIn(bad_scene_files()),
-                         [](const testing::TestParamInfo<std::string>& param) {
-                           std::string name = fs::path(param.param).stem().string();
-                           for (char& c : name)
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return name;
-                         });
 
 TEST(Cli, MissingSceneFileIsAnInputError) {
   const CommandResult r = run("render /nonexistent/scene.toml -o /tmp/never.png");

@@ -40,7 +40,7 @@ zs_module(core   SOURCES src/core/error.cpp src/core/stats.cpp src/core/text.cpp
                  DEPS fmt::fmt)
 zs_module(math   SOURCES src/math/math.cpp src/math/transform.cpp DEPS zs_core glm::glm)
 zs_module(expr   SOURCES src/expr/opcodes.cpp src/expr/parser.cpp src/expr/graph.cpp src/expr/tape.cpp
-                         src/expr/eval.cpp DEPS zs_math)
+                         src/expr/eval.cpp src/expr/expand.cpp DEPS zs_math)
 # roots grows one file per strategy family; a glob keeps parallel work off one CMake line.
 file(GLOB zs_roots_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/roots/*.cpp)
 zs_module(roots  SOURCES ${zs_roots_sources} DEPS zs_expr Boost::headers)
@@ -62,7 +62,8 @@ zs_module(render SOURCES src/render/camera.cpp src/render/phong.cpp src/render/i
 zs_module(app    SOURCES src/app/render_command.cpp src/app/info_command.cpp
                  src/app/compare_command.cpp src/app/compare_report.cpp
                  src/app/gallery_command.cpp src/app/gallery_page.cpp
-                 src/app/import_command.cpp src/app/frames.cpp DEPS zs_render)
+                 src/app/import_command.cpp src/app/frames.cpp
+                 src/app/povray_command.cpp DEPS zs_render)
 add_executable(zeroset src/app/main.cpp)
 target_link_libraries(zeroset PRIVATE zs_app CLI11::CLI11)
 

@@ -53,12 +53,19 @@ struct ImportArgs {
   std::string output;
 };
 
+/// `zeroset povray SCENE -o out.pov`
+struct PovrayArgs {
+  std::string scene;
+  std::string output;
+};
+
 /// Each returns the process exit code; errors in the input are thrown as zs::Error.
 int run_render(const RenderArgs& args);
 int run_info(const InfoArgs& args);
 int run_compare(const CompareArgs& args);
 int run_gallery(const GalleryArgs& args);
 int run_import(const ImportArgs& args);
+int run_povray(const PovrayArgs& args);
 /// `zeroset strategies`: every root finder with what it serves and its options (markdown).
 int run_strategies();
 

@@ -71,6 +71,12 @@ void add_import(CLI::App& app, zs::ImportArgs& args) {
   import->add_option("-o,--output", args.output, "the scene file to write (.toml)")->required();
 }
 
+void add_povray(CLI::App& app, zs::PovrayArgs& args) {
+  CLI::App* povray = app.add_subcommand("povray", "write a scene's polynomial objects as a POV-Ray 3.7 scene (poly + sturm)");
+  povray->add_option("scene", args.scene, "scene file (.toml)")->required();
+  povray->add_option("-o,--output", args.output, "the POV-Ray scene to write (.pov)")->required();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -86,6 +92,8 @@ int main(int argc, char** argv) {
   add_gallery(app, gallery_args);
   zs::ImportArgs import_args;
   add_import(app, import_args);
+  zs::PovrayArgs povray_args;
+  add_povray(app, povray_args);
   app.add_subcommand("strategies", "list every root-finding strategy with its options");
   try {
     app.parse(argc, argv);
@@ -104,6 +112,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("strategies")) return zs::run_strategies();
     if (app.got_subcommand("gallery")) return zs::run_gallery(gallery_args);
     if (app.got_subcommand("import")) return zs::run_import(import_args);
+    if (app.got_subcommand("povray")) return zs::run_povray(povray_args);
   } catch (const zs::Error& e) {
     std::fprintf(stderr, "%s\n", e.report().c_str());
     return e.exit_code();

@@ -53,6 +53,7 @@ class ImplicitObject {
   const expr::Tape& field() const { return field_; }
   const Bounds& bounds() const { return bounds_; }
   const std::string& strategy_label() const { return strategy_label_; }
+  const glm::dmat4& world_from_object() const { return world_from_object_; }
 
   std::string strategy_name;         ///< the registry name, e.g. "lipschitz-bisect"
   Precision precision = Precision::double_;  ///< the strategy's arithmetic (for error bounds)

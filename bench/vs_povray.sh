@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# bench/vs_povray.sh — zeroset against POV-Ray 3.7 on catalogue surfaces, same scene both sides.
+#
+#   bench/vs_povray.sh [ZEROSET_BINARY]        (default build/release/zeroset)
+#
+# For every surface: a scene with the catalogue entry's camera and material, one point light,
+# SIZE×SIZE pixels, 1 sample; `zeroset povray` writes the POV-Ray side (`polynomial` + `sturm`,
+# clipped by the same bounds). POV-Ray renders it with +WT$THREADS -D -A and its own "Trace Time"
+# is read from its statistics; zeroset renders it with --threads $THREADS and its setup + pixel
+# loop time is read from --stats (medians of $REPEAT runs each). The last column is zeroset's
+# hit/miss disagreement with the $REFERENCE strategy (zeroset compare: false misses + false
+# hits, tangent-contact pixels in parentheses).
+#
+# Environment: SIZE (1024), THREADS (2), REPEAT (3), POV_REPEAT (1), STRATEGY (sturm),
+# REFERENCE (sturm-long-double), SURFACES (the list below), OUT (a temporary directory).
+# Installs POV-Ray (Debian package povray) when it is missing.
+set -euo pipefail
+
+ZS=${1:-build/release/zeroset}
+SIZE=${SIZE:-1024}
+THREADS=${THREADS:-2}
+REPEAT=${REPEAT:-3}
+POV_REPEAT=${POV_REPEAT:-1}
+STRATEGY=${STRATEGY:-sturm}
+REFERENCE=${REFERENCE:-sturm-long-double}
+SURFACES=${SURFACES:-"sphere ellipsoid cayley_cubic clebsch_cubic torus kummer tanglecube dupin_cyclide togliatti quintic_15_cusps barth_sextic heart labs_septic barth_octic chmutov_octic endrass_octic"}
+OUT=${OUT:-$(mktemp -d)}
+export ZS_EMBREE_CONFIG=${ZS_EMBREE_CONFIG:-isa=avx2}
+
+if ! command -v povray >/dev/null; then
+  echo "vs_povray: installing povray" >&2
+  apt-get install -y -qq povray >/dev/null
+fi
+mkdir -p "$OUT"
+
+median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
+
+echo "| surface | degree | POV-Ray trace s | zeroset render s | ratio | zeroset mismatches vs $REFERENCE |"
+echo "|---|---:|---:|---:|---:|---:|"
+for s in $SURFACES; do
+  scene="$OUT/$s.toml"
+  cat >"$scene" <<TOML
+[render]
+width = $SIZE
+height = $SIZE
+samples = 1
+strategy = "$STRATEGY"
+
+[[light]]
+position = [6, 8, 7]
+
+[[object]]
+surface = "$s"
+TOML
+  degree=$("$ZS" info "$scene" | sed -n 's/.*degree \([0-9]*\).*/\1/p' | head -1)
+  "$ZS" povray "$scene" -o "$OUT/$s.pov"
+  pov_times=""
+  for _ in $(seq "$POV_REPEAT"); do
+    t=$(cd "$OUT" && povray +I"$s.pov" +O"${s}_pov.png" +W"$SIZE" +H"$SIZE" +WT"$THREADS" -D -A +FN 2>&1 |
+        sed -n 's/.*Trace Time:.*(\([0-9.]*\) seconds).*/\1/p')
+    pov_times+="$t"$'\n'
+  done
+  pov=$(printf '%s' "$pov_times" | median)
+  zs_times=""
+  for _ in $(seq "$REPEAT"); do
+    t=$("$ZS" render "$scene" -o "$OUT/$s.png" --threads "$THREADS" --stats --no-progress |
+        sed -n 's/.*"setup_seconds": \([0-9.e-]*\), "time_seconds": \([0-9.e-]*\).*/\1 \2/p' |
+        awk '{ print $1 + $2 }')
+    zs_times+="$t"$'\n'
+  done
+  zs=$(printf '%s' "$zs_times" | median)
+  mismatch="—"
+  if "$ZS" compare "$scene" --strategies "$STRATEGY" --reference "$REFERENCE" --repeat 1 \
+       --threads "$THREADS" -o "$OUT/compare_$s" >/dev/null 2>"$OUT/compare_$s.log"; then
+    mismatch=$(awk -F, 'NR == 2 { printf "%d (%d)", $10 + $11, $12 }' "$OUT/compare_$s/report.csv")
+  fi
+  ratio=$(awk -v p="$pov" -v z="$zs" 'BEGIN { printf "%.1f", p / z }')
+  printf '| %s | %s | %.3f | %.3f | %s | %s |\n' "$s" "$degree" "$pov" "$zs" "$ratio" "$mismatch"
+done
+echo "(images and scenes in $OUT)" >&2

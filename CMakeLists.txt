@@ -57,7 +57,8 @@ target_compile_definitions(zs_scene PRIVATE ZS_CATALOG_DIR="${PROJECT_SOURCE_DIR
 zs_module(accel  SOURCES src/accel/embree_scene.cpp src/accel/user_geometry.cpp DEPS zs_geom embree)
 zs_module(render SOURCES src/render/camera.cpp src/render/phong.cpp src/render/integrator.cpp
                  src/render/environment.cpp src/render/texture.cpp
-                 src/render/progress.cpp DEPS zs_scene zs_accel zs_image TBB::tbb)
+                 src/render/progress.cpp src/render/coherent_camera.cpp
+                 DEPS zs_scene zs_accel zs_image TBB::tbb)
 
 zs_module(app    SOURCES src/app/render_command.cpp src/app/info_command.cpp
                  src/app/compare_command.cpp src/app/compare_report.cpp

@@ -12,7 +12,7 @@
 # hits, tangent-contact pixels in parentheses).
 #
 # Environment: SIZE (1024), THREADS (2), REPEAT (3), POV_REPEAT (1), STRATEGY (sturm),
-# REFERENCE (sturm-long-double), SURFACES (the list below), OUT (a temporary directory).
+# REFERENCE (sturm: compare renders its reference with one Jet restriction per ray), SURFACES (the list below), OUT (a temporary directory).
 # Installs POV-Ray (Debian package povray) when it is missing.
 set -euo pipefail
 
@@ -22,7 +22,7 @@ THREADS=${THREADS:-2}
 REPEAT=${REPEAT:-3}
 POV_REPEAT=${POV_REPEAT:-1}
 STRATEGY=${STRATEGY:-sturm}
-REFERENCE=${REFERENCE:-sturm-long-double}
+REFERENCE=${REFERENCE:-sturm}
 SURFACES=${SURFACES:-"sphere ellipsoid cayley_cubic clebsch_cubic torus kummer tanglecube dupin_cyclide togliatti quintic_15_cusps barth_sextic heart labs_septic barth_octic chmutov_octic endrass_octic"}
 OUT=${OUT:-$(mktemp -d)}
 export ZS_EMBREE_CONFIG=${ZS_EMBREE_CONFIG:-isa=avx2}

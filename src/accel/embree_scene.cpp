@@ -143,11 +143,15 @@ EmbreeScene::~EmbreeScene() {
 std::optional<SceneHit> EmbreeScene::intersect(const glm::dvec3& o, const glm::dvec3& d,
                                                double t_min, double t_max,
                                                ObjectStats& object_stats,
-                                               double spread) const {
+                                               double spread,
+                                               const PolynomialSource* const* sources) const {
   RayContext context;
   rtcInitIntersectContext(&context.embree);
   context.object_stats = object_stats.data();
   context.spread = spread;
+  context.origin = &o;
+  context.direction = &d;
+  context.sources = sources;
   RTCRayHit rayhit{};
   rayhit.ray = make_ray(o, d, t_min, t_max);
   rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
@@ -166,6 +170,9 @@ std::optional<SceneHit> EmbreeScene::intersect(const glm::dvec3& o, const glm::d
     hit.object = impl_->object_of_geometry.at(rayhit.hit.geomID);
     // Every accepted hit lowers tfar, so the last root our callback stored is the closest one.
     hit.root = context.root;
+    hit.origin = o;  // the callbacks intersected the double ray
+    hit.direction = d;
+    return hit;
   }
   hit.origin = {rayhit.ray.org_x, rayhit.ray.org_y, rayhit.ray.org_z};
   hit.direction = {rayhit.ray.dir_x, rayhit.ray.dir_y, rayhit.ray.dir_z};
@@ -177,6 +184,8 @@ bool EmbreeScene::occluded(const glm::dvec3& o, const glm::dvec3& d, double t_mi
   RayContext context;
   rtcInitIntersectContext(&context.embree);
   context.object_stats = object_stats.data();
+  context.origin = &o;
+  context.direction = &d;
   RTCRay ray = make_ray(o, d, t_min, t_max);
   rtcOccluded1(impl_->scene, &context.embree, &ray);
   return ray.tfar < 0;

@@ -29,8 +29,8 @@ struct SceneHit {
   Kind kind = Kind::implicit;
   int object = -1;  ///< index into the implicit objects, or into the mesh instances
   Root root;        ///< for meshes t from Embree and t_err = 0
-  glm::dvec3 origin{0};     ///< the ray as Embree traced it (float-rounded): root.t refers to it
-  glm::dvec3 direction{0};
+  glm::dvec3 origin{0};     ///< the ray root.t refers to: as given (implicit objects) or as
+  glm::dvec3 direction{0};  ///< Embree traced it, float-rounded (meshes)
   unsigned triangle = 0;    ///< meshes: the triangle, with Embree's barycentrics u, v
   float u = 0, v = 0;
 };
@@ -48,9 +48,12 @@ class EmbreeScene {
   /// Closest hit along o + t·d (d need not be unit) for t in (t_min, t_max). The work is
   /// counted per object in `object_stats` (one entry per object).
   /// `spread` is the ray's footprint growth per unit t (a camera ray: the pixel's angle).
+  /// `sources`, when given, holds per object a source of the ray's polynomial restriction
+  /// (null entries where there is none): a camera ray's coherent restriction.
   std::optional<SceneHit> intersect(const glm::dvec3& o, const glm::dvec3& d, double t_min,
                                     double t_max, ObjectStats& object_stats,
-                                    double spread = 0) const;
+                                    double spread = 0,
+                                    const PolynomialSource* const* sources = nullptr) const;
   /// Whether anything blocks o + t·d for t in (t_min, t_max).
   bool occluded(const glm::dvec3& o, const glm::dvec3& d, double t_min, double t_max,
                 ObjectStats& object_stats) const;

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include <embree3/rtcore_ray.h>
+#include <glm/geometric.hpp>
 
 namespace zs {
 namespace {
@@ -19,6 +20,11 @@ glm::dvec3 ray_direction(RTCRayN* ray, unsigned n, unsigned i) {
 void implicit_bounds(const RTCBoundsFunctionArguments* args) {
   const auto& object = *static_cast<const ImplicitGeometry*>(args->geometryUserPtr)->object;
   auto [lo, hi] = object.world_box();
+  // The callbacks intersect the double ray, Embree traverses with its float copy: widen the box
+  // by a millionth of its size so that the float ray does not skip a box the double one grazes.
+  const glm::dvec3 margin(1e-6 * glm::length(hi - lo));
+  lo -= margin;
+  hi += margin;
   // Round outward so the float box still contains the double one.
   RTCBounds* b = args->bounds_o;
   b->lower_x = std::nextafter(static_cast<float>(lo.x), -INFINITY);
@@ -41,8 +47,12 @@ void implicit_intersect(const RTCIntersectFunctionNArguments* args) {
     if (args->valid[i] != -1) continue;
     const float tnear = RTCRayN_tnear(ray, n, i);
     float& tfar = RTCRayN_tfar(ray, n, i);
-    auto root = object.first_hit(ray_origin(ray, n, i), ray_direction(ray, n, i), tnear, tfar,
-                                 stats, context->spread);
+    const PolynomialSource* source = context->sources ? context->sources[geometry.index] : nullptr;
+    auto root = context->origin
+                    ? object.first_hit(*context->origin, *context->direction, tnear, tfar, stats,
+                                       context->spread, source)
+                    : object.first_hit(ray_origin(ray, n, i), ray_direction(ray, n, i), tnear,
+                                       tfar, stats, context->spread, source);
     if (!root) continue;
     // Embree keeps t in float: accept only if the rounded t is still inside (tnear, tfar).
     const float t = static_cast<float>(root->t);
@@ -70,8 +80,12 @@ void implicit_occluded(const RTCOccludedFunctionNArguments* args) {
   for (unsigned i = 0; i < n; ++i) {
     if (args->valid[i] != -1) continue;
     float& tfar = RTCRayN_tfar(ray, n, i);
-    if (object.occluded(ray_origin(ray, n, i), ray_direction(ray, n, i), RTCRayN_tnear(ray, n, i),
-                        tfar, stats))
+    const float tnear = RTCRayN_tnear(ray, n, i);
+    const bool blocked =
+        context->origin
+            ? object.occluded(*context->origin, *context->direction, tnear, tfar, stats)
+            : object.occluded(ray_origin(ray, n, i), ray_direction(ray, n, i), tnear, tfar, stats);
+    if (blocked)
       tfar = -std::numeric_limits<float>::infinity();
   }
 }

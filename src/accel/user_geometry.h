@@ -17,6 +17,14 @@ struct RayContext {
   EvalStats* object_stats = nullptr;  ///< one per object, indexed like the scene's objects
   Root root;                        ///< double-precision root of the last accepted implicit hit
   double spread = 0;                ///< pixel footprint growth per unit t (0: unknown)
+  /// The ray in double precision, as the caller gave it: implicit objects are intersected with
+  /// it, not with Embree's float copy (which only steers the traversal), so that a coherent
+  /// restriction and a per-ray Jet restriction see the same ray. Null: use Embree's ray.
+  const glm::dvec3* origin = nullptr;
+  const glm::dvec3* direction = nullptr;
+  /// Per object (indexed like object_stats), a source of the ray's polynomial restriction, or
+  /// null (roots/coherent); null as a whole when the ray has none (any ray but a camera ray).
+  const PolynomialSource* const* sources = nullptr;
 };
 
 /// What a user geometry's callbacks get as user data.

@@ -87,10 +87,10 @@ struct Rendered {
   std::vector<double> seconds;
 };
 
-Rendered render_repeatedly(const Scene& scene, int repeat, int threads) {
+Rendered render_repeatedly(const Scene& scene, int repeat, int threads, bool coherent = true) {
   Rendered r;
   for (int k = 0; k < repeat; ++k) {
-    r.result = render(scene, RenderOptions{.threads = threads, .progress = false});
+    r.result = render(scene, RenderOptions{.threads = threads, .progress = false, .coherent = coherent});
     r.seconds.push_back(r.result.stats.seconds);
   }
   return r;
@@ -125,7 +125,10 @@ int run_compare(const CompareArgs& args) {
   SceneOverrides reference_overrides = base;
   reference_overrides.strategy = args.reference.empty() ? default_reference(desc) : args.reference;
   const Scene reference_scene = build_scene(desc, reference_overrides);
-  const Rendered reference = render_repeatedly(reference_scene, 1, args.threads.value_or(0));
+  // The reference restricts every ray by its own Jet evaluation: camera rays' coherent
+  // restriction is one of the things a comparison measures.
+  const Rendered reference =
+      render_repeatedly(reference_scene, 1, args.threads.value_or(0), /*coherent=*/false);
   const Film& ref_film = reference.result.film;
   const std::vector<bool> tangent = tangent_pixels(ref_film, view_cosines(reference_scene, ref_film));
 

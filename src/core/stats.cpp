@@ -16,15 +16,16 @@ EvalStats& EvalStats::operator+=(const EvalStats& other) {
   budget_exhausted += other.budget_exhausted;
   unresolved += other.unresolved;
   fallbacks += other.fallbacks;
+  coherent += other.coherent;
   max_slope = std::max(max_slope, other.max_slope);
   return *this;
 }
 
 std::string to_string(const EvalStats& s) {
   return fmt::format("evals={} gradient_evals={} steps={} refine_iterations={} brackets={} "
-                     "nonfinite={} budget_exhausted={} unresolved={} fallbacks={} max_slope={}",
+                     "nonfinite={} budget_exhausted={} unresolved={} fallbacks={} coherent={} max_slope={}",
                      s.evals, s.gradient_evals, s.steps, s.refine_iterations, s.brackets,
-                     s.nonfinite, s.budget_exhausted, s.unresolved, s.fallbacks, s.max_slope);
+                     s.nonfinite, s.budget_exhausted, s.unresolved, s.fallbacks, s.coherent, s.max_slope);
 }
 
 }  // namespace zs

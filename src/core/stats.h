@@ -18,6 +18,8 @@ struct EvalStats {
   uint64_t budget_exhausted = 0;  ///< rays that hit a strategy's iteration limit
   uint64_t unresolved = 0;        ///< spans a certified strategy could not decide (tangent contacts)
   uint64_t fallbacks = 0;         ///< rays a strategy handed to its fallback method
+  uint64_t coherent = 0;          ///< ray restrictions taken from a coherent (per-image) one
+                                  ///< instead of a Jet evaluation (roots/coherent)
   double max_slope = 0;           ///< largest |g'| a strategy observed (merged by max)
 
   EvalStats& operator+=(const EvalStats& other);

@@ -61,11 +61,14 @@ std::optional<RayQuery> ImplicitObject::local_query(const glm::dvec3& o, const g
 
 std::optional<Root> ImplicitObject::first_hit(const glm::dvec3& o, const glm::dvec3& d,
                                               double t_min, double t_max, EvalStats& stats,
-                                              double spread) const {
+                                              double spread,
+                                              const PolynomialSource* source) const {
   double offset = 0;
   auto q = local_query(o, d, t_min, t_max, offset);
   if (!q) return std::nullopt;
   q->spread = spread;
+  RayPolynomial coherent;
+  if (source && source->restrict(*q, coherent)) q->polynomial = &coherent;
   auto root = finder_->first_root(*q, stats);
   if (!root) return std::nullopt;
   root->t += offset;

@@ -13,6 +13,7 @@
 
 #include "expr/expr.h"
 #include "geom/bounds.h"
+#include "roots/coherent.h"
 #include "roots/root_finder.h"
 
 namespace zs {
@@ -37,8 +38,11 @@ class ImplicitObject {
   /// The first root along the world ray o + t·d for t in [t_min, t_max]; t is a world ray
   /// parameter (the transform maps rays affinely, so t is the same in object space).
   /// `spread` is the pixel footprint per unit t (see RayQuery), 0 when unknown.
+  /// `source`, when given, may supply the polynomial restriction of the ray (a camera ray's
+  /// coherent restriction, roots/coherent) in place of the strategy's own Jet evaluation.
   std::optional<Root> first_hit(const glm::dvec3& o, const glm::dvec3& d, double t_min,
-                                double t_max, EvalStats& stats, double spread = 0) const;
+                                double t_max, EvalStats& stats, double spread = 0,
+                                const PolynomialSource* source = nullptr) const;
   /// Whether the surface crosses o + t·d for some t in [t_min, t_max].
   bool occluded(const glm::dvec3& o, const glm::dvec3& d, double t_min, double t_max,
                 EvalStats& stats) const;

@@ -25,4 +25,24 @@ CameraRay Camera::ray(double px, double py) const {
   return {eye_, glm::normalize(fx * u_ + fy * v_ - w_)};
 }
 
+AffineRays Camera::affine_rays() const {
+  // fx = px·(2·h·aspect/W) − h·aspect and fy = h − py·(2·h/H), as in ray().
+  const double sx = 2 * half_height_ * aspect_ / width_, sy = -2 * half_height_ / height_;
+  const glm::dvec3 fu = sx * u_, fv = sy * v_;
+  const glm::dvec3 f0 = -half_height_ * aspect_ * u_ + half_height_ * v_;
+  AffineRays r;
+  if (orthographic_) {
+    r.o0 = eye_ + f0;
+    r.ou = fu;
+    r.ov = fv;
+    r.d0 = -w_;
+  } else {
+    r.o0 = eye_;
+    r.d0 = f0 - w_;
+    r.du = fu;
+    r.dv = fv;
+  }
+  return r;
+}
+
 }  // namespace zs

@@ -3,6 +3,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "roots/coherent.h"
 #include "scene/scene_desc.h"
 
 namespace zs {
@@ -25,6 +26,9 @@ class Camera {
   /// How fast a pixel's footprint grows with distance: the angle one pixel subtends
   /// (perspective), 0 for orthographic views whose footprint does not grow.
   double pixel_spread() const { return orthographic_ ? 0.0 : 2 * half_height_ / height_; }
+
+  /// The same rays as affine functions of (px, py), direction not normalised (roots/coherent).
+  AffineRays affine_rays() const;
 
  private:
   glm::dvec3 eye_, u_, v_, w_;

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -13,6 +14,7 @@
 
 #include "accel/embree_scene.h"
 #include "render/camera.h"
+#include "render/coherent_camera.h"
 #include "render/environment.h"
 #include "render/phong.h"
 #include "render/progress.h"
@@ -48,6 +50,7 @@ struct Context {
   const Camera& camera;
   const Environment* environment;  ///< null: rays that leave see the background colour
   const ShadeContext& shading;
+  const CoherentCamera* coherent = nullptr;  ///< primary rays' polynomial restrictions
 };
 
 glm::dvec3 escaped(const Context& c, const glm::dvec3& direction) {
@@ -86,6 +89,8 @@ void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, T
     for (const EvalStats& e : stats.objects) sum += e.*counter;
     return sum;
   };
+  std::optional<CoherentCamera::Tile> coherent;
+  if (c.coherent) coherent.emplace(*c.coherent);
   for (int y = y0; y < y1; ++y) {
     for (int x = x0; x < x1; ++x) {
       const uint64_t evals_before = work(&EvalStats::evals) + work(&EvalStats::gradient_evals);
@@ -100,7 +105,8 @@ void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, T
         ++stats.render.primary_rays;
         auto hit = accel.intersect(ray.origin, ray.direction, 0,
                                    std::numeric_limits<double>::infinity(), stats.objects,
-                                   camera.pixel_spread());
+                                   camera.pixel_spread(),
+                                   coherent ? coherent->sources(x + sx, y + sy) : nullptr);
         if (!hit) {
           ++stats.render.misses;
           color += c.environment ? c.environment->radiance(ray.direction) : background;
@@ -169,7 +175,10 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
     shading.material_texture.push_back(
         m.diffuse_texture ? textures->open(m.diffuse_texture->path.value, m.diffuse_texture->path.loc)
                           : -1);
-  const Context context{scene, accel, camera, environment.get(), shading};
+  ObjectStats coherent_stats(objects.size());
+  const CoherentCamera coherent(scene, camera, coherent_stats, options.coherent);
+  const Context context{scene, accel, camera, environment.get(), shading,
+                        coherent.empty() ? nullptr : &coherent};
   const auto start = clock::now();
 
   const int size = settings.tile_size;
@@ -193,7 +202,7 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
   progress.finish();
 
   RenderStats& total = result.stats;
-  total.per_object.resize(objects.size());
+  total.per_object = coherent_stats;
   for (const auto& t : tile_stats) {
     for (size_t i = 0; i < objects.size(); ++i) total.per_object[i] += t.objects[i];
     total.primary_rays += t.render.primary_rays;

@@ -15,6 +15,9 @@ namespace zs {
 struct RenderOptions {
   int threads = 0;        ///< 0: all cores
   bool progress = false;  ///< draw a progress bar on stderr
+  /// Camera rays take the coherent restriction (render/coherent_camera) where a polynomial
+  /// strategy serves the object; false: one Jet restriction per ray (compare's reference).
+  bool coherent = true;
 };
 
 /// What a render cost and found.

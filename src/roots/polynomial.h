@@ -40,8 +40,14 @@ class SturmSequence {
   int size() const { return size_; }
 
  private:
-  std::array<std::array<double, cap>, cap> p_{};
-  std::array<int, cap> degree_{};
+  /// Member i has coefficients coef_[offset_[i] .. offset_[i] + degree_[i]]; the members are
+  /// packed (degrees fall), so a quartic's sequence fills 15 doubles, not cap² — and nothing is
+  /// zero-filled per ray.
+  const double* member(int i) const { return coef_ + offset_[i]; }
+  double* member(int i) { return coef_ + offset_[i]; }
+  double coef_[cap * (cap + 1) / 2];
+  int offset_[cap + 1];
+  int degree_[cap];
   int size_ = 0;
 };
 

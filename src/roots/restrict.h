@@ -49,7 +49,20 @@ int jet_size_for_degree(int degree);
 /// Restricts the polynomial field of `query` to [t0, t1] with one Jet evaluation (counted in
 /// stats.evals). Empty when the field is not a polynomial, its degree exceeds max_degree, the
 /// span is empty, or a coefficient is not finite (counted in stats.nonfinite).
+/// When query.polynomial is set (a coherent restriction computed it), returns that instead
+/// (counted in stats.coherent, not in evals).
 std::optional<RayPolynomial> restrict_to_ray(const RayQuery& query, EvalStats& stats);
+
+/// The coefficients c[0..degree] of f(origin + s·direction) in s, by one Jet evaluation (not
+/// counted); false when the field is not a polynomial of degree ≤ max_degree or a coefficient is
+/// not finite. The building block of restrict_to_ray and of the coherent restriction.
+bool jet_coefficients(const expr::Tape& field, const glm::dvec3& origin,
+                      const glm::dvec3& direction, double* c);
+
+/// Drops leading coefficients of `p` (c[0..degree] set, higher ones anything) that cannot change
+/// P by more than its rounding on [0, 1], and zeroes the rest: what restrict_to_ray does to its
+/// jet coefficients, shared with other ways of computing them.
+void trim_restriction(RayPolynomial& p, int degree);
 
 /// Evaluations one refinement of a sign change may take (polynomial and interval strategies):
 /// ample for Illinois to reach any tolerance — bisection from [0, 1] gets to one ulp in about 53

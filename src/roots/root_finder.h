@@ -17,6 +17,8 @@
 
 namespace zs {
 
+struct RayPolynomial;  // roots/restrict.h
+
 /// The univariate problem g(t) = f(origin + t·direction) for t in [t0, t1], in the object's own
 /// frame. The origin is already moved close to the bounds, so t0 is usually 0.
 struct RayQuery {
@@ -29,6 +31,9 @@ struct RayQuery {
   /// (object units, |direction| = 1); spread = 0 when unknown (shadow rays, tests).
   double spread = 0;
   double t_offset = 0;  ///< the world ray's t at local t = 0 (distance from the eye)
+  /// The field restricted to [t0, t1], when a coherent restriction already computed it
+  /// (roots/coherent); the polynomial strategies then skip their Jet evaluation.
+  const RayPolynomial* polynomial = nullptr;
 };
 
 /// A root of g. The root lies in [t, t + t_err]; t is the end of the final bracket nearest the

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "roots/exclusion.h"
 #include "roots/polynomial.h"
 
 namespace zs {
@@ -33,36 +34,40 @@ bool normalise(double* c, int n) {
 
 SturmSequence::SturmSequence(const RayPolynomial& poly) {
   const int n = poly.degree;
-  auto& p0 = p_[0];
-  for (int k = 0; k <= n; ++k) p0[static_cast<size_t>(k)] = poly.c[static_cast<size_t>(k)];
+  double* p0 = coef_;
+  for (int k = 0; k <= n; ++k) p0[k] = poly.c[static_cast<size_t>(k)];
+  offset_[0] = 0;
   degree_[0] = n;
+  offset_[1] = n + 1;
   size_ = 1;
-  if (!normalise(p0.data(), n) || n == 0) return;
-  auto& p1 = p_[1];
-  for (int k = 1; k <= n; ++k) p1[static_cast<size_t>(k - 1)] = k * p0[static_cast<size_t>(k)];
+  if (!normalise(p0, n) || n == 0) return;
+  double* p1 = member(1);
+  for (int k = 1; k <= n; ++k) p1[k - 1] = k * p0[k];
   degree_[1] = n - 1;
-  normalise(p1.data(), n - 1);
+  offset_[2] = offset_[1] + n;
+  normalise(p1, n - 1);
   size_ = 2;
+  double r[cap];
   while (size_ < cap && degree_[size_ - 1] > 0) {
-    const auto& u = p_[static_cast<size_t>(size_ - 2)];
-    const auto& v = p_[static_cast<size_t>(size_ - 1)];
+    const double* u = member(size_ - 2);
+    const double* v = member(size_ - 1);
     const int du = degree_[size_ - 2], dv = degree_[size_ - 1];
-    std::array<double, cap> r = u;
+    for (int k = 0; k <= du; ++k) r[k] = u[k];
     double magnitude = 1;  // u is normalised
     for (int i = du; i >= dv; --i) {
-      const double q = r[static_cast<size_t>(i)] / v[static_cast<size_t>(dv)];
+      const double q = r[i] / v[dv];
       magnitude = std::max(magnitude, std::abs(q));  // |q|·max|v| with max|v| = 1
-      for (int j = 0; j <= dv; ++j) r[static_cast<size_t>(i - dv + j)] -= q * v[static_cast<size_t>(j)];
-      r[static_cast<size_t>(i)] = 0;
+      for (int j = 0; j <= dv; ++j) r[i - dv + j] -= q * v[j];
+      r[i] = 0;
     }
     int dr = dv - 1;
-    while (dr >= 0 && std::abs(r[static_cast<size_t>(dr)]) <= remainder_threshold * magnitude) --dr;
+    while (dr >= 0 && std::abs(r[dr]) <= remainder_threshold * magnitude) --dr;
     if (dr < 0) break;  // u and v share a factor: the sequence ends at their gcd
-    auto& next = p_[static_cast<size_t>(size_)];
-    next.fill(0);
-    for (int k = 0; k <= dr; ++k) next[static_cast<size_t>(k)] = -r[static_cast<size_t>(k)];
-    normalise(next.data(), dr);
+    double* next = member(size_);
+    for (int k = 0; k <= dr; ++k) next[k] = -r[k];
+    normalise(next, dr);
     degree_[size_] = dr;
+    offset_[size_ + 1] = offset_[size_] + dr + 1;
     ++size_;
   }
 }
@@ -71,7 +76,7 @@ int SturmSequence::variations(double s) const {
   int changes = 0;
   double last = 0;
   for (int i = 0; i < size_; ++i) {
-    const double v = horner(p_[static_cast<size_t>(i)].data(), degree_[i], s);
+    const double v = horner(member(i), degree_[i], s);
     if (v == 0) continue;
     if (last != 0 && (v < 0) != (last < 0)) ++changes;
     last = v;
@@ -85,6 +90,20 @@ std::optional<Root> SturmFinder::solve(const RayQuery& q, EvalStats& stats, bool
   const RayPolynomial& p = *poly;
   if (p.c[0] == 0) return Root{p.t0, 0};  // exactly on the surface at t0
   if (p.degree == 0) return std::nullopt;
+  // Certificates that decide most rays without the sequence (roots/exclusion): no root; or
+  // exactly one, simple, with a sign change — where the count bisection below would refine
+  // [0, 1] at once too.
+  const int variations = certain_bernstein_variations(p);
+  if (variations == 0) return std::nullopt;
+  if (variations == 1 || any) {
+    const double p_end = p(1.0);
+    if ((p.c[0] < 0) != (p_end < 0) && p_end != 0 && certain_sign_change(p)) {
+      ++stats.brackets;
+      if (any) return Root{p.t0, p.span};
+      if (variations == 1)
+        return p.root_of(refine_sign_change(p, 0.0, 1.0, p.c[0], p_end, options_.tolerance / p.span, stats));
+    }
+  }
   const SturmSequence sturm(p);
   int v_lo = sturm.variations(0), v_hi = sturm.variations(1);
   if (v_lo - v_hi <= 0) return std::nullopt;

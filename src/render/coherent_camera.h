@@ -1,0 +1,61 @@
+// render/coherent_camera: the camera's primary rays handed to each implicit object's polynomial
+// strategy as one coherent restriction (roots/coherent) per object and image, evaluated per row
+// and per pixel — SURFER's scheme — instead of one Jet evaluation of the tape per ray.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "accel/embree_scene.h"
+#include "render/camera.h"
+#include "roots/coherent.h"
+#include "scene/scene.h"
+
+namespace zs {
+
+/// Per render: for each implicit object served by a polynomial strategy, the restriction of its
+/// field to every camera ray (object space, pixel coordinates (px, py) ∈ [0, W] × [0, H]).
+/// Objects of other strategies get none. Off when ZS_COHERENT=0 (for measurements).
+class CoherentCamera {
+ public:
+  /// The restrictions' Jet evaluations ((n+1)² per object) are counted in `stats`. With
+  /// `enabled` false (or ZS_COHERENT=0 in the environment) there are none.
+  CoherentCamera(const Scene& scene, const Camera& camera, ObjectStats& stats, bool enabled = true);
+
+  bool empty() const { return active_ == 0; }
+
+  /// The per-tile state: a small cache of image rows per object, and the pixel sources.
+  class Tile {
+   public:
+    explicit Tile(const CoherentCamera& camera);
+    /// Per object (indexed like the scene's objects) the source for the camera ray through
+    /// image position (px, py); null when the camera has no restriction at all. Valid until
+    /// the next call.
+    const PolynomialSource* const* sources(double px, double py);
+
+   private:
+    struct Pixel final : PolynomialSource {
+      const CoherentRestriction* restriction = nullptr;
+      const CoherentRestriction::Row* row = nullptr;
+      double u = 0;
+      double length = 1;  ///< world |direction(px, py)|: world t = τ·length
+      bool restrict(const RayQuery& query, RayPolynomial& p) const override;
+    };
+    struct Rows {
+      std::vector<CoherentRestriction::Row> rows;  ///< a few rows, replaced round robin
+      size_t next = 0;
+    };
+    const CoherentCamera& camera_;
+    std::vector<Pixel> pixels_;
+    std::vector<const PolynomialSource*> pointers_;
+    std::vector<Rows> rows_;
+  };
+
+ private:
+  std::vector<std::unique_ptr<CoherentRestriction>> objects_;  ///< null where none
+  AffineRays world_;  ///< the camera's rays in world space
+  int active_ = 0;
+};
+
+}  // namespace zs

@@ -1,0 +1,86 @@
+// roots/coherent: SURFER's ray-coherent restriction (mission-anchors §1.2,
+// TransformedPolynomialRowSubstitutor) for a family of rays that depend affinely on two image
+// coordinates — a camera's primary rays. Once per image the field is restricted to (n+1)² rays
+// of the family and each coefficient is interpolated as a polynomial in (u, v); once per image
+// row the v-dependence is summed out; once per pixel a ray's univariate polynomial costs
+// (n+1)² multiply-adds and a Taylor shift instead of a whole Jet evaluation of the tape.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "core/stats.h"
+#include "expr/expr.h"
+#include "roots/restrict.h"
+
+namespace zs {
+
+/// Rays x(u, v, τ) = origin(u, v) + τ·direction(u, v), origin and direction affine in (u, v).
+/// A pinhole camera has a fixed origin; an orthographic one a fixed direction.
+struct AffineRays {
+  glm::dvec3 o0{0}, ou{0}, ov{0};  ///< origin = o0 + u·ou + v·ov
+  glm::dvec3 d0{0}, du{0}, dv{0};  ///< direction = d0 + u·du + v·dv (not unit)
+
+  glm::dvec3 origin(double u, double v) const { return o0 + u * ou + v * ov; }
+  glm::dvec3 direction(double u, double v) const { return d0 + u * du + v * dv; }
+};
+
+/// The restriction of a polynomial field f of degree n to every ray of an AffineRays family
+/// with (u, v) in [u0, u1] × [v0, v1]: g(σ) = f(origin + (τc + σ)·direction) = Σ q_k(u, v) σ^k.
+/// Each q_k has degree ≤ n in u and in v, so its tensor Chebyshev interpolant at (n+1)² nodes
+/// is q_k itself up to rounding (times the Lebesgue constants, ≈ 2–3 per variable for n ≤ 16).
+/// Immutable after construction; shared by all threads.
+class CoherentRestriction {
+ public:
+  static constexpr int cap = RayPolynomial::max_degree + 1;
+
+  /// Coefficients of q_k(·, v) in the Chebyshev basis of u, for one v (one image row).
+  struct Row {
+    double v = 0;
+    std::array<double, cap * cap> c;  ///< c[k·(n+1) + i]
+  };
+
+  /// Restricts `field` (a polynomial of degree 1…max_degree) to the (n+1)² node rays; τc is the
+  /// expansion point (choose it inside the object, so σ stays small over its bounds). `valid()`
+  /// is false when a node's coefficients were not finite.
+  CoherentRestriction(const expr::Tape& field, const AffineRays& rays, double u0, double u1,
+                      double v0, double v1, double tau_c, EvalStats& stats);
+
+  bool valid() const { return valid_; }
+  int degree() const { return n_; }
+  double tau_c() const { return tau_c_; }
+  const AffineRays& rays() const { return rays_; }
+
+  /// The row at v: (n+1)³ multiply-adds.
+  void row(double v, Row& out) const;
+  /// The coefficients of g(σ) = Σ q[k] σ^k for the ray (u, row.v): (n+1)² multiply-adds.
+  void coefficients(const Row& row, double u, double* q) const;
+  /// The ray (u, row.v) on τ ∈ [τ0, τ0 + τ_span] as the solvers' polynomial in s ∈ [0, 1]
+  /// (p.t0 = 0, p.span = t_span: the caller's t = τ·|direction|): the coefficients, a Taylor
+  /// shift to τ0 and a rescaling, then the same trimming as restrict_to_ray. False when a
+  /// coefficient is not finite.
+  bool restrict(const Row& row, double u, double tau0, double tau_span, double t_span,
+                RayPolynomial& p) const;
+
+ private:
+  int n_ = 0;
+  bool valid_ = false;
+  double u0_, u_scale_, v0_, v_scale_;  ///< û = (u − u0)·u_scale − 1 ∈ [−1, 1]
+  double tau_c_ = 0;
+  AffineRays rays_;
+  std::vector<double> t_;  ///< t_[(k·(n+1) + i)·(n+1) + j]: coefficient of T_i(û)·T_j(v̂) in q_k
+};
+
+/// Something that can hand a polynomial strategy its restriction without a Jet evaluation —
+/// for the ray a query describes, in the query's own frame (t measured from query.origin).
+class PolynomialSource {
+ public:
+  virtual ~PolynomialSource() = default;
+  /// The restriction of the query's field to [query.t0, query.t1], or false to fall back to
+  /// the Jet evaluation.
+  virtual bool restrict(const RayQuery& query, RayPolynomial& p) const = 0;
+};
+
+}  // namespace zs

@@ -1,0 +1,127 @@
+// The coherent restriction (roots/coherent) against the per-ray Jet restriction it replaces:
+// the same polynomial coefficients to 1e-12 of their magnitude on every ray of a camera-like
+// family, and the same first roots from the Sturm strategy.
+#include <cmath>
+#include <random>
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+#include "roots/coherent.h"
+#include "roots/polynomial.h"
+
+namespace zs {
+namespace {
+
+/// A pinhole camera at (3.2, 2.6, 4.3) looking at the origin, 40° vertical field of view,
+/// W = H = 512: direction(px, py) = f0 − w + px·fu + py·fv.
+AffineRays pinhole(double size) {
+  const glm::dvec3 eye(3.2, 2.6, 4.3);
+  const glm::dvec3 w = glm::normalize(eye);
+  const glm::dvec3 u = glm::normalize(glm::cross(glm::dvec3(0, 1, 0), w));
+  const glm::dvec3 v = glm::cross(w, u);
+  const double h = std::tan(20 * M_PI / 180);
+  AffineRays r;
+  r.o0 = eye;
+  r.d0 = -h * u + h * v - w;
+  r.du = (2 * h / size) * u;
+  r.dv = (-2 * h / size) * v;
+  return r;
+}
+
+struct Surface {
+  const char* name;
+  const char* equation;
+};
+
+const Surface surfaces[] = {
+    {"sphere", "x^2 + y^2 + z^2 - 1.2"},
+    {"kummer", "(x^2 + y^2 + z^2 - 1.69)^2 - 3.0710659898477157*(1 - z - sqrt(2)*x)*(1 - z + sqrt(2)*x)*(1 + z + sqrt(2)*y)*(1 + z - sqrt(2)*y)"},
+    {"barth6", "4*(2.618*x^2 - y^2)*(2.618*y^2 - z^2)*(2.618*z^2 - x^2) - 4.236*(x^2 + y^2 + z^2 - 1)^2"},
+    {"chmutov8", "(128*x^8 - 256*x^6 + 160*x^4 - 32*x^2 + 1) + (128*y^8 - 256*y^6 + 160*y^4 - 32*y^2 + 1) + (128*z^8 - 256*z^6 + 160*z^4 - 32*z^2 + 1) + 1"},
+};
+
+class Coherent : public ::testing::TestWithParam<Surface> {};
+
+TEST_P(Coherent, SameCoefficientsAndRootsAsTheJetRestriction) {
+  const double size = 512, radius = 1.8;
+  const expr::Tape f = expr::compile(GetParam().equation, SourceLoc{"test", 1, 1});
+  const AffineRays rays = pinhole(size);
+  const glm::dvec3 c = rays.direction(size / 2, size / 2);
+  const double tau_c = glm::dot(-rays.o0, c) / glm::dot(c, c);
+  EvalStats build;
+  const CoherentRestriction coherent(f, rays, 0, size, 0, size, tau_c, build);
+  ASSERT_TRUE(coherent.valid());
+  EXPECT_EQ(build.evals, static_cast<uint64_t>((f.degree() + 1) * (f.degree() + 1)));
+
+  const SturmFinder sturm(PolynomialOptions{1e-10, 60});
+  std::mt19937_64 random(11);
+  std::uniform_real_distribution<double> pixel(0, size);
+  CoherentRestriction::Row row;
+  int rays_in = 0, hits = 0;
+  double worst = 0;
+  for (int n = 0; n < 3000; ++n) {
+    const double px = pixel(random), py = pixel(random);
+    const glm::dvec3 d = rays.direction(px, py);
+    const double length = glm::length(d);
+    const glm::dvec3 unit = d / length;
+    // Clip the unit-speed ray o + t·unit to the sphere of `radius`, as ImplicitObject does.
+    const double b = glm::dot(rays.o0, unit), cc = glm::dot(rays.o0, rays.o0) - radius * radius;
+    const double disc = b * b - cc;
+    if (disc <= 0) continue;
+    const double t_in = -b - std::sqrt(disc), t_out = -b + std::sqrt(disc);
+    ++rays_in;
+    RayQuery q;
+    q.field = &f;
+    q.origin = rays.o0 + t_in * unit;
+    q.direction = unit;
+    q.t0 = 0;
+    q.t1 = t_out - t_in;
+    q.t_offset = t_in;
+    EvalStats s;
+    const auto jet = restrict_to_ray(q, s);
+    ASSERT_TRUE(jet);
+    coherent.row(py, row);
+    RayPolynomial p;
+    ASSERT_TRUE(coherent.restrict(row, px, t_in / length, q.t1 / length, q.t1, p));
+    double magnitude = 0;
+    for (int k = 0; k <= f.degree(); ++k) magnitude += std::abs(jet->c[static_cast<size_t>(k)]);
+    for (int k = 0; k <= f.degree(); ++k) {
+      const double e = std::abs(p.c[static_cast<size_t>(k)] - jet->c[static_cast<size_t>(k)]) / magnitude;
+      worst = std::max(worst, e);
+      EXPECT_LE(e, 1e-12) << GetParam().name << " pixel (" << px << ", " << py << ") k=" << k;
+    }
+    EXPECT_EQ(p.span, jet->span);
+    // The same first root through the strategy, with the polynomial handed over.
+    RayQuery handed = q;
+    handed.polynomial = &p;
+    EvalStats s1, s2;
+    const auto expected = sturm.first_root(q, s1);
+    const auto got = sturm.first_root(handed, s2);
+    EXPECT_EQ(s2.evals, 0u);
+    EXPECT_EQ(s2.coherent, 1u);
+    ASSERT_EQ(expected.has_value(), got.has_value()) << GetParam().name << " pixel (" << px << ", " << py << ")";
+    if (expected) {
+      ++hits;
+      EXPECT_NEAR(got->t, expected->t, 1e-8 * q.t1);
+    }
+  }
+  EXPECT_GT(rays_in, 500);
+  EXPECT_GT(hits, 100);
+  RecordProperty("worst_relative_coefficient_error", std::to_string(worst));
+}
+
+INSTANTIATE_TEST_SUITE_P(Surfaces, Coherent, ::testing::ValuesIn(surfaces),
+                         [](const auto& test) { return std::string(test.param.name); });
+
+TEST(Coherent, RejectsWhatItCannotServe) {
+  EvalStats s;
+  const AffineRays rays = pinhole(64);
+  const expr::Tape sdf = expr::compile("sqrt(x^2 + y^2 + z^2) - 1", SourceLoc{"test", 1, 1});
+  EXPECT_FALSE(CoherentRestriction(sdf, rays, 0, 64, 0, 64, 5, s).valid());
+  const expr::Tape sphere = expr::compile("x^2 + y^2 + z^2 - 1", SourceLoc{"test", 1, 1});
+  EXPECT_FALSE(CoherentRestriction(sphere, rays, 0, 0, 0, 64, 5, s).valid());  // empty u range
+}
+
+}  // namespace
+}  // namespace zs

@@ -1,0 +1,65 @@
+// The certificates of roots/exclusion on polynomials with known roots: they never claim "no
+// root" where there is one, nor a sign change where there is none, and decide the clear cases.
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "roots/exclusion.h"
+
+namespace zs {
+namespace {
+
+/// scale·Π (s − r) as a RayPolynomial on [0, 1].
+RayPolynomial from_roots(const std::vector<double>& roots, double scale = 1) {
+  RayPolynomial p;
+  p.c[0] = scale;
+  int n = 0;
+  for (double r : roots) {
+    for (int k = n + 1; k >= 1; --k) p.c[static_cast<size_t>(k)] = p.c[static_cast<size_t>(k - 1)] - r * p.c[static_cast<size_t>(k)];
+    p.c[0] *= -r;
+    ++n;
+  }
+  p.degree = n;
+  p.span = 1;
+  return p;
+}
+
+TEST(Exclusion, NoRootOnlyWhereThereIsNone) {
+  EXPECT_TRUE(certainly_no_root(from_roots({-1, 2})));
+  EXPECT_TRUE(certainly_no_root(from_roots({1.5, 1.7, -0.2, -3}, -2)));
+  EXPECT_FALSE(certainly_no_root(from_roots({0.5, 2})));
+  EXPECT_FALSE(certainly_no_root(from_roots({0.3, 0.3, 4})));  // a double (tangent) root
+  EXPECT_FALSE(certainly_no_root(from_roots({0, 2})));         // a root at the end
+  // (s − ½)² + δ²: no real root, but so close to one that the certificate leaves it to Sturm.
+  RayPolynomial near = from_roots({0.5, 0.5});
+  near.c[0] += 1e-9;
+  EXPECT_FALSE(certainly_no_root(near));
+  near.c[0] += 0.5;  // s² − s + 0.75: Bernstein coefficients 0.75, 0.25, 0.75
+  EXPECT_TRUE(certainly_no_root(near));
+
+  std::mt19937_64 random(3);
+  std::uniform_real_distribution<double> inside(0, 1), outside(1.01, 3);
+  for (int n = 0; n < 2000; ++n) {
+    std::vector<double> roots;
+    const int degree = 1 + static_cast<int>(random() % 8);
+    for (int k = 0; k < degree; ++k) roots.push_back(random() % 2 ? outside(random) : -outside(random) + 1);
+    const bool any_inside = random() % 2 == 0;
+    if (any_inside) roots[0] = inside(random);
+    const RayPolynomial p = from_roots(roots, random() % 2 ? 1 : -3);
+    if (any_inside) {
+      EXPECT_FALSE(certainly_no_root(p)) << "degree " << degree;
+    }
+  }
+}
+
+TEST(Exclusion, SignChangeOnlyWhereThereIsOne) {
+  EXPECT_TRUE(certain_sign_change(from_roots({0.4})));
+  EXPECT_TRUE(certain_sign_change(from_roots({0.2, 0.5, 0.9}, -1)));
+  EXPECT_FALSE(certain_sign_change(from_roots({0.2, 0.5})));  // two roots: no end sign change
+  EXPECT_FALSE(certain_sign_change(from_roots({0, 0.5})));    // P(0) = 0 is not "beyond rounding"
+  EXPECT_FALSE(certain_sign_change(from_roots({2})));
+}
+
+}  // namespace
+}  // namespace zs

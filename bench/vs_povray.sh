@@ -7,7 +7,9 @@
 # SIZE×SIZE pixels, 1 sample; `zeroset povray` writes the POV-Ray side (`polynomial` + `sturm`,
 # clipped by the same bounds). POV-Ray renders it with +WT$THREADS -D -A and its own "Trace Time"
 # is read from its statistics; zeroset renders it with --threads $THREADS and its setup + pixel
-# loop time is read from --stats (medians of $REPEAT runs each). The last column is zeroset's
+# loop time is read from --stats (medians of $REPEAT runs each); the CPU columns are POV-Ray's
+# "CPU-seconds total" of the trace and zeroset's cpu_seconds of the pixel loop, the fairer
+# figures on a loaded machine (wall time there measures the queue for a core). The last column is zeroset's
 # hit/miss disagreement with the $REFERENCE strategy (zeroset compare: false misses + false
 # hits, tangent-contact pixels in parentheses).
 #
@@ -35,8 +37,8 @@ mkdir -p "$OUT"
 
 median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 
-echo "| surface | degree | POV-Ray trace s | zeroset render s | ratio | zeroset mismatches vs $REFERENCE |"
-echo "|---|---:|---:|---:|---:|---:|"
+echo "| surface | degree | POV-Ray trace s | zeroset render s | ratio | POV-Ray CPU s | zeroset CPU s | CPU ratio | zeroset mismatches vs $REFERENCE |"
+echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|"
 for s in $SURFACES; do
   scene="$OUT/$s.toml"
   cat >"$scene" <<TOML
@@ -54,27 +56,32 @@ surface = "$s"
 TOML
   degree=$("$ZS" info "$scene" | sed -n 's/.*degree \([0-9]*\).*/\1/p' | head -1)
   "$ZS" povray "$scene" -o "$OUT/$s.pov"
-  pov_times=""
+  pov_times="" pov_cpus=""
   for _ in $(seq "$POV_REPEAT"); do
-    t=$(cd "$OUT" && povray +I"$s.pov" +O"${s}_pov.png" +W"$SIZE" +H"$SIZE" +WT"$THREADS" -D -A +FN 2>&1 |
-        sed -n 's/.*Trace Time:.*(\([0-9.]*\) seconds).*/\1/p')
-    pov_times+="$t"$'\n'
+    log=$(cd "$OUT" && povray +I"$s.pov" +O"${s}_pov.png" +W"$SIZE" +H"$SIZE" +WT"$THREADS" -D -A +FN 2>&1)
+    pov_times+="$(printf '%s\n' "$log" | sed -n 's/.*Trace Time:.*(\([0-9.]*\) seconds).*/\1/p')"$'\n'
+    # "Trace Time: … \n using 2 thread(s) with 0.343 CPU-seconds total"
+    pov_cpus+="$(printf '%s\n' "$log" | grep -A1 'Trace Time' | sed -n 's/.*with \([0-9.]*\) CPU-seconds.*/\1/p')"$'\n'
   done
   pov=$(printf '%s' "$pov_times" | median)
-  zs_times=""
+  pov_cpu=$(printf '%s' "$pov_cpus" | median)
+  zs_times="" zs_cpus=""
   for _ in $(seq "$REPEAT"); do
-    t=$("$ZS" render "$scene" -o "$OUT/$s.png" --threads "$THREADS" --stats --no-progress |
-        sed -n 's/.*"setup_seconds": \([0-9.e-]*\), "time_seconds": \([0-9.e-]*\).*/\1 \2/p' |
-        awk '{ print $1 + $2 }')
-    zs_times+="$t"$'\n'
+    stats=$("$ZS" render "$scene" -o "$OUT/$s.png" --threads "$THREADS" --stats --no-progress | tr -d '\n')
+    # wall: setup (Embree build, coherent restriction) + pixel loop; CPU: the pixel loop's
+    zs_times+="$(printf '%s' "$stats" | sed -n 's/.*"setup_seconds": \([0-9.e-]*\), "time_seconds": \([0-9.e-]*\).*/\1 \2/p' | awk '{ print $1 + $2 }')"$'\n'
+    zs_cpus+="$(printf '%s' "$stats" | sed -n 's/.*"cpu_seconds": \([0-9.e-]*\).*/\1/p')"$'\n'
   done
   zs=$(printf '%s' "$zs_times" | median)
+  zs_cpu=$(printf '%s' "$zs_cpus" | median)
   mismatch="—"
   if "$ZS" compare "$scene" --strategies "$STRATEGY" --reference "$REFERENCE" --repeat 1 \
        --threads "$THREADS" -o "$OUT/compare_$s" >/dev/null 2>"$OUT/compare_$s.log"; then
     mismatch=$(awk -F, 'NR == 2 { printf "%d (%d)", $10 + $11, $12 }' "$OUT/compare_$s/report.csv")
   fi
   ratio=$(awk -v p="$pov" -v z="$zs" 'BEGIN { printf "%.1f", p / z }')
-  printf '| %s | %s | %.3f | %.3f | %s | %s |\n' "$s" "$degree" "$pov" "$zs" "$ratio" "$mismatch"
+  cpu_ratio=$(awk -v p="$pov_cpu" -v z="$zs_cpu" 'BEGIN { printf "%.1f", p / z }')
+  printf '| %s | %s | %.3f | %.3f | %s | %.3f | %.3f | %s | %s |\n' "$s" "$degree" "$pov" "$zs" \
+    "$ratio" "$pov_cpu" "$zs_cpu" "$cpu_ratio" "$mismatch"
 done
 echo "(images and scenes in $OUT)" >&2

@@ -47,6 +47,7 @@ void print_stats(const RenderArgs& args, const std::string& output, const Scene&
       "  \"steps\": {}, \"refine_iterations\": {}, \"brackets\": {},\n"
       "  \"nonfinite_evaluations\": {}, \"budget_exhausted_rays\": {}, \"singular_normals\": {},\n"
       "  \"mesh_prototypes\": {}, \"texture_system\": {},\n"
+      "  \"cpu_seconds\": {:.6f}, \"coherent_restrictions\": {},\n"
       "  \"objects\": [{}\n  ]\n"
       "}}\n",
       json_quote(args.scene), json_quote(output), scene.desc.render.width,
@@ -55,7 +56,7 @@ void print_stats(const RenderArgs& args, const std::string& output, const Scene&
       rays ? static_cast<double>(evaluations) / static_cast<double>(rays) : 0.0, s.eval.evals,
       s.eval.gradient_evals, s.hits, s.misses, s.eval.steps, s.eval.refine_iterations,
       s.eval.brackets, s.eval.nonfinite, s.eval.budget_exhausted, s.singular_normals,
-      s.mesh_prototypes, s.texture_system, objects);
+      s.mesh_prototypes, s.texture_system, s.cpu_seconds, s.eval.coherent, objects);
 }
 
 /// Per-object warnings about work that may have cost accuracy.

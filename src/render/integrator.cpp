@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <glm/geometric.hpp>
+#include <sys/resource.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -36,6 +37,14 @@ double radical_inverse_base2(uint32_t k) {
   k = ((k & 0x33333333u) << 2) | ((k & 0xccccccccu) >> 2);
   k = ((k & 0x55555555u) << 1) | ((k & 0xaaaaaaaau) >> 1);
   return k * 0x1p-32;
+}
+
+/// User + system CPU time of the process so far, all threads.
+double process_cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return seconds(u.ru_utime) + seconds(u.ru_stime);
 }
 
 struct TileGrid {
@@ -180,6 +189,7 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
   const Context context{scene, accel, camera, environment.get(), shading,
                         coherent.empty() ? nullptr : &coherent};
   const auto start = clock::now();
+  const double cpu_start = process_cpu_seconds();
 
   const int size = settings.tile_size;
   const TileGrid grid{size, (settings.width + size - 1) / size, (settings.height + size - 1) / size};
@@ -218,6 +228,7 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
   total.texture_system = textures != nullptr;
   total.setup_seconds = std::chrono::duration<double>(start - setup_start).count();
   total.seconds = std::chrono::duration<double>(clock::now() - start).count();
+  total.cpu_seconds = process_cpu_seconds() - cpu_start;
   return result;
 }
 

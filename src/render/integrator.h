@@ -24,6 +24,8 @@ struct RenderOptions {
 struct RenderStats {
   double seconds = 0;            ///< wall time of the pixel loop
   double setup_seconds = 0;      ///< building the acceleration structure
+  double cpu_seconds = 0;        ///< CPU time of the whole process (all threads) during the
+                                 ///< pixel loop: on a loaded machine, the cost of the work
   int threads = 0;               ///< worker threads the pixel loop ran on
   size_t mesh_prototypes = 0;    ///< triangle scenes built (one per distinct mesh file)
   bool texture_system = false;   ///< whether an OpenImageIO TextureSystem was started

@@ -54,7 +54,7 @@ zs_module(core   SOURCES src/core/error.cpp src/core/stats.cpp src/core/text.cpp
                  DEPS fmt::fmt)
 zs_module(math   SOURCES src/math/math.cpp src/math/transform.cpp DEPS zs_core glm::glm)
 zs_module(expr   SOURCES src/expr/opcodes.cpp src/expr/parser.cpp src/expr/graph.cpp src/expr/tape.cpp
-                         src/expr/eval.cpp DEPS zs_math)
+                         src/expr/eval.cpp src/expr/expand.cpp DEPS zs_math)
 # roots grows one file per strategy family; a glob keeps parallel work off one CMake line.
 file(GLOB zs_roots_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/roots/*.cpp)
 zs_module(roots  SOURCES ${zs_roots_sources} DEPS zs_expr Boost::headers)
@@ -73,7 +73,8 @@ target_compile_definitions(zs_scene PRIVATE ZS_CATALOG_DIR="${PROJECT_SOURCE_DIR
 zs_module(accel  SOURCES src/accel/embree_scene.cpp src/accel/user_geometry.cpp DEPS zs_geom embree)
 zs_module(render SOURCES src/render/camera.cpp src/render/phong.cpp src/render/integrator.cpp
                  src/render/environment.cpp src/render/texture.cpp
-                 src/render/progress.cpp src/render/volume.cpp src/render/stereo.cpp DEPS zs_scene zs_accel zs_image TBB::tbb)
+                 src/render/progress.cpp src/render/volume.cpp src/render/stereo.cpp
+                 src/render/coherent_camera.cpp DEPS zs_scene zs_accel zs_image TBB::tbb)
 
 zs_module(app    SOURCES src/app/render_command.cpp src/app/info_command.cpp
                  src/app/compare_command.cpp src/app/compare_report.cpp
@@ -83,6 +84,7 @@ zs_module(app    SOURCES src/app/render_command.cpp src/app/info_command.cpp
                  src/app/batch_report.cpp src/app/junit.cpp src/app/batch_merge.cpp
                  src/app/stress_command.cpp src/app/stress_cases.cpp src/app/stress_reference.cpp
                  src/app/stress_run.cpp src/app/stress_report.cpp
+                 src/app/povray_command.cpp
                  DEPS zs_render nlohmann_json::nlohmann_json)
 add_executable(zeroset src/app/main.cpp)
 target_link_libraries(zeroset PRIVATE zs_app CLI11::CLI11)

@@ -83,6 +83,12 @@ struct StressArgs {
   std::optional<int> threads;
 };
 
+/// `zeroset povray SCENE -o out.pov`
+struct PovrayArgs {
+  std::string scene;
+  std::string output;
+};
+
 /// Each returns the process exit code; errors in the input are thrown as zs::Error.
 int run_render(const RenderArgs& args);
 int run_info(const InfoArgs& args);
@@ -93,6 +99,7 @@ int run_import(const ImportArgs& args);
 int run_batch(const BatchArgs& args);
 int run_batch_merge(const BatchMergeArgs& args);
 int run_stress(const StressArgs& args);
+int run_povray(const PovrayArgs& args);
 /// `zeroset strategies`: every root finder with what it serves and its options (markdown).
 int run_strategies();
 

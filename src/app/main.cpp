@@ -114,6 +114,12 @@ void add_stress(CLI::App& app, zs::StressArgs& args) {
   stress->add_option("--threads", args.threads, "worker threads")->check(CLI::Range(1, 1024));
 }
 
+void add_povray(CLI::App& app, zs::PovrayArgs& args) {
+  CLI::App* povray = app.add_subcommand("povray", "write a scene's polynomial objects as a POV-Ray 3.7 scene (poly + sturm)");
+  povray->add_option("scene", args.scene, "scene file (.toml)")->required();
+  povray->add_option("-o,--output", args.output, "the POV-Ray scene to write (.pov)")->required();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -134,6 +140,8 @@ int main(int argc, char** argv) {
   CLI::App* batch = add_batch(app, batch_args, batch_merge_args);
   zs::StressArgs stress_args;
   add_stress(app, stress_args);
+  zs::PovrayArgs povray_args;
+  add_povray(app, povray_args);
   app.add_subcommand("strategies", "list every root-finding strategy with its options");
   try {
     app.parse(argc, argv);
@@ -159,6 +167,7 @@ int main(int argc, char** argv) {
       return zs::run_batch(batch_args);
     }
     if (app.got_subcommand("stress")) return zs::run_stress(stress_args);
+    if (app.got_subcommand("povray")) return zs::run_povray(povray_args);
   } catch (const zs::Error& e) {
     std::fprintf(stderr, "%s\n", e.report().c_str());
     return e.exit_code();

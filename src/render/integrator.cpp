@@ -4,15 +4,18 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include <glm/geometric.hpp>
+#include <sys/resource.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include "accel/embree_scene.h"
 #include "render/camera.h"
+#include "render/coherent_camera.h"
 #include "render/environment.h"
 #include "render/phong.h"
 #include "render/progress.h"
@@ -37,6 +40,14 @@ double radical_inverse_base2(uint32_t k) {
   return k * 0x1p-32;
 }
 
+/// User + system CPU time of the process so far, all threads.
+double process_cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return seconds(u.ru_utime) + seconds(u.ru_stime);
+}
+
 struct TileGrid {
   int size, columns, rows;
   int count() const { return columns * rows; }
@@ -49,6 +60,7 @@ struct Context {
   const Camera& camera;
   const Environment* environment;  ///< null: rays that leave see the background colour
   const ShadeContext& shading;
+  const CoherentCamera* coherent = nullptr;  ///< primary rays' polynomial restrictions
 };
 
 glm::dvec3 escaped(const Context& c, const glm::dvec3& direction) {
@@ -102,6 +114,8 @@ void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, T
     for (const EvalStats& e : stats.objects) sum += e.*counter;
     return sum;
   };
+  std::optional<CoherentCamera::Tile> coherent;
+  if (c.coherent) coherent.emplace(*c.coherent);
   for (int y = y0; y < y1; ++y) {
     for (int x = x0; x < x1; ++x) {
       const uint64_t evals_before = work(&EvalStats::evals) + work(&EvalStats::gradient_evals);
@@ -116,7 +130,8 @@ void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, T
         ++stats.render.primary_rays;
         auto hit = accel.intersect(ray.origin, ray.direction, 0,
                                    std::numeric_limits<double>::infinity(), stats.objects,
-                                   camera.pixel_spread());
+                                   camera.pixel_spread(),
+                                   coherent ? coherent->sources(x + sx, y + sy) : nullptr);
         const glm::dvec3 color_before = color;
         const VolumeSegment fog = volumes_along(c, ray.origin, ray.direction, hit, stats);
         if (!hit) {
@@ -197,8 +212,12 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
     shading.material_texture.push_back(
         m.diffuse_texture ? textures->open(m.diffuse_texture->path.value, m.diffuse_texture->path.loc)
                           : -1);
-  const Context context{scene, accel, camera, environment.get(), shading};
+  ObjectStats coherent_stats(objects.size());
+  const CoherentCamera coherent(scene, camera, coherent_stats, options.coherent);
+  const Context context{scene, accel, camera, environment.get(), shading,
+                        coherent.empty() ? nullptr : &coherent};
   const auto start = clock::now();
+  const double cpu_start = process_cpu_seconds();
 
   const int size = settings.tile_size;
   const TileGrid grid{size, (settings.width + size - 1) / size, (settings.height + size - 1) / size};
@@ -221,7 +240,7 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
   progress.finish();
 
   RenderStats& total = result.stats;
-  total.per_object.resize(objects.size());
+  total.per_object = coherent_stats;
   for (const auto& t : tile_stats) {
     for (size_t i = 0; i < objects.size(); ++i) total.per_object[i] += t.objects[i];
     total.primary_rays += t.render.primary_rays;
@@ -238,6 +257,7 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
   total.texture_system = textures != nullptr;
   total.setup_seconds = std::chrono::duration<double>(start - setup_start).count();
   total.seconds = std::chrono::duration<double>(clock::now() - start).count();
+  total.cpu_seconds = process_cpu_seconds() - cpu_start;
   return result;
 }
 

@@ -17,12 +17,17 @@ namespace zs {
 struct RenderOptions {
   int threads = 0;        ///< 0: all cores
   bool progress = false;  ///< draw a progress bar on stderr
+  /// Camera rays take the coherent restriction (render/coherent_camera) where a polynomial
+  /// strategy serves the object; false: one Jet restriction per ray (compare's reference).
+  bool coherent = true;
 };
 
 /// What a render cost and found.
 struct RenderStats {
   double seconds = 0;            ///< wall time of the pixel loop
   double setup_seconds = 0;      ///< building the acceleration structure
+  double cpu_seconds = 0;        ///< CPU time of the whole process (all threads) during the
+                                 ///< pixel loop: on a loaded machine, the cost of the work
   int threads = 0;               ///< worker threads the pixel loop ran on
   size_t mesh_prototypes = 0;    ///< triangle scenes built (one per distinct mesh file)
   bool texture_system = false;   ///< whether an OpenImageIO TextureSystem was started

@@ -17,3 +17,9 @@ endfunction()
 zs_bench(zs_bench_eval   SOURCES eval_bench.cpp   LINK zs_roots zs_geom)
 zs_bench(zs_bench_roots  SOURCES roots_bench.cpp  LINK zs_roots zs_geom)
 zs_bench(zs_bench_render SOURCES render_bench.cpp LINK zs_render MAIN)
+
+# The bare-Embree comparison of issue 8 (bench/README.md, "Overhead, start-up and scaling"): a
+# plain program with its own timing loop, since it alternates two renderers in one process.
+add_executable(zs_bench_embree_bare embree_bare.cpp)
+target_link_libraries(zs_bench_embree_bare PRIVATE zs_render)
+target_compile_definitions(zs_bench_embree_bare PRIVATE ZS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

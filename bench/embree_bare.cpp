@@ -1,0 +1,210 @@
+// zs_bench_embree_bare: the triangle-throughput comparison of issue 8. It reads one mesh-only
+// scene (default bench/scenes/bunny.toml) and times, alternately in one process:
+//
+//   bare    a bare Embree scene (one triangle geometry in world coordinates, shifted by the eye
+//           like ours, default build flags) and rtcIntersect1 for the same camera rays as
+//           zs::Camera makes, over the same 16×16 tiles with tbb::parallel_for on T threads;
+//           with --shadows also one rtcOccluded1 per hit towards each light that faces it, as
+//           the renderer does. Nothing else: no shading, no film.
+//   zeroset zs::render() of the same Scene: camera rays, Phong shading with shadow rays, film.
+//
+// It prints the median wall time of each (of --repeat runs) and the ratio bare / zeroset, which
+// is zeroset's throughput as a fraction of the bare loop's. Embree's ISA follows
+// ZS_EMBREE_CONFIG for both (pin isa=avx2 for figures compared over time).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include <embree3/rtcore.h>
+#include <fmt/format.h>
+#include <glm/geometric.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "accel/embree_scene.h"
+#include "render/camera.h"
+#include "render/integrator.h"
+#include "scene/scene.h"
+#include "scene/scene_file.h"
+
+namespace {
+
+using clock_type = std::chrono::steady_clock;
+
+struct Bare {
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  glm::dvec3 origin{0};  ///< the frame origin: the eye, as EmbreeScene uses
+};
+
+/// The scene's meshes with their placements applied, in one triangle geometry each.
+Bare build_bare(const zs::Scene& scene, bool robust) {
+  Bare b;
+  const char* config = std::getenv("ZS_EMBREE_CONFIG");
+  b.device = rtcNewDevice(config && *config ? config : nullptr);
+  b.scene = rtcNewScene(b.device);
+  if (robust) rtcSetSceneFlags(b.scene, RTC_SCENE_FLAG_ROBUST);
+  b.origin = scene.desc.camera.eye;
+  for (const zs::MeshObject& m : scene.meshes) {
+    RTCGeometry g = rtcNewGeometry(b.device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                          RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                          m.mesh->vertex_count()));
+    for (size_t i = 0; i < m.mesh->vertex_count(); ++i) {
+      const glm::dvec3 p =
+          glm::dvec3(m.world_from_object * glm::dvec4(glm::dvec3(m.mesh->positions[i]), 1.0)) -
+          b.origin;
+      v[3 * i] = static_cast<float>(p.x);
+      v[3 * i + 1] = static_cast<float>(p.y);
+      v[3 * i + 2] = static_cast<float>(p.z);
+    }
+    auto* idx = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
+        g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), m.mesh->triangle_count()));
+    std::copy(m.mesh->indices.begin(), m.mesh->indices.end(), idx);
+    rtcCommitGeometry(g);
+    rtcAttachGeometry(b.scene, g);
+    rtcReleaseGeometry(g);
+  }
+  rtcCommitScene(b.scene);
+  return b;
+}
+
+/// One frame of the bare loop; returns the hit count (so nothing is optimised away).
+long trace_bare(const Bare& b, const zs::Scene& scene, const zs::Camera& camera, int threads,
+                bool shadows) {
+  const int w = scene.desc.render.width, h = scene.desc.render.height;
+  const int size = scene.desc.render.tile_size;
+  const int columns = (w + size - 1) / size, rows = (h + size - 1) / size;
+  std::vector<long> hits(static_cast<size_t>(columns) * rows, 0);
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, columns * rows, 1), [&](const tbb::blocked_range<int>& r) {
+      zs::set_embree_thread_state();
+      RTCIntersectContext context;
+      for (int tile = r.begin(); tile != r.end(); ++tile) {
+        const int x0 = (tile % columns) * size, y0 = (tile / columns) * size;
+        const int x1 = std::min(x0 + size, w), y1 = std::min(y0 + size, h);
+        long n = 0;
+        for (int y = y0; y < y1; ++y)
+          for (int x = x0; x < x1; ++x) {
+            const zs::CameraRay cr = camera.ray(x + 0.5, y + 0.5);
+            const glm::dvec3 o = cr.origin - b.origin;
+            RTCRayHit rh{};
+            rh.ray.org_x = static_cast<float>(o.x);
+            rh.ray.org_y = static_cast<float>(o.y);
+            rh.ray.org_z = static_cast<float>(o.z);
+            rh.ray.dir_x = static_cast<float>(cr.direction.x);
+            rh.ray.dir_y = static_cast<float>(cr.direction.y);
+            rh.ray.dir_z = static_cast<float>(cr.direction.z);
+            rh.ray.tnear = 0;
+            rh.ray.tfar = std::numeric_limits<float>::infinity();
+            rh.ray.mask = 0xFFFFFFFFu;
+            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+            rtcInitIntersectContext(&context);
+            rtcIntersect1(b.scene, &context, &rh);
+            if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
+            ++n;
+            if (!shadows) continue;
+            // The renderer's shadow test: from the hit, lifted along the facing normal, to each
+            // light in front of it.
+            glm::dvec3 ng = glm::normalize(glm::dvec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
+            if (glm::dot(ng, cr.direction) > 0) ng = -ng;
+            const glm::dvec3 p = cr.origin + static_cast<double>(rh.ray.tfar) * cr.direction +
+                                 1e-4 * ng;
+            for (const zs::Light& light : scene.lights) {
+              glm::dvec3 l = light.position - p;
+              const double distance = glm::length(l);
+              l /= distance;
+              if (glm::dot(ng, l) <= 0) continue;
+              const glm::dvec3 q = p - b.origin;
+              RTCRay s{};
+              s.org_x = static_cast<float>(q.x);
+              s.org_y = static_cast<float>(q.y);
+              s.org_z = static_cast<float>(q.z);
+              s.dir_x = static_cast<float>(l.x);
+              s.dir_y = static_cast<float>(l.y);
+              s.dir_z = static_cast<float>(l.z);
+              s.tnear = 0;
+              s.tfar = static_cast<float>(distance);
+              s.mask = 0xFFFFFFFFu;
+              rtcInitIntersectContext(&context);
+              rtcOccluded1(b.scene, &context, &s);
+            }
+          }
+        hits[tile] = n;
+      }
+    });
+  });
+  long total = 0;
+  for (long n : hits) total += n;
+  return total;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string path = ZS_SOURCE_DIR "/bench/scenes/bunny.toml";
+  int threads = 2, repeat = 7, size = 0;
+  bool shadows = false, robust = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
+    if (a == "--threads") threads = std::stoi(next());
+    else if (a == "--repeat") repeat = std::stoi(next());
+    else if (a == "--size") size = std::stoi(next());
+    else if (a == "--shadows") shadows = true;
+    else if (a == "--robust") robust = true;
+    else if (a[0] != '-') path = a;
+    else {
+      std::fprintf(stderr,
+                   "usage: zs_bench_embree_bare [SCENE.toml] [--threads T] [--repeat N] "
+                   "[--size PIXELS] [--shadows] [--robust]\n");
+      return 2;
+    }
+  }
+  zs::SceneOverrides overrides;
+  overrides.samples = 1;
+  if (size > 0) overrides.width = overrides.height = size;
+  const zs::Scene scene = zs::build_scene(zs::read_scene_file(path), overrides);
+  const zs::Camera camera(scene.desc.camera, scene.desc.render.width, scene.desc.render.height);
+  const Bare bare = build_bare(scene, robust);
+  zs::RenderOptions options;
+  options.threads = threads;
+
+  std::vector<double> bare_s, ours_s, ours_loop_s;
+  long bare_hits = 0;
+  uint64_t ours_hits = 0, ours_rays = 0;
+  for (int k = 0; k < repeat; ++k) {
+    const auto t0 = clock_type::now();
+    bare_hits = trace_bare(bare, scene, camera, threads, shadows);
+    bare_s.push_back(std::chrono::duration<double>(clock_type::now() - t0).count());
+    const zs::RenderResult r = zs::render(scene, options);
+    ours_s.push_back(r.stats.seconds + r.stats.setup_seconds);
+    ours_loop_s.push_back(r.stats.seconds);
+    ours_hits = r.stats.hits;
+    ours_rays = r.stats.primary_rays + r.stats.shadow_rays + r.stats.reflection_rays;
+  }
+  const double pixels = static_cast<double>(scene.desc.render.width) * scene.desc.render.height;
+  const double b = median(bare_s), o = median(ours_loop_s);
+  fmt::print("scene {} ({}x{}, 1 spp, {} threads, {} repetitions, bare {}{})\n", path,
+             scene.desc.render.width, scene.desc.render.height, threads, repeat,
+             shadows ? "camera + shadow rays" : "camera rays only", robust ? ", ROBUST" : "");
+  fmt::print("bare    median {:8.2f} ms  {:6.2f} Mpixels/s  hits {}\n", 1e3 * b, pixels / b / 1e6,
+             bare_hits);
+  fmt::print("zeroset median {:8.2f} ms  {:6.2f} Mpixels/s  hits {}  rays {} (pixel loop; +setup "
+             "median {:.2f} ms)\n",
+             1e3 * o, pixels / o / 1e6, ours_hits, ours_rays, 1e3 * (median(ours_s) - o));
+  fmt::print("ratio   zeroset throughput / bare = {:.3f}\n", b / o);
+  rtcReleaseScene(bare.scene);
+  rtcReleaseDevice(bare.device);
+  return 0;
+}

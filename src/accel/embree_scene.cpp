@@ -1,5 +1,6 @@
 #include "accel/embree_scene.h"
 
+#include <chrono>
 #include <cstdlib>
 #include <limits>
 #include <string>
@@ -21,6 +22,7 @@ struct EmbreeScene::Impl {
   std::unordered_map<unsigned, int> object_of_geometry;
   std::unordered_map<unsigned, int> mesh_of_instance;
   glm::dvec3 frame_origin{0};
+  double device_seconds = 0;
 };
 
 namespace {
@@ -94,7 +96,10 @@ EmbreeScene::EmbreeScene(const std::vector<const ImplicitObject*>& objects,
   // ZS_EMBREE_CONFIG passes an Embree configuration, e.g. "isa=avx2" to pin the kernels for
   // benchmark figures compared over time (Embree 3 reads no configuration of its own).
   const char* config = std::getenv("ZS_EMBREE_CONFIG");
+  const auto device_start = std::chrono::steady_clock::now();
   impl_->device = rtcNewDevice(config && *config ? config : nullptr);
+  impl_->device_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - device_start).count();
   if (!impl_->device)
     throw Error({}, "cannot create the Embree device: " +
                         std::to_string(static_cast<int>(rtcGetDeviceError(nullptr))),
@@ -142,6 +147,7 @@ EmbreeScene::EmbreeScene(const std::vector<const ImplicitObject*>& objects,
 
 size_t EmbreeScene::object_count() const { return impl_->geometries.size(); }
 size_t EmbreeScene::mesh_prototype_count() const { return impl_->mesh_scenes.size(); }
+double EmbreeScene::device_seconds() const { return impl_->device_seconds; }
 const glm::dvec3& EmbreeScene::frame_origin() const { return impl_->frame_origin; }
 
 EmbreeScene::~EmbreeScene() {

@@ -63,6 +63,8 @@ class EmbreeScene {
   const glm::dvec3& frame_origin() const;
   /// Triangle scenes built: one per distinct mesh, however many instances use it.
   size_t mesh_prototype_count() const;
+  /// Wall time of rtcNewDevice in the constructor (part of a render's setup).
+  double device_seconds() const;
 
   struct Impl;
 

@@ -1,6 +1,11 @@
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
 #include <filesystem>
+
+#include <unistd.h>
 
 #include <fmt/format.h>
 
@@ -15,6 +20,37 @@
 
 namespace zs {
 namespace {
+
+/// Where a render's wall time went before and after the pixel loop (--stats "phases").
+struct Phases {
+  double process_start = -1;  ///< process creation to run_render: the dynamic loader's share
+  double parse = 0;           ///< reading the scene file (and the catalogue entries it names)
+  double build_scene = 0;     ///< compiling equations, choosing strategies, loading meshes
+  double write = 0;           ///< encoding and writing the image
+};
+
+/// Seconds since this process was created, from /proc/self/stat (clock-tick resolution, usually
+/// 10 ms); −1 where /proc cannot tell.
+double seconds_since_process_start() {
+  std::FILE* f = std::fopen("/proc/self/stat", "r");
+  if (!f) return -1;
+  char buffer[1024];
+  const size_t n = std::fread(buffer, 1, sizeof buffer - 1, f);
+  std::fclose(f);
+  buffer[n] = 0;
+  // Field 22 (starttime) counts from the ')' that ends field 2, which may contain spaces.
+  const char* p = std::strrchr(buffer, ')');
+  if (!p) return -1;
+  unsigned long long start_ticks = 0;
+  int field = 2;
+  for (const char* c = p + 1; *c && field < 22; ++c)
+    if (*c == ' ' && ++field == 22) start_ticks = std::strtoull(c + 1, nullptr, 10);
+  timespec now{};
+  if (field != 22 || clock_gettime(CLOCK_BOOTTIME, &now) != 0) return -1;
+  const double ticks = static_cast<double>(sysconf(_SC_CLK_TCK));
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec) -
+         static_cast<double>(start_ticks) / ticks;
+}
 
 std::string default_output(const std::string& scene_path) {
   return std::filesystem::path(scene_path).stem().string() + ".png";
@@ -43,7 +79,7 @@ std::string volume_stats(const Scene& scene, const RenderStats& s) {
 }
 
 void print_stats(const RenderArgs& args, const std::string& output, const Scene& scene,
-                 const RenderStats& s, double load_seconds) {
+                 const RenderStats& s, double load_seconds, const Phases& phases) {
   const uint64_t rays = s.primary_rays + s.shadow_rays + s.reflection_rays;
   const uint64_t evaluations = s.eval.evals + s.eval.gradient_evals;
   std::string objects;
@@ -63,6 +99,9 @@ void print_stats(const RenderArgs& args, const std::string& output, const Scene&
       "  \"scene\": {},\n  \"output\": {},\n"
       "  \"width\": {}, \"height\": {}, \"samples\": {}, \"threads\": {},\n"
       "  \"load_seconds\": {:.6f}, \"setup_seconds\": {:.6f}, \"time_seconds\": {:.6f},\n"
+      "  \"phases\": {{\"process_start_seconds\": {:.3f}, \"parse_seconds\": {:.6f}, "
+      "\"build_scene_seconds\": {:.6f}, \"embree_device_seconds\": {:.6f}, "
+      "\"write_seconds\": {:.6f}}},\n"
       "  \"rays\": {}, \"primary_rays\": {}, \"shadow_rays\": {}, \"reflection_rays\": {},\n"
       "  \"evaluations\": {}, \"evaluations_per_ray\": {:.3f},\n"
       "  \"point_evaluations\": {}, \"gradient_evaluations\": {},\n"
@@ -75,7 +114,8 @@ void print_stats(const RenderArgs& args, const std::string& output, const Scene&
       "}}\n",
       json_quote(args.scene), json_quote(output), scene.desc.render.width,
       scene.desc.render.height, scene.desc.render.samples, s.threads, load_seconds,
-      s.setup_seconds, s.seconds, rays, s.primary_rays, s.shadow_rays, s.reflection_rays, evaluations,
+      s.setup_seconds, s.seconds, phases.process_start, phases.parse, phases.build_scene,
+      s.device_seconds, phases.write, rays, s.primary_rays, s.shadow_rays, s.reflection_rays, evaluations,
       rays ? static_cast<double>(evaluations) / static_cast<double>(rays) : 0.0, s.eval.evals,
       s.eval.gradient_evals, s.hits, s.misses, s.eval.steps, s.eval.refine_iterations,
       s.eval.brackets, s.eval.nonfinite, s.eval.budget_exhausted, s.singular_normals,
@@ -145,7 +185,13 @@ int render_frames(const RenderArgs& args, const std::vector<SceneDesc>& frames,
 }  // namespace
 
 int run_render(const RenderArgs& args) {
-  const auto start = std::chrono::steady_clock::now();
+  using clock = std::chrono::steady_clock;
+  const auto since = [](clock::time_point t) {
+    return std::chrono::duration<double>(clock::now() - t).count();
+  };
+  Phases phases;
+  phases.process_start = seconds_since_process_start();
+  const auto start = clock::now();
   const std::string output = args.output.empty() ? default_output(args.scene) : args.output;
   // Before any work: a render that cannot be saved is not started.
   check_writable(output);
@@ -156,7 +202,9 @@ int run_render(const RenderArgs& args) {
   overrides.samples = args.samples;
   overrides.strategy = args.strategy;
   overrides.precision = args.precision;
+  const auto parse_start = clock::now();
   SceneDesc desc = read_any_scene_file(args.scene);
+  phases.parse = since(parse_start);
   if (args.param_sweep || args.orbit) {
     if (args.param_sweep && args.orbit)
       fail(SourceLoc{"--orbit"}, "give --param or --orbit, not both");
@@ -165,19 +213,22 @@ int run_render(const RenderArgs& args) {
                                               : orbit_frames(desc, *args.orbit);
     return render_frames(args, frames, overrides, output);
   }
+  const auto build_start = clock::now();
   const Scene scene = build_scene(std::move(desc), overrides);
-  const double load_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  phases.build_scene = since(build_start);
+  const double load_seconds = since(start);
 
   RenderOptions options;
   options.threads = args.threads.value_or(0);
   options.progress = args.progress;
   const RenderResult result = render_view(scene, options);
+  const auto write_start = clock::now();
   write_image(output, result.film);
+  phases.write = since(write_start);
 
   report_warnings(scene, result.stats);
   report_volume_warnings(result.stats);
-  if (args.stats) print_stats(args, output, scene, result.stats, load_seconds);
+  if (args.stats) print_stats(args, output, scene, result.stats, load_seconds, phases);
   else fmt::print(stderr, "wrote {} ({}x{}, {:.2f} s)\n", output, scene.desc.render.width,
                   scene.desc.render.height, result.stats.seconds);
   return 0;

@@ -235,6 +235,7 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
   for (const auto& o : total.per_object) total.eval += o;
   total.threads = arena.max_concurrency();
   total.mesh_prototypes = accel.mesh_prototype_count();
+  total.device_seconds = accel.device_seconds();
   total.texture_system = textures != nullptr;
   total.setup_seconds = std::chrono::duration<double>(start - setup_start).count();
   total.seconds = std::chrono::duration<double>(clock::now() - start).count();

@@ -23,6 +23,7 @@ struct RenderOptions {
 struct RenderStats {
   double seconds = 0;            ///< wall time of the pixel loop
   double setup_seconds = 0;      ///< building the acceleration structure
+  double device_seconds = 0;     ///< of setup_seconds: creating the Embree device
   int threads = 0;               ///< worker threads the pixel loop ran on
   size_t mesh_prototypes = 0;    ///< triangle scenes built (one per distinct mesh file)
   bool texture_system = false;   ///< whether an OpenImageIO TextureSystem was started

@@ -147,3 +147,42 @@ TEST(Stereo, AnaglyphTakesRedFromTheLeftAndCyanFromTheRight) {
 
 }  // namespace
 }  // namespace zs
+
+namespace zs {
+namespace {
+
+// Each eye's camera rays through the coherent restriction (built from Camera::affine_rays, which
+// must carry the eye's window shift) hit exactly where one Jet restriction per ray does.
+TEST(Stereo, CoherentRestrictionServesBothEyes) {
+  const Scene scene = build_scene(parse_scene_text(R"toml(
+[render]
+width = 64
+height = 48
+strategy = "sturm"
+[camera]
+eye = [0, 0.4, 6]
+target = [0, 0, 0]
+fov = 35
+stereo = { separation = 0.6, convergence = 6 }
+[[object]]
+surface = "kummer"
+)toml", "stereo_coherent.toml"));
+  for (const bool right : {false, true}) {
+    const Camera eye = stereo_camera(scene.desc.camera, 64, 48, right);
+    const RenderResult coherent = render(scene, eye, RenderOptions{.threads = 2, .coherent = true});
+    const RenderResult jets = render(scene, eye, RenderOptions{.threads = 2, .coherent = false});
+    EXPECT_GT(coherent.stats.eval.coherent, 0u);
+    int hits = 0;
+    for (int y = 0; y < 48; ++y)
+      for (int x = 0; x < 64; ++x) {
+        ASSERT_EQ(coherent.film.rgba(x, y)[3], jets.film.rgba(x, y)[3]) << x << "," << y << " right " << right;
+        if (!std::isfinite(jets.film.depth(x, y))) continue;
+        ++hits;
+        EXPECT_NEAR(coherent.film.depth(x, y), jets.film.depth(x, y), 1e-5);
+      }
+    EXPECT_GT(hits, 300);
+  }
+}
+
+}  // namespace
+}  // namespace zs

@@ -323,6 +323,13 @@ class OffParser {
         in_.fail_at(t[0],
                     fmt::format("face {} has {} vertices; a face needs at least 3{}", f, *n, hint));
       }
+      // Ear clipping is quadratic in the corners: 20 000 took 5 s, a million would take hours.
+      constexpr long long max_corners = 4096;
+      if (*n > max_corners) {
+        in_.fail_at(t[0], fmt::format("face {} has {} vertices, above the limit of {} for one "
+                                      "polygon",
+                                      f, *n, max_corners));
+      }
       if (static_cast<unsigned long long>(*n) + 1 > t.size()) {
         in_.fail_at(
             t.back().column + static_cast<int>(t.back().text.size()),

@@ -53,7 +53,7 @@ struct Token {
 constexpr int max_depth = 256;
 // The tree's height (a chain "a + b + c + …" is one level per operator): printing and lowering
 // recurse over it, so it is bounded too, and the text's length with it (docs/scene-format.md).
-constexpr int max_height = 4096;
+constexpr int max_height = 1024;
 constexpr size_t max_length = 65536;
 
 class Parser {

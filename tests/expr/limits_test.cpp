@@ -41,12 +41,13 @@ TEST(ParserLimits, PowerChainDeeperThanTheLimitIsAnErrorNotAStackOverflow) {
 TEST(ParserLimits, LongChainsOfOperatorsAreBoundedByTreeHeight) {
   // "x + x^2 + x^2 + …": a left-deep tree one level per '+'; printing it recursed (segfault).
   const Error e = error_of(repeat("x", "+x^2", 5000, ""));
-  EXPECT_NE(e.message().find("more than 4096 operations deep"), std::string::npos) << e.message();
-  // The k-th '+' (offset 1 + 4(k − 1)) makes height k + 1: the 4096th is refused.
-  EXPECT_EQ(e.loc().column, 13 + 1 + 4 * 4095);
-  // A long real polynomial (4000 terms) is fine, and prints.
+  EXPECT_NE(e.message().find("more than 1024 operations deep"), std::string::npos) << e.message();
+  // The k-th '+' (offset 1 + 4(k − 1)) makes height k + 1: the 1024th is refused.
+  EXPECT_EQ(e.loc().column, 13 + 1 + 4 * 1023);
+  // A long real polynomial (1000 terms, a dense degree-16 one has 969) is fine, and prints —
+  // also under ASan, whose frames are larger (4000 terms overflowed the stack there).
   std::string poly = "x";
-  for (int i = 1; i < 4000; ++i)
+  for (int i = 1; i < 1000; ++i)
     poly.append("+").append(std::to_string(i)).append("*y^").append(std::to_string(i % 7));
   EXPECT_FALSE(compile(poly, SourceLoc{}).to_string().empty());
 }

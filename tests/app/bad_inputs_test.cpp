@@ -16,6 +16,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/run_command.h"
+
 namespace zs {
 namespace {
 
@@ -24,24 +26,13 @@ namespace fs = std::filesystem;
 const fs::path catalogue_dir = fs::path(ZS_TEST_DIR) / "bad_inputs";
 constexpr int timeout_seconds = 60;
 
-struct CommandResult {
-  int exit_code = -1;  ///< -1: killed by a signal
-  std::string output;  ///< stdout and stderr together
-};
+using test::CommandResult;
 
 /// Runs zeroset under coreutils' timeout (exit code 124 when it fires; signals give -1).
 CommandResult run_zeroset(const std::string& arguments) {
   const std::string command = "timeout -s KILL " + std::to_string(timeout_seconds) + " " +
                               std::string(ZS_BINARY) + " " + arguments + " 2>&1";
-  CommandResult r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return test::run_shell(command);
 }
 
 std::string read_bytes(const fs::path& path) {

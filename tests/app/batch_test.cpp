@@ -18,6 +18,8 @@
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
+
+#include "../support/run_command.h"
 #include <nlohmann/json.hpp>
 
 #include "image/image_io.h"
@@ -28,23 +30,12 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;  ///< stdout and stderr together
-};
+using test::CommandResult;
 
 CommandResult run(const std::string& arguments, bool with_stderr = true) {
   const std::string command =
       std::string(ZS_BINARY) + " " + arguments + (with_stderr ? " 2>&1" : " 2>/dev/null");
-  CommandResult r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return test::run_shell(command);
 }
 
 std::string slurp(const fs::path& path) {

@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/run_command.h"
+
 #include "image/compare.h"
 
 namespace zs {
@@ -18,22 +20,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;  ///< stdout and stderr together
-};
+using test::CommandResult;
 
 CommandResult run(const std::string& arguments) {
   const std::string command = std::string(ZS_BINARY) + " " + arguments + " 2>&1";
-  CommandResult r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return test::run_shell(command);
 }
 
 fs::path scratch_dir(const std::string& name) {

@@ -14,6 +14,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/run_command.h"
+
 #include "image/image_io.h"
 #include "scene/catalog.h"
 
@@ -22,22 +24,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;  ///< stdout, and stderr unless redirected by the command
-};
+using test::CommandResult;
 
-CommandResult run_shell(const std::string& command) {
-  CommandResult r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using test::run_shell;
 
 CommandResult run(const std::string& arguments) {
   return run_shell(std::string(ZS_BINARY) + " " + arguments + " 2>&1");

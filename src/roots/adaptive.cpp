@@ -65,7 +65,7 @@ class AdaptiveBrackets {
         if (ga_ == 0) return Bracket<T>{ta_, ta_, ga_, ga_};
         // A root may lie between the edge of f's domain (log, sqrt of negatives) and this
         // sample, closer than a step: locate the edge by bisection on NaN.
-        if (auto entry = domain_entry(t_before, tb, ga_)) {
+        if (auto entry = domain_entry(g_, t_before, tb, ga_, static_cast<T>(opt_.tolerance))) {
           ++g_.stats().brackets;
           return entry;
         }
@@ -81,24 +81,6 @@ class AdaptiveBrackets {
   }
 
  private:
-  /// The sign change between the edge of f's domain in (t_nan, tb] and the finite sample at tb,
-  /// if there is one.
-  std::optional<Bracket<T>> domain_entry(T t_nan, T tb, T gb) const {
-    T lo = t_nan, hi = tb;  // g(lo) NaN, g(hi) finite
-    const T tolerance = static_cast<T>(opt_.tolerance);
-    for (int k = 0; k < 64 && hi - lo > tolerance; ++k) {
-      const T m = lo + (hi - lo) / 2;
-      if (!(m > lo && m < hi)) break;
-      if (std::isnan(g_(m))) lo = m;
-      else hi = m;
-    }
-    if (hi == tb) return std::nullopt;
-    const T ge = g_(hi);
-    if (ge == 0) return Bracket<T>{hi, hi, ge, ge};
-    if (std::isnan(ge) || !changes_sign(ge, gb)) return std::nullopt;
-    return Bracket<T>{hi, tb, ge, gb};
-  }
-
   /// A fraction of the first-order distance |g|/|g′| to the surface (the proximity measure),
   /// but no shorter than the pixel footprint at t (detail below it is not seen), clamped.
   T step_after(T t, T g, T dg) const {

@@ -49,7 +49,7 @@ class UniformBrackets {
         // Entering f's domain (log, sqrt of negatives): a root may lie between its edge and
         // this first finite sample, closer than a step. Find the edge by bisection on NaN.
         const T t_nan = i_ == 1 ? t0_ : t_nan_;
-        std::optional<Bracket<T>> entry = domain_entry(t_nan, tb, gb);
+        std::optional<Bracket<T>> entry = domain_entry(g_, t_nan, tb, gb, tolerance_);
         ta_ = tb;
         ga_ = gb;
         skipped_ = false;
@@ -78,23 +78,6 @@ class UniformBrackets {
   }
 
  private:
-  /// The sign change between the edge of f's domain in (t_nan, tb] and the finite sample at tb,
-  /// if there is one.
-  std::optional<Bracket<T>> domain_entry(T t_nan, T tb, T gb) const {
-    T lo = t_nan, hi = tb;  // g(lo) NaN, g(hi) finite
-    for (int k = 0; k < 64 && hi - lo > tolerance_; ++k) {
-      const T m = lo + (hi - lo) / 2;
-      if (!(m > lo && m < hi)) break;
-      if (std::isnan(g_(m))) lo = m;
-      else hi = m;
-    }
-    if (hi == tb) return std::nullopt;
-    const T ge = g_(hi);
-    if (ge == 0) return Bracket<T>{hi, hi, ge, ge};
-    if (std::isnan(ge) || !changes_sign(ge, gb)) return std::nullopt;
-    return Bracket<T>{hi, tb, ge, gb};
-  }
-
   const RayFunction<T>& g_;
   T t0_, t1_;
   T tolerance_;  ///< how closely the edge of f's domain is located

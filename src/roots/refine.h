@@ -76,6 +76,25 @@ bool changes_sign(T ga, T gb) {
   return gb == 0 || (ga < 0) != (gb < 0);
 }
 
+/// Entering f's domain (log, sqrt of negatives): the sign change between the domain's edge in
+/// (t_nan, tb] and the finite sample g(tb) = gb, if there is one. g(t_nan) is NaN; the edge is
+/// located by bisection on NaN to `tolerance`, since a root may lie closer to it than a step.
+template <class G, class T>
+std::optional<Bracket<T>> domain_entry(const G& g, T t_nan, T tb, T gb, T tolerance) {
+  T lo = t_nan, hi = tb;  // g(lo) NaN, g(hi) finite
+  for (int k = 0; k < 64 && hi - lo > tolerance; ++k) {
+    const T m = lo + (hi - lo) / 2;
+    if (!(m > lo && m < hi)) break;
+    if (std::isnan(g(m))) lo = m;
+    else hi = m;
+  }
+  if (hi == tb) return std::nullopt;
+  const T ge = g(hi);
+  if (ge == 0) return Bracket<T>{hi, hi, ge, ge};
+  if (std::isnan(ge) || !changes_sign(ge, gb)) return std::nullopt;
+  return Bracket<T>{hi, tb, ge, gb};
+}
+
 /// The bracket's root as the interface reports it: t at the end nearest the origin, t_err the
 /// width (0 for an exact zero).
 template <class T>

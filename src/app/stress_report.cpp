@@ -52,15 +52,19 @@ std::string markdown(const StressSetup& setup, const std::vector<StressRow>& row
         "cannot serve the case (a polynomial-only strategy on a non-polynomial f, or a degree above its "
         "limit).\n\n";
 
+  // The rest of a strategy table's header after "| case |": a column per strategy.
+  std::string strategy_columns;
+  for (const auto& s : setup.strategies) strategy_columns += fmt::format(" {} |", s);
+  strategy_columns += "\n|---|";
+  for (size_t k = 0; k < setup.strategies.size(); ++k) strategy_columns += "---|";
+  strategy_columns += "\n";
+
   std::vector<const StressRow*> implicit_rows, mesh_rows;
   for (const auto& r : rows) (r.c->mesh_only ? mesh_rows : implicit_rows).push_back(&r);
 
   for (const auto& precision : setup.precisions) {
     md += fmt::format("## {}\n\n| case |", precision);
-    for (const auto& s : setup.strategies) md += fmt::format(" {} |", s);
-    md += "\n|---|";
-    for (size_t k = 0; k < setup.strategies.size(); ++k) md += "---|";
-    md += "\n";
+    md += strategy_columns;
     for (const StressRow* r : implicit_rows) {
       md += fmt::format("| {} |", case_label(*r));
       for (const auto& s : setup.strategies) md += fmt::format(" {} |", cell_text(find_cell(*r, s, precision)));
@@ -82,10 +86,7 @@ std::string markdown(const StressSetup& setup, const std::vector<StressRow>& row
 
   for (const auto& precision : setup.precisions) {
     md += fmt::format("## Tangent pixels, {}: mismatches among them / tangent pixels\n\n| case |", precision);
-    for (const auto& s : setup.strategies) md += fmt::format(" {} |", s);
-    md += "\n|---|";
-    for (size_t k = 0; k < setup.strategies.size(); ++k) md += "---|";
-    md += "\n";
+    md += strategy_columns;
     for (const StressRow* r : implicit_rows) {
       md += fmt::format("| {} |", case_label(*r));
       for (const auto& s : setup.strategies) {

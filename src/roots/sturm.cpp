@@ -30,6 +30,16 @@ bool normalise(double* c, int n) {
   return true;
 }
 
+/// Whether P(s) is zero to within what the restriction's rounding could leave of a double root:
+/// |P(s)| ≤ 1e-8·Σ|c_k|·s^k. A pair of roots closer than ~1e-5 of the span (which the sequence
+/// merges, see remainder_threshold) passes; a count that rounding invented, at a clear minimum
+/// of P, does not.
+bool nearly_vanishes(const RayPolynomial& p, double s) {
+  double magnitude = 0;
+  for (int k = p.degree; k >= 0; --k) magnitude = magnitude * s + std::abs(p.c[static_cast<size_t>(k)]);
+  return std::abs(p(s)) <= 1e-8 * magnitude;
+}
+
 }  // namespace
 
 SturmSequence::SturmSequence(const RayPolynomial& poly) {
@@ -105,38 +115,75 @@ std::optional<Root> SturmFinder::solve(const RayQuery& q, EvalStats& stats, bool
     }
   }
   const SturmSequence sturm(p);
-  int v_lo = sturm.variations(0), v_hi = sturm.variations(1);
-  if (v_lo - v_hi <= 0) return std::nullopt;
-  ++stats.brackets;
-  if (any) return Root{p.t0, p.span};
+  const double p_one = p(1.0);
+  const bool end_sign_change = (p.c[0] < 0) != (p_one < 0) || p_one == 0;
+  // No root by the counts, unless P's own signs at the ends say otherwise (see below).
+  if (sturm.count(0, 1) <= 0 && !end_sign_change) return std::nullopt;
+  if (any && end_sign_change) {
+    ++stats.brackets;
+    return Root{p.t0, p.span};
+  }
 
   // Bisect on counts: keep (lo, hi] holding the first root, until it holds one root with a sign
   // change (→ Illinois) or is narrower than the tolerance (a double root, or a cluster).
+  // A sign change of P itself is certain where the counts are not: in double, a high-degree
+  // sequence's variations can fail to fall monotonically (Endraß's octic: 4, 3, 4, 3 across two
+  // close roots), so a sign change between lo and the midpoint always sends the search left,
+  // and one root's worth of count with a sign change is refined whatever the count says.
+  // A bracket that narrows to the tolerance without a sign change is a double root only if P
+  // nearly vanishes there; otherwise the count was rounding's (a phantom) and the search goes on
+  // past it.
   const double tol = options_.tolerance / p.span;
-  double lo = 0, hi = 1;
-  double p_lo = p.c[0], p_hi = p(1.0);
-  for (int depth = 0; depth < options_.max_depth; ++depth) {
-    if (v_lo - v_hi == 1 && p_hi == 0) return Root{p.t_of(hi), 0};
-    if (v_lo - v_hi == 1 && (p_lo < 0) != (p_hi < 0)) {
-      return p.root_of(refine_sign_change(p, lo, hi, p_lo, p_hi, tol, stats));
+  double from = 0;
+  for (int restart = 0; restart <= p.degree; ++restart) {
+    double lo = from, hi = 1;
+    int v_lo = sturm.variations(lo), v_hi = sturm.variations(hi);
+    double p_lo = p(lo), p_hi = p_one;
+    if (v_lo - v_hi <= 0 && (p_lo < 0) == (p_hi < 0) && p_hi != 0) return std::nullopt;
+    bool exhausted = true;
+    for (int depth = 0; depth < options_.max_depth; ++depth) {
+      const bool sign_change = (p_lo < 0) != (p_hi < 0);
+      if (any && (sign_change || p_hi == 0)) {
+        ++stats.brackets;
+        return Root{p.t0, p.span};
+      }
+      if (v_lo - v_hi <= 1 && p_hi == 0) return Root{p.t_of(hi), 0};
+      if (v_lo - v_hi <= 1 && sign_change) {
+        ++stats.brackets;
+        return p.root_of(refine_sign_change(p, lo, hi, p_lo, p_hi, tol, stats));
+      }
+      if (hi - lo <= tol) {
+        exhausted = false;
+        break;
+      }
+      const double m = 0.5 * (lo + hi);
+      if (!(m > lo && m < hi)) {
+        exhausted = false;
+        break;
+      }
+      const int v_m = sturm.variations(m);
+      const double p_m = p(m);
+      ++stats.steps;
+      if (v_lo - v_m >= 1 || (p_lo < 0) != (p_m < 0) || p_m == 0) {
+        hi = m;
+        v_hi = v_m;
+        p_hi = p_m;
+      } else {
+        lo = m;
+        v_lo = v_m;
+        p_lo = p_m;
+      }
     }
-    if (hi - lo <= tol) break;
-    const double m = 0.5 * (lo + hi);
-    if (!(m > lo && m < hi)) break;
-    const int v_m = sturm.variations(m);
-    ++stats.steps;
-    if (v_lo - v_m >= 1) {
-      hi = m;
-      v_hi = v_m;
-      p_hi = p(m);
-    } else {
-      lo = m;
-      v_lo = v_m;
-      p_lo = p(m);
+    if (exhausted) ++stats.budget_exhausted;
+    if (!exhausted && !nearly_vanishes(p, 0.5 * (lo + hi))) {
+      from = hi;  // a phantom root of the counts
+      continue;
     }
+    ++stats.brackets;
+    if (any) return Root{p.t0, p.span};
+    return Root{p.t_of(lo), (hi - lo) * p.span};
   }
-  if (hi - lo > tol) ++stats.budget_exhausted;
-  return Root{p.t_of(lo), (hi - lo) * p.span};
+  return std::nullopt;
 }
 
 std::optional<Root> SturmFinder::first_root(const RayQuery& q, EvalStats& stats) const {

@@ -391,6 +391,45 @@ TEST(PolynomialStrategies, RegisteredWithLimitsAndAFloatWarning) {
   EXPECT_NE(warnings[0].find("double"), std::string::npos);
 }
 
+// Two camera rays of Endraß's octic (catalogue camera, 256², pixels (99, 89) and (183, 177)),
+// restricted to s ∈ [0, 1], where the double-precision Sturm sequence's counts go wrong: its
+// variations run 4, 3, 4, 3 across the first pair of roots, and it counts a root at a clear
+// minimum (|P| ≥ 0.49) of the second. Expected roots: mpmath polyroots at 50 digits of these
+// very coefficients (the first ray: 0.38712735839456054 and 0.41127351760412477; the second
+// none in [0, 1]).
+TEST(PolynomialStrategies, SignsOverruleRoundedSturmCounts) {
+  auto ray = [](std::vector<double> c) {
+    RayPolynomial p;
+    p.degree = static_cast<int>(c.size()) - 1;
+    for (size_t k = 0; k < c.size(); ++k) p.c[k] = c[k];
+    p.t0 = 0;
+    p.span = 1;
+    return p;
+  };
+  const RayPolynomial pair = ray({1026.3587628138141, -8628.3820301850974, 25243.459262343014, -21709.588620710267, -35081.19018539878, 92180.849432950316, -75660.674054152478, 24949.631386924608, -2219.5737036223945});
+  const RayPolynomial phantom = ray({246.92945222495973, -992.90979624574379, 2674.531753470008, -9485.8007915220514, 11108.366544350451, 23579.012418279333, -53894.937021877195, 15726.594169858115, 14154.145692063783});
+  for (const char* name : {"sturm", "descartes"}) {
+    const StrategyInfo* info = find_strategy(name);
+    ASSERT_NE(info, nullptr);
+    StrategyContext context{1.0};
+    std::vector<std::string> warnings;
+    context.warnings = &warnings;
+    const auto finder = info->create(info->resolve({{"tolerance", 1e-12}}, context), context);
+    RayQuery q;
+    q.t0 = 0;
+    q.t1 = 1;
+    EvalStats stats;
+    q.polynomial = &pair;
+    const auto r = finder->first_root(q, stats);
+    ASSERT_TRUE(r) << name;
+    EXPECT_NEAR(r->t, 0.38712735839456054, 1e-10) << name;
+    EXPECT_TRUE(finder->any_root(q, stats)) << name;
+    q.polynomial = &phantom;
+    EXPECT_FALSE(finder->first_root(q, stats)) << name;
+    EXPECT_FALSE(finder->any_root(q, stats)) << name;
+  }
+}
+
 TEST(PolynomialStrategies, HighDegreeSturmAndDescartes) {
   // Degree 10: roots at 0.3, 0.31 … and a pair outside: first root 0.3 in t.
   std::string f = "1";

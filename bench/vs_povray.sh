@@ -10,11 +10,16 @@
 # loop time is read from --stats (medians of $REPEAT runs each); the CPU columns are POV-Ray's
 # "CPU-seconds total" of the trace and zeroset's cpu_seconds of the pixel loop, the fairer
 # figures on a loaded machine (wall time there measures the queue for a core). The last column is zeroset's
-# hit/miss disagreement with the $REFERENCE strategy (zeroset compare: false misses + false
-# hits, tangent-contact pixels in parentheses).
+# hit/miss disagreement with the $REFERENCE (zeroset compare: false misses + false hits,
+# tangent-contact mismatches in parentheses) at CHECK_SIZE². The default reference, long-double,
+# is the extremes suite's tracer: every camera ray again in long double, independent of the
+# renderer's rays, Embree and root finders (dense sampling with dip search, bisection to the last
+# bit); it is slow, hence its smaller image.
 #
 # Environment: SIZE (1024), THREADS (2), REPEAT (3), POV_REPEAT (1), STRATEGY (sturm),
-# REFERENCE (sturm: compare renders its reference with one Jet restriction per ray), SURFACES (the list below), OUT (a temporary directory).
+# REFERENCE (long-double, or a strategy: compare then renders its reference with one Jet
+# restriction per ray), CHECK_SIZE (256 for long-double, else SIZE), SURFACES (the list below),
+# OUT (a temporary directory).
 # Installs POV-Ray (Debian package povray) when it is missing.
 set -euo pipefail
 
@@ -24,7 +29,8 @@ THREADS=${THREADS:-2}
 REPEAT=${REPEAT:-3}
 POV_REPEAT=${POV_REPEAT:-1}
 STRATEGY=${STRATEGY:-sturm}
-REFERENCE=${REFERENCE:-sturm}
+REFERENCE=${REFERENCE:-long-double}
+if [ "$REFERENCE" = long-double ]; then CHECK_SIZE=${CHECK_SIZE:-256}; else CHECK_SIZE=${CHECK_SIZE:-$SIZE}; fi
 SURFACES=${SURFACES:-"sphere ellipsoid cayley_cubic clebsch_cubic torus kummer tanglecube dupin_cyclide togliatti quintic_15_cusps barth_sextic heart labs_septic barth_octic chmutov_octic endrass_octic"}
 OUT=${OUT:-$(mktemp -d)}
 export ZS_EMBREE_CONFIG=${ZS_EMBREE_CONFIG:-isa=avx2}
@@ -37,7 +43,7 @@ mkdir -p "$OUT"
 
 median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 
-echo "| surface | degree | POV-Ray trace s | zeroset render s | ratio | POV-Ray CPU s | zeroset CPU s | CPU ratio | zeroset mismatches vs $REFERENCE |"
+echo "| surface | degree | POV-Ray trace s | zeroset render s | ratio | POV-Ray CPU s | zeroset CPU s | CPU ratio | zeroset mismatches vs $REFERENCE ($CHECK_SIZE²) |"
 echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|"
 for s in $SURFACES; do
   scene="$OUT/$s.toml"
@@ -76,7 +82,7 @@ TOML
   zs_cpu=$(printf '%s' "$zs_cpus" | median)
   mismatch="—"
   if "$ZS" compare "$scene" --strategies "$STRATEGY" --reference "$REFERENCE" --repeat 1 \
-       --threads "$THREADS" -o "$OUT/compare_$s" >/dev/null 2>"$OUT/compare_$s.log"; then
+       --width "$CHECK_SIZE" --height "$CHECK_SIZE" --threads "$THREADS" -o "$OUT/compare_$s" >/dev/null 2>"$OUT/compare_$s.log"; then
     mismatch=$(awk -F, 'NR == 2 { printf "%d (%d)", $10 + $11, $12 }' "$OUT/compare_$s/report.csv")
   fi
   ratio=$(awk -v p="$pov" -v z="$zs" 'BEGIN { printf "%.1f", p / z }')

@@ -5,9 +5,11 @@
 
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
+#include <tbb/task_arena.h>
 
 #include "app/commands.h"
 #include "app/compare_report.h"
+#include "app/stress_reference.h"
 #include "core/text.h"
 #include "image/heatmap.h"
 #include "image/image_io.h"
@@ -20,6 +22,9 @@ namespace zs {
 namespace {
 
 namespace fs = std::filesystem;
+
+/// `--reference long-double`: the extremes suite's independent tracer (app/stress_reference).
+constexpr const char* long_double_reference = "long-double";
 
 /// "step=0.1,0.03,0.01" → ("step", {0.1, 0.03, 0.01}).
 std::pair<std::string, std::vector<double>> parse_sweep(const std::string& text) {
@@ -121,25 +126,50 @@ int run_compare(const CompareArgs& args) {
   const auto sweep = args.sweep.empty() ? std::pair<std::string, std::vector<double>>{}
                                         : parse_sweep(args.sweep);
 
-  // The reference.
-  SceneOverrides reference_overrides = base;
-  reference_overrides.strategy = args.reference.empty() ? default_reference(desc) : args.reference;
-  const Scene reference_scene = build_scene(desc, reference_overrides);
-  // The reference restricts every ray by its own Jet evaluation: camera rays' coherent
-  // restriction is one of the things a comparison measures.
-  const Rendered reference =
-      render_repeatedly(reference_scene, 1, args.threads.value_or(0), /*coherent=*/false);
-  const Film& ref_film = reference.result.film;
-  const std::vector<bool> tangent = tangent_pixels(ref_film, view_cosines(reference_scene, ref_film));
-
+  // The reference: a strategy's render, or the extremes suite's long-double tracer.
   CompareSetup setup;
+  Film ref_film;
+  std::vector<bool> tangent;
+  if (args.reference == long_double_reference) {
+    const Scene reference_scene = build_scene(desc, base);
+    if (!reference_scene.meshes.empty() || !reference_scene.volumes.empty())
+      fail(SourceLoc{args.scene}, "--reference long-double traces implicit objects only; this scene has meshes or volumes");
+    ReferenceRender reference = reference_render(reference_scene);
+    tangent = tangent_pixels(reference.film, reference.view_cosines);
+    ref_film = std::move(reference.film);
+    // Its image shows the reference's normals (it does not shade).
+    for (int y = 0; y < ref_film.height(); ++y)
+      for (int x = 0; x < ref_film.width(); ++x)
+        if (std::isfinite(ref_film.depth(x, y))) {
+          const auto& n = ref_film.normal(x, y);
+          ref_film.rgba(x, y) = {0.5f + 0.5f * n[0], 0.5f + 0.5f * n[1], 0.5f + 0.5f * n[2], 1.0f};
+        }
+    setup.threads = args.threads.value_or(tbb::this_task_arena::max_concurrency());
+    setup.reference = "long-double";
+    setup.reference_method = fmt::format(
+        "the extremes suite's tracer, independent of the renderer's rays, Embree and root finders: "
+        "{} long-double samples per ray, dips searched for root pairs, bisection to the last bit "
+        "(its image shows normals, so PSNR against it means nothing)",
+        reference_samples);
+  } else {
+    SceneOverrides reference_overrides = base;
+    reference_overrides.strategy = args.reference.empty() ? default_reference(desc) : args.reference;
+    const Scene reference_scene = build_scene(desc, reference_overrides);
+    // The reference restricts every ray by its own Jet evaluation: camera rays' coherent
+    // restriction is one of the things a comparison measures.
+    Rendered reference =
+        render_repeatedly(reference_scene, 1, args.threads.value_or(0), /*coherent=*/false);
+    tangent = tangent_pixels(reference.result.film, view_cosines(reference_scene, reference.result.film));
+    ref_film = std::move(reference.result.film);
+    setup.threads = reference.result.stats.threads;
+    setup.reference = strategies_of(reference_scene);
+  }
+
   setup.scene = args.scene;
   setup.width = ref_film.width();
   setup.height = ref_film.height();
   setup.samples = *base.samples;
-  setup.threads = reference.result.stats.threads;
   setup.repeat = args.repeat;
-  setup.reference = strategies_of(reference_scene);
   setup.reference_image = "reference.png";
   write_image((fs::path(args.output) / setup.reference_image).string(), ref_film);
 

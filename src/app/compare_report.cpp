@@ -59,10 +59,11 @@ const std::vector<Column>& columns() {
 std::string setup_sentence(const CompareSetup& s, long tangent_pixels) {
   return fmt::format(
       "{}×{} pixels, {} sample(s) per pixel, {} threads, {} repeats per run (time: median, with "
-      "min and max). Reference: `{}`, one Jet restriction per ray. {} tangent-contact pixels (grazing reference rays and their "
+      "min and max). Reference: `{}`, {}. {} tangent-contact pixels (grazing reference rays and their "
       "neighbours) are set aside: a sign-change method may legitimately miss there, so their "
       "hit/miss disagreements are counted in their own column.",
-      s.width, s.height, s.samples, s.threads, s.repeat, s.reference, tangent_pixels);
+      s.width, s.height, s.samples, s.threads, s.repeat, s.reference, s.reference_method,
+      tangent_pixels);
 }
 
 std::string markdown(const CompareSetup& setup, const std::vector<CompareRun>& runs,

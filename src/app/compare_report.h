@@ -30,6 +30,7 @@ struct CompareSetup {
   std::string scene;
   int width = 0, height = 0, samples = 0, threads = 0, repeat = 0;
   std::string reference;  ///< the reference strategy, with its options
+  std::string reference_method = "one Jet restriction per ray";  ///< how the reference traces
   std::string reference_image;
   double evals_scale_hi = 1, depth_error_scale_lo = 1e-9, depth_error_scale_hi = 1;
 };

@@ -43,7 +43,7 @@ void add_compare(CLI::App& app, zs::CompareArgs& args) {
       ->required()
       ->delimiter(',');
   compare->add_option("--reference", args.reference,
-                      "reference strategy (default: sturm for polynomials, interval otherwise)");
+                      "reference strategy, or long-double for the extremes suite's independent long-double tracer (default: sturm for polynomials, interval otherwise)");
   compare->add_option("--sweep", args.sweep, "one option over several values, e.g. step=0.1,0.03,0.01");
   compare->add_option("--repeat", args.repeat, "renders per run (median time)")->check(CLI::Range(1, 100));
   compare->add_option("-o,--output", args.output, "directory for the report and images");

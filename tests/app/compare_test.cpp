@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -55,6 +56,47 @@ TEST(Compare, WritesEveryFileAndTheReferenceMatchesItself) {
                            "\"depth_error_max\": 0", "\"psnr_db\": null"})
     EXPECT_NE(json.find(zero), std::string::npos) << zero << " in\n" << json;
   EXPECT_NE(slurp(self / "report.csv").find("march-bisect"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+// `--reference long-double`: the extremes suite's independent tracer. The exact strategy agrees
+// with it on every pixel away from tangent contacts, to within its tolerance in depth, while a
+// march whose step (0.5) is longer than the torus tube (0.6 across) misses hits it has.
+TEST(Compare, LongDoubleReference) {
+  const fs::path dir = fs::temp_directory_path() / ("zeroset_compare_ld_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  const std::string scene = std::string(ZS_TEST_DIR) + "/scenes/tiny.toml";
+  ASSERT_EQ(run("compare " + scene + " --strategies sturm,march-bisect --sweep step=0.5 "
+                "--reference long-double --repeat 1 --width 64 --height 48 -o " + dir.string()),
+            0);
+  const std::string csv = slurp(dir / "report.csv");
+  const std::string md = slurp(dir / "report.md");
+  EXPECT_NE(md.find("Reference: `long-double`, the extremes suite's tracer"), std::string::npos) << md;
+  // report.csv: run, strategy, error, times…, false misses (column 10), false hits (11), …,
+  // depth err max (14).
+  auto row = [&](const std::string& label) {
+    std::vector<std::string> cells;
+    const size_t at = csv.find("\n\"" + label + "\",");
+    EXPECT_NE(at, std::string::npos) << label << " in\n" << csv;
+    if (at == std::string::npos) return cells;
+    std::stringstream line(csv.substr(at + 1, csv.find('\n', at + 1) - at - 1));
+    for (std::string cell; std::getline(line, cell, ',');)
+      cells.push_back(cell.size() >= 2 && cell.front() == '"' ? cell.substr(1, cell.size() - 2) : cell);
+    return cells;
+  };
+  const auto sturm = row("sturm");
+  ASSERT_GE(sturm.size(), 14u);
+  EXPECT_EQ(sturm[9], "0");
+  EXPECT_EQ(sturm[10], "0");
+  EXPECT_LT(std::stod(sturm[13]), 1e-6);
+  const auto coarse = row("march-bisect step=0.5");
+  ASSERT_GE(coarse.size(), 14u);
+  EXPECT_GT(std::stoi(coarse[9]), 0);
+
+  // It traces implicit objects only.
+  EXPECT_EQ(run("compare " + std::string(ZS_TEST_DIR) + "/scenes/mesh_floor_ball.toml --strategies sturm "
+                "--reference long-double -o " + (dir / "mesh").string()),
+            2);
   fs::remove_all(dir);
 }
 

@@ -3,16 +3,24 @@
 #include <cmath>
 
 namespace zs {
-namespace {
 
-/// T_0(x) … T_n(x) by the three-term recurrence (stable for |x| ≤ 1).
 void chebyshev_values(double x, int n, double* t) {
   t[0] = 1;
   if (n >= 1) t[1] = x;
   for (int i = 2; i <= n; ++i) t[i] = 2 * x * t[i - 1] - t[i - 2];
 }
 
-}  // namespace
+bool shift_and_scale(double* c, int n, double shift, double span) {
+  for (int i = 0; i < n; ++i)
+    for (int k = n - 1; k >= i; --k) c[k] += shift * c[k + 1];
+  double scale = 1;
+  for (int k = 0; k <= n; ++k) {
+    c[k] *= scale;
+    if (!std::isfinite(c[k])) return false;
+    scale *= span;
+  }
+  return true;
+}
 
 CoherentRestriction::CoherentRestriction(const expr::Tape& field, const AffineRays& rays,
                                          double u0, double u1, double v0, double v1,
@@ -98,16 +106,8 @@ bool CoherentRestriction::restrict(const Row& row, double u, double tau0, double
                                    double t_span, RayPolynomial& p) const {
   double* c = p.c.data();
   coefficients(row, u, c);
-  // Taylor shift: g(σ0 + y) by repeated synthetic division (Horner), then y = τ_span·s.
-  const double shift = tau0 - tau_c_;
-  for (int i = 0; i < n_; ++i)
-    for (int k = n_ - 1; k >= i; --k) c[k] += shift * c[k + 1];
-  double scale = 1;
-  for (int k = 0; k <= n_; ++k) {
-    c[k] *= scale;
-    if (!std::isfinite(c[k])) return false;
-    scale *= tau_span;
-  }
+  // g(σ0 + y) with y = τ_span·s.
+  if (!shift_and_scale(c, n_, tau0 - tau_c_, tau_span)) return false;
   p.t0 = 0;
   p.span = t_span;
   trim_restriction(p, n_);

@@ -52,6 +52,12 @@ class CoherentRestriction {
   int degree() const { return n_; }
   double tau_c() const { return tau_c_; }
   const AffineRays& rays() const { return rays_; }
+  /// The coefficient of T_i(û)·T_j(v̂) in q_k (0 ≤ k, i, j ≤ degree), for restrictions that
+  /// evaluate the fit their own way (roots/pencil).
+  double chebyshev(int k, int i, int j) const {
+    const int m = n_ + 1;
+    return t_[static_cast<size_t>((k * m + i) * m + j)];
+  }
 
   /// The row at v: (n+1)³ multiply-adds.
   void row(double v, Row& out) const;
@@ -72,6 +78,14 @@ class CoherentRestriction {
   AffineRays rays_;
   std::vector<double> t_;  ///< t_[(k·(n+1) + i)·(n+1) + j]: coefficient of T_i(û)·T_j(v̂) in q_k
 };
+
+/// T_0(x) … T_n(x) into t[0..n] by the three-term recurrence (stable for |x| ≤ 1).
+void chebyshev_values(double x, int n, double* t);
+
+/// Rewrites g(σ) = Σ c[k] σ^k (k ≤ n) in place as the coefficients of g(shift + span·s) in s:
+/// a Taylor shift by repeated synthetic division (Horner), then a rescaling. False when a
+/// coefficient is not finite.
+bool shift_and_scale(double* c, int n, double shift, double span);
 
 /// Something that can hand a polynomial strategy its restriction without a Jet evaluation —
 /// for the ray a query describes, in the query's own frame (t measured from query.origin).

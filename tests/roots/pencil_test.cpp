@@ -1,0 +1,235 @@
+// The line-pencil restriction (roots/pencil) against the per-ray Jet restriction it replaces, on
+// shadow rays toward point lights at several distances and along directional lights, through an
+// affine object transform: the same polynomial coefficients as the Jet's, and as a long-double
+// restriction of the multiplied-out polynomial (expr/expand), to 2e-11 of their magnitude (the
+// pencil's worst, measured: ≤ 5e-13 up to degree 6, 1e-11 on the Chmutov octic with a light two
+// radii away; the Jet's own error is ≤ 1e-14), and the same any-root answers from the Sturm
+// strategy. And what the pencil refuses to serve.
+#include <cmath>
+#include <random>
+#include <string>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/matrix.hpp>
+#include <gtest/gtest.h>
+
+#include "roots/pencil.h"
+#include "roots/polynomial.h"
+#include "expr/expand.h"
+
+namespace zs {
+namespace {
+
+struct Surface {
+  const char* name;
+  const char* equation;
+};
+
+const Surface surfaces[] = {
+    {"sphere", "x^2 + y^2 + z^2 - 1.2"},
+    {"cayley3", "-5*(x^2*y + x^2*z + y^2*x + y^2*z + z^2*y + z^2*x) + 2*(x*y + x*z + y*z)"},
+    {"kummer4", "(x^2 + y^2 + z^2 - 1.69)^2 - 3.0710659898477157*(1 - z - sqrt(2)*x)*(1 - z + sqrt(2)*x)*(1 + z + sqrt(2)*y)*(1 + z - sqrt(2)*y)"},
+    {"barth6", "4*(2.618*x^2 - y^2)*(2.618*y^2 - z^2)*(2.618*z^2 - x^2) - 4.236*(x^2 + y^2 + z^2 - 1)^2"},
+    {"chmutov8", "(128*x^8 - 256*x^6 + 160*x^4 - 32*x^2 + 1) + (128*y^8 - 256*y^6 + 160*y^4 - 32*y^2 + 1) + (128*z^8 - 256*z^6 + 160*z^4 - 32*z^2 + 1) + 1"},
+};
+
+/// A light: a point at `distance` bounds radii from the centre, or a direction.
+struct LightCase {
+  const char* name;
+  bool directional;
+  double distance;  ///< in bounds radii (point lights)
+};
+
+const LightCase lights[] = {
+    {"point_close", false, 1.4}, {"point_near", false, 2.0},       {"point", false, 3.5},
+    {"point_far", false, 40.0},  {"point_very_far", false, 1e4}, {"directional", true, 0.0},
+};
+
+/// An affine world_from_object: rotation, non-uniform scale, translation far from the origin.
+glm::dmat4 placement() {
+  glm::dmat4 m = glm::translate(glm::dmat4(1.0), glm::dvec3(30, -12, 7));
+  m = glm::rotate(m, 0.7, glm::normalize(glm::dvec3(1, 2, -0.5)));
+  return glm::scale(m, glm::dvec3(1.3, 0.8, 2.1));
+}
+
+/// [t_in, t_out] ∩ [0, t_max] of o + t·d in the ball of `radius` about the origin.
+bool clip_ball(const glm::dvec3& o, const glm::dvec3& d, double radius, double t_max,
+               double& t_in, double& t_out) {
+  const double a = glm::dot(d, d), b = glm::dot(o, d), c = glm::dot(o, o) - radius * radius;
+  const double disc = b * b - a * c;
+  if (disc <= 0) return false;
+  t_in = std::max(0.0, (-b - std::sqrt(disc)) / a);
+  t_out = std::min(t_max, (-b + std::sqrt(disc)) / a);
+  return t_in < t_out;
+}
+
+using Param = std::tuple<Surface, LightCase>;
+class Pencil : public ::testing::TestWithParam<Param> {};
+
+TEST_P(Pencil, SameCoefficientsAndShadowsAsTheJetRestriction) {
+  const auto& [surface, light] = GetParam();
+  const double radius = 1.8;
+  const expr::Tape f = expr::compile(surface.equation, SourceLoc{"test", 1, 1});
+  const glm::dmat4 world_from_object = placement();
+  const glm::dmat4 object_from_world = glm::inverse(world_from_object);
+  // The light `distance` radii from the centre in object space, and where that is in the world.
+  const glm::dvec3 toward_o = glm::normalize(glm::dvec3(0.6, 0.8, 0.7));
+  const glm::dvec3 light_w(world_from_object * glm::dvec4(light.distance * radius * toward_o, 1));
+  const glm::dvec3 toward = glm::normalize(glm::dvec3(world_from_object * glm::dvec4(toward_o, 0)));
+  const glm::dvec3 at = light.directional ? glm::dvec3(object_from_world * glm::dvec4(toward, 0))
+                                          : glm::dvec3(object_from_world * glm::dvec4(light_w, 1));
+  EvalStats build;
+  const LinePencil pencil(f, glm::dvec3(-radius), glm::dvec3(radius), radius,
+                          light.directional ? LinePencil::Kind::direction : LinePencil::Kind::point,
+                          at, build);
+  // The ball seen from D projects to a disc r·D/√(D² − r²) wide; a pencil whose rounding that
+  // spread would amplify more than max_amplification refuses, and needs no check.
+  const double spread = light.directional ? 1 : light.distance / std::sqrt(light.distance * light.distance - 1);
+  if (std::pow(spread, f.degree()) > LinePencil::max_amplification * (1 + 1e-9)) {
+    EXPECT_FALSE(pencil.valid());
+    return;
+  }
+  ASSERT_TRUE(pencil.valid());
+  EXPECT_EQ(build.evals, static_cast<uint64_t>((f.degree() + 1) * (f.degree() + 1)));
+
+  const SturmFinder sturm(PolynomialOptions{1e-9, 60});
+  std::mt19937_64 random(23);
+  std::uniform_real_distribution<double> coordinate(-radius, radius);
+  int rays = 0, blocked = 0;
+  double worst = 0, worst_jet = 0, worst_pencil = 0;
+  const auto monomials = expr::expand_polynomial(f);
+  ASSERT_TRUE(monomials);
+  for (int n = 0; n < 3000; ++n) {
+    // A shadow ray as render/phong casts it: from a world point toward the light, unit length.
+    const glm::dvec3 x(coordinate(random), coordinate(random), coordinate(random));
+    if (glm::dot(x, x) > radius * radius) continue;
+    const glm::dvec3 p(world_from_object * glm::dvec4(x, 1));
+    glm::dvec3 to_light = light.directional ? toward : light_w - p;
+    const double distance = light.directional ? INFINITY : glm::length(to_light);
+    to_light = glm::normalize(to_light);
+    // Into object space and clipped, as ImplicitObject::local_query does.
+    const glm::dvec3 lo(object_from_world * glm::dvec4(p, 1));
+    const glm::dvec3 ld(object_from_world * glm::dvec4(to_light, 0));
+    double t_in, t_out;
+    if (!clip_ball(lo, ld, radius, distance, t_in, t_out)) continue;
+    ++rays;
+    RayQuery q;
+    q.field = &f;
+    q.origin = lo + t_in * ld;
+    q.direction = ld;
+    q.t1 = t_out - t_in;
+    EvalStats s;
+    const auto jet = restrict_to_ray(q, s);
+    ASSERT_TRUE(jet);
+    RayPolynomial got;
+    ASSERT_TRUE(pencil.restrict(q, got)) << surface.name << " ray " << n;
+    EXPECT_EQ(got.t0, jet->t0);
+    EXPECT_EQ(got.span, jet->span);
+    double magnitude = 0;
+    for (int k = 0; k <= f.degree(); ++k) magnitude += std::abs(jet->c[static_cast<size_t>(k)]);
+    {
+      // The reference: g(s) = f(origin + s·t1·direction) from the monomials in long double.
+      const int N = f.degree();
+      std::vector<long double> ref(static_cast<size_t>(N + 1), 0.0L);
+      const long double o[3] = {q.origin.x, q.origin.y, q.origin.z};
+      const long double dd[3] = {q.t1 * static_cast<long double>(q.direction.x),
+                                 q.t1 * static_cast<long double>(q.direction.y),
+                                 q.t1 * static_cast<long double>(q.direction.z)};
+      for (const auto& m : *monomials) {
+        std::vector<long double> acc(static_cast<size_t>(N + 1), 0.0L);
+        acc[0] = m.c;
+        const int pw[3] = {m.i, m.j, m.k};
+        for (int a = 0; a < 3; ++a)
+          for (int e = 0; e < pw[a]; ++e) {  // acc ·= (o_a + s·dd_a)
+            for (size_t k = static_cast<size_t>(N); k >= 1; --k) acc[k] = acc[k] * o[a] + acc[k - 1] * dd[a];
+            acc[0] *= o[a];
+          }
+        for (size_t k = 0; k <= static_cast<size_t>(N); ++k) ref[k] += acc[k];
+      }
+      for (int k = 0; k <= N; ++k) {
+        const auto K = static_cast<size_t>(k);
+        worst_jet = std::max(worst_jet, static_cast<double>(std::abs(jet->c[K] - ref[K])) / magnitude);
+        worst_pencil = std::max(worst_pencil, static_cast<double>(std::abs(got.c[K] - ref[K])) / magnitude);
+      }
+    }
+    for (int k = 0; k <= f.degree(); ++k) {
+      const double e = std::abs(got.c[static_cast<size_t>(k)] - jet->c[static_cast<size_t>(k)]) / magnitude;
+      worst = std::max(worst, e);
+      EXPECT_LE(e, 2e-11) << surface.name << " " << light.name << " ray " << n << " k=" << k;
+    }
+    // The same shadow through the strategy, with the polynomial handed over.
+    RayQuery handed = q;
+    handed.polynomial = &got;
+    EvalStats s1, s2;
+    const bool expected = sturm.any_root(q, s1);
+    EXPECT_EQ(sturm.any_root(handed, s2), expected) << surface.name << " " << light.name << " ray " << n;
+    EXPECT_EQ(s2.evals, 0u);
+    blocked += expected;
+  }
+  EXPECT_GT(rays, 1000);
+  EXPECT_GT(blocked, 50);
+  EXPECT_LE(worst_pencil, 2e-11);
+  EXPECT_LE(worst_jet, 1e-13);  // the reference is sound
+  RecordProperty("worst_relative_coefficient_error", std::to_string(worst));
+  std::printf("%s %s: worst coefficient error against the Jet %.1e, against long double: pencil %.1e, "
+              "Jet %.1e (%d rays)\n",
+              surface.name, light.name, worst, worst_pencil, worst_jet, rays);
+}
+
+INSTANTIATE_TEST_SUITE_P(SurfacesAndLights, Pencil,
+                         ::testing::Combine(::testing::ValuesIn(surfaces), ::testing::ValuesIn(lights)),
+                         [](const auto& test) {
+                           return std::string(std::get<0>(test.param).name) + "_" +
+                                  std::get<1>(test.param).name;
+                         });
+
+TEST(Pencil, RefusesWhatItCannotServe) {
+  EvalStats s;
+  const expr::Tape sphere = expr::compile("x^2 + y^2 + z^2 - 1", SourceLoc{"test", 1, 1});
+  const glm::dvec3 lo(-1), hi(1);
+  // Not a polynomial.
+  const expr::Tape sdf = expr::compile("sqrt(x^2 + y^2 + z^2) - 1", SourceLoc{"test", 1, 1});
+  EXPECT_FALSE(LinePencil(sdf, lo, hi, 0, LinePencil::Kind::point, glm::dvec3(5), s).valid());
+  // A point light inside the bounds, or so close that they project wider than max_spread radii.
+  EXPECT_FALSE(LinePencil(sphere, lo, hi, 0, LinePencil::Kind::point, glm::dvec3(0.5, 0, 0), s).valid());
+  EXPECT_FALSE(LinePencil(sphere, lo, hi, 1, LinePencil::Kind::point, glm::dvec3(0, 0, 1.05), s).valid());
+  EXPECT_FALSE(LinePencil(sphere, lo, hi, 0, LinePencil::Kind::point, glm::dvec3(0, 0, 1.2), s).valid());
+  // The same light serves a quadric but not an octic, whose rounding grows like spread⁸.
+  const expr::Tape octic = expr::compile("(x^2 + y^2 + z^2)^4 - 1", SourceLoc{"test", 1, 1});
+  EXPECT_TRUE(LinePencil(sphere, lo, hi, 1, LinePencil::Kind::point, glm::dvec3(0, 0, 1.6), s).valid());
+  EXPECT_FALSE(LinePencil(octic, lo, hi, 1, LinePencil::Kind::point, glm::dvec3(0, 0, 1.6), s).valid());
+  EXPECT_TRUE(LinePencil(sphere, lo, hi, 0, LinePencil::Kind::point, glm::dvec3(0, 0, 6), s).valid());
+  // Degenerate bounds, or no direction.
+  EXPECT_FALSE(LinePencil(sphere, glm::dvec3(0), glm::dvec3(0), 0, LinePencil::Kind::direction,
+                          glm::dvec3(0, 0, 1), s).valid());
+  EXPECT_FALSE(LinePencil(sphere, lo, hi, 0, LinePencil::Kind::direction, glm::dvec3(0), s).valid());
+
+  // A ray off the pencil (not toward the light) is handed back to the Jet evaluation.
+  const LinePencil point(sphere, lo, hi, 0, LinePencil::Kind::point, glm::dvec3(0, 0, 6), s);
+  ASSERT_TRUE(point.valid());
+  RayQuery q;
+  q.field = &sphere;
+  q.origin = glm::dvec3(0.2, 0.1, -0.3);
+  q.direction = glm::normalize(glm::dvec3(0, 0, 6) - q.origin);
+  q.t1 = 1;
+  RayPolynomial p;
+  EXPECT_TRUE(point.restrict(q, p));
+  q.direction = glm::normalize(q.direction + glm::dvec3(1e-6, 0, 0));
+  EXPECT_FALSE(point.restrict(q, p));
+  q.direction = -q.direction;  // away from the light, but on the line through it
+  q.direction = glm::normalize(q.origin - glm::dvec3(0, 0, 6));
+  EXPECT_TRUE(point.restrict(q, p));
+  const LinePencil along(sphere, lo, hi, 0, LinePencil::Kind::direction, glm::dvec3(0, 1, 0), s);
+  ASSERT_TRUE(along.valid());
+  q.direction = glm::dvec3(0, 1, 0);
+  EXPECT_TRUE(along.restrict(q, p));
+  q.direction = glm::normalize(glm::dvec3(1e-6, 1, 0));
+  EXPECT_FALSE(along.restrict(q, p));
+  q.t1 = 0;  // an empty span
+  q.direction = glm::dvec3(0, 1, 0);
+  EXPECT_FALSE(along.restrict(q, p));
+}
+
+}  // namespace
+}  // namespace zs

@@ -74,7 +74,7 @@ zs_module(accel  SOURCES src/accel/embree_scene.cpp src/accel/user_geometry.cpp 
 zs_module(render SOURCES src/render/camera.cpp src/render/phong.cpp src/render/integrator.cpp
                  src/render/environment.cpp src/render/texture.cpp
                  src/render/progress.cpp src/render/volume.cpp src/render/stereo.cpp
-                 src/render/coherent_camera.cpp DEPS zs_scene zs_accel zs_image TBB::tbb)
+                 src/render/coherent_camera.cpp src/render/coherent_shadow.cpp DEPS zs_scene zs_accel zs_image TBB::tbb)
 
 zs_module(app    SOURCES src/app/render_command.cpp src/app/info_command.cpp
                  src/app/compare_command.cpp src/app/compare_report.cpp

@@ -196,12 +196,14 @@ std::optional<SceneHit> EmbreeScene::intersect(const glm::dvec3& o, const glm::d
 }
 
 bool EmbreeScene::occluded(const glm::dvec3& o, const glm::dvec3& d, double t_min,
-                           double t_max, ObjectStats& object_stats) const {
+                           double t_max, ObjectStats& object_stats,
+                           const PolynomialSource* const* sources) const {
   RayContext context;
   rtcInitIntersectContext(&context.embree);
   context.object_stats = object_stats.data();
   context.origin = &o;
   context.direction = &d;
+  context.sources = sources;
   RTCRay ray = make_ray(o - impl_->frame_origin, d, t_min, t_max);
   rtcOccluded1(impl_->scene, &context.embree, &ray);
   return ray.tfar < 0;

@@ -58,8 +58,11 @@ class EmbreeScene {
                                     double spread = 0,
                                     const PolynomialSource* const* sources = nullptr) const;
   /// Whether anything blocks o + t·d for t in (t_min, t_max).
+  /// `sources`, when given, holds per object a source of the ray's polynomial restriction
+  /// (null entries where there is none): a shadow ray's line pencil (render/coherent_shadow).
   bool occluded(const glm::dvec3& o, const glm::dvec3& d, double t_min, double t_max,
-                ObjectStats& object_stats) const;
+                ObjectStats& object_stats,
+                const PolynomialSource* const* sources = nullptr) const;
 
   size_t object_count() const;
   /// The world point Embree's float coordinates are relative to.

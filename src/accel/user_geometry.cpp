@@ -81,15 +81,16 @@ void implicit_occluded(const RTCOccludedFunctionNArguments* args) {
   EvalStats& stats = context->object_stats[geometry.index];
   const unsigned n = args->N;
   RTCRayN* ray = args->ray;
+  const PolynomialSource* source = context->sources ? context->sources[geometry.index] : nullptr;
   for (unsigned i = 0; i < n; ++i) {
     if (args->valid[i] != -1) continue;
     float& tfar = RTCRayN_tfar(ray, n, i);
     const float tnear = RTCRayN_tnear(ray, n, i);
     const bool blocked =
         context->origin
-            ? object.occluded(*context->origin, *context->direction, tnear, tfar, stats)
+            ? object.occluded(*context->origin, *context->direction, tnear, tfar, stats, source)
             : object.occluded(ray_origin(ray, n, i) + geometry.frame_origin,
-                              ray_direction(ray, n, i), tnear, tfar, stats);
+                              ray_direction(ray, n, i), tnear, tfar, stats, source);
     if (blocked)
       tfar = -std::numeric_limits<float>::infinity();
   }

@@ -23,7 +23,8 @@ struct RayContext {
   const glm::dvec3* origin = nullptr;
   const glm::dvec3* direction = nullptr;
   /// Per object (indexed like object_stats), a source of the ray's polynomial restriction, or
-  /// null (roots/coherent); null as a whole when the ray has none (any ray but a camera ray).
+  /// null (roots/coherent, roots/pencil); null as a whole when the ray has none (any ray but a
+  /// camera ray or a shadow ray toward a light with pencils).
   const PolynomialSource* const* sources = nullptr;
 };
 

@@ -20,6 +20,8 @@ struct EvalStats {
   uint64_t fallbacks = 0;         ///< rays a strategy handed to its fallback method
   uint64_t coherent = 0;          ///< ray restrictions taken from a coherent (per-image) one
                                   ///< instead of a Jet evaluation (roots/coherent)
+  uint64_t shadow_restrictions = 0;  ///< of those, shadow rays' (roots/pencil)
+  uint64_t shadow_fallbacks = 0;     ///< shadow rays a pencil turned away (Jet evaluation)
   double max_slope = 0;           ///< largest |g'| a strategy observed (merged by max)
 
   EvalStats& operator+=(const EvalStats& other);

@@ -102,10 +102,21 @@ std::optional<Root> ImplicitObject::first_hit(const glm::dvec3& o, const glm::dv
 }
 
 bool ImplicitObject::occluded(const glm::dvec3& o, const glm::dvec3& d, double t_min,
-                              double t_max, EvalStats& stats) const {
+                              double t_max, EvalStats& stats,
+                              const PolynomialSource* source) const {
   double offset = 0;
   auto q = local_query(o, d, t_min, t_max, offset);
-  return q && finder_->any_root(*q, stats);
+  if (!q) return false;
+  RayPolynomial restricted;
+  if (source) {
+    if (source->restrict(*q, restricted)) {
+      q->polynomial = &restricted;
+      ++stats.shadow_restrictions;
+    } else {
+      ++stats.shadow_fallbacks;
+    }
+  }
+  return finder_->any_root(*q, stats);
 }
 
 glm::dvec3 ImplicitObject::object_gradient(const glm::dvec3& p, EvalStats& stats,

@@ -44,8 +44,10 @@ class ImplicitObject {
                                 double t_max, EvalStats& stats, double spread = 0,
                                 const PolynomialSource* source = nullptr) const;
   /// Whether the surface crosses o + t·d for some t in [t_min, t_max].
+  /// `source`, when given, may supply the polynomial restriction of the ray (a shadow ray's
+  /// line pencil, roots/pencil); counted in stats.shadow_restrictions or shadow_fallbacks.
   bool occluded(const glm::dvec3& o, const glm::dvec3& d, double t_min, double t_max,
-                EvalStats& stats) const;
+                EvalStats& stats, const PolynomialSource* source = nullptr) const;
   /// Position, normal and error bound for a hit found by first_hit on the same ray.
   SurfacePoint surface_at(const glm::dvec3& o, const glm::dvec3& d, const Root& root,
                           EvalStats& stats) const;

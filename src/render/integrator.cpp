@@ -16,6 +16,7 @@
 #include "accel/embree_scene.h"
 #include "render/camera.h"
 #include "render/coherent_camera.h"
+#include "render/coherent_shadow.h"
 #include "render/environment.h"
 #include "render/phong.h"
 #include "render/progress.h"
@@ -214,6 +215,8 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
                           : -1);
   ObjectStats coherent_stats(objects.size());
   const CoherentCamera coherent(scene, camera, coherent_stats, options.coherent);
+  const CoherentShadows shadows(scene, coherent_stats, options.coherent && options.coherent_shadows);
+  if (shadows.count() > 0) shading.shadows = &shadows;
   const Context context{scene, accel, camera, environment.get(), shading,
                         coherent.empty() ? nullptr : &coherent};
   const auto start = clock::now();
@@ -253,6 +256,7 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
   }
   for (const auto& o : total.per_object) total.eval += o;
   total.threads = arena.max_concurrency();
+  total.shadow_pencils = shadows.count();
   total.mesh_prototypes = accel.mesh_prototype_count();
   total.device_seconds = accel.device_seconds();
   total.texture_system = textures != nullptr;

@@ -20,6 +20,9 @@ struct RenderOptions {
   /// Camera rays take the coherent restriction (render/coherent_camera) where a polynomial
   /// strategy serves the object; false: one Jet restriction per ray (compare's reference).
   bool coherent = true;
+  /// Shadow rays take their light's line-pencil restriction (render/coherent_shadow) where a
+  /// polynomial strategy serves the object; false (or coherent false): one Jet per ray.
+  bool coherent_shadows = true;
 };
 
 /// What a render cost and found.
@@ -38,6 +41,7 @@ struct RenderStats {
   uint64_t hits = 0;             ///< primary rays that hit a surface
   uint64_t misses = 0;
   uint64_t singular_normals = 0;
+  int shadow_pencils = 0;        ///< light × object pairs whose shadow rays had a line pencil
   EvalStats eval;                     ///< all objects together
   std::vector<EvalStats> per_object;  ///< indexed like the scene's objects
   VolumeStats volumes;                ///< ray marching through [[volume]]s

@@ -175,7 +175,9 @@ ShadedSample shade(const ShadeContext& context, const SceneHit& hit, const glm::
     const double n_dot_l = glm::dot(n, to_light);
     if (n_dot_l <= 0 || glm::dot(ng, to_light) <= 0) continue;
     ++stats.shadow_rays;
-    if (accel.occluded(spawn, to_light, 0, distance, eval)) continue;
+    const PolynomialSource* const* sources =
+        context.shadows ? context.shadows->sources(static_cast<size_t>(&light - scene.lights.data())) : nullptr;
+    if (accel.occluded(spawn, to_light, 0, distance, eval, sources)) continue;
     // Lambert–Beer: volumes on the way to the light let e^(−∫μ ds) of it through.
     glm::dvec3 radiance = light.radiance;
     if (context.volumes)

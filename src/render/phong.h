@@ -8,6 +8,7 @@
 
 #include "accel/embree_scene.h"
 #include "core/stats.h"
+#include "render/coherent_shadow.h"
 #include "render/texture.h"
 #include "render/volume.h"
 #include "scene/scene.h"
@@ -38,6 +39,7 @@ struct ShadeContext {
   const TextureCache* textures = nullptr;
   std::vector<int> material_texture;  ///< texture id per material, −1 for none
   const VolumeSet* volumes = nullptr;  ///< null when the scene has no volume
+  const CoherentShadows* shadows = nullptr;  ///< shadow rays' restrictions per light, or null
 };
 
 /// Shades `hit` seen along `direction` (unit). Shadow rays start from the hit moved off the

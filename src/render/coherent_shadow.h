@@ -1,0 +1,41 @@
+// render/coherent_shadow: shadow rays handed to each implicit object's polynomial strategy as
+// one line-pencil restriction (roots/pencil) per object and light — the lines through a point
+// light, or along a directional light — instead of one Jet evaluation of the tape per ray.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "accel/embree_scene.h"
+#include "roots/pencil.h"
+#include "scene/scene.h"
+
+namespace zs {
+
+/// Per render: for each light and each implicit object served by a polynomial strategy, the
+/// pencil of the light's shadow rays in the object's space. Pairs the pencil cannot serve well
+/// (a point light near or inside the bounds, see LinePencil::max_spread) get none, and their
+/// rays keep the Jet evaluation. Off when ZS_COHERENT=0 or ZS_COHERENT_SHADOWS=0.
+class CoherentShadows {
+ public:
+  /// The pencils' Jet evaluations ((n+1)² per object and light) are counted in `stats`.
+  CoherentShadows(const Scene& scene, ObjectStats& stats, bool enabled = true);
+
+  /// Pencils built (light × object pairs served).
+  int count() const { return active_; }
+
+  /// Per object (indexed like the scene's objects) the source for shadow rays toward light
+  /// `light` (index into scene.lights), null entries where there is none; null when no object
+  /// has one. Rays toward the light: from any point, along the light's position minus it (point
+  /// light) or against its direction (directional light).
+  const PolynomialSource* const* sources(size_t light) const;
+
+ private:
+  size_t objects_ = 0;
+  std::vector<std::unique_ptr<LinePencil>> pencils_;  ///< [light·objects + object], null: none
+  std::vector<const PolynomialSource*> pointers_;     ///< the same, as sources
+  std::vector<bool> lit_;                             ///< per light: any pencil
+  int active_ = 0;
+};
+
+}  // namespace zs

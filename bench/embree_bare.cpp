@@ -20,6 +20,7 @@
 
 #include <embree3/rtcore.h>
 #include <fmt/format.h>
+#include <sys/resource.h>
 #include <glm/geometric.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -144,6 +145,14 @@ long trace_bare(const Bare& b, const zs::Scene& scene, const zs::Camera& camera,
   return total;
 }
 
+/// User + system CPU time of the process so far, all threads (as RenderStats::cpu_seconds).
+double process_cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return seconds(u.ru_utime) + seconds(u.ru_stime);
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
@@ -180,16 +189,19 @@ int main(int argc, char** argv) {
   zs::RenderOptions options;
   options.threads = threads;
 
-  std::vector<double> bare_s, ours_s, ours_loop_s;
+  std::vector<double> bare_s, ours_s, ours_loop_s, bare_cpu, ours_cpu;
   long bare_hits = 0;
   uint64_t ours_hits = 0, ours_rays = 0;
   for (int k = 0; k < repeat; ++k) {
     const auto t0 = clock_type::now();
+    const double cpu0 = process_cpu_seconds();
     bare_hits = trace_bare(bare, scene, camera, threads, shadows);
+    bare_cpu.push_back(process_cpu_seconds() - cpu0);
     bare_s.push_back(std::chrono::duration<double>(clock_type::now() - t0).count());
     const zs::RenderResult r = zs::render(scene, options);
     ours_s.push_back(r.stats.seconds + r.stats.setup_seconds);
     ours_loop_s.push_back(r.stats.seconds);
+    ours_cpu.push_back(r.stats.cpu_seconds);
     ours_hits = r.stats.hits;
     ours_rays = r.stats.primary_rays + r.stats.shadow_rays + r.stats.reflection_rays;
   }
@@ -204,6 +216,10 @@ int main(int argc, char** argv) {
              "median {:.2f} ms)\n",
              1e3 * o, pixels / o / 1e6, ours_hits, ours_rays, 1e3 * (median(ours_s) - o));
   fmt::print("ratio   zeroset throughput / bare = {:.3f}\n", b / o);
+  // On a shared machine wall time includes the wait for a core; CPU time does not.
+  const double bc = median(bare_cpu), oc = median(ours_cpu);
+  fmt::print("cpu     bare median {:.2f} ms, zeroset median {:.2f} ms: ratio {:.3f}\n", 1e3 * bc,
+             1e3 * oc, bc / oc);
   rtcReleaseScene(bare.scene);
   rtcReleaseDevice(bare.device);
   return 0;

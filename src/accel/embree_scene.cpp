@@ -40,8 +40,10 @@ float to_embree_t(double t) {
   return static_cast<float>(t);
 }
 
-RTCRay make_ray(const glm::dvec3& o, const glm::dvec3& d, double t_min, double t_max) {
-  RTCRay ray{};
+/// Fills `ray` in place. Building an RTCRay on the stack and assigning it into an RTCRayHit
+/// costs a store-forwarding stall per ray (16-byte loads over the 4-byte stores just made):
+/// that was 3 % of a bunny render's samples.
+void fill_ray(RTCRay& ray, const glm::dvec3& o, const glm::dvec3& d, double t_min, double t_max) {
   ray.org_x = static_cast<float>(o.x);
   ray.org_y = static_cast<float>(o.y);
   ray.org_z = static_cast<float>(o.z);
@@ -53,6 +55,11 @@ RTCRay make_ray(const glm::dvec3& o, const glm::dvec3& d, double t_min, double t
   ray.mask = 0xFFFFFFFFu;
   ray.flags = 0;
   ray.time = 0;
+}
+
+RTCRay make_ray(const glm::dvec3& o, const glm::dvec3& d, double t_min, double t_max) {
+  RTCRay ray{};
+  fill_ray(ray, o, d, t_min, t_max);
   return ray;
 }
 
@@ -169,12 +176,15 @@ std::optional<SceneHit> EmbreeScene::intersect(const glm::dvec3& o, const glm::d
   context.direction = &d;
   context.sources = sources;
   RTCRayHit rayhit{};
-  rayhit.ray = make_ray(o - impl_->frame_origin, d, t_min, t_max);
+  fill_ray(rayhit.ray, o - impl_->frame_origin, d, t_min, t_max);
   rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rayhit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(impl_->scene, &context.embree, &rayhit);
-  if (rayhit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-  SceneHit hit;
+  // One named result on every path, so it is built in the caller's slot, not copied there (the
+  // copy stalled like the ray did).
+  std::optional<SceneHit> result;
+  if (rayhit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return result;
+  SceneHit& hit = result.emplace();
   if (rayhit.hit.instID[0] != RTC_INVALID_GEOMETRY_ID) {
     hit.kind = SceneHit::Kind::mesh;
     hit.object = impl_->mesh_of_instance.at(rayhit.hit.instID[0]);
@@ -188,11 +198,11 @@ std::optional<SceneHit> EmbreeScene::intersect(const glm::dvec3& o, const glm::d
     hit.root = context.root;
     hit.origin = o;  // the callbacks intersected the double ray
     hit.direction = d;
-    return hit;
+    return result;
   }
   hit.origin = glm::dvec3(rayhit.ray.org_x, rayhit.ray.org_y, rayhit.ray.org_z) + impl_->frame_origin;
   hit.direction = {rayhit.ray.dir_x, rayhit.ray.dir_y, rayhit.ray.dir_z};
-  return hit;
+  return result;
 }
 
 bool EmbreeScene::occluded(const glm::dvec3& o, const glm::dvec3& d, double t_min,

@@ -76,7 +76,9 @@ BatchOutcome run_scene(const BatchScene& scene, const BatchPlaces& places, int t
     std::vector<std::string> warnings;  // a .jsurf's warnings do not fail a batch
     SceneDesc desc = read_any_scene_file(scene.file, warnings);
     const Scene built = build_scene(std::move(desc), scene.overrides);
-    const RenderResult rendered = render(built, RenderOptions{.threads = threads});
+    // The result is a PNG: no depth, normal or work planes to fill.
+    const RenderResult rendered =
+        render(built, RenderOptions{.threads = threads, .planes = FilmPlanes::colour_only()});
     o.render_seconds = seconds_since(start);
     o.width = rendered.film.width();
     o.height = rendered.film.height();

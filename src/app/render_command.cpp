@@ -165,6 +165,13 @@ void report_volume_warnings(const RenderStats& stats) {
                stats.volumes.nonfinite);
 }
 
+/// The film planes write_image reads for `path`: depth and normal for EXR, none for PNG/JPEG.
+FilmPlanes planes_written(const std::string& path) {
+  FilmPlanes planes = FilmPlanes::colour_only();
+  if (image_format_for(path) == ImageFormat::exr) planes.depth = planes.normal = true;
+  return planes;
+}
+
 /// Renders each frame to its numbered file. The first and last frames are built before any is
 /// traced, so a bad value fails early; each frame's scene lives only while it renders.
 int render_frames(const RenderArgs& args, const std::vector<SceneDesc>& frames,
@@ -173,6 +180,7 @@ int render_frames(const RenderArgs& args, const std::vector<SceneDesc>& frames,
   RenderOptions options;
   options.threads = args.threads.value_or(0);
   options.progress = args.progress;
+  options.planes = planes_written(output);
   for (size_t k = 0; k < frames.size(); ++k) {
     const Scene scene = build_scene(frames[k], overrides);
     const RenderResult result = render_view(scene, options);
@@ -223,6 +231,7 @@ int run_render(const RenderArgs& args) {
   RenderOptions options;
   options.threads = args.threads.value_or(0);
   options.progress = args.progress;
+  options.planes = planes_written(output);
   const RenderResult result = render_view(scene, options);
   const auto write_start = clock::now();
   write_image(output, result.film);

@@ -9,35 +9,59 @@
 
 namespace zs {
 
+/// Which per-pixel planes a film holds besides its colour: a render fills only what its output
+/// reads (a PNG needs none of them, an EXR depth and normal, compare and stress all).
+struct FilmPlanes {
+  bool depth = true;
+  bool normal = true;
+  bool evals = true;
+  bool unresolved = true;
+
+  static FilmPlanes all() { return {}; }
+  static FilmPlanes colour_only() { return {false, false, false, false}; }
+  bool operator==(const FilmPlanes&) const = default;
+};
+
 /// A W×H image of linear float RGBA with per-pixel depth (ray t, +inf on a miss), world-space
 /// shading normal (0,0,0 on a miss) and the work spent on the pixel. Pixel (0,0) is the top-left.
+/// A plane the film was made without reads as it would after a miss everywhere (depth +inf,
+/// normal 0, no work); only the planes it holds may be written.
 class Film {
  public:
   Film() = default;
-  Film(int width, int height);
+  Film(int width, int height, FilmPlanes planes = FilmPlanes::all());
 
   int width() const { return width_; }
   int height() const { return height_; }
   size_t pixel_count() const { return static_cast<size_t>(width_) * height_; }
+  const FilmPlanes& planes() const { return planes_; }
 
   std::array<float, 4>& rgba(int x, int y) { return rgba_[index(x, y)]; }
   const std::array<float, 4>& rgba(int x, int y) const { return rgba_[index(x, y)]; }
   float& depth(int x, int y) { return depth_[index(x, y)]; }
-  float depth(int x, int y) const { return depth_[index(x, y)]; }
+  float depth(int x, int y) const {
+    return planes_.depth ? depth_[index(x, y)] : std::numeric_limits<float>::infinity();
+  }
   std::array<float, 3>& normal(int x, int y) { return normal_[index(x, y)]; }
-  const std::array<float, 3>& normal(int x, int y) const { return normal_[index(x, y)]; }
+  const std::array<float, 3>& normal(int x, int y) const {
+    static constexpr std::array<float, 3> none{0.0f, 0.0f, 0.0f};
+    return planes_.normal ? normal_[index(x, y)] : none;
+  }
   /// Field evaluations spent on the pixel (all its rays), for cost heat maps.
   float& evals(int x, int y) { return evals_[index(x, y)]; }
-  float evals(int x, int y) const { return evals_[index(x, y)]; }
+  float evals(int x, int y) const { return planes_.evals ? evals_[index(x, y)] : 0.0f; }
   /// Spans a strategy left undecided in this pixel (tangent contacts), see EvalStats::unresolved.
   float& unresolved(int x, int y) { return unresolved_[index(x, y)]; }
-  float unresolved(int x, int y) const { return unresolved_[index(x, y)]; }
+  float unresolved(int x, int y) const {
+    return planes_.unresolved ? unresolved_[index(x, y)] : 0.0f;
+  }
 
  private:
   size_t index(int x, int y) const { return static_cast<size_t>(y) * width_ + x; }
 
   int width_ = 0;
   int height_ = 0;
+  FilmPlanes planes_;
   std::vector<std::array<float, 4>> rgba_;
   std::vector<float> depth_;
   std::vector<std::array<float, 3>> normal_;

@@ -108,18 +108,22 @@ void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, T
   const int max_depth = scene.desc.render.max_depth;
   const int x0 = (tile % grid.columns) * grid.size, y0 = (tile / grid.columns) * grid.size;
   const int x1 = std::min(x0 + grid.size, film.width()), y1 = std::min(y0 + grid.size, film.height());
-  // Work per pixel: the counters' growth while the pixel is traced.
+  // Work per pixel: the counters' growth while the pixel is traced (only for a film that
+  // keeps it).
+  const FilmPlanes planes = film.planes();
   auto work = [&stats](uint64_t EvalStats::*counter) {
     uint64_t sum = 0;
     for (const EvalStats& e : stats.objects) sum += e.*counter;
     return sum;
   };
+  const bool count_work = planes.evals || planes.unresolved;
   std::optional<CoherentCamera::Tile> coherent;
   if (c.coherent) coherent.emplace(*c.coherent);
   for (int y = y0; y < y1; ++y) {
     for (int x = x0; x < x1; ++x) {
-      const uint64_t evals_before = work(&EvalStats::evals) + work(&EvalStats::gradient_evals);
-      const uint64_t unresolved_before = work(&EvalStats::unresolved);
+      const uint64_t evals_before =
+          count_work ? work(&EvalStats::evals) + work(&EvalStats::gradient_evals) : 0;
+      const uint64_t unresolved_before = count_work ? work(&EvalStats::unresolved) : 0;
       glm::dvec3 color(0), normal(0);
       double depth = std::numeric_limits<double>::infinity();
       int hits = 0;
@@ -156,13 +160,17 @@ void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, T
       const double inv = 1.0 / samples;
       film.rgba(x, y) = {static_cast<float>(color.r * inv), static_cast<float>(color.g * inv),
                          static_cast<float>(color.b * inv), static_cast<float>(hits * inv)};
-      film.depth(x, y) = static_cast<float>(depth);
-      const double length = glm::length(normal);
-      const glm::dvec3 n = length > 0 ? normal / length : glm::dvec3(0);
-      film.normal(x, y) = {static_cast<float>(n.x), static_cast<float>(n.y), static_cast<float>(n.z)};
-      film.evals(x, y) = static_cast<float>(work(&EvalStats::evals) +
-                                            work(&EvalStats::gradient_evals) - evals_before);
-      film.unresolved(x, y) = static_cast<float>(work(&EvalStats::unresolved) - unresolved_before);
+      if (planes.depth) film.depth(x, y) = static_cast<float>(depth);
+      if (planes.normal) {
+        const double length = glm::length(normal);
+        const glm::dvec3 n = length > 0 ? normal / length : glm::dvec3(0);
+        film.normal(x, y) = {static_cast<float>(n.x), static_cast<float>(n.y), static_cast<float>(n.z)};
+      }
+      if (planes.evals)
+        film.evals(x, y) = static_cast<float>(work(&EvalStats::evals) +
+                                              work(&EvalStats::gradient_evals) - evals_before);
+      if (planes.unresolved)
+        film.unresolved(x, y) = static_cast<float>(work(&EvalStats::unresolved) - unresolved_before);
     }
   }
 }
@@ -184,7 +192,7 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
   using clock = std::chrono::steady_clock;
   const RenderDesc& settings = scene.desc.render;
   RenderResult result;
-  result.film = Film(settings.width, settings.height);
+  result.film = Film(settings.width, settings.height, options.planes);
 
   const auto setup_start = clock::now();
   std::vector<const ImplicitObject*> objects;

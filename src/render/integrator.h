@@ -20,6 +20,8 @@ struct RenderOptions {
   /// Camera rays take the coherent restriction (render/coherent_camera) where a polynomial
   /// strategy serves the object; false: one Jet restriction per ray (compare's reference).
   bool coherent = true;
+  /// The film planes to fill besides colour (Film): what the caller will read.
+  FilmPlanes planes = FilmPlanes::all();
 };
 
 /// What a render cost and found.

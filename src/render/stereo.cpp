@@ -26,10 +26,11 @@ void add(RenderStats& total, const RenderStats& s) {
 
 void copy_pixel(const Film& from, int x, int y, Film& to, int to_x) {
   to.rgba(to_x, y) = from.rgba(x, y);
-  to.depth(to_x, y) = from.depth(x, y);
-  to.normal(to_x, y) = from.normal(x, y);
-  to.evals(to_x, y) = from.evals(x, y);
-  to.unresolved(to_x, y) = from.unresolved(x, y);
+  const FilmPlanes& planes = to.planes();
+  if (planes.depth) to.depth(to_x, y) = from.depth(x, y);
+  if (planes.normal) to.normal(to_x, y) = from.normal(x, y);
+  if (planes.evals) to.evals(to_x, y) = from.evals(x, y);
+  if (planes.unresolved) to.unresolved(to_x, y) = from.unresolved(x, y);
 }
 
 }  // namespace
@@ -40,7 +41,7 @@ Camera stereo_camera(const CameraDesc& desc, int width, int height, bool right) 
 }
 
 Film side_by_side(const Film& left, const Film& right) {
-  Film out(2 * left.width(), left.height());
+  Film out(2 * left.width(), left.height(), left.planes());
   for (int y = 0; y < left.height(); ++y)
     for (int x = 0; x < left.width(); ++x) {
       copy_pixel(left, x, y, out, x);
@@ -50,7 +51,7 @@ Film side_by_side(const Film& left, const Film& right) {
 }
 
 Film anaglyph(const Film& left, const Film& right) {
-  Film out(left.width(), left.height());
+  Film out(left.width(), left.height(), left.planes());
   for (int y = 0; y < left.height(); ++y)
     for (int x = 0; x < left.width(); ++x) {
       copy_pixel(left, x, y, out, x);

@@ -1,0 +1,115 @@
+// A render fills only the film planes it is asked for (RenderOptions::planes), and leaving planes
+// out changes no colour bit: the planes are outputs, never inputs of the shading.
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+#include <gtest/gtest.h>
+
+#include "render/integrator.h"
+#include "render/stereo.h"
+#include "scene/scene.h"
+#include "scene/scene_file.h"
+
+namespace zs {
+namespace {
+
+// A torus (sturm: coherent camera rays) and a ball, two lights: hits, misses and shadows.
+constexpr const char* kScene = R"toml(
+[render]
+width = 48
+height = 32
+samples = 2
+tile_size = 8
+strategy = "sturm"
+[camera]
+eye = [1, 2, 5]
+fov = 45
+[[light]]
+position = [3, 4, 5]
+[[light]]
+direction = [1, -1, -0.5]
+[[object]]
+name = "torus"
+equation = "(x^2 + y^2 + z^2 + 1 - 0.09)^2 - 4*(x^2 + z^2)"
+bounds = { box = [[-1.5, -0.5, -1.5], [1.5, 0.5, 1.5]] }
+[[object]]
+name = "ball"
+equation = "(x - 1)^2 + (y - 0.6)^2 + z^2 - 0.25"
+bounds = { box = [[0.4, 0, -0.6], [1.6, 1.2, 0.6]] }
+)toml";
+
+bool same_bits(float a, float b) { return std::bit_cast<uint32_t>(a) == std::bit_cast<uint32_t>(b); }
+
+TEST(FilmPlanes, ColourOnlyKeepsEveryColourBitAndReadsAsMisses) {
+  const Scene scene = build_scene(parse_scene_text(kScene, "planes.toml"));
+  const RenderResult all = render(scene, RenderOptions{.threads = 2});
+  const RenderResult colour =
+      render(scene, RenderOptions{.threads = 2, .planes = FilmPlanes::colour_only()});
+  ASSERT_EQ(colour.film.planes(), FilmPlanes::colour_only());
+  ASSERT_EQ(all.film.planes(), FilmPlanes::all());
+  int differing = 0, hits = 0, worked = 0;
+  for (int y = 0; y < all.film.height(); ++y) {
+    for (int x = 0; x < all.film.width(); ++x) {
+      if (std::memcmp(&all.film.rgba(x, y), &colour.film.rgba(x, y), sizeof(float) * 4) != 0)
+        ++differing;
+      // The full film has the planes; the colour-only one reads as a miss with no work.
+      if (std::isfinite(all.film.depth(x, y))) ++hits;
+      if (all.film.evals(x, y) > 0) ++worked;
+      EXPECT_EQ(colour.film.depth(x, y), std::numeric_limits<float>::infinity());
+      EXPECT_EQ(colour.film.normal(x, y), (std::array<float, 3>{0, 0, 0}));
+      EXPECT_EQ(colour.film.evals(x, y), 0.0f);
+      EXPECT_EQ(colour.film.unresolved(x, y), 0.0f);
+    }
+  }
+  EXPECT_EQ(differing, 0);
+  EXPECT_GT(hits, 0);
+  EXPECT_GT(worked, 0);
+  // The counters do not depend on the planes either.
+  EXPECT_EQ(all.stats.eval.evals, colour.stats.eval.evals);
+  EXPECT_EQ(all.stats.shadow_rays, colour.stats.shadow_rays);
+  EXPECT_EQ(all.stats.hits, colour.stats.hits);
+}
+
+TEST(FilmPlanes, DepthAndNormalOnlyMatchTheFullFilm) {
+  // What an EXR output asks for: depth and normal, bit for bit as in a full film.
+  const Scene scene = build_scene(parse_scene_text(kScene, "planes.toml"));
+  FilmPlanes exr = FilmPlanes::colour_only();
+  exr.depth = exr.normal = true;
+  const RenderResult all = render(scene, RenderOptions{.threads = 1});
+  const RenderResult some = render(scene, RenderOptions{.threads = 2, .planes = exr});
+  int differing = 0;
+  for (int y = 0; y < all.film.height(); ++y)
+    for (int x = 0; x < all.film.width(); ++x) {
+      const auto& n = all.film.normal(x, y);
+      const auto& m = some.film.normal(x, y);
+      if (!same_bits(all.film.depth(x, y), some.film.depth(x, y)) || !same_bits(n[0], m[0]) ||
+          !same_bits(n[1], m[1]) || !same_bits(n[2], m[2]))
+        ++differing;
+      EXPECT_EQ(some.film.evals(x, y), 0.0f);
+    }
+  EXPECT_EQ(differing, 0);
+}
+
+TEST(FilmPlanes, StereoPairKeepsThePlanesOfItsEyes) {
+  Scene scene = build_scene(parse_scene_text(kScene, "planes.toml"));
+  scene.desc.camera.stereo = CameraDesc::Stereo{0.2, 5, false, {}};
+  const RenderResult all = render_view(scene, RenderOptions{.threads = 2});
+  const RenderResult colour =
+      render_view(scene, RenderOptions{.threads = 2, .planes = FilmPlanes::colour_only()});
+  ASSERT_EQ(all.film.width(), 2 * scene.desc.render.width);
+  EXPECT_EQ(colour.film.planes(), FilmPlanes::colour_only());
+  int differing = 0, hits = 0;
+  for (int y = 0; y < all.film.height(); ++y)
+    for (int x = 0; x < all.film.width(); ++x) {
+      if (std::memcmp(&all.film.rgba(x, y), &colour.film.rgba(x, y), sizeof(float) * 4) != 0)
+        ++differing;
+      if (std::isfinite(all.film.depth(x, y))) ++hits;
+    }
+  EXPECT_EQ(differing, 0);
+  EXPECT_GT(hits, 0);
+}
+
+}  // namespace
+}  // namespace zs

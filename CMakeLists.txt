@@ -63,6 +63,7 @@ zs_module(geom   SOURCES src/geom/bounds.cpp src/geom/implicit.cpp src/geom/mesh
                  src/geom/inr_reader.cpp src/geom/volume.cpp DEPS zs_roots assimp::assimp)
 zs_module(image  SOURCES src/image/film.cpp src/image/image_io.cpp src/image/compare.cpp
                  src/image/film_metrics.cpp src/image/heatmap.cpp src/image/image_check.cpp
+                 src/image/srgb8.cpp
                  DEPS zs_core glm::glm OpenImageIO::OpenImageIO)
 zs_module(scene  SOURCES src/scene/scene_file.cpp src/scene/toml_reader.cpp src/scene/scene.cpp
                  src/scene/jsurf.cpp src/scene/scene_input.cpp

@@ -18,6 +18,7 @@
 #include <system_error>
 
 #include "core/error.h"
+#include "image/srgb8.h"
 
 namespace zs {
 namespace fs = std::filesystem;
@@ -48,15 +49,6 @@ std::string oiio_message(std::string message) {
   }
   return message.empty() ? std::string("OpenImageIO reported no reason") : message;
 }
-
-// Linear [0, 1] (after clamping; NaN counts as 0) to an 8-bit code, rounding to nearest.
-uint8_t quantize(float value) {
-  if (!(value > 0.0f)) return 0;  // also catches NaN
-  if (value >= 1.0f) return 255;
-  return static_cast<uint8_t>(std::lround(value * 255.0f));
-}
-
-float clamp01(float value) { return value > 0.0f ? std::min(value, 1.0f) : 0.0f; }  // NaN → 0
 
 // The pixels of `film` laid out for `format`, with the matching ImageSpec.
 struct Encoded {
@@ -100,12 +92,20 @@ Encoded encode(const Film& film, ImageFormat format) {
   out.spec = OIIO::ImageSpec(w, h, channels, OIIO::TypeDesc::UINT8);
   out.spec.attribute("oiio:ColorSpace", "sRGB");
   if (format == ImageFormat::jpeg) out.spec.attribute("Compression", "jpeg:95");
+  // PNG: no per-row filter (libpng's adaptive choice tries all five on every row) and zlib level
+  // 6, pinned. Renders (flat background, smooth shading) then write 3-4x faster at about the
+  // same size (bench/README.md, issue 8: PNG writing); the pixels are the same.
+  if (format == ImageFormat::png) {
+    out.spec.attribute("png:filter", 8);  // PNG_FILTER_NONE
+    out.spec.attribute("png:compressionLevel", 6);
+  }
   out.bytes.reserve(film.pixel_count() * channels);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       const auto& c = film.rgba(x, y);
-      // OETF after clamping: sRGB is defined on [0, 1], and 8 bits can hold nothing outside it.
-      for (int k = 0; k < 3; ++k) out.bytes.push_back(quantize(srgb_encode(clamp01(c[k]))));
+      // OETF after clamping: sRGB is defined on [0, 1], and 8 bits can hold nothing outside it
+      // (image/srgb8: the exact code by table, not a pow per channel).
+      for (int k = 0; k < 3; ++k) out.bytes.push_back(srgb8(c[k]));
     }
   }
   return out;

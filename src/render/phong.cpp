@@ -54,7 +54,9 @@ ShadingPoint mesh_point(const Scene& scene, const SceneHit& hit, const glm::dvec
                          static_cast<double>(hit.u) * glm::dvec3(mesh.normals[corner[1]]) +
                          static_cast<double>(hit.v) * glm::dvec3(mesh.normals[corner[2]]);
     const glm::dvec3 world = object.normal_to_world * n;
-    if (glm::length(world) > 0) s.shading_normal = glm::normalize(world);
+    // glm::length, then glm::normalize (v · (1 / √(v·v))), with the square root taken once.
+    const double root = std::sqrt(glm::dot(world, world));
+    if (root > 0) s.shading_normal = world * (1.0 / root);
   }
   // Embree intersects in float: t and the hit are good to a few float ulps of the coordinates
   // involved (the hit in Embree's frame and the ray's travel to it); 32 ulps leaves room for the
@@ -65,6 +67,16 @@ ShadingPoint mesh_point(const Scene& scene, const SceneHit& hit, const glm::dvec
                      (std::max({a.x, a.y, a.z}) + hit.root.t * glm::length(hit.direction));
   s.front_material = object.front_material;
   s.back_material = object.back_material;
+  return s;
+}
+
+/// The texture-mapping fields of a mesh hit (object position and normal, UV), which shading
+/// reads only for a textured material.
+void mesh_texture_fields(const Scene& scene, const SceneHit& hit, ShadingPoint& s) {
+  const TriangleMesh& mesh = *scene.meshes[hit.object].mesh;
+  const uint32_t* corner = &mesh.indices[3 * static_cast<size_t>(hit.triangle)];
+  const glm::dvec3 p0(mesh.positions[corner[0]]), p1(mesh.positions[corner[1]]),
+      p2(mesh.positions[corner[2]]);
   const double w = 1.0 - hit.u - hit.v;
   s.object_position = w * p0 + static_cast<double>(hit.u) * p1 + static_cast<double>(hit.v) * p2;
   s.object_normal = glm::normalize(glm::cross(p1 - p0, p2 - p0));
@@ -76,7 +88,6 @@ ShadingPoint mesh_point(const Scene& scene, const SceneHit& hit, const glm::dvec
     s.uv_s = uv.x;
     s.uv_t = 1 - uv.y;  // UV v grows upwards, image rows downwards
   }
-  return s;
 }
 
 /// The texture's colour at a surface point, by the material's mapping.
@@ -131,7 +142,7 @@ ShadedSample shade(const ShadeContext& context, const SceneHit& hit, const glm::
                    ObjectStats& eval, ShadeStats& stats) {
   const Scene& scene = context.scene;
   const EmbreeScene& accel = context.accel;
-  const ShadingPoint surface =
+  ShadingPoint surface =
       hit.kind == SceneHit::Kind::mesh ? mesh_point(scene, hit, accel.frame_origin()) : implicit_point(scene, hit, eval);
   if (surface.singular) ++stats.singular_normals;
 
@@ -146,6 +157,7 @@ ShadedSample shade(const ShadeContext& context, const SceneHit& hit, const glm::
   const Material& m = scene.materials[material];
   glm::dvec3 diffuse = m.diffuse, ambient = m.ambient;
   if (m.diffuse_texture && context.textures) {
+    if (hit.kind == SceneHit::Kind::mesh) mesh_texture_fields(scene, hit, surface);
     const glm::dvec3 texel = texture_color(*context.textures, context.material_texture[material],
                                            *m.diffuse_texture, surface);
     diffuse *= texel;
@@ -182,8 +194,14 @@ ShadedSample shade(const ShadeContext& context, const SceneHit& hit, const glm::
       radiance *= context.volumes->transmittance(spawn, to_light, 0, distance, stats.volume);
     const glm::dvec3 reflected = 2 * n_dot_l * n - to_light;
     const double r_dot_v = std::max(0.0, glm::dot(reflected, view));
-    const double specular = m.shininess > 0 ? std::pow(r_dot_v, m.shininess) : 1.0;
-    color += radiance * (diffuse * n_dot_l + m.specular * specular);
+    glm::dvec3 lit = diffuse * n_dot_l;
+    // No pow for a material without specular: its term is exactly +0 (pow of r·v ∈ [0, 1] is
+    // finite), so the sum keeps its bits.
+    if (m.specular != glm::dvec3(0)) {
+      const double specular = m.shininess > 0 ? std::pow(r_dot_v, m.shininess) : 1.0;
+      lit += m.specular * specular;
+    }
+    color += radiance * lit;
   }
   return {color, n, hit.root.t, m.reflect, spawn};
 }

@@ -6,7 +6,8 @@
 //           zs::Camera makes, over the same 16×16 tiles with tbb::parallel_for on T threads;
 //           with --shadows also one rtcOccluded1 per hit towards each light that faces it, as
 //           the renderer does. Nothing else: no shading, no film.
-//   zeroset zs::render() of the same Scene: camera rays, Phong shading with shadow rays, film.
+//   zeroset zs::render() of the same Scene: camera rays, Phong shading with shadow rays, film
+//           (colour only, as for a PNG output).
 //
 // It prints the median wall time of each (of --repeat runs) and the ratio bare / zeroset, which
 // is zeroset's throughput as a fraction of the bare loop's. Embree's ISA follows
@@ -188,6 +189,8 @@ int main(int argc, char** argv) {
   const Bare bare = build_bare(scene, robust);
   zs::RenderOptions options;
   options.threads = threads;
+  // As `zeroset render -o x.png` renders: colour only, no depth/normal/work planes.
+  options.planes = zs::FilmPlanes::colour_only();
 
   std::vector<double> bare_s, ours_s, ours_loop_s, bare_cpu, ours_cpu;
   long bare_hits = 0;
@@ -218,8 +221,13 @@ int main(int argc, char** argv) {
   fmt::print("ratio   zeroset throughput / bare = {:.3f}\n", b / o);
   // On a shared machine wall time includes the wait for a core; CPU time does not.
   const double bc = median(bare_cpu), oc = median(ours_cpu);
-  fmt::print("cpu     bare median {:.2f} ms, zeroset median {:.2f} ms: ratio {:.3f}\n", 1e3 * bc,
-             1e3 * oc, bc / oc);
+  // Each repetition runs the two sides back to back: the median of the per-repetition ratios
+  // cancels most of the load's drift between repetitions.
+  std::vector<double> pair_ratio;
+  for (size_t k = 0; k < bare_cpu.size(); ++k) pair_ratio.push_back(bare_cpu[k] / ours_cpu[k]);
+  fmt::print("cpu     bare median {:.2f} ms, zeroset median {:.2f} ms: ratio {:.3f}; median of "
+             "per-repetition ratios {:.3f}\n",
+             1e3 * bc, 1e3 * oc, bc / oc, median(pair_ratio));
   rtcReleaseScene(bare.scene);
   rtcReleaseDevice(bare.device);
   return 0;

@@ -5,6 +5,8 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include "image/image_io.h"
 
@@ -12,9 +14,12 @@ namespace zs {
 namespace {
 
 /// first[k] (k = 1…255): the smallest float in (0, 1] whose code is k or more, i.e.
-/// srgb8_exact(v) = #{k : v ≥ first[k]}; first[0] = 0 pads the table to 256 for the search.
+/// srgb8_exact(v) = #{k : v ≥ first[k]}; first[0] = 0 and first[256] = +inf bound the walk.
+/// bucket[b]: the code of the float with bit pattern b·2^16, the first of its bucket.
 struct Thresholds {
-  std::array<float, 256> first{};
+  static constexpr int shift = 16;
+  std::array<float, 257> first{};
+  std::vector<uint8_t> bucket;
   Thresholds() {
     // Positive floats order like their bit patterns, so bisect on the patterns of [0, 1].
     const uint32_t one = std::bit_cast<uint32_t>(1.0f);
@@ -25,6 +30,14 @@ struct Thresholds {
         (srgb8_exact(std::bit_cast<float>(mid)) >= k ? hi : lo) = mid;
       }
       first[k] = std::bit_cast<float>(hi);
+    }
+    first[256] = std::numeric_limits<float>::infinity();
+    // A bucket spans 2^16 floats, under 1/128 of its values: at most about one code boundary.
+    bucket.resize((one >> shift) + 1);
+    for (uint32_t b = 0; b < bucket.size(); ++b) {
+      const float v = std::bit_cast<float>(b << shift);
+      bucket[b] = static_cast<uint8_t>(std::upper_bound(first.begin() + 1, first.end(), v) -
+                                       (first.begin() + 1));
     }
   }
 };
@@ -43,11 +56,10 @@ uint8_t srgb8_exact(float linear) {
 uint8_t srgb8(float linear) {
   static const Thresholds table;  // built once, thread-safe (C++11 statics)
   if (!(linear > 0.0f)) return 0;  // also NaN, as srgb8_exact
-  // Branch-free binary search: the count of thresholds ≤ linear among first[1…255].
-  const float* t = table.first.data();
-  unsigned code = 0;
-  for (unsigned step = 128; step > 0; step >>= 1)
-    if (t[code + step] <= linear) code += step;
+  if (linear >= 1.0f) return 255;
+  // The code at the start of the bucket, then up past the boundaries inside it (zero or one).
+  unsigned code = table.bucket[std::bit_cast<uint32_t>(linear) >> Thresholds::shift];
+  while (linear >= table.first[code + 1]) ++code;
   return static_cast<uint8_t>(code);
 }
 

@@ -10,9 +10,10 @@ namespace zs {
 /// (srgb_encode), round to the nearest of 0…255. One pow per call.
 uint8_t srgb8_exact(float linear);
 
-/// The same code as srgb8_exact for every float, from a binary search over the smallest linear
-/// value of each code (found once, by bisection over the float bit patterns of [0, 1], with
-/// srgb8_exact itself, which is non-decreasing: tests/image/srgb8_test.cpp).
+/// The same code as srgb8_exact for every float, from the smallest linear value of each code
+/// (found once, by bisection over the float bit patterns of [0, 1] with srgb8_exact itself,
+/// which is non-decreasing: tests/image/srgb8_test.cpp) and a table of the code at every 2^16th
+/// float, from which at most a step or two lead to the answer.
 uint8_t srgb8(float linear);
 
 }  // namespace zs

@@ -70,5 +70,23 @@ TEST(Srgb8, TableMatchesTheDefinitionAroundEveryBoundaryAndOnASample) {
   EXPECT_EQ(decreases, 0);
 }
 
+// Every float of [0, 1] (about 10^9; 10-40 s): the claim of srgb8.h in full. Disabled in the
+// suite for its time; run it with
+//   build/release/tests/zs_image_tests --gtest_also_run_disabled_tests --gtest_filter='*EveryFloat*'
+TEST(Srgb8, DISABLED_EveryFloatOfTheUnitInterval) {
+  const uint32_t one = std::bit_cast<uint32_t>(1.0f);
+  uint64_t mismatches = 0, decreases = 0;
+  uint8_t previous = 0;
+  for (uint32_t bits = 0; bits <= one; ++bits) {
+    const float v = std::bit_cast<float>(bits);
+    const uint8_t exact = srgb8_exact(v);
+    if (exact < previous) ++decreases;
+    previous = exact;
+    if (srgb8(v) != exact) ++mismatches;
+  }
+  EXPECT_EQ(mismatches, 0u);
+  EXPECT_EQ(decreases, 0u);
+}
+
 }  // namespace
 }  // namespace zs

@@ -23,6 +23,8 @@ struct RenderOptions {
   /// Shadow rays take their light's line-pencil restriction (render/coherent_shadow) where a
   /// polynomial strategy serves the object; false (or coherent false): one Jet per ray.
   bool coherent_shadows = true;
+  /// The film planes to fill besides colour (Film): what the caller will read.
+  FilmPlanes planes = FilmPlanes::all();
 };
 
 /// What a render cost and found.

@@ -63,7 +63,30 @@ zs_module(geom   SOURCES src/geom/bounds.cpp src/geom/implicit.cpp src/geom/mesh
                  src/geom/inr_reader.cpp src/geom/volume.cpp DEPS zs_roots assimp::assimp)
 zs_module(image  SOURCES src/image/film.cpp src/image/image_io.cpp src/image/compare.cpp
                  src/image/film_metrics.cpp src/image/heatmap.cpp src/image/image_check.cpp
-                 DEPS zs_core glm::glm OpenImageIO::OpenImageIO)
+                 DEPS zs_core glm::glm)
+# What the image module does through OpenImageIO (src/image/oiio/, behind image/image_backend.h).
+# The zeroset executable does not link it: Debian's libOpenImageIO brings ~260 shared libraries
+# and ~0.4 s of relocation to every process start. It loads the module zeroset-oiio.so (built
+# beside it) when it first needs images (src/image/image_module.cpp); the unit tests and the
+# benchmarks link zs_image_oiio, the same code, directly.
+set(zs_image_oiio_sources src/image/oiio/oiio_io.cpp src/image/oiio/oiio_compare.cpp
+    src/image/oiio/oiio_check.cpp src/image/oiio/oiio_draw.cpp src/image/oiio/oiio_texture.cpp
+    src/image/oiio/oiio_backend.cpp src/image/oiio/oiio_linked.cpp)
+add_library(zs_image_oiio OBJECT ${zs_image_oiio_sources})
+target_link_libraries(zs_image_oiio PUBLIC zs_image OpenImageIO::OpenImageIO)
+# The module: its own copy of the little of core and image the OpenImageIO code needs, position
+# independent, every symbol hidden but the two entry points of oiio_module.cpp.
+add_library(zeroset-oiio MODULE ${zs_image_oiio_sources} src/image/oiio/oiio_module.cpp
+            src/image/image_io.cpp src/image/film.cpp src/core/error.cpp)
+target_include_directories(zeroset-oiio PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(zeroset-oiio PRIVATE zs_options fmt::fmt glm::glm OpenImageIO::OpenImageIO)
+set_target_properties(zeroset-oiio PROPERTIES PREFIX "" POSITION_INDEPENDENT_CODE ON
+                      CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+if(NOT ZS_FUZZ)  # clang's ASan leaves its runtime's symbols to the executable
+  target_link_options(zeroset-oiio PRIVATE -Wl,--no-undefined)
+endif()
+add_library(zs_image_module OBJECT src/image/image_module.cpp)
+target_link_libraries(zs_image_module PUBLIC zs_image ${CMAKE_DL_LIBS})
 zs_module(scene  SOURCES src/scene/scene_file.cpp src/scene/toml_reader.cpp src/scene/scene.cpp
                  src/scene/jsurf.cpp src/scene/scene_input.cpp
                  src/scene/transform_reader.cpp src/scene/object_reader.cpp src/scene/catalog.cpp
@@ -88,6 +111,10 @@ zs_module(app    SOURCES src/app/render_command.cpp src/app/info_command.cpp
                  DEPS zs_render nlohmann_json::nlohmann_json)
 add_executable(zeroset src/app/main.cpp)
 target_link_libraries(zeroset PRIVATE zs_app CLI11::CLI11)
+target_link_libraries(zeroset PRIVATE zs_image_module)
+add_dependencies(zeroset zeroset-oiio)  # building zeroset alone builds its image module too
+install(TARGETS zeroset RUNTIME DESTINATION bin)
+install(TARGETS zeroset-oiio LIBRARY DESTINATION lib/zeroset)  # where image_module.cpp looks
 
 if(ZS_BUILD_TESTS)
   enable_testing()

@@ -27,3 +27,7 @@ target_compile_definitions(zs_bench_triangles PRIVATE ZS_SOURCE_DIR="${PROJECT_S
 add_executable(zs_bench_embree_bare embree_bare.cpp)
 target_link_libraries(zs_bench_embree_bare PRIVATE zs_render)
 target_compile_definitions(zs_bench_embree_bare PRIVATE ZS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The programs that reach the image module link its OpenImageIO side directly (CMakeLists.txt).
+foreach(name zs_bench_render zs_bench_volume zs_bench_primary zs_bench_triangles zs_bench_embree_bare)
+  target_link_libraries(${name} PRIVATE zs_image_oiio)
+endforeach()

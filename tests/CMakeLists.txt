@@ -42,6 +42,12 @@ endif()
 if(TARGET zs_app_tests)
   add_dependencies(zs_app_tests zeroset)
 endif()
+# The suites that reach the image module link its OpenImageIO side directly (CMakeLists.txt).
+foreach(suite image render app realdata extremes)
+  if(TARGET zs_${suite}_tests)
+    target_link_libraries(zs_${suite}_tests PRIVATE zs_image_oiio)
+  endif()
+endforeach()
 
 # zeroset batch over tests/scenes against the committed references (issue 7), as the README runs
 # it; label "batch". The Slurm job array test (label "slurm") installs and starts a one-node Slurm

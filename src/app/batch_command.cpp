@@ -17,6 +17,7 @@
 #include "core/error.h"
 #include "core/file.h"
 #include "image/compare.h"
+#include "image/image_backend.h"
 #include "image/image_io.h"
 #include "render/integrator.h"
 #include "scene/scene.h"
@@ -183,6 +184,7 @@ std::vector<std::string> update_references(std::vector<BatchOutcome>& outcomes,
 }  // namespace
 
 int run_batch(const BatchArgs& args) {
+  preload_image_backend();  // OpenImageIO loads in the background (image/image_backend.h)
   const auto start = clock::now();
   BatchScene defaults;
   defaults.thresholds = default_batch_thresholds();

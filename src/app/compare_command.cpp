@@ -10,6 +10,7 @@
 #include "app/compare_report.h"
 #include "core/text.h"
 #include "image/heatmap.h"
+#include "image/image_backend.h"
 #include "image/image_io.h"
 #include "render/camera.h"
 #include "render/integrator.h"
@@ -103,6 +104,7 @@ double rays_of(const RenderStats& s) {
 }  // namespace
 
 int run_compare(const CompareArgs& args) {
+  preload_image_backend();  // OpenImageIO loads in the background (image/image_backend.h)
   if (args.strategies.empty()) fail(SourceLoc{"--strategies"}, "name at least one strategy");
   for (const auto& s : args.strategies)
     if (!find_strategy(s))

@@ -9,8 +9,6 @@
 
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
 
 #include "app/commands.h"
 #include "app/gallery_page.h"
@@ -18,6 +16,7 @@
 #include "core/file.h"
 #include "core/text.h"
 #include "expr/expr.h"
+#include "image/image_backend.h"
 #include "image/image_io.h"
 #include "render/integrator.h"
 #include "roots/root_finder.h"
@@ -91,130 +90,31 @@ std::string default_strategy(const expr::Tape& field) {
   return "interval";
 }
 
-OIIO::ImageBuf to_buf(const Film& film) {
-  OIIO::ImageBuf buf(OIIO::ImageSpec(film.width(), film.height(), 3, OIIO::TypeDesc::FLOAT));
-  for (int y = 0; y < film.height(); ++y)
-    for (int x = 0; x < film.width(); ++x) buf.setpixel(x, y, film.rgba(x, y).data(), 3);
-  return buf;
-}
-
-Film to_film(const OIIO::ImageBuf& buf) {
-  const OIIO::ROI roi = buf.roi();
-  Film film(roi.width(), roi.height());
-  for (int y = 0; y < roi.height(); ++y)
-    for (int x = 0; x < roi.width(); ++x) {
-      float p[3] = {0, 0, 0};
-      buf.getpixel(roi.xbegin + x, roi.ybegin + y, p, 3);
-      film.rgba(x, y) = {p[0], p[1], p[2], 1};
-    }
-  return film;
-}
-
-/// `film` resized to n×n, filtered in linear light.
-OIIO::ImageBuf resized(const Film& film, int n) {
-  const OIIO::ImageBuf src = to_buf(film);
-  if (film.width() == n && film.height() == n) return src;
-  return OIIO::ImageBufAlgo::resize(src, "", 0, OIIO::ROI(0, n, 0, n, 0, 1, 0, 3));
-}
-
 /// The PNG bytes of `film` at n×n: written beside the gallery, read back, removed.
 std::string thumbnail_png(const Film& film, int n, const fs::path& dir, const std::string& id) {
   const fs::path path = dir / fmt::format(".thumbnail-{}.png", id);
-  write_image(path.string(), to_film(resized(film, n)));
+  write_image(path.string(), image_backend().resized(film, n));
   std::string bytes = read_file(path.string());
   std::error_code ignored;
   fs::remove(path, ignored);
   return bytes;
 }
 
-/// Draws labels onto the contact sheet; after the first failure (no font) it draws nothing and
-/// the sheet goes out without labels.
-class Labeller {
- public:
-  explicit Labeller(OIIO::ImageBuf& sheet) : sheet_(sheet) {}
-
-  void draw(int centre_x, int baseline_y, int max_width, const std::string& label) {
-    if (!working_) return;
-    std::string text = ascii(label);
-    constexpr int font_size = 13;
-    // Shorten until it fits the cell, ending in an ellipsis.
-    for (bool cut = false;; cut = true) {
-      const std::string shown = cut ? text + "..." : text;
-      const OIIO::ROI extent = OIIO::ImageBufAlgo::text_size(shown, font_size, font_);
-      if (!extent.defined()) {
-        fail_once();
-        return;
-      }
-      if (extent.width() <= max_width || text.size() <= 1) {
-        text = shown;
-        break;
-      }
-      text.pop_back();
-      while (!text.empty() && text.back() == ' ') text.pop_back();
-    }
-    const float colour[3] = {0.85f, 0.8f, 0.7f};
-    if (!OIIO::ImageBufAlgo::render_text(sheet_, centre_x, baseline_y, text, font_size, font_,
-                                         colour, OIIO::ImageBufAlgo::TextAlignX::Center))
-      fail_once();
-  }
-
- private:
-  /// OpenImageIO 2.4's render_text draws only ASCII reliably (ß comes out as a box, … as &):
-  /// transliterate what the catalog uses, '?' for the rest.
-  static std::string ascii(const std::string& s) {
-    std::string out;
-    for (size_t i = 0; i < s.size(); ++i) {
-      const auto c = static_cast<unsigned char>(s[i]);
-      if (c < 0x80) {
-        out += s[i];
-      } else if (s.compare(i, 2, "ß") == 0) {
-        out += "ss";
-        ++i;
-      } else if ((c & 0xC0) == 0xC0) {
-        out += '?';  // the lead byte of any other code point; continuation bytes are dropped
-      }
-    }
-    return out;
-  }
-  void fail_once() {
-    working_ = false;
-    std::string why = sheet_.geterror();
-    if (why.empty()) why = OIIO::geterror();
-    std::fprintf(stderr, "gallery: the contact sheet has no labels (font '%s': %s)\n", font_,
-                 why.empty() ? "cannot be used" : why.c_str());
-  }
-
-  OIIO::ImageBuf& sheet_;
-  const char* font_ = "DejaVuSans";
-  bool working_ = true;
-};
-
 /// The mosaic of every surface, name under each, failed ones as dark red tiles.
 void write_contact_sheet(const std::string& path, const std::vector<GalleryItem>& items,
                          const std::vector<Film>& films) {
   const int n = static_cast<int>(items.size());
-  const int columns = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n)))));
-  const int rows = (n + columns - 1) / columns;
-  const int cell_w = sheet_tile + sheet_gap, cell_h = sheet_tile + sheet_label + sheet_gap;
-  const int width = columns * cell_w + sheet_gap, height = rows * cell_h + sheet_gap;
-  OIIO::ImageBuf sheet(OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::FLOAT));
-  const float wall[3] = {0.008f, 0.009f, 0.011f};
-  OIIO::ImageBufAlgo::fill(sheet, wall);
-  Labeller labeller(sheet);
+  ContactSheetLayout layout;
+  layout.tile = sheet_tile;
+  layout.label = sheet_label;
+  layout.gap = sheet_gap;
+  layout.columns = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n)))));
   for (int i = 0; i < n; ++i) {
-    const int x0 = sheet_gap + (i % columns) * cell_w, y0 = sheet_gap + (i / columns) * cell_h;
-    if (items[i].error.empty()) {
-      OIIO::ImageBufAlgo::paste(sheet, x0, y0, 0, 0, resized(films[i], sheet_tile));
-    } else {
-      const float failed[3] = {0.12f, 0.015f, 0.015f};
-      OIIO::ImageBufAlgo::fill(sheet, failed,
-                               OIIO::ROI(x0, x0 + sheet_tile, y0, y0 + sheet_tile, 0, 1, 0, 3));
-    }
     const std::string name = items[i].entry.name.empty() ? items[i].entry.id : items[i].entry.name;
-    labeller.draw(x0 + sheet_tile / 2, y0 + sheet_tile + sheet_label - 7, sheet_tile - 4,
-                  items[i].error.empty() ? name : name + " (failed)");
+    layout.tiles.push_back(items[i].error.empty() ? &films[i] : nullptr);
+    layout.labels.push_back(items[i].error.empty() ? name : name + " (failed)");
   }
-  write_image(path, to_film(sheet));
+  write_image(path, image_backend().contact_sheet(layout));
 }
 
 /// The ids to render: those named (unknown ones are an input error with a "did you mean"),
@@ -239,6 +139,7 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 }  // namespace
 
 int run_gallery(const GalleryArgs& args) {
+  preload_image_backend();  // OpenImageIO loads in the background (image/image_backend.h)
   const auto gallery_start = std::chrono::steady_clock::now();
   if (args.size < 8 || args.size > 8192)
     fail(SourceLoc{"--size"}, fmt::format("--size must be in [8, 8192], got {}", args.size));

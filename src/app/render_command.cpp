@@ -12,6 +12,7 @@
 #include "app/commands.h"
 #include "app/frames.h"
 #include "core/text.h"
+#include "image/image_backend.h"
 #include "image/image_io.h"
 #include "render/integrator.h"
 #include "render/stereo.h"
@@ -27,6 +28,10 @@ struct Phases {
   double parse = 0;           ///< reading the scene file (and the catalogue entries it names)
   double build_scene = 0;     ///< compiling equations, choosing strategies, loading meshes
   double write = 0;           ///< encoding and writing the image
+  /// Of the above, the time blocked waiting for the image module (image/image_backend.h), which
+  /// loads on a background thread from the start of run_render
+  double image_module_wait = 0;
+  double image_module_load = 0;  ///< how long loading the image module took (in the background)
 };
 
 /// Seconds since this process was created, from /proc/self/stat (clock-tick resolution, usually
@@ -101,7 +106,8 @@ void print_stats(const RenderArgs& args, const std::string& output, const Scene&
       "  \"load_seconds\": {:.6f}, \"setup_seconds\": {:.6f}, \"time_seconds\": {:.6f},\n"
       "  \"phases\": {{\"process_start_seconds\": {:.3f}, \"parse_seconds\": {:.6f}, "
       "\"build_scene_seconds\": {:.6f}, \"embree_device_seconds\": {:.6f}, "
-      "\"write_seconds\": {:.6f}}},\n"
+      "\"write_seconds\": {:.6f}, \"image_module_wait_seconds\": {:.6f}, "
+      "\"image_module_load_seconds\": {:.6f}}},\n"
       "  \"rays\": {}, \"primary_rays\": {}, \"shadow_rays\": {}, \"reflection_rays\": {},\n"
       "  \"evaluations\": {}, \"evaluations_per_ray\": {:.3f},\n"
       "  \"point_evaluations\": {}, \"gradient_evaluations\": {},\n"
@@ -116,7 +122,8 @@ void print_stats(const RenderArgs& args, const std::string& output, const Scene&
       json_quote(args.scene), json_quote(output), scene.desc.render.width,
       scene.desc.render.height, scene.desc.render.samples, s.threads, load_seconds,
       s.setup_seconds, s.seconds, phases.process_start, phases.parse, phases.build_scene,
-      s.device_seconds, phases.write, rays, s.primary_rays, s.shadow_rays, s.reflection_rays, evaluations,
+      s.device_seconds, phases.write, phases.image_module_wait, phases.image_module_load, rays,
+      s.primary_rays, s.shadow_rays, s.reflection_rays, evaluations,
       rays ? static_cast<double>(evaluations) / static_cast<double>(rays) : 0.0, s.eval.evals,
       s.eval.gradient_evals, s.hits, s.misses, s.eval.steps, s.eval.refine_iterations,
       s.eval.brackets, s.eval.nonfinite, s.eval.budget_exhausted, s.singular_normals,
@@ -193,6 +200,7 @@ int run_render(const RenderArgs& args) {
   };
   Phases phases;
   phases.process_start = seconds_since_process_start();
+  preload_image_backend();  // OpenImageIO loads while the scene is parsed, built and rendered
   const auto start = clock::now();
   const std::string output = args.output.empty() ? default_output(args.scene) : args.output;
   // Before any work: a render that cannot be saved is not started.
@@ -227,6 +235,8 @@ int run_render(const RenderArgs& args) {
   const auto write_start = clock::now();
   write_image(output, result.film);
   phases.write = since(write_start);
+  phases.image_module_wait = image_backend_wait_seconds();
+  phases.image_module_load = image_backend_load_seconds();
 
   report_warnings(scene, result.stats);
   report_volume_warnings(result.stats);

@@ -10,10 +10,12 @@
 #include "app/commands.h"
 #include "app/stress_report.h"
 #include "core/text.h"
+#include "image/image_backend.h"
 
 namespace zs {
 
 int run_stress(const StressArgs& args) {
+  preload_image_backend();  // OpenImageIO loads in the background (image/image_backend.h)
   const auto start = std::chrono::steady_clock::now();
   const std::vector<StressCase> all = stress_cases();
   std::vector<const StressCase*> cases;

@@ -4,10 +4,9 @@
 #include <cmath>
 
 #include <fmt/format.h>
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
 
 #include "image/film.h"
+#include "image/image_backend.h"
 #include "image/image_io.h"
 
 namespace zs {
@@ -21,16 +20,15 @@ constexpr float viridis_srgb[9][3] = {
 
 /// Draws `text` at (x, y) in white if a font is available; a missing font only loses the label.
 void label(Film& film, int x, int y, const std::string& text) {
-  OIIO::ImageBuf buf(OIIO::ImageSpec(film.width(), film.height(), 3, OIIO::TypeDesc::FLOAT));
-  const float white[3] = {1, 1, 1};
-  if (!OIIO::ImageBufAlgo::render_text(buf, x, y, text, 12, "DejaVuSans", white)) return;
+  const std::vector<float> coverage =
+      image_backend().text_coverage(film.width(), film.height(), x, y, text, 12, "DejaVuSans");
+  if (coverage.empty()) return;
   for (int j = 0; j < film.height(); ++j)
     for (int i = 0; i < film.width(); ++i) {
-      float p[3];
-      buf.getpixel(i, j, p, 3);
-      if (p[0] > 0) {
+      const float p = coverage[static_cast<size_t>(j) * film.width() + i];
+      if (p > 0) {
         auto& c = film.rgba(i, j);
-        for (int k = 0; k < 3; ++k) c[k] = c[k] * (1 - p[0]) + p[0];
+        for (int k = 0; k < 3; ++k) c[k] = c[k] * (1 - p) + p;
       }
     }
 }

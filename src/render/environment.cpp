@@ -9,10 +9,9 @@
 
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
 
 #include "core/error.h"
+#include "image/image_backend.h"
 #include "image/image_check.h"
 #include "math/transform.h"
 
@@ -36,23 +35,20 @@ constexpr int cross_cell[6][2] = {{2, 1}, {0, 1}, {1, 0}, {1, 2}, {1, 1}, {3, 1}
 
 /// Splits a horizontal-cross image into six face images in `scratch`; returns their paths.
 std::array<std::string, 6> cut_cross(const EnvironmentDesc& desc, fs::path& scratch) {
-  OIIO::ImageBuf cross(desc.path.value);
-  if (!cross.read(0, 0, true, OIIO::TypeDesc::FLOAT)) texture_error(desc, cross.geterror());
-  const int w = cross.spec().width, h = cross.spec().height;
-  if (w % 4 != 0 || h % 3 != 0 || w / 4 != h / 3)
-    texture_error(desc, fmt::format("a cross-layout cube map must be 4 × 3 square faces, got {}×{}",
-                                    w, h));
   static std::atomic<int> counter{0};
-  scratch = fs::temp_directory_path() / fmt::format("zeroset-cubemap-{}-{}", getpid(), counter++);
-  fs::create_directories(scratch);
-  const int size = w / 4;
-  std::array<std::string, 6> files;
-  for (int f = 0; f < 6; ++f) {
-    const int x0 = cross_cell[f][0] * size, y0 = cross_cell[f][1] * size;
-    OIIO::ImageBuf face = OIIO::ImageBufAlgo::cut(cross, OIIO::ROI(x0, x0 + size, y0, y0 + size));
-    files[f] = (scratch / fmt::format("{}.exr", face_names[f])).string();
-    if (!face.write(files[f])) texture_error(desc, face.geterror());
+  const fs::path dir =
+      fs::temp_directory_path() / fmt::format("zeroset-cubemap-{}-{}", getpid(), counter++);
+  std::array<std::string, 6> names;
+  for (int f = 0; f < 6; ++f) names[f] = fmt::format("{}.exr", face_names[f]);
+  const std::string why = image_backend().cut_cube_cross(desc.path.value, cross_cell, dir, names);
+  if (!why.empty()) {
+    std::error_code ignored;
+    fs::remove_all(dir, ignored);
+    texture_error(desc, why);
   }
+  scratch = dir;
+  std::array<std::string, 6> files;
+  for (int f = 0; f < 6; ++f) files[f] = (dir / names[f]).string();
   return files;
 }
 

@@ -28,8 +28,8 @@ struct Phases {
   double parse = 0;           ///< reading the scene file (and the catalogue entries it names)
   double build_scene = 0;     ///< compiling equations, choosing strategies, loading meshes
   double write = 0;           ///< encoding and writing the image
-  /// Of the above, the time blocked waiting for the image module (image/image_backend.h), which
-  /// loads on a background thread from the start of run_render
+  /// Time blocked waiting for the image module (image/image_backend.h), which loads on a
+  /// background thread from the start of run_render and is joined before the pixel loop
   double image_module_wait = 0;
   double image_module_load = 0;  ///< how long loading the image module took (in the background)
 };
@@ -177,6 +177,7 @@ void report_volume_warnings(const RenderStats& stats) {
 int render_frames(const RenderArgs& args, const std::vector<SceneDesc>& frames,
                   const SceneOverrides& overrides, const std::string& output) {
   build_scene(frames.back(), overrides);
+  image_backend();  // as in run_render: fail before tracing when images cannot be written
   RenderOptions options;
   options.threads = args.threads.value_or(0);
   options.progress = args.progress;
@@ -226,6 +227,8 @@ int run_render(const RenderArgs& args) {
   const auto build_start = clock::now();
   const Scene scene = build_scene(std::move(desc), overrides);
   phases.build_scene = since(build_start);
+  // Joins the image module's load: a render whose image cannot be written is not started.
+  image_backend();
   const double load_seconds = since(start);
 
   RenderOptions options;

@@ -63,7 +63,8 @@ zs_module(geom   SOURCES src/geom/bounds.cpp src/geom/implicit.cpp src/geom/mesh
                  src/geom/inr_reader.cpp src/geom/volume.cpp DEPS zs_roots assimp::assimp)
 zs_module(image  SOURCES src/image/film.cpp src/image/image_io.cpp src/image/compare.cpp
                  src/image/film_metrics.cpp src/image/heatmap.cpp src/image/image_check.cpp
-                 DEPS zs_core glm::glm)
+                 src/image/image_file.cpp src/image/png_writer.cpp
+                 DEPS zs_core glm::glm PNG::PNG)
 # What the image module does through OpenImageIO (src/image/oiio/, behind image/image_backend.h).
 # The zeroset executable does not link it: Debian's libOpenImageIO brings ~260 shared libraries
 # and ~0.4 s of relocation to every process start. It loads the module zeroset-oiio.so (built
@@ -77,9 +78,11 @@ target_link_libraries(zs_image_oiio PUBLIC zs_image OpenImageIO::OpenImageIO)
 # The module: its own copy of the little of core and image the OpenImageIO code needs, position
 # independent, every symbol hidden but the two entry points of oiio_module.cpp.
 add_library(zeroset-oiio MODULE ${zs_image_oiio_sources} src/image/oiio/oiio_module.cpp
-            src/image/image_io.cpp src/image/film.cpp src/core/error.cpp)
+            src/image/image_io.cpp src/image/image_file.cpp src/image/png_writer.cpp
+            src/image/film.cpp src/core/error.cpp)
 target_include_directories(zeroset-oiio PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(zeroset-oiio PRIVATE zs_options fmt::fmt glm::glm OpenImageIO::OpenImageIO)
+target_link_libraries(zeroset-oiio PRIVATE zs_options fmt::fmt glm::glm PNG::PNG
+                      OpenImageIO::OpenImageIO)
 set_target_properties(zeroset-oiio PROPERTIES PREFIX "" POSITION_INDEPENDENT_CODE ON
                       CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 if(NOT ZS_FUZZ)  # clang's ASan leaves its runtime's symbols to the executable

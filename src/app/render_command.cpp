@@ -28,8 +28,9 @@ struct Phases {
   double parse = 0;           ///< reading the scene file (and the catalogue entries it names)
   double build_scene = 0;     ///< compiling equations, choosing strategies, loading meshes
   double write = 0;           ///< encoding and writing the image
-  /// Time blocked waiting for the image module (image/image_backend.h), which loads on a
-  /// background thread from the start of run_render and is joined before the pixel loop
+  /// Time blocked waiting for the image module (image/image_backend.h): for a JPEG or EXR
+  /// output it loads on a background thread from the start of run_render and is joined before
+  /// the pixel loop; textures load it when the render opens them; a PNG-only render never does
   double image_module_wait = 0;
   double image_module_load = 0;  ///< how long loading the image module took (in the background)
 };
@@ -177,7 +178,8 @@ void report_volume_warnings(const RenderStats& stats) {
 int render_frames(const RenderArgs& args, const std::vector<SceneDesc>& frames,
                   const SceneOverrides& overrides, const std::string& output) {
   build_scene(frames.back(), overrides);
-  image_backend();  // as in run_render: fail before tracing when images cannot be written
+  // As in run_render: no frame is traced when the image module is needed and cannot load.
+  if (image_format_for(output) != ImageFormat::png) image_backend();
   RenderOptions options;
   options.threads = args.threads.value_or(0);
   options.progress = args.progress;
@@ -201,11 +203,14 @@ int run_render(const RenderArgs& args) {
   };
   Phases phases;
   phases.process_start = seconds_since_process_start();
-  preload_image_backend();  // OpenImageIO loads while the scene is parsed, built and rendered
   const auto start = clock::now();
   const std::string output = args.output.empty() ? default_output(args.scene) : args.output;
   // Before any work: a render that cannot be saved is not started.
   check_writable(output);
+  // PNG is written without OpenImageIO; JPEG and EXR need the image module, which then loads
+  // while the scene is parsed and built (textures load it when the render opens them).
+  const bool image_module = image_format_for(output) != ImageFormat::png;
+  if (image_module) preload_image_backend();
 
   SceneOverrides overrides;
   overrides.width = args.width;
@@ -228,7 +233,7 @@ int run_render(const RenderArgs& args) {
   const Scene scene = build_scene(std::move(desc), overrides);
   phases.build_scene = since(build_start);
   // Joins the image module's load: a render whose image cannot be written is not started.
-  image_backend();
+  if (image_module) image_backend();
   const double load_seconds = since(start);
 
   RenderOptions options;

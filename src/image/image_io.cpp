@@ -1,5 +1,5 @@
-// image/image_io: the format rules and sRGB curves; writing and reading go to the image
-// backend (image_backend.h, src/image/oiio/oiio_io.cpp). See image_io.h.
+// image/image_io: the format rules and sRGB curves; PNG is written through libpng here, the
+// rest goes to the image backend (image_backend.h, src/image/oiio/oiio_io.cpp). See image_io.h.
 #include "image/image_io.h"
 
 #include <unistd.h>
@@ -12,6 +12,8 @@
 
 #include "core/error.h"
 #include "image/image_backend.h"
+#include "image/image_file.h"
+#include "image/png_writer.h"
 
 namespace zs {
 namespace fs = std::filesystem;
@@ -66,7 +68,16 @@ void check_writable(const std::string& path) {
 }
 
 void write_image(const std::string& path, const Film& film) {
-  image_backend().write_image(path, film);
+  // PNG, the usual output, through libpng here; JPEG and EXR through the image backend.
+  if (image_format_for(path) != ImageFormat::png) return image_backend().write_image(path, film);
+  check_writable(path);
+  if (film.width() <= 0 || film.height() <= 0) {
+    fail_write(path, "the image is empty", ErrorKind::runtime);
+  }
+  const std::vector<uint8_t> rgb = srgb8_rgb(film);
+  write_through_temp(path, [&](const std::string& temp) {
+    write_png(temp, path, rgb, film.width(), film.height());
+  });
 }
 
 LoadedImage read_image(const std::string& path) { return image_backend().read_image(path, true); }

@@ -1,8 +1,11 @@
 // The zeroset executable without OpenImageIO linked in (image/image_backend.h): commands that
-// need no image never load the module zeroset-oiio.so, and one that does fails cleanly, with
-// exit code 2 and the file and the loader's reason, when the module cannot be loaded.
+// need no OpenImageIO (info, povray, strategies, a render to PNG) never load the module
+// zeroset-oiio.so, and one that does (a render to EXR) fails cleanly, with exit code 2 and the
+// file and the loader's reason, when the module cannot be loaded.
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -10,6 +13,8 @@
 #include <gtest/gtest.h>
 
 #include "../support/run_command.h"
+
+#include "image/image_io.h"
 
 namespace zs {
 namespace {
@@ -56,7 +61,7 @@ TEST(ImageModule, CommandsWithoutImagesRunWithoutTheModule) {
 
 TEST(ImageModule, MissingModuleIsAnInputErrorNamingTheFile) {
   const fs::path dir = scratch("missing");
-  const fs::path out = dir / "never.png";
+  const fs::path out = dir / "never.exr";
   const std::string scene = std::string(ZS_TEST_DIR) + "/scenes/tiny.toml";
   const test::CommandResult r = run(missing, "render " + scene + " --no-progress -o " + out.string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
@@ -70,7 +75,7 @@ TEST(ImageModule, ModuleThatIsNotASharedObjectIsAnInputError) {
   const fs::path dir = scratch("bogus");
   const fs::path bogus = dir / "zeroset-oiio.so";
   std::ofstream(bogus) << "not an ELF file\n";
-  const fs::path out = dir / "never.png";
+  const fs::path out = dir / "never.exr";
   const std::string scene = std::string(ZS_TEST_DIR) + "/scenes/tiny.toml";
   const test::CommandResult r = run("ZEROSET_IMAGE_MODULE=" + bogus.string(),
                                     "render " + scene + " --no-progress -o " + out.string());
@@ -80,14 +85,32 @@ TEST(ImageModule, ModuleThatIsNotASharedObjectIsAnInputError) {
   fs::remove_all(dir);
 }
 
-TEST(ImageModule, RenderLoadsTheModuleAndWritesTheImage) {
+// The same scene to PNG without the module (libpng in the executable) and to EXR through it:
+// the two files hold the same colours (8-bit sRGB against linear float, within a code value).
+TEST(ImageModule, PngNeedsNoModuleAndMatchesTheExrThroughIt) {
   const fs::path dir = scratch("render");
-  const fs::path out = dir / "tiny.png";
+  const fs::path png = dir / "tiny.png", exr = dir / "tiny.exr";
   const std::string scene = std::string(ZS_TEST_DIR) + "/scenes/tiny.toml";
-  const test::CommandResult r = run("", "render " + scene + " --no-progress -o " + out.string());
-  EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_TRUE(fs::exists(out));
-  EXPECT_GT(fs::file_size(out), 0u);
+  const test::CommandResult a = run(missing, "render " + scene + " --no-progress -o " + png.string());
+  EXPECT_EQ(a.exit_code, 0) << a.output;
+  const test::CommandResult b = run("", "render " + scene + " --no-progress -o " + exr.string());
+  EXPECT_EQ(b.exit_code, 0) << b.output;
+  const LoadedImage p = read_image(png.string());  // decoded to linear
+  const LoadedImage e = read_image(exr.string());
+  ASSERT_EQ(p.width, 64);
+  ASSERT_EQ(p.height, 48);
+  ASSERT_EQ(e.width, 64);
+  ASSERT_EQ(e.height, 48);
+  ASSERT_EQ(p.channels, 3);
+  double worst = 0;
+  for (int y = 0; y < p.height; ++y)
+    for (int x = 0; x < p.width; ++x)
+      for (int c = 0; c < 3; ++c) {
+        const float linear = std::clamp(e.at(x, y, c), 0.0f, 1.0f);
+        const double code = std::abs(srgb_encode(p.at(x, y, c)) - srgb_encode(linear)) * 255.0;
+        worst = std::max(worst, code);
+      }
+  EXPECT_LE(worst, 0.5 + 1e-3);  // rounding to the nearest 8-bit code, nothing more
   fs::remove_all(dir);
 }
 

@@ -2,21 +2,17 @@
 // image_io.h. Writes go to a temporary file beside the target and are renamed over it
 // (DESIGN.md §4).
 #include <OpenImageIO/imageio.h>
-#include <fcntl.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cctype>
-#include <cerrno>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <system_error>
 
 #include "core/error.h"
+#include "image/image_file.h"
 #include "image/oiio/oiio.h"
 
 namespace zs::oiio {
@@ -31,7 +27,7 @@ std::string lowercase(std::string text) {
 }
 
 [[noreturn]] void fail_write(const std::string& path, const std::string& why, ErrorKind kind) {
-  throw Error(SourceLoc{path}, "cannot write '" + path + "': " + why, kind);
+  fail_image_write(path, why, kind);
 }
 
 [[noreturn]] void fail_read(const std::string& path, const std::string& why, ErrorKind kind) {
@@ -46,15 +42,6 @@ std::string oiio_message(std::string message) {
   }
   return message.empty() ? std::string("OpenImageIO reported no reason") : message;
 }
-
-// Linear [0, 1] (after clamping; NaN counts as 0) to an 8-bit code, rounding to nearest.
-uint8_t quantize(float value) {
-  if (!(value > 0.0f)) return 0;  // also catches NaN
-  if (value >= 1.0f) return 255;
-  return static_cast<uint8_t>(std::lround(value * 255.0f));
-}
-
-float clamp01(float value) { return value > 0.0f ? std::min(value, 1.0f) : 0.0f; }  // NaN → 0
 
 // The pixels of `film` laid out for `format`, with the matching ImageSpec.
 struct Encoded {
@@ -98,14 +85,7 @@ Encoded encode(const Film& film, ImageFormat format) {
   out.spec = OIIO::ImageSpec(w, h, channels, OIIO::TypeDesc::UINT8);
   out.spec.attribute("oiio:ColorSpace", "sRGB");
   if (format == ImageFormat::jpeg) out.spec.attribute("Compression", "jpeg:95");
-  out.bytes.reserve(film.pixel_count() * channels);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const auto& c = film.rgba(x, y);
-      // OETF after clamping: sRGB is defined on [0, 1], and 8 bits can hold nothing outside it.
-      for (int k = 0; k < 3; ++k) out.bytes.push_back(quantize(srgb_encode(clamp01(c[k]))));
-    }
-  }
+  out.bytes = srgb8_rgb(film);
   return out;
 }
 
@@ -122,33 +102,6 @@ void write_with_oiio(const std::string& file, const std::string& target, const E
     fail_write(target, message, ErrorKind::runtime);
   }
   if (!out->close()) fail_write(target, oiio_message(out->geterror()), ErrorKind::runtime);
-}
-
-// Pushes the temporary's bytes to the disk before the rename, so that after a crash the target
-// is either the old file or the complete new one, never a renamed empty file.
-void sync_file(const std::string& file, const std::string& target) {
-  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0 || ::fsync(fd) != 0) {
-    const std::string why = std::strerror(errno);
-    if (fd >= 0) ::close(fd);
-    fail_write(target, why, ErrorKind::runtime);
-  }
-  ::close(fd);
-}
-
-std::string temp_path_for(const fs::path& target) {
-  static std::atomic<unsigned> counter{0};
-  // Same directory (so the rename stays on one file system), hidden, and ending in the target's
-  // extension so OpenImageIO still picks the format from the name.
-  // Built by appending: `"." + std::string` trips a false -Wrestrict in GCC 12 (PR 105329).
-  std::string name(".");
-  name += target.stem().string();
-  name += ".tmp.";
-  name += std::to_string(::getpid());
-  name += ".";
-  name += std::to_string(counter.fetch_add(1));
-  name += target.extension().string();
-  return (target.parent_path() / name).string();
 }
 
 }  // namespace
@@ -185,7 +138,6 @@ LoadedImage read_image(const std::string& path, bool decode_srgb) {
   return image;
 }
 
-
 void write_image(const std::string& path, const Film& film) {
   check_writable(path);
   const ImageFormat format = image_format_for(path);
@@ -194,18 +146,7 @@ void write_image(const std::string& path, const Film& film) {
   }
   const Encoded encoded = encode(film, format);
 
-  const std::string temp = temp_path_for(fs::path(path));
-  try {
-    write_with_oiio(temp, path, encoded);
-    sync_file(temp, path);
-    std::error_code ec;
-    fs::rename(temp, path, ec);
-    if (ec) fail_write(path, ec.message(), ErrorKind::runtime);
-  } catch (...) {
-    std::error_code ignored;
-    fs::remove(temp, ignored);  // the old target, if any, was never touched
-    throw;
-  }
+  write_through_temp(path, [&](const std::string& temp) { write_with_oiio(temp, path, encoded); });
 }
 
 }  // namespace zs::oiio

@@ -1,0 +1,92 @@
+#include "image/image_file.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <system_error>
+
+#include "image/image_io.h"
+
+namespace zs {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Linear [0, 1] (after clamping; NaN counts as 0) to an 8-bit code, rounding to nearest.
+uint8_t quantize(float value) {
+  if (!(value > 0.0f)) return 0;  // also catches NaN
+  if (value >= 1.0f) return 255;
+  return static_cast<uint8_t>(std::lround(value * 255.0f));
+}
+
+float clamp01(float value) { return value > 0.0f ? std::min(value, 1.0f) : 0.0f; }  // NaN → 0
+
+// Pushes the temporary's bytes to the disk before the rename, so that after a crash the target
+// is either the old file or the complete new one, never a renamed empty file.
+void sync_file(const std::string& file, const std::string& target) {
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0 || ::fsync(fd) != 0) {
+    const std::string why = std::strerror(errno);
+    if (fd >= 0) ::close(fd);
+    fail_image_write(target, why, ErrorKind::runtime);
+  }
+  ::close(fd);
+}
+
+std::string temp_path_for(const fs::path& target) {
+  static std::atomic<unsigned> counter{0};
+  // Same directory (so the rename stays on one file system), hidden, and ending in the target's
+  // extension so OpenImageIO still picks the format from the name.
+  // Built by appending: `"." + std::string` trips a false -Wrestrict in GCC 12 (PR 105329).
+  std::string name(".");
+  name += target.stem().string();
+  name += ".tmp.";
+  name += std::to_string(::getpid());
+  name += ".";
+  name += std::to_string(counter.fetch_add(1));
+  name += target.extension().string();
+  return (target.parent_path() / name).string();
+}
+
+}  // namespace
+
+void fail_image_write(const std::string& path, const std::string& why, ErrorKind kind) {
+  throw Error(SourceLoc{path}, "cannot write '" + path + "': " + why, kind);
+}
+
+std::vector<uint8_t> srgb8_rgb(const Film& film) {
+  std::vector<uint8_t> bytes;
+  bytes.reserve(film.pixel_count() * 3);
+  for (int y = 0; y < film.height(); ++y) {
+    for (int x = 0; x < film.width(); ++x) {
+      const auto& c = film.rgba(x, y);
+      // OETF after clamping: sRGB is defined on [0, 1], and 8 bits can hold nothing outside it.
+      for (int k = 0; k < 3; ++k) bytes.push_back(quantize(srgb_encode(clamp01(c[k]))));
+    }
+  }
+  return bytes;
+}
+
+void write_through_temp(const std::string& path,
+                        const std::function<void(const std::string& temp)>& write) {
+  const std::string temp = temp_path_for(fs::path(path));
+  try {
+    write(temp);
+    sync_file(temp, path);
+    std::error_code ec;
+    fs::rename(temp, path, ec);
+    if (ec) fail_image_write(path, ec.message(), ErrorKind::runtime);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(temp, ignored);  // the old target, if any, was never touched
+    throw;
+  }
+}
+
+}  // namespace zs

@@ -14,6 +14,7 @@ commands=(
   "info bench/scenes/kummer.toml"
   "povray bench/scenes/kummer.toml -o $out/k.pov"
   "render tests/scenes/tiny.toml -o $out/tiny.png --no-progress"
+  "render tests/scenes/tiny.toml -o $out/tiny.exr --no-progress"
   "render bench/scenes/kummer.toml -o $out/k.png --no-progress"
 )
 binaries=("$a"); [[ -n "$b" ]] && binaries+=("$b")

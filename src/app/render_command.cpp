@@ -29,7 +29,7 @@ struct Phases {
   double build_scene = 0;     ///< compiling equations, choosing strategies, loading meshes
   double write = 0;           ///< encoding and writing the image
   /// Time blocked waiting for the image module (image/image_backend.h): for a JPEG or EXR
-  /// output it loads on a background thread from the start of run_render and is joined before
+  /// output it loads on a background thread from the end of the parse and is joined before
   /// the pixel loop; textures load it when the render opens them; a PNG-only render never does
   double image_module_wait = 0;
   double image_module_load = 0;  ///< how long loading the image module took (in the background)
@@ -208,9 +208,9 @@ int run_render(const RenderArgs& args) {
   // Before any work: a render that cannot be saved is not started.
   check_writable(output);
   // PNG is written without OpenImageIO; JPEG and EXR need the image module, which then loads
-  // while the scene is parsed and built (textures load it when the render opens them).
+  // while the scene is built (textures load it when the render opens them). Not before the
+  // parse: an exit on a bad scene file would wait for the load to finish.
   const bool image_module = image_format_for(output) != ImageFormat::png;
-  if (image_module) preload_image_backend();
 
   SceneOverrides overrides;
   overrides.width = args.width;
@@ -221,6 +221,7 @@ int run_render(const RenderArgs& args) {
   const auto parse_start = clock::now();
   SceneDesc desc = read_any_scene_file(args.scene);
   phases.parse = since(parse_start);
+  if (image_module) preload_image_backend();
   if (args.param_sweep || args.orbit) {
     if (args.param_sweep && args.orbit)
       fail(SourceLoc{"--orbit"}, "give --param or --orbit, not both");

@@ -12,6 +12,7 @@
 #include "app/commands.h"
 #include "app/frames.h"
 #include "core/text.h"
+#include "image/image_backend.h"
 #include "image/image_io.h"
 #include "render/integrator.h"
 #include "render/stereo.h"
@@ -27,6 +28,11 @@ struct Phases {
   double parse = 0;           ///< reading the scene file (and the catalogue entries it names)
   double build_scene = 0;     ///< compiling equations, choosing strategies, loading meshes
   double write = 0;           ///< encoding and writing the image
+  /// Time blocked waiting for the image module (image/image_backend.h): for a JPEG or EXR
+  /// output it loads on a background thread from the end of the parse and is joined before
+  /// the pixel loop; textures load it when the render opens them; a PNG-only render never does
+  double image_module_wait = 0;
+  double image_module_load = 0;  ///< how long loading the image module took (in the background)
 };
 
 /// Seconds since this process was created, from /proc/self/stat (clock-tick resolution, usually
@@ -101,7 +107,8 @@ void print_stats(const RenderArgs& args, const std::string& output, const Scene&
       "  \"load_seconds\": {:.6f}, \"setup_seconds\": {:.6f}, \"time_seconds\": {:.6f},\n"
       "  \"phases\": {{\"process_start_seconds\": {:.3f}, \"parse_seconds\": {:.6f}, "
       "\"build_scene_seconds\": {:.6f}, \"embree_device_seconds\": {:.6f}, "
-      "\"write_seconds\": {:.6f}}},\n"
+      "\"write_seconds\": {:.6f}, \"image_module_wait_seconds\": {:.6f}, "
+      "\"image_module_load_seconds\": {:.6f}}},\n"
       "  \"rays\": {}, \"primary_rays\": {}, \"shadow_rays\": {}, \"reflection_rays\": {},\n"
       "  \"evaluations\": {}, \"evaluations_per_ray\": {:.3f},\n"
       "  \"point_evaluations\": {}, \"gradient_evaluations\": {},\n"
@@ -117,7 +124,8 @@ void print_stats(const RenderArgs& args, const std::string& output, const Scene&
       json_quote(args.scene), json_quote(output), scene.desc.render.width,
       scene.desc.render.height, scene.desc.render.samples, s.threads, load_seconds,
       s.setup_seconds, s.seconds, phases.process_start, phases.parse, phases.build_scene,
-      s.device_seconds, phases.write, rays, s.primary_rays, s.shadow_rays, s.reflection_rays, evaluations,
+      s.device_seconds, phases.write, phases.image_module_wait, phases.image_module_load, rays,
+      s.primary_rays, s.shadow_rays, s.reflection_rays, evaluations,
       rays ? static_cast<double>(evaluations) / static_cast<double>(rays) : 0.0, s.eval.evals,
       s.eval.gradient_evals, s.hits, s.misses, s.eval.steps, s.eval.refine_iterations,
       s.eval.brackets, s.eval.nonfinite, s.eval.budget_exhausted, s.singular_normals,
@@ -179,6 +187,8 @@ FilmPlanes planes_written(const std::string& path) {
 int render_frames(const RenderArgs& args, const std::vector<SceneDesc>& frames,
                   const SceneOverrides& overrides, const std::string& output) {
   build_scene(frames.back(), overrides);
+  // As in run_render: no frame is traced when the image module is needed and cannot load.
+  if (image_format_for(output) != ImageFormat::png) image_backend();
   RenderOptions options;
   options.threads = args.threads.value_or(0);
   options.progress = args.progress;
@@ -207,6 +217,10 @@ int run_render(const RenderArgs& args) {
   const std::string output = args.output.empty() ? default_output(args.scene) : args.output;
   // Before any work: a render that cannot be saved is not started.
   check_writable(output);
+  // PNG is written without OpenImageIO; JPEG and EXR need the image module, which then loads
+  // while the scene is built (textures load it when the render opens them). Not before the
+  // parse: an exit on a bad scene file would wait for the load to finish.
+  const bool image_module = image_format_for(output) != ImageFormat::png;
 
   SceneOverrides overrides;
   overrides.width = args.width;
@@ -217,6 +231,7 @@ int run_render(const RenderArgs& args) {
   const auto parse_start = clock::now();
   SceneDesc desc = read_any_scene_file(args.scene);
   phases.parse = since(parse_start);
+  if (image_module) preload_image_backend();
   if (args.param_sweep || args.orbit) {
     if (args.param_sweep && args.orbit)
       fail(SourceLoc{"--orbit"}, "give --param or --orbit, not both");
@@ -228,6 +243,8 @@ int run_render(const RenderArgs& args) {
   const auto build_start = clock::now();
   const Scene scene = build_scene(std::move(desc), overrides);
   phases.build_scene = since(build_start);
+  // Joins the image module's load: a render whose image cannot be written is not started.
+  if (image_module) image_backend();
   const double load_seconds = since(start);
 
   RenderOptions options;
@@ -238,6 +255,8 @@ int run_render(const RenderArgs& args) {
   const auto write_start = clock::now();
   write_image(output, result.film);
   phases.write = since(write_start);
+  phases.image_module_wait = image_backend_wait_seconds();
+  phases.image_module_load = image_backend_load_seconds();
 
   report_warnings(scene, result.stats);
   report_volume_warnings(result.stats);

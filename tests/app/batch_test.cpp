@@ -339,7 +339,10 @@ TEST_F(Batch, ThreeShardsMergedEqualTheUnshardedRun) {
             strip(slurp(whole / "junit.xml"), time_attribute));
   const std::string spans = "<span class=\"(time|shards)\">[^<]*</span>";
   EXPECT_EQ(strip(slurp(merged / "report.html"), spans), strip(slurp(whole / "report.html"), spans));
-  for (const json& s : results(whole).at("scenes"))
+  // Not `for (… : results(whole).at("scenes"))`: the json would die before the loop (the
+  // temporary's lifetime is not extended through at() before C++23); TSan saw the use after free.
+  const json whole_results = results(whole);
+  for (const json& s : whole_results.at("scenes"))
     for (const char* kind : {"result", "reference", "difference"}) {
       const std::string image = s.at("images").at(kind);
       EXPECT_EQ(slurp(merged / image), slurp(whole / image)) << image;

@@ -13,25 +13,28 @@ namespace {
 /// several samples per pixel.
 constexpr size_t cached_rows = 8;
 
-bool coherent_enabled() {
-  const char* e = std::getenv("ZS_COHERENT");
-  return !(e && std::strcmp(e, "0") == 0);
-}
 
 }  // namespace
+
+bool takes_coherent_restriction(const ImplicitObject& object) {
+  const StrategyInfo* strategy = find_strategy(object.strategy_name);
+  const int degree = object.field().degree();
+  return strategy && strategy->polynomial_only && degree >= 1 && degree <= RayPolynomial::max_degree;
+}
+
+bool coherent_switch_on(const char* variable) {
+  const char* e = std::getenv(variable);
+  return !(e && std::strcmp(e, "0") == 0);
+}
 
 CoherentCamera::CoherentCamera(const Scene& scene, const Camera& camera, ObjectStats& stats,
                                bool enabled)
     : objects_(scene.objects.size()), world_(camera.affine_rays()) {
-  if (!enabled || !coherent_enabled()) return;
+  if (!enabled || !coherent_switch_on("ZS_COHERENT")) return;
   const double width = scene.desc.render.width, height = scene.desc.render.height;
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     const ImplicitObject& object = *scene.objects[i];
-    const StrategyInfo* strategy = find_strategy(object.strategy_name);
-    const int degree = object.field().degree();
-    if (!strategy || !strategy->polynomial_only || degree < 1 ||
-        degree > RayPolynomial::max_degree)
-      continue;
+    if (!takes_coherent_restriction(object)) continue;
     // The family in object space: points and vectors through M⁻¹.
     const glm::dmat4 inverse = glm::inverse(object.world_from_object());
     const glm::dmat3 linear(inverse);

@@ -14,6 +14,14 @@
 
 namespace zs {
 
+/// Whether `object` is served by a polynomial strategy of a degree a restriction can hold: the
+/// objects the camera's and the lights' coherent restrictions (render/coherent_shadow) serve.
+bool takes_coherent_restriction(const ImplicitObject& object);
+
+/// False when the environment variable `variable` is "0" (ZS_COHERENT, ZS_COHERENT_SHADOWS:
+/// the levers' off switches, for measurements).
+bool coherent_switch_on(const char* variable);
+
 /// Per render: for each implicit object served by a polynomial strategy, the restriction of its
 /// field to every camera ray (object space, pixel coordinates (px, py) ∈ [0, W] × [0, H]).
 /// Objects of other strategies get none. Off when ZS_COHERENT=0 (for measurements).

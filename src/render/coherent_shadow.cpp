@@ -1,33 +1,20 @@
 #include "render/coherent_shadow.h"
 
-#include <cstdlib>
-#include <cstring>
-
 #include <glm/matrix.hpp>
 
+#include "render/coherent_camera.h"
+
 namespace zs {
-namespace {
-
-bool disabled_by(const char* variable) {
-  const char* e = std::getenv(variable);
-  return e && std::strcmp(e, "0") == 0;
-}
-
-}  // namespace
-
 CoherentShadows::CoherentShadows(const Scene& scene, ObjectStats& stats, bool enabled)
     : objects_(scene.objects.size()),
       pencils_(scene.lights.size() * scene.objects.size()),
       pointers_(pencils_.size(), nullptr),
       lit_(scene.lights.size(), false) {
-  if (!enabled || disabled_by("ZS_COHERENT") || disabled_by("ZS_COHERENT_SHADOWS")) return;
+  if (!enabled || !coherent_switch_on("ZS_COHERENT") || !coherent_switch_on("ZS_COHERENT_SHADOWS"))
+    return;
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     const ImplicitObject& object = *scene.objects[i];
-    const StrategyInfo* strategy = find_strategy(object.strategy_name);
-    const int degree = object.field().degree();
-    if (!strategy || !strategy->polynomial_only || degree < 1 ||
-        degree > RayPolynomial::max_degree)
-      continue;
+    if (!takes_coherent_restriction(object)) continue;
     // The lights in object space, as ImplicitObject::local_query maps the rays: points and
     // vectors through M⁻¹.
     const glm::dmat4 inverse = glm::inverse(object.world_from_object());

@@ -117,8 +117,6 @@ std::optional<Root> SturmFinder::solve(const RayQuery& q, EvalStats& stats, bool
   const SturmSequence sturm(p);
   const double p_one = p(1.0);
   const bool end_sign_change = (p.c[0] < 0) != (p_one < 0) || p_one == 0;
-  // No root by the counts, unless P's own signs at the ends say otherwise (see below).
-  if (sturm.count(0, 1) <= 0 && !end_sign_change) return std::nullopt;
   if (any && end_sign_change) {
     ++stats.brackets;
     return Root{p.t0, p.span};
@@ -139,6 +137,7 @@ std::optional<Root> SturmFinder::solve(const RayQuery& q, EvalStats& stats, bool
     double lo = from, hi = 1;
     int v_lo = sturm.variations(lo), v_hi = sturm.variations(hi);
     double p_lo = p(lo), p_hi = p_one;
+    // No root by the counts, unless P's own signs at the ends say otherwise (see below).
     if (v_lo - v_hi <= 0 && (p_lo < 0) == (p_hi < 0) && p_hi != 0) return std::nullopt;
     bool exhausted = true;
     for (int depth = 0; depth < options_.max_depth; ++depth) {

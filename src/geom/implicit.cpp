@@ -89,6 +89,7 @@ std::optional<Root> ImplicitObject::first_hit(const glm::dvec3& o, const glm::dv
   RayPolynomial coherent;
   if (source && source->restrict(*q, coherent)) q->polynomial = &coherent;
   auto root = finder_->first_root(*q, stats);
+  if (source) source->found(*q, root);
   // A sign change across a pole is no surface: look on past it (a few poles per ray at most).
   for (int pole = 0; root && pole < 8 && !field_.is_polynomial() && encloses_pole(*q, *root, stats); ++pole) {
     RayQuery rest = *q;

@@ -107,7 +107,12 @@ bool CoherentCamera::Tile::Pixel::restrict(const RayQuery& q, RayPolynomial& p) 
   if (!restriction->restrict(*row, u, (q.t_offset + q.t0) * inv, span * inv, span, p))
     return false;
   p.t0 = q.t0;
+  p.hint = (last_root - q.t_offset - q.t0) / span;  // NaN stays NaN
   return true;
+}
+
+void CoherentCamera::Tile::Pixel::found(const RayQuery& q, const std::optional<Root>& root) const {
+  last_root = root ? q.t_offset + root->t : std::numeric_limits<double>::quiet_NaN();
 }
 
 }  // namespace zs

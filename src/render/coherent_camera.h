@@ -3,6 +3,7 @@
 // and per pixel — SURFER's scheme — instead of one Jet evaluation of the tape per ray.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -48,7 +49,12 @@ class CoherentCamera {
       const CoherentRestriction::Row* row = nullptr;
       double u = 0;
       double length = 1;  ///< world |direction(px, py)|: world t = τ·length
+      /// World t of the previous pixel's first root on this object, in the tile's scan order
+      /// (NaN after a miss): the hint for this pixel's root. Per tile, so the same for any
+      /// thread count.
+      mutable double last_root = std::numeric_limits<double>::quiet_NaN();
       bool restrict(const RayQuery& query, RayPolynomial& p) const override;
+      void found(const RayQuery& query, const std::optional<Root>& root) const override;
     };
     struct Rows {
       std::vector<CoherentRestriction::Row> rows;  ///< a few rows, replaced round robin

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -95,6 +96,9 @@ class PolynomialSource {
   /// The restriction of the query's field to [query.t0, query.t1], or false to fall back to
   /// the Jet evaluation.
   virtual bool restrict(const RayQuery& query, RayPolynomial& p) const = 0;
+  /// The first root the strategy found on the query this source restricted (none: a miss), so
+  /// that a source serving neighbouring rays in turn can hint where the next one lies.
+  virtual void found(const RayQuery& /*query*/, const std::optional<Root>& /*root*/) const {}
 };
 
 }  // namespace zs

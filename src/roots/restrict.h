@@ -21,6 +21,10 @@ struct RayPolynomial {
   std::array<double, max_degree + 1> c{};  ///< c[0..degree]; higher entries are 0
   int degree = 0;                          ///< after trimming negligible leading terms
   double t0 = 0, span = 0;                 ///< t = t0 + s·span
+  /// Where the first root likely is, in s (the neighbouring pixel's root, from a coherent
+  /// source); NaN when unknown. Only a starting point: a strategy that uses it still proves
+  /// the root it returns is the first (see SturmFinder).
+  double hint = std::numeric_limits<double>::quiet_NaN();
 
   double t_of(double s) const { return t0 + s * span; }
   /// P(s) by Horner's rule.

@@ -40,6 +40,50 @@ bool nearly_vanishes(const RayPolynomial& p, double s) {
   return std::abs(p(s)) <= 1e-8 * magnitude;
 }
 
+/// How far past a hint the certificate below reaches, and the half-width of the bracket tried
+/// around it, as fractions of the span.
+constexpr double hint_reach = 1.0 / 128;
+constexpr double hint_half_width = 1.0 / 1024;
+
+/// The first root of P when the neighbouring pixel's root (p.hint) proves where it is: P has
+/// exactly one root in (0, b], b = hint + reach — the Bernstein coefficients of P(b·u) have one
+/// sign variation by a clear margin (Descartes: exactly one root), and P(0), P(b) differ in sign
+/// beyond their rounding — so the one of [0, h−w], [h−w, h+w], [h+w, b] that changes sign holds
+/// it, and no Sturm sequence is needed. Empty when a certificate fails: the full search decides.
+std::optional<Root> hinted_first_root(const RayPolynomial& p, double tolerance, EvalStats& stats) {
+  const double h = p.hint;
+  if (!(h > 0 && h < 1)) return std::nullopt;  // also NaN: no hint
+  const double b = std::min(1.0, h + hint_reach);
+  RayPolynomial scaled = p;  // P(b·u), u ∈ [0, 1]
+  double power = 1;
+  for (int k = 1; k <= p.degree; ++k) {
+    power *= b;
+    scaled.c[static_cast<size_t>(k)] *= power;
+  }
+  if (certain_bernstein_variations(scaled) != 1) return std::nullopt;
+  const double p0 = p.c[0], pb = p(b);
+  if ((p0 < 0) == (pb < 0) || !(std::abs(p0) > p.error_bound(0.0)) ||
+      !(std::abs(pb) > p.error_bound(b)))
+    return std::nullopt;
+  // The single root lies past s where P(s) has left P(0)'s sign (or vanishes).
+  const auto past_root = [negative = p0 < 0](double v) { return v == 0 || (v < 0) != negative; };
+  double lo = 0, p_lo = p0, hi = b, p_hi = pb;
+  const double left = h - hint_half_width, right = h + hint_half_width;
+  if (left > 0) {
+    const double v = p(left);
+    if (past_root(v)) hi = left, p_hi = v;
+    else lo = left, p_lo = v;
+  }
+  if (hi == b && right < b) {
+    const double v = p(right);
+    if (past_root(v)) hi = right, p_hi = v;
+    else lo = right, p_lo = v;
+  }
+  ++stats.brackets;
+  if (p_hi == 0) return Root{p.t_of(hi), 0};
+  return p.root_of(refine_sign_change(p, lo, hi, p_lo, p_hi, tolerance, stats));
+}
+
 }  // namespace
 
 SturmSequence::SturmSequence(const RayPolynomial& poly) {
@@ -100,6 +144,9 @@ std::optional<Root> SturmFinder::solve(const RayQuery& q, EvalStats& stats, bool
   const RayPolynomial& p = *poly;
   if (p.c[0] == 0) return Root{p.t0, 0};  // exactly on the surface at t0
   if (p.degree == 0) return std::nullopt;
+  if (!any) {
+    if (auto root = hinted_first_root(p, options_.tolerance / p.span, stats)) return root;
+  }
   // Certificates that decide most rays without the sequence (roots/exclusion): no root; or
   // exactly one, simple, with a sign change — where the count bisection below would refine
   // [0, 1] at once too.

@@ -17,6 +17,13 @@ constexpr double line_tolerance = 1e-9;
 /// The highest i + j of the fit kept for q_k.
 int limit(LinePencil::Kind kind, int n, int k) { return kind == LinePencil::Kind::point ? n : n - k; }
 
+/// σ of the point nearest the centre c on the line m + σ·d of a point pencil, m − c = u·a + v·b
+/// ⟂ e, d = e + u·a + v·b, |e| = e_length: −(u² + v²)/|d|².
+double nearest_centre(double u, double v, double e_length) {
+  const double w = u * u + v * v;
+  return -w / (e_length * e_length + w);
+}
+
 }  // namespace
 
 LinePencil::LinePencil(const expr::Tape& field, const glm::dvec3& lo, const glm::dvec3& hi,
@@ -79,14 +86,20 @@ LinePencil::LinePencil(const expr::Tape& field, const glm::dvec3& lo, const glm:
     }
   }
   const double spread = 0.5 * std::max(u_hi - u_lo, v_hi - v_lo) / radius;
-  if (!(std::pow(spread, n_) <= max_amplification)) return;
-  // A margin so that rounding never puts a line through the bounds outside the fit; a flat
-  // box seen edge-on still gets a rectangle.
+  const int tiles = tiles_per_side(spread, n_);
+  // Tiles only for a point outside the ball about the centre through the bounds' corners (a
+  // box's corners may all lie in front of a point inside it, the lines then fanning out wide).
+  if (tiles < 1 || (tiles > 1 && kind == Kind::point && !(length > radius))) return;
+  // A line crossing Π at (u, v) takes the tile its (u, v) falls in; an axis the bounds
+  // project to a point (a flat box seen edge-on) has one tile's width.
+  grid_u0_ = u_lo;
+  grid_u_scale_ = u_hi > u_lo ? tiles / (u_hi - u_lo) : 0;
+  grid_v0_ = v_lo;
+  grid_v_scale_ = v_hi > v_lo ? tiles / (v_hi - v_lo) : 0;
+  // A margin so that rounding never puts a line through the bounds outside its tile's fit; a
+  // flat box seen edge-on still gets a rectangle.
   const double margin = 1e-3 * radius;
-  u_lo -= margin;
-  u_hi += margin;
-  v_lo -= margin;
-  v_hi += margin;
+  const double tile_u = (u_hi - u_lo) / tiles, tile_v = (v_hi - v_lo) / tiles;
   AffineRays rays;
   rays.o0 = centre_;
   rays.ou = a_;
@@ -96,18 +109,43 @@ LinePencil::LinePencil(const expr::Tape& field, const glm::dvec3& lo, const glm:
     rays.du = a_;
     rays.dv = b_;
   }
-  const CoherentRestriction fit(field, rays, u_lo, u_hi, v_lo, v_hi, 0.0, stats);
-  if (!fit.valid()) return;
-  u0_ = u_lo;
-  u_scale_ = 2 / (u_hi - u_lo);
-  v0_ = v_lo;
-  v_scale_ = 2 / (v_hi - v_lo);
-  for (int k = 0; k <= n_; ++k) {
-    const int top = limit(kind_, n_, k);
-    for (int i = 0; i <= top; ++i)
-      for (int j = 0; j <= top - i; ++j) t_.push_back(fit.chebyshev(k, i, j));
-  }
+  tile_.resize(static_cast<size_t>(tiles * tiles));
+  for (int iv = 0; iv < tiles; ++iv)
+    for (int iu = 0; iu < tiles; ++iu) {
+      Tile& tile = tile_[static_cast<size_t>(iv * tiles + iu)];
+      const double t_u_lo = u_lo + iu * tile_u - margin, t_u_hi = u_lo + (iu + 1) * tile_u + margin;
+      const double t_v_lo = v_lo + iv * tile_v - margin, t_v_hi = v_lo + (iv + 1) * tile_v + margin;
+      // The tile's central line m + σ·d, m − c = u·a + v·b ⟂ e: nearest the centre at
+      // σ = −(u² + v²)/|d|² (0 for a direction, whose d = e), where its lines run through
+      // the object rather than beside it.
+      const double uc = 0.5 * (t_u_lo + t_u_hi), vc = 0.5 * (t_v_lo + t_v_hi);
+      if (kind == Kind::point) tile.sigma_c = nearest_centre(uc, vc, length);
+      const CoherentRestriction fit(field, rays, t_u_lo, t_u_hi, t_v_lo, t_v_hi, tile.sigma_c, stats);
+      if (!fit.valid()) {
+        tile_.clear();
+        return;
+      }
+      tile.u0 = t_u_lo;
+      tile.u_scale = 2 / (t_u_hi - t_u_lo);
+      tile.v0 = t_v_lo;
+      tile.v_scale = 2 / (t_v_hi - t_v_lo);
+      for (int k = 0; k <= n_; ++k) {
+        const int top = limit(kind_, n_, k);
+        for (int i = 0; i <= top; ++i)
+          for (int j = 0; j <= top - i; ++j) tile.t.push_back(fit.chebyshev(k, i, j));
+      }
+    }
+  tiles_ = tiles;
   valid_ = true;
+}
+
+int LinePencil::tiles_per_side(double spread, int n) {
+  if (!(spread > 0) || n < 1) return 0;
+  const double reach = std::pow(max_amplification, 1.0 / n);  // a single fit's half-width bound
+  if (spread <= reach) return 1;
+  for (int t = 2; t <= max_tiles_per_side; ++t)
+    if (spread <= tile_shrink * reach * t) return t;
+  return 0;
 }
 
 bool LinePencil::restrict(const RayQuery& q, RayPolynomial& p) const {
@@ -141,14 +179,20 @@ bool LinePencil::restrict(const RayQuery& q, RayPolynomial& p) const {
     v = glm::dot(r, b_);
     sigma0 = glm::dot(r, normal_) / e_length_;
   }
-  const double uh = (u - u0_) * u_scale_ - 1, vh = (v - v0_) * v_scale_ - 1;
+  // The tile: clamped, so that a line in the margin of an outer tile still finds it.
+  const double fu = (u - grid_u0_) * grid_u_scale_, fv = (v - grid_v0_) * grid_v_scale_;
+  if (!(fu > -1 && fu < tiles_ + 1 && fv > -1 && fv < tiles_ + 1)) return false;
+  const int iu = std::clamp(static_cast<int>(std::floor(fu)), 0, tiles_ - 1);
+  const int iv = std::clamp(static_cast<int>(std::floor(fv)), 0, tiles_ - 1);
+  const Tile& tile = tile_[static_cast<size_t>(iv * tiles_ + iu)];
+  const double uh = (u - tile.u0) * tile.u_scale - 1, vh = (v - tile.v0) * tile.v_scale - 1;
   if (!(std::abs(uh) <= 1 && std::abs(vh) <= 1)) return false;
   constexpr int cap = RayPolynomial::max_degree + 1;
   double tu[cap], tv[cap];
   chebyshev_values(uh, n_, tu);
   chebyshev_values(vh, n_, tv);
   double* c = p.c.data();
-  const double* t = t_.data();
+  const double* t = tile.t.data();
   for (int k = 0; k <= n_; ++k) {
     const int top = limit(kind_, n_, k);
     double s = 0;
@@ -159,9 +203,10 @@ bool LinePencil::restrict(const RayQuery& q, RayPolynomial& p) const {
     }
     c[k] = s;
   }
-  // σ = σ0 + t·(d·ê)/|e| along the query; the solvers want s ∈ [0, 1] over [t0, t1].
+  // σ = σ0 + t·(d·ê)/|e| along the query, and the tile's fit is in σ − σc; the solvers want
+  // s ∈ [0, 1] over [t0, t1].
   const double rate = dn / e_length_;
-  if (!shift_and_scale(c, n_, sigma0 + q.t0 * rate, span * rate)) return false;
+  if (!shift_and_scale(c, n_, sigma0 - tile.sigma_c + q.t0 * rate, span * rate)) return false;
   p.t0 = q.t0;
   p.span = span;
   trim_restriction(p, n_);

@@ -42,7 +42,9 @@ struct LightCase {
 };
 
 const LightCase lights[] = {
-    {"point_close", false, 1.4}, {"point_near", false, 2.0},       {"point", false, 3.5},
+    {"point_grazing", false, 1.05}, {"point_closest", false, 1.1}, {"point_1_2", false, 1.2},
+    {"point_labs", false, 1.28},    {"point_close", false, 1.4},   {"point_1_5", false, 1.5},
+    {"point_near", false, 2.0},       {"point", false, 3.5},
     {"point_far", false, 40.0},  {"point_very_far", false, 1e4}, {"directional", true, 0.0},
 };
 
@@ -83,15 +85,28 @@ TEST_P(Pencil, SameCoefficientsAndShadowsAsTheJetRestriction) {
   const LinePencil pencil(f, glm::dvec3(-radius), glm::dvec3(radius), radius,
                           light.directional ? LinePencil::Kind::direction : LinePencil::Kind::point,
                           at, build);
-  // The ball seen from D projects to a disc r·D/√(D² − r²) wide; a pencil whose rounding that
-  // spread would amplify more than max_amplification refuses, and needs no check.
+  // The ball seen from D projects to a disc r·D/√(D² − r²) wide. A pencil whose rounding that
+  // spread would amplify more than max_amplification was refused by the single fit; now it
+  // splits the disc into tiles, each within tile_shrink of the single fit's half-width bound —
+  // always for a light 1.2 … 1.5 radii away, up to degree 8 — or refuses when that takes more
+  // than max_tiles_per_side per side (the octic and sextic at 1.05 radii).
   const double spread = light.directional ? 1 : light.distance / std::sqrt(light.distance * light.distance - 1);
-  if (std::pow(spread, f.degree()) > LinePencil::max_amplification * (1 + 1e-9)) {
-    EXPECT_FALSE(pencil.valid());
-    return;
+  const double reach = std::pow(LinePencil::max_amplification, 1.0 / f.degree());
+  const bool single = spread <= reach * (1 + 1e-9);
+  const double needed = spread / (LinePencil::tile_shrink * reach);  // tiles per side, fractional
+  EXPECT_EQ(pencil.valid(), single || needed <= LinePencil::max_tiles_per_side);
+  if (light.distance >= 1.2 && light.distance <= 1.5) {
+    ASSERT_TRUE(pencil.valid());
   }
-  ASSERT_TRUE(pencil.valid());
-  EXPECT_EQ(build.evals, static_cast<uint64_t>((f.degree() + 1) * (f.degree() + 1)));
+  if (!pencil.valid()) return;
+  const int tiles = pencil.tiles();
+  EXPECT_EQ(tiles == 1, single);
+  EXPECT_LE(tiles, LinePencil::max_tiles_per_side);
+  if (!single) {  // the fewest tiles within the bound
+    EXPECT_GE(tiles, needed * (1 - 1e-9));
+    EXPECT_LT(tiles - 1, needed * (1 - 1e-9));
+  }
+  EXPECT_EQ(build.evals, static_cast<uint64_t>(tiles * tiles * (f.degree() + 1) * (f.degree() + 1)));
 
   const SturmFinder sturm(PolynomialOptions{1e-9, 60});
   std::mt19937_64 random(23);
@@ -172,9 +187,9 @@ TEST_P(Pencil, SameCoefficientsAndShadowsAsTheJetRestriction) {
   EXPECT_LE(worst_pencil, 2e-11);
   EXPECT_LE(worst_jet, 1e-13);  // the reference is sound
   RecordProperty("worst_relative_coefficient_error", std::to_string(worst));
-  std::printf("%s %s: worst coefficient error against the Jet %.1e, against long double: pencil %.1e, "
-              "Jet %.1e (%d rays)\n",
-              surface.name, light.name, worst, worst_pencil, worst_jet, rays);
+  std::printf("%s %s (%d² tiles): worst coefficient error against the Jet %.1e, against long double: "
+              "pencil %.1e, Jet %.1e (%d rays)\n",
+              surface.name, light.name, tiles, worst, worst_pencil, worst_jet, rays);
 }
 
 INSTANTIATE_TEST_SUITE_P(SurfacesAndLights, Pencil,
@@ -191,15 +206,28 @@ TEST(Pencil, RefusesWhatItCannotServe) {
   // Not a polynomial.
   const expr::Tape sdf = expr::compile("sqrt(x^2 + y^2 + z^2) - 1", SourceLoc{"test", 1, 1});
   EXPECT_FALSE(LinePencil(sdf, lo, hi, 0, LinePencil::Kind::point, glm::dvec3(5), s).valid());
-  // A point light inside the bounds, or so close that they project wider than max_spread radii.
-  EXPECT_FALSE(LinePencil(sphere, lo, hi, 0, LinePencil::Kind::point, glm::dvec3(0.5, 0, 0), s).valid());
-  EXPECT_FALSE(LinePencil(sphere, lo, hi, 1, LinePencil::Kind::point, glm::dvec3(0, 0, 1.05), s).valid());
-  EXPECT_FALSE(LinePencil(sphere, lo, hi, 0, LinePencil::Kind::point, glm::dvec3(0, 0, 1.2), s).valid());
-  // The same light serves a quadric but not an octic, whose rounding grows like spread⁸.
+  // A point light inside the bounds (or on them), or so close that they project wider than
+  // max_tiles_per_side tiles can cover.
   const expr::Tape octic = expr::compile("(x^2 + y^2 + z^2)^4 - 1", SourceLoc{"test", 1, 1});
-  EXPECT_TRUE(LinePencil(sphere, lo, hi, 1, LinePencil::Kind::point, glm::dvec3(0, 0, 1.6), s).valid());
-  EXPECT_FALSE(LinePencil(octic, lo, hi, 1, LinePencil::Kind::point, glm::dvec3(0, 0, 1.6), s).valid());
+  EXPECT_FALSE(LinePencil(sphere, lo, hi, 0, LinePencil::Kind::point, glm::dvec3(0.5, 0, 0), s).valid());
+  EXPECT_FALSE(LinePencil(sphere, lo, hi, 1, LinePencil::Kind::point, glm::dvec3(0, 0, 0.99), s).valid());
+  EXPECT_FALSE(LinePencil(sphere, lo, hi, 1, LinePencil::Kind::point, glm::dvec3(0, 0, 1), s).valid());
+  EXPECT_FALSE(LinePencil(octic, lo, hi, 1, LinePencil::Kind::point, glm::dvec3(0, 0, 1.05), s).valid());
+  // The box [−1, 1]³ (radius √3) from 1.2: too wide for one fit, and inside the ball through
+  // its corners, where no tiles are fitted.
+  EXPECT_FALSE(LinePencil(sphere, lo, hi, 0, LinePencil::Kind::point, glm::dvec3(0, 0, 1.2), s).valid());
+  // The same light serves a quadric with one fit, an octic — whose rounding grows like spread⁸ —
+  // with 2×2 tiles (spread 1.28: 1.28⁸ > 4, 0.64 ≤ 0.65·4^⅛); a quadric at 1.05 with 3×3.
+  const LinePencil quadric(sphere, lo, hi, 1, LinePencil::Kind::point, glm::dvec3(0, 0, 1.6), s);
+  EXPECT_TRUE(quadric.valid());
+  EXPECT_EQ(quadric.tiles(), 1);
+  const LinePencil tiled(octic, lo, hi, 1, LinePencil::Kind::point, glm::dvec3(0, 0, 1.6), s);
+  EXPECT_TRUE(tiled.valid());
+  EXPECT_EQ(tiled.tiles(), 2);
+  EXPECT_EQ(LinePencil(sphere, lo, hi, 1, LinePencil::Kind::point, glm::dvec3(0, 0, 1.05), s).tiles(), 3);
   EXPECT_TRUE(LinePencil(sphere, lo, hi, 0, LinePencil::Kind::point, glm::dvec3(0, 0, 6), s).valid());
+  EXPECT_EQ(LinePencil::tiles_per_side(0, 8), 0);
+  EXPECT_EQ(LinePencil::tiles_per_side(1.6, 7), 3);  // Labs' septic under vs_povray's light
   // Degenerate bounds, or no direction.
   EXPECT_FALSE(LinePencil(sphere, glm::dvec3(0), glm::dvec3(0), 0, LinePencil::Kind::direction,
                           glm::dvec3(0, 0, 1), s).valid());

@@ -30,6 +30,7 @@ CoherentShadows::CoherentShadows(const Scene& scene, ObjectStats& stats, bool en
                                                  at, stats[i]);
       if (!pencil->valid()) continue;
       const size_t slot = l * objects_ + i;
+      fits_ += pencil->tiles() * pencil->tiles();
       pointers_[slot] = pencil.get();
       pencils_[slot] = std::move(pencil);
       lit_[l] = true;

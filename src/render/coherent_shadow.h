@@ -13,16 +13,20 @@
 namespace zs {
 
 /// Per render: for each light and each implicit object served by a polynomial strategy, the
-/// pencil of the light's shadow rays in the object's space. Pairs the pencil cannot serve well
-/// (a point light near or inside the bounds, see LinePencil::max_spread) get none, and their
-/// rays keep the Jet evaluation. Off when ZS_COHERENT=0 or ZS_COHERENT_SHADOWS=0.
+/// pencil of the light's shadow rays in the object's space — one fit, or for a point light close
+/// to the bounds a grid of tiles (LinePencil::tiles_per_side). Pairs the pencil cannot serve
+/// well (a point light inside the bounds, or nearer than max_tiles_per_side tiles can cover)
+/// get none, and their rays keep the Jet evaluation. Off when ZS_COHERENT=0 or
+/// ZS_COHERENT_SHADOWS=0.
 class CoherentShadows {
  public:
-  /// The pencils' Jet evaluations ((n+1)² per object and light) are counted in `stats`.
+  /// The pencils' Jet evaluations ((n+1)² per tile) are counted in `stats`.
   CoherentShadows(const Scene& scene, ObjectStats& stats, bool enabled = true);
 
-  /// Pencils built (light × object pairs served).
+  /// Pencils built (light × object pairs served, tiled or not): RenderStats::shadow_pencils.
   int count() const { return active_; }
+  /// Fits built: Σ tiles² over the pencils (count() when none is tiled).
+  int fits() const { return fits_; }
 
   /// Per object (indexed like the scene's objects) the source for shadow rays toward light
   /// `light` (index into scene.lights), null entries where there is none; null when no object
@@ -36,6 +40,7 @@ class CoherentShadows {
   std::vector<const PolynomialSource*> pointers_;     ///< the same, as sources
   std::vector<bool> lit_;                             ///< per light: any pencil
   int active_ = 0;
+  int fits_ = 0;
 };
 
 }  // namespace zs

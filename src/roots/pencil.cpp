@@ -115,11 +115,12 @@ LinePencil::LinePencil(const expr::Tape& field, const glm::dvec3& lo, const glm:
       Tile& tile = tile_[static_cast<size_t>(iv * tiles + iu)];
       const double t_u_lo = u_lo + iu * tile_u - margin, t_u_hi = u_lo + (iu + 1) * tile_u + margin;
       const double t_v_lo = v_lo + iv * tile_v - margin, t_v_hi = v_lo + (iv + 1) * tile_v + margin;
-      // The tile's central line m + σ·d, m − c = u·a + v·b ⟂ e: nearest the centre at
-      // σ = −(u² + v²)/|d|² (0 for a direction, whose d = e), where its lines run through
-      // the object rather than beside it.
+      // A tile's central line m + σ·d, m − c = u·a + v·b ⟂ e, is nearest the centre at
+      // σ = −(u² + v²)/|d|² (0 for a direction, whose d = e): there its lines run through the
+      // object rather than beside it (measured: 10–100× smaller errors than expanding the
+      // tiles on Π). A single fit keeps its expansion on Π.
       const double uc = 0.5 * (t_u_lo + t_u_hi), vc = 0.5 * (t_v_lo + t_v_hi);
-      if (kind == Kind::point) tile.sigma_c = nearest_centre(uc, vc, length);
+      if (kind == Kind::point && tiles > 1) tile.sigma_c = nearest_centre(uc, vc, length);
       const CoherentRestriction fit(field, rays, t_u_lo, t_u_hi, t_v_lo, t_v_hi, tile.sigma_c, stats);
       if (!fit.valid()) {
         tile_.clear();

@@ -4,7 +4,9 @@
 // restriction of the multiplied-out polynomial (expr/expand), to 2e-11 of their magnitude (the
 // pencil's worst, measured: ≤ 5e-13 up to degree 6, 1e-11 on the Chmutov octic with a light two
 // radii away; the Jet's own error is ≤ 1e-14), and the same any-root answers from the Sturm
-// strategy. And what the pencil refuses to serve.
+// strategy. Lights 1.05 … 1.5 radii away get tiled pencils (2×2 … 4×4 fits) held to the same
+// bound (measured: ≤ 5e-12 on the octic, ≤ 3e-13 up to degree 7). And what the pencil refuses
+// to serve.
 #include <cmath>
 #include <random>
 #include <string>
@@ -31,6 +33,7 @@ const Surface surfaces[] = {
     {"cayley3", "-5*(x^2*y + x^2*z + y^2*x + y^2*z + z^2*y + z^2*x) + 2*(x*y + x*z + y*z)"},
     {"kummer4", "(x^2 + y^2 + z^2 - 1.69)^2 - 3.0710659898477157*(1 - z - sqrt(2)*x)*(1 - z + sqrt(2)*x)*(1 + z + sqrt(2)*y)*(1 + z - sqrt(2)*y)"},
     {"barth6", "4*(2.618*x^2 - y^2)*(2.618*y^2 - z^2)*(2.618*z^2 - x^2) - 4.236*(x^2 + y^2 + z^2 - 1)^2"},
+    {"septic7", "x^7 - 21*x^5*y^2 + 35*x^3*y^4 - 7*x*y^6 + 2*(x^2 + y^2 + z^2)^3 - 3*z^2 - 2"},
     {"chmutov8", "(128*x^8 - 256*x^6 + 160*x^4 - 32*x^2 + 1) + (128*y^8 - 256*y^6 + 160*y^4 - 32*y^2 + 1) + (128*z^8 - 256*z^6 + 160*z^4 - 32*z^2 + 1) + 1"},
 };
 

@@ -4,7 +4,9 @@
 // restriction of the multiplied-out polynomial (expr/expand), to 2e-11 of their magnitude (the
 // pencil's worst, measured: ≤ 5e-13 up to degree 6, 1e-11 on the Chmutov octic with a light two
 // radii away; the Jet's own error is ≤ 1e-14), and the same any-root answers from the Sturm
-// strategy. And what the pencil refuses to serve.
+// strategy. Lights 1.05 … 1.5 radii away get tiled pencils (2×2 … 4×4 fits) held to the same
+// bound (measured: ≤ 5e-12 on the octic, ≤ 3e-13 up to degree 7). And what the pencil refuses
+// to serve.
 #include <cmath>
 #include <random>
 #include <string>
@@ -31,6 +33,7 @@ const Surface surfaces[] = {
     {"cayley3", "-5*(x^2*y + x^2*z + y^2*x + y^2*z + z^2*y + z^2*x) + 2*(x*y + x*z + y*z)"},
     {"kummer4", "(x^2 + y^2 + z^2 - 1.69)^2 - 3.0710659898477157*(1 - z - sqrt(2)*x)*(1 - z + sqrt(2)*x)*(1 + z + sqrt(2)*y)*(1 + z - sqrt(2)*y)"},
     {"barth6", "4*(2.618*x^2 - y^2)*(2.618*y^2 - z^2)*(2.618*z^2 - x^2) - 4.236*(x^2 + y^2 + z^2 - 1)^2"},
+    {"septic7", "x^7 - 21*x^5*y^2 + 35*x^3*y^4 - 7*x*y^6 + 2*(x^2 + y^2 + z^2)^3 - 3*z^2 - 2"},
     {"chmutov8", "(128*x^8 - 256*x^6 + 160*x^4 - 32*x^2 + 1) + (128*y^8 - 256*y^6 + 160*y^4 - 32*y^2 + 1) + (128*z^8 - 256*z^6 + 160*z^4 - 32*z^2 + 1) + 1"},
 };
 
@@ -42,7 +45,9 @@ struct LightCase {
 };
 
 const LightCase lights[] = {
-    {"point_close", false, 1.4}, {"point_near", false, 2.0},       {"point", false, 3.5},
+    {"point_grazing", false, 1.05}, {"point_closest", false, 1.1}, {"point_1_2", false, 1.2},
+    {"point_labs", false, 1.28},    {"point_close", false, 1.4},   {"point_1_5", false, 1.5},
+    {"point_near", false, 2.0},       {"point", false, 3.5},
     {"point_far", false, 40.0},  {"point_very_far", false, 1e4}, {"directional", true, 0.0},
 };
 
@@ -83,15 +88,28 @@ TEST_P(Pencil, SameCoefficientsAndShadowsAsTheJetRestriction) {
   const LinePencil pencil(f, glm::dvec3(-radius), glm::dvec3(radius), radius,
                           light.directional ? LinePencil::Kind::direction : LinePencil::Kind::point,
                           at, build);
-  // The ball seen from D projects to a disc r·D/√(D² − r²) wide; a pencil whose rounding that
-  // spread would amplify more than max_amplification refuses, and needs no check.
+  // The ball seen from D projects to a disc r·D/√(D² − r²) wide. A pencil whose rounding that
+  // spread would amplify more than max_amplification was refused by the single fit; now it
+  // splits the disc into tiles, each within tile_shrink of the single fit's half-width bound —
+  // always for a light 1.2 … 1.5 radii away, up to degree 8 — or refuses when that takes more
+  // than max_tiles_per_side per side (the octic and sextic at 1.05 radii).
   const double spread = light.directional ? 1 : light.distance / std::sqrt(light.distance * light.distance - 1);
-  if (std::pow(spread, f.degree()) > LinePencil::max_amplification * (1 + 1e-9)) {
-    EXPECT_FALSE(pencil.valid());
-    return;
+  const double reach = std::pow(LinePencil::max_amplification, 1.0 / f.degree());
+  const bool single = spread <= reach * (1 + 1e-9);
+  const double needed = spread / (LinePencil::tile_shrink * reach);  // tiles per side, fractional
+  EXPECT_EQ(pencil.valid(), single || needed <= LinePencil::max_tiles_per_side);
+  if (light.distance >= 1.2 && light.distance <= 1.5) {
+    ASSERT_TRUE(pencil.valid());
   }
-  ASSERT_TRUE(pencil.valid());
-  EXPECT_EQ(build.evals, static_cast<uint64_t>((f.degree() + 1) * (f.degree() + 1)));
+  if (!pencil.valid()) return;
+  const int tiles = pencil.tiles();
+  EXPECT_EQ(tiles == 1, single);
+  EXPECT_LE(tiles, LinePencil::max_tiles_per_side);
+  if (!single) {  // the fewest tiles within the bound
+    EXPECT_GE(tiles, needed * (1 - 1e-9));
+    EXPECT_LT(tiles - 1, needed * (1 - 1e-9));
+  }
+  EXPECT_EQ(build.evals, static_cast<uint64_t>(tiles * tiles * (f.degree() + 1) * (f.degree() + 1)));
 
   const SturmFinder sturm(PolynomialOptions{1e-9, 60});
   std::mt19937_64 random(23);
@@ -172,9 +190,9 @@ TEST_P(Pencil, SameCoefficientsAndShadowsAsTheJetRestriction) {
   EXPECT_LE(worst_pencil, 2e-11);
   EXPECT_LE(worst_jet, 1e-13);  // the reference is sound
   RecordProperty("worst_relative_coefficient_error", std::to_string(worst));
-  std::printf("%s %s: worst coefficient error against the Jet %.1e, against long double: pencil %.1e, "
-              "Jet %.1e (%d rays)\n",
-              surface.name, light.name, worst, worst_pencil, worst_jet, rays);
+  std::printf("%s %s (%d² tiles): worst coefficient error against the Jet %.1e, against long double: "
+              "pencil %.1e, Jet %.1e (%d rays)\n",
+              surface.name, light.name, tiles, worst, worst_pencil, worst_jet, rays);
 }
 
 INSTANTIATE_TEST_SUITE_P(SurfacesAndLights, Pencil,
@@ -191,15 +209,28 @@ TEST(Pencil, RefusesWhatItCannotServe) {
   // Not a polynomial.
   const expr::Tape sdf = expr::compile("sqrt(x^2 + y^2 + z^2) - 1", SourceLoc{"test", 1, 1});
   EXPECT_FALSE(LinePencil(sdf, lo, hi, 0, LinePencil::Kind::point, glm::dvec3(5), s).valid());
-  // A point light inside the bounds, or so close that they project wider than max_spread radii.
-  EXPECT_FALSE(LinePencil(sphere, lo, hi, 0, LinePencil::Kind::point, glm::dvec3(0.5, 0, 0), s).valid());
-  EXPECT_FALSE(LinePencil(sphere, lo, hi, 1, LinePencil::Kind::point, glm::dvec3(0, 0, 1.05), s).valid());
-  EXPECT_FALSE(LinePencil(sphere, lo, hi, 0, LinePencil::Kind::point, glm::dvec3(0, 0, 1.2), s).valid());
-  // The same light serves a quadric but not an octic, whose rounding grows like spread⁸.
+  // A point light inside the bounds (or on them), or so close that they project wider than
+  // max_tiles_per_side tiles can cover.
   const expr::Tape octic = expr::compile("(x^2 + y^2 + z^2)^4 - 1", SourceLoc{"test", 1, 1});
-  EXPECT_TRUE(LinePencil(sphere, lo, hi, 1, LinePencil::Kind::point, glm::dvec3(0, 0, 1.6), s).valid());
-  EXPECT_FALSE(LinePencil(octic, lo, hi, 1, LinePencil::Kind::point, glm::dvec3(0, 0, 1.6), s).valid());
+  EXPECT_FALSE(LinePencil(sphere, lo, hi, 0, LinePencil::Kind::point, glm::dvec3(0.5, 0, 0), s).valid());
+  EXPECT_FALSE(LinePencil(sphere, lo, hi, 1, LinePencil::Kind::point, glm::dvec3(0, 0, 0.99), s).valid());
+  EXPECT_FALSE(LinePencil(sphere, lo, hi, 1, LinePencil::Kind::point, glm::dvec3(0, 0, 1), s).valid());
+  EXPECT_FALSE(LinePencil(octic, lo, hi, 1, LinePencil::Kind::point, glm::dvec3(0, 0, 1.05), s).valid());
+  // The box [−1, 1]³ (radius √3) from 1.2: too wide for one fit, and inside the ball through
+  // its corners, where no tiles are fitted.
+  EXPECT_FALSE(LinePencil(sphere, lo, hi, 0, LinePencil::Kind::point, glm::dvec3(0, 0, 1.2), s).valid());
+  // The same light serves a quadric with one fit, an octic — whose rounding grows like spread⁸ —
+  // with 2×2 tiles (spread 1.28: 1.28⁸ > 4, 0.64 ≤ 0.65·4^⅛); a quadric at 1.05 with 3×3.
+  const LinePencil quadric(sphere, lo, hi, 1, LinePencil::Kind::point, glm::dvec3(0, 0, 1.6), s);
+  EXPECT_TRUE(quadric.valid());
+  EXPECT_EQ(quadric.tiles(), 1);
+  const LinePencil tiled(octic, lo, hi, 1, LinePencil::Kind::point, glm::dvec3(0, 0, 1.6), s);
+  EXPECT_TRUE(tiled.valid());
+  EXPECT_EQ(tiled.tiles(), 2);
+  EXPECT_EQ(LinePencil(sphere, lo, hi, 1, LinePencil::Kind::point, glm::dvec3(0, 0, 1.05), s).tiles(), 3);
   EXPECT_TRUE(LinePencil(sphere, lo, hi, 0, LinePencil::Kind::point, glm::dvec3(0, 0, 6), s).valid());
+  EXPECT_EQ(LinePencil::tiles_per_side(0, 8), 0);
+  EXPECT_EQ(LinePencil::tiles_per_side(1.6, 7), 3);  // Labs' septic under vs_povray's light
   // Degenerate bounds, or no direction.
   EXPECT_FALSE(LinePencil(sphere, glm::dvec3(0), glm::dvec3(0), 0, LinePencil::Kind::direction,
                           glm::dvec3(0, 0, 1), s).valid());

@@ -205,6 +205,102 @@ std::optional<SceneHit> EmbreeScene::intersect(const glm::dvec3& o, const glm::d
   return result;
 }
 
+namespace {
+
+void trace_packet(const int* valid, RTCScene scene, RTCIntersectContext* context, RTCRayHit4& rh) {
+  rtcIntersect4(valid, scene, context, &rh);
+}
+void trace_packet(const int* valid, RTCScene scene, RTCIntersectContext* context, RTCRayHit8& rh) {
+  rtcIntersect8(valid, scene, context, &rh);
+}
+
+/// intersect_packet for one packet type (RTCRayHit4 or RTCRayHit8): fill the lanes as
+/// fill_ray fills a single ray (the ray id names the lane for the callbacks), trace, and read
+/// each lane's hit as intersect() reads a single one.
+template <class RayHitK, int K>
+void intersect_lanes(const EmbreeScene::Impl& impl, const PacketRay* rays, int count,
+                     double t_min, double t_max, RayContext& context,
+                     std::optional<SceneHit>* hits) {
+  RayHitK rh;
+  alignas(64) int valid[K];
+  for (int i = 0; i < K; ++i) {
+    const bool on = i < count;
+    valid[i] = on ? -1 : 0;
+    const glm::dvec3 o = on ? rays[i].origin - impl.frame_origin : glm::dvec3(0);
+    const glm::dvec3 d = on ? rays[i].direction : glm::dvec3(0, 0, 1);
+    rh.ray.org_x[i] = static_cast<float>(o.x);
+    rh.ray.org_y[i] = static_cast<float>(o.y);
+    rh.ray.org_z[i] = static_cast<float>(o.z);
+    rh.ray.dir_x[i] = static_cast<float>(d.x);
+    rh.ray.dir_y[i] = static_cast<float>(d.y);
+    rh.ray.dir_z[i] = static_cast<float>(d.z);
+    rh.ray.tnear[i] = static_cast<float>(t_min);
+    rh.ray.tfar[i] = to_embree_t(t_max);
+    rh.ray.mask[i] = 0xFFFFFFFFu;
+    rh.ray.id[i] = static_cast<unsigned>(i);
+    rh.ray.flags[i] = 0;
+    rh.ray.time[i] = 0;
+    rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+  }
+  trace_packet(valid, impl.scene, &context.embree, rh);
+  for (int i = 0; i < count; ++i) {
+    hits[i].reset();
+    if (rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) continue;
+    SceneHit& hit = hits[i].emplace();
+    if (rh.hit.instID[0][i] != RTC_INVALID_GEOMETRY_ID) {
+      hit.kind = SceneHit::Kind::mesh;
+      hit.object = impl.mesh_of_instance.at(rh.hit.instID[0][i]);
+      hit.root = Root{rh.ray.tfar[i], 0};
+      hit.triangle = rh.hit.primID[i];
+      hit.u = rh.hit.u[i];
+      hit.v = rh.hit.v[i];
+      hit.origin = glm::dvec3(rh.ray.org_x[i], rh.ray.org_y[i], rh.ray.org_z[i]) + impl.frame_origin;
+      hit.direction = {rh.ray.dir_x[i], rh.ray.dir_y[i], rh.ray.dir_z[i]};
+    } else {
+      hit.object = impl.object_of_geometry.at(rh.hit.geomID[i]);
+      hit.root = context.lanes[i].root;  // the lane's last accepted root is its closest
+      hit.origin = rays[i].origin;
+      hit.direction = rays[i].direction;
+    }
+  }
+}
+
+}  // namespace
+
+void EmbreeScene::intersect_packet(const PacketRay* rays, int count, int width, double t_min,
+                                   double t_max, ObjectStats& object_stats, double spread,
+                                   std::optional<SceneHit>* hits, ObjectStats* lane_stats) const {
+  if (!(width == 4 || width == 8) || count < 1 || count > width)
+    throw Error({}, "intersect_packet: " + std::to_string(count) + " rays in a packet of " +
+                        std::to_string(width), ErrorKind::runtime);
+  PacketLane lanes[max_packet_width];
+  for (int i = 0; i < count; ++i) {
+    lanes[i].origin = &rays[i].origin;
+    lanes[i].direction = &rays[i].direction;
+    lanes[i].sources = rays[i].sources;
+    lanes[i].object_stats = lane_stats ? lane_stats[i].data() : nullptr;
+  }
+  RayContext context;
+  rtcInitIntersectContext(&context.embree);
+  // Camera rays of neighbouring pixels: Embree may trace them as one packet throughout.
+  context.embree.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  context.object_stats = object_stats.data();
+  context.spread = spread;
+  context.lanes = lanes;
+  if (width == 4)
+    intersect_lanes<RTCRayHit4, 4>(*impl_, rays, count, t_min, t_max, context, hits);
+  else
+    intersect_lanes<RTCRayHit8, 8>(*impl_, rays, count, t_min, t_max, context, hits);
+}
+
+bool EmbreeScene::native_packets(int width) const {
+  const RTCDeviceProperty property = width == 4   ? RTC_DEVICE_PROPERTY_NATIVE_RAY4_SUPPORTED
+                                     : width == 8 ? RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED
+                                                  : RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED;
+  return rtcGetDeviceProperty(impl_->device, property) != 0;
+}
+
 bool EmbreeScene::occluded(const glm::dvec3& o, const glm::dvec3& d, double t_min,
                            double t_max, ObjectStats& object_stats,
                            const PolynomialSource* const* sources) const {

@@ -35,6 +35,17 @@ struct SceneHit {
   float u = 0, v = 0;
 };
 
+/// One camera ray of a packet (EmbreeScene::intersect_packet): the ray and its sources, as
+/// EmbreeScene::intersect takes them.
+struct PacketRay {
+  glm::dvec3 origin{0};
+  glm::dvec3 direction{0};
+  const PolynomialSource* const* sources = nullptr;
+};
+
+/// The widest packet EmbreeScene::intersect_packet traces (rtcIntersect8).
+inline constexpr int max_packet_width = 8;
+
 /// Embree device + scene over fixed lists of implicit objects and mesh instances (not owned;
 /// they must outlive it). Meshes go in as instances of one triangle scene per distinct mesh.
 /// Embree works in float, in a frame centred on `frame_origin` (the camera, for a render):
@@ -57,6 +68,18 @@ class EmbreeScene {
                                     double t_max, ObjectStats& object_stats,
                                     double spread = 0,
                                     const PolynomialSource* const* sources = nullptr) const;
+  /// The closest hits of rays[0 .. count) at once, as one Embree packet of `width` (4 or 8,
+  /// ≥ count) lanes — rtcIntersect4/8 with the coherent flag; lanes from count on are invalid.
+  /// hits[i] is what intersect() gives for rays[i] with the same t range, spread and stats
+  /// (implicit objects: the same root, found by the same search on the same double ray).
+  /// `lane_stats`, when given, holds per ray the ObjectStats that ray's implicit work is
+  /// counted in instead of `object_stats` (per-pixel work planes).
+  void intersect_packet(const PacketRay* rays, int count, int width, double t_min, double t_max,
+                        ObjectStats& object_stats, double spread, std::optional<SceneHit>* hits,
+                        ObjectStats* lane_stats = nullptr) const;
+  /// Whether the device's kernels trace packets of `width` (4, 8 or 16) natively, so that
+  /// callbacks see the packet as traced (RTC_DEVICE_PROPERTY_NATIVE_RAYn_SUPPORTED).
+  bool native_packets(int width) const;
   /// Whether anything blocks o + t·d for t in (t_min, t_max).
   /// `sources`, when given, holds per object a source of the ray's polynomial restriction
   /// (null entries where there is none): a shadow ray's line pencil (render/coherent_shadow).

@@ -38,6 +38,20 @@ void implicit_bounds(const RTCBoundsFunctionArguments* args) {
   b->upper_z = std::nextafter(static_cast<float>(hi.z), INFINITY);
 }
 
+/// Writes lane i's hit record for an accepted implicit root (a packet lane's; the single ray
+/// writes the same fields inline below).
+void set_implicit_hit(const RTCIntersectFunctionNArguments* args, RTCHitN* hit, unsigned n,
+                      unsigned i) {
+  RTCHitN_Ng_x(hit, n, i) = 0;  // the normal is computed once, for the closest hit
+  RTCHitN_Ng_y(hit, n, i) = 0;
+  RTCHitN_Ng_z(hit, n, i) = 0;
+  RTCHitN_u(hit, n, i) = 0;
+  RTCHitN_v(hit, n, i) = 0;
+  RTCHitN_primID(hit, n, i) = args->primID;
+  RTCHitN_geomID(hit, n, i) = args->geomID;
+  RTCHitN_instID(hit, n, i, 0) = args->context->instID[0];
+}
+
 void implicit_intersect(const RTCIntersectFunctionNArguments* args) {
   const auto& geometry = *static_cast<const ImplicitGeometry*>(args->geometryUserPtr);
   const ImplicitObject& object = *geometry.object;
@@ -50,6 +64,21 @@ void implicit_intersect(const RTCIntersectFunctionNArguments* args) {
     if (args->valid[i] != -1) continue;
     const float tnear = RTCRayN_tnear(ray, n, i);
     float& tfar = RTCRayN_tfar(ray, n, i);
+    if (context->lanes) {
+      // A packet lane: the same root search as a single ray, on the lane's own double ray.
+      PacketLane& lane = context->lanes[RTCRayN_id(ray, n, i)];
+      EvalStats& lane_stats = lane.object_stats ? lane.object_stats[geometry.index] : stats;
+      const PolynomialSource* source = lane.sources ? lane.sources[geometry.index] : nullptr;
+      auto root = object.first_hit(*lane.origin, *lane.direction, tnear, tfar, lane_stats,
+                                   context->spread, source);
+      if (!root) continue;
+      const float t = static_cast<float>(root->t);
+      if (!(t > tnear && t < tfar)) continue;
+      tfar = t;
+      lane.root = *root;
+      set_implicit_hit(args, hit, n, i);
+      continue;
+    }
     const PolynomialSource* source = context->sources ? context->sources[geometry.index] : nullptr;
     auto root = context->origin
                     ? object.first_hit(*context->origin, *context->direction, tnear, tfar, stats,

@@ -9,6 +9,16 @@
 
 namespace zs {
 
+/// One ray of a packet as the callbacks see it (EmbreeScene::intersect_packet), found by the
+/// Embree ray's `id`: Embree may split or reorder a packet before calling back.
+struct PacketLane {
+  const glm::dvec3* origin = nullptr;  ///< the double ray, as RayContext::origin
+  const glm::dvec3* direction = nullptr;
+  const PolynomialSource* const* sources = nullptr;  ///< as RayContext::sources
+  EvalStats* object_stats = nullptr;  ///< the lane's own counters, or null: the context's
+  Root root;                          ///< as RayContext::root, for this lane
+};
+
 /// Embree's intersect context extended with what our callbacks report back. Embree passes the
 /// context pointer through to the callbacks, so they can reach these fields (Embree tutorials,
 /// "IntersectContext" extension).
@@ -26,6 +36,9 @@ struct RayContext {
   /// null (roots/coherent, roots/pencil); null as a whole when the ray has none (any ray but a
   /// camera ray or a shadow ray toward a light with pencils).
   const PolynomialSource* const* sources = nullptr;
+  /// A packet's lanes, indexed by the Embree ray id; null for a single ray. The intersect
+  /// callback then reads each lane's ray and sources from here and writes its root here.
+  PacketLane* lanes = nullptr;
 };
 
 /// What a user geometry's callbacks get as user data.

@@ -1,5 +1,6 @@
 #include "render/coherent_camera.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 
@@ -59,36 +60,51 @@ CoherentCamera::CoherentCamera(const Scene& scene, const Camera& camera, ObjectS
   }
 }
 
-CoherentCamera::Tile::Tile(const CoherentCamera& camera)
+CoherentCamera::Tile::Tile(const CoherentCamera& camera, int lanes)
     : camera_(camera),
-      pixels_(camera.objects_.size()),
-      pointers_(camera.objects_.size(), nullptr),
-      rows_(camera.objects_.size()) {
-  for (size_t i = 0; i < camera.objects_.size(); ++i) {
+      objects_(camera.objects_.size()),
+      pixels_(objects_ * static_cast<size_t>(lanes)),
+      pointers_(objects_ * static_cast<size_t>(lanes), nullptr),
+      rows_(objects_) {
+  // Each lane's row must survive the other lanes' misses (below): more rows than lanes.
+  const size_t capacity = std::max(cached_rows, static_cast<size_t>(lanes) + 1);
+  for (size_t i = 0; i < objects_; ++i) {
     if (!camera.objects_[i]) continue;
-    pixels_[i].restriction = camera.objects_[i].get();
-    rows_[i].rows.reserve(cached_rows);
-    pointers_[i] = &pixels_[i];
+    rows_[i].capacity = capacity;
+    rows_[i].rows.reserve(capacity);  // never reallocated: the pixels point into it
+    for (int lane = 0; lane < lanes; ++lane) {
+      Pixel& pixel = pixels_[lane * objects_ + i];
+      pixel.restriction = camera.objects_[i].get();
+      pointers_[lane * objects_ + i] = &pixel;
+    }
   }
 }
 
-const PolynomialSource* const* CoherentCamera::Tile::sources(double px, double py) {
+const PolynomialSource* const* CoherentCamera::Tile::sources(double px, double py, int lane) {
   if (camera_.empty()) return nullptr;
   const double length = glm::length(camera_.world_.direction(px, py));
-  for (size_t i = 0; i < pixels_.size(); ++i) {
-    Pixel& pixel = pixels_[i];
+  const size_t lanes = pixels_.size() / std::max<size_t>(objects_, 1);
+  for (size_t i = 0; i < objects_; ++i) {
+    Pixel& pixel = pixels_[lane * objects_ + i];
     if (!pixel.restriction) continue;
     Rows& cache = rows_[i];
     CoherentRestriction::Row* row = nullptr;
     for (auto& r : cache.rows)
       if (r.v == py) row = &r;
     if (!row) {
-      if (cache.rows.size() < cached_rows) {
+      if (cache.rows.size() < cache.capacity) {
         cache.rows.emplace_back();
         row = &cache.rows.back();
       } else {
+        // Round robin, passing over the rows other lanes of the packet still point at.
+        auto in_use = [&](const CoherentRestriction::Row* r) {
+          for (size_t l = 0; l < lanes; ++l)
+            if (l != static_cast<size_t>(lane) && pixels_[l * objects_ + i].row == r) return true;
+          return false;
+        };
+        while (in_use(&cache.rows[cache.next])) cache.next = (cache.next + 1) % cache.rows.size();
         row = &cache.rows[cache.next];
-        cache.next = (cache.next + 1) % cached_rows;
+        cache.next = (cache.next + 1) % cache.rows.size();
       }
       pixel.restriction->row(py, *row);
     }
@@ -96,7 +112,7 @@ const PolynomialSource* const* CoherentCamera::Tile::sources(double px, double p
     pixel.u = px;
     pixel.length = length;
   }
-  return pointers_.data();
+  return pointers_.data() + lane * objects_;
 }
 
 bool CoherentCamera::Tile::Pixel::restrict(const RayQuery& q, RayPolynomial& p) const {

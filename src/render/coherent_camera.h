@@ -36,11 +36,12 @@ class CoherentCamera {
   /// The per-tile state: a small cache of image rows per object, and the pixel sources.
   class Tile {
    public:
-    explicit Tile(const CoherentCamera& camera);
+    /// `lanes` sets of sources live at once: one per ray of a packet (render/packet).
+    explicit Tile(const CoherentCamera& camera, int lanes = 1);
     /// Per object (indexed like the scene's objects) the source for the camera ray through
     /// image position (px, py); null when the camera has no restriction at all. Valid until
-    /// the next call.
-    const PolynomialSource* const* sources(double px, double py);
+    /// the next call for the same `lane` (0 ≤ lane < lanes).
+    const PolynomialSource* const* sources(double px, double py, int lane = 0);
 
    private:
     struct Pixel final : PolynomialSource {
@@ -53,9 +54,11 @@ class CoherentCamera {
     struct Rows {
       std::vector<CoherentRestriction::Row> rows;  ///< a few rows, replaced round robin
       size_t next = 0;
+      size_t capacity = 0;  ///< reserved up front: the pixels point into `rows`
     };
     const CoherentCamera& camera_;
-    std::vector<Pixel> pixels_;
+    size_t objects_;                 ///< the scene's object count: the stride of a lane's entries
+    std::vector<Pixel> pixels_;      ///< lane-major: pixels_[lane · objects_ + object]
     std::vector<const PolynomialSource*> pointers_;
     std::vector<Rows> rows_;
   };

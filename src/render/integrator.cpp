@@ -18,6 +18,7 @@
 #include "render/coherent_camera.h"
 #include "render/coherent_shadow.h"
 #include "render/environment.h"
+#include "render/packet.h"
 #include "render/phong.h"
 #include "render/progress.h"
 #include "render/volume.h"
@@ -62,6 +63,7 @@ struct Context {
   const Environment* environment;  ///< null: rays that leave see the background colour
   const ShadeContext& shading;
   const CoherentCamera* coherent = nullptr;  ///< primary rays' polynomial restrictions
+  PacketShape packets{};  ///< camera rays by packets of this pixel block, or one by one
 };
 
 glm::dvec3 escaped(const Context& c, const glm::dvec3& direction) {
@@ -99,35 +101,114 @@ glm::dvec3 reflected(const Context& c, const glm::dvec3& origin, const glm::dvec
   return fog.color + fog.transmittance * color;
 }
 
+/// What a pixel's samples add up to before the film gets it.
+struct PixelSum {
+  glm::dvec3 color{0}, normal{0};
+  double depth = std::numeric_limits<double>::infinity();
+  int hits = 0;
+  uint64_t evals = 0, unresolved = 0;  ///< the pixel's work, when the film keeps it
+};
+
+/// Adds one camera sample, its hit already found, to `pixel`: shading, reflections, volumes.
+void add_sample(const Context& c, const CameraRay& ray, const std::optional<SceneHit>& hit,
+                PixelSum& pixel, TileStats& stats) {
+  glm::dvec3& color = pixel.color;
+  const glm::dvec3 color_before = color;
+  const VolumeSegment fog = volumes_along(c, ray.origin, ray.direction, hit, stats);
+  if (!hit) {
+    ++stats.render.misses;
+    color += c.environment ? c.environment->radiance(ray.direction) : c.scene.desc.render.background;
+    if (c.shading.volumes) through_volumes(fog, color_before, color);
+    return;
+  }
+  ++stats.render.hits;
+  ++pixel.hits;
+  const ShadedSample s = shade(c.shading, *hit, ray.direction, stats.objects, stats.shade);
+  color += s.color;
+  const int max_depth = c.scene.desc.render.max_depth;
+  if (max_depth > 0 && s.reflect != glm::dvec3(0)) {
+    const glm::dvec3 r = ray.direction - 2 * glm::dot(ray.direction, s.normal) * s.normal;
+    color += s.reflect * reflected(c, s.spawn_origin, r, max_depth - 1, stats);
+  }
+  if (c.shading.volumes) through_volumes(fog, color_before, color);
+  pixel.normal += s.normal;
+  pixel.depth = std::min(pixel.depth, s.depth);
+}
+
+/// The film's pixel (x, y) from the sum of its `samples`.
+void write_pixel(Film& film, int x, int y, const PixelSum& p, int samples) {
+  const FilmPlanes planes = film.planes();
+  const double inv = 1.0 / samples;
+  film.rgba(x, y) = {static_cast<float>(p.color.r * inv), static_cast<float>(p.color.g * inv),
+                     static_cast<float>(p.color.b * inv), static_cast<float>(p.hits * inv)};
+  if (planes.depth) film.depth(x, y) = static_cast<float>(p.depth);
+  if (planes.normal) {
+    const double length = glm::length(p.normal);
+    const glm::dvec3 n = length > 0 ? p.normal / length : glm::dvec3(0);
+    film.normal(x, y) = {static_cast<float>(n.x), static_cast<float>(n.y), static_cast<float>(n.z)};
+  }
+  if (planes.evals) film.evals(x, y) = static_cast<float>(p.evals);
+  if (planes.unresolved) film.unresolved(x, y) = static_cast<float>(p.unresolved);
+}
+
+/// Work counters summed over the tile's objects (for the film's per-pixel work planes).
+uint64_t tile_work(const TileStats& stats, uint64_t EvalStats::*counter) {
+  uint64_t sum = 0;
+  for (const EvalStats& e : stats.objects) sum += e.*counter;
+  return sum;
+}
+
 void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, TileStats& stats) {
   set_embree_thread_state();
-  const Scene& scene = c.scene;
   const EmbreeScene& accel = c.accel;
   const Camera& camera = c.camera;
-  const int samples = scene.desc.render.samples;
-  const glm::dvec3 background = scene.desc.render.background;
-  const int max_depth = scene.desc.render.max_depth;
+  const int samples = c.scene.desc.render.samples;
   const int x0 = (tile % grid.columns) * grid.size, y0 = (tile / grid.columns) * grid.size;
   const int x1 = std::min(x0 + grid.size, film.width()), y1 = std::min(y0 + grid.size, film.height());
   // Work per pixel: the counters' growth while the pixel is traced (only for a film that
   // keeps it).
   const FilmPlanes planes = film.planes();
-  auto work = [&stats](uint64_t EvalStats::*counter) {
-    uint64_t sum = 0;
-    for (const EvalStats& e : stats.objects) sum += e.*counter;
-    return sum;
-  };
   const bool count_work = planes.evals || planes.unresolved;
+  auto evals = [&stats] {
+    return tile_work(stats, &EvalStats::evals) + tile_work(stats, &EvalStats::gradient_evals);
+  };
+  auto unresolved = [&stats] { return tile_work(stats, &EvalStats::unresolved); };
   std::optional<CoherentCamera::Tile> coherent;
-  if (c.coherent) coherent.emplace(*c.coherent);
+  if (c.coherent) coherent.emplace(*c.coherent, std::max(c.packets.lanes(), 1));
+  if (c.packets.on()) {
+    // Blocks of pixels, each sample of a block's pixels traced as one packet; every lane
+    // shaded as a single ray is. A pixel's samples still add up in sample order.
+    CameraPacket packet(accel, camera, coherent ? &*coherent : nullptr, c.packets, count_work);
+    PixelSum sums[max_packet_width];
+    for (int y = y0; y < y1; y += c.packets.height)
+      for (int x = x0; x < x1; x += c.packets.width) {
+        for (PixelSum& p : sums) p = {};
+        for (int k = 0; k < samples; ++k) {
+          double sx, sy;
+          sample_offset(k, samples, sx, sy);
+          packet.trace(x, y, x1, y1, sx, sy, stats.objects);
+          stats.render.primary_rays += static_cast<uint64_t>(packet.count());
+          ++stats.render.camera_packets;
+          for (int lane = 0; lane < packet.count(); ++lane) {
+            const uint64_t evals_before = count_work ? evals() : 0;
+            const uint64_t unresolved_before = count_work ? unresolved() : 0;
+            add_sample(c, packet.ray(lane), packet.hit(lane), sums[lane], stats);
+            if (!count_work) continue;
+            sums[lane].evals += evals() - evals_before + packet.lane_work(lane).evals;
+            sums[lane].unresolved +=
+                unresolved() - unresolved_before + packet.lane_work(lane).unresolved;
+          }
+        }
+        for (int lane = 0; lane < packet.count(); ++lane)
+          write_pixel(film, packet.pixel_x(lane), packet.pixel_y(lane), sums[lane], samples);
+      }
+    return;
+  }
   for (int y = y0; y < y1; ++y) {
     for (int x = x0; x < x1; ++x) {
-      const uint64_t evals_before =
-          count_work ? work(&EvalStats::evals) + work(&EvalStats::gradient_evals) : 0;
-      const uint64_t unresolved_before = count_work ? work(&EvalStats::unresolved) : 0;
-      glm::dvec3 color(0), normal(0);
-      double depth = std::numeric_limits<double>::infinity();
-      int hits = 0;
+      const uint64_t evals_before = count_work ? evals() : 0;
+      const uint64_t unresolved_before = count_work ? unresolved() : 0;
+      PixelSum pixel;
       for (int k = 0; k < samples; ++k) {
         double sx, sy;
         sample_offset(k, samples, sx, sy);
@@ -137,41 +218,13 @@ void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, T
                                    std::numeric_limits<double>::infinity(), stats.objects,
                                    camera.pixel_spread(),
                                    coherent ? coherent->sources(x + sx, y + sy) : nullptr);
-        const glm::dvec3 color_before = color;
-        const VolumeSegment fog = volumes_along(c, ray.origin, ray.direction, hit, stats);
-        if (!hit) {
-          ++stats.render.misses;
-          color += c.environment ? c.environment->radiance(ray.direction) : background;
-          if (c.shading.volumes) through_volumes(fog, color_before, color);
-          continue;
-        }
-        ++stats.render.hits;
-        ++hits;
-        const ShadedSample s =
-            shade(c.shading, *hit, ray.direction, stats.objects, stats.shade);
-        color += s.color;
-        if (max_depth > 0 && s.reflect != glm::dvec3(0)) {
-          const glm::dvec3 r = ray.direction - 2 * glm::dot(ray.direction, s.normal) * s.normal;
-          color += s.reflect * reflected(c, s.spawn_origin, r, max_depth - 1, stats);
-        }
-        if (c.shading.volumes) through_volumes(fog, color_before, color);
-        normal += s.normal;
-        depth = std::min(depth, s.depth);
+        add_sample(c, ray, hit, pixel, stats);
       }
-      const double inv = 1.0 / samples;
-      film.rgba(x, y) = {static_cast<float>(color.r * inv), static_cast<float>(color.g * inv),
-                         static_cast<float>(color.b * inv), static_cast<float>(hits * inv)};
-      if (planes.depth) film.depth(x, y) = static_cast<float>(depth);
-      if (planes.normal) {
-        const double length = glm::length(normal);
-        const glm::dvec3 n = length > 0 ? normal / length : glm::dvec3(0);
-        film.normal(x, y) = {static_cast<float>(n.x), static_cast<float>(n.y), static_cast<float>(n.z)};
+      if (count_work) {
+        pixel.evals = evals() - evals_before;
+        pixel.unresolved = unresolved() - unresolved_before;
       }
-      if (planes.evals)
-        film.evals(x, y) = static_cast<float>(work(&EvalStats::evals) +
-                                              work(&EvalStats::gradient_evals) - evals_before);
-      if (planes.unresolved)
-        film.unresolved(x, y) = static_cast<float>(work(&EvalStats::unresolved) - unresolved_before);
+      write_pixel(film, x, y, pixel, samples);
     }
   }
 }
@@ -226,7 +279,8 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
   const CoherentShadows shadows(scene, coherent_stats, options.coherent && options.coherent_shadows);
   if (shadows.count() > 0) shading.shadows = &shadows;
   const Context context{scene, accel, camera, environment.get(), shading,
-                        coherent.empty() ? nullptr : &coherent};
+                        coherent.empty() ? nullptr : &coherent,
+                        packet_shape_from_environment(options.packets)};
   const auto start = clock::now();
   const double cpu_start = process_cpu_seconds();
 
@@ -255,6 +309,7 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
   for (const auto& t : tile_stats) {
     for (size_t i = 0; i < objects.size(); ++i) total.per_object[i] += t.objects[i];
     total.primary_rays += t.render.primary_rays;
+    total.camera_packets += t.render.camera_packets;
     total.hits += t.render.hits;
     total.misses += t.render.misses;
     total.shadow_rays += t.shade.shadow_rays;

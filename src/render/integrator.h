@@ -8,6 +8,7 @@
 #include "core/stats.h"
 #include "image/film.h"
 #include "render/camera.h"
+#include "render/packet.h"
 #include "render/volume.h"
 #include "scene/scene.h"
 
@@ -25,6 +26,9 @@ struct RenderOptions {
   bool coherent_shadows = true;
   /// The film planes to fill besides colour (Film): what the caller will read.
   FilmPlanes planes = FilmPlanes::all();
+  /// Camera rays traced as Embree packets of this pixel block (render/packet), each lane
+  /// finding what a single ray finds; {0, 0}: one rtcIntersect1 per ray. ZS_PACKETS overrides.
+  PacketShape packets{8, 1};
 };
 
 /// What a render cost and found.
@@ -44,6 +48,7 @@ struct RenderStats {
   uint64_t misses = 0;
   uint64_t singular_normals = 0;
   int shadow_pencils = 0;        ///< light × object pairs whose shadow rays had a line pencil
+  uint64_t camera_packets = 0;   ///< Embree packets of camera rays (0: traced one by one)
   EvalStats eval;                     ///< all objects together
   std::vector<EvalStats> per_object;  ///< indexed like the scene's objects
   VolumeStats volumes;                ///< ray marching through [[volume]]s

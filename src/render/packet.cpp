@@ -1,0 +1,66 @@
+#include "render/packet.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <string>
+
+#include "core/error.h"
+
+namespace zs {
+
+PacketShape packet_shape_from_environment(PacketShape shape) {
+  const char* e = std::getenv("ZS_PACKETS");
+  if (!e || !*e) return shape;
+  const std::string value = e;
+  if (value == "0") return {};
+  int w = 0, h = 0;
+  char x = 0, rest = 0;
+  const bool parsed = std::sscanf(value.c_str(), "%d%c%d%c", &w, &x, &h, &rest) == 3 && x == 'x';
+  const int lanes = w * h;
+  if (!parsed || w < 1 || h < 1 || !(lanes == 2 || lanes == 4 || lanes == 8))
+    throw Error({}, "ZS_PACKETS=" + value +
+                        ": expected 0 (off) or WxH with W·H = 2, 4 or 8 pixels (e.g. 8x1, 4x2)",
+                ErrorKind::input);
+  return {w, h};
+}
+
+CameraPacket::CameraPacket(const EmbreeScene& accel, const Camera& camera,
+                           CoherentCamera::Tile* coherent, PacketShape shape, bool count_work)
+    : accel_(accel), camera_(camera), coherent_(coherent), shape_(shape), count_work_(count_work) {
+  if (count_work_)
+    for (ObjectStats& s : lane_stats_) s.resize(accel.object_count());
+}
+
+void CameraPacket::trace(int x, int y, int x_end, int y_end, double sx, double sy,
+                         ObjectStats& stats) {
+  count_ = 0;
+  for (int j = y; j < y + shape_.height && j < y_end; ++j)
+    for (int i = x; i < x + shape_.width && i < x_end; ++i) {
+      const int lane = count_++;
+      px_[lane] = i;
+      py_[lane] = j;
+      rays_[lane] = camera_.ray(i + sx, j + sy);
+      packet_[lane].origin = rays_[lane].origin;
+      packet_[lane].direction = rays_[lane].direction;
+      packet_[lane].sources = coherent_ ? coherent_->sources(i + sx, j + sy, lane) : nullptr;
+    }
+  if (count_ == 0) return;
+  accel_.intersect_packet(packet_.data(), count_, shape_.packet_width(), 0,
+                          std::numeric_limits<double>::infinity(), stats, camera_.pixel_spread(),
+                          hits_.data(), count_work_ ? lane_stats_.data() : nullptr);
+  if (!count_work_) return;
+  for (int lane = 0; lane < count_; ++lane) {
+    Work& w = work_[lane];
+    w = {};
+    for (size_t o = 0; o < stats.size(); ++o) {
+      EvalStats& s = lane_stats_[lane][o];
+      w.evals += s.evals + s.gradient_evals;
+      w.unresolved += s.unresolved;
+      stats[o] += s;
+      s = {};
+    }
+  }
+}
+
+}  // namespace zs

@@ -1,0 +1,310 @@
+// Camera rays by Embree packets (render/packet) against the same renders one ray at a time: the
+// packet path must find the same root per lane, so every film plane is bit-identical — for
+// implicit scenes, a mesh beside implicit surfaces, blocks cut by tile and image edges (lanes
+// left invalid), several samples per pixel, and any thread count.
+#include <unistd.h>
+
+#include <bit>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+#include "accel/embree_scene.h"
+#include "core/error.h"
+#include "roots/restrict.h"
+#include "render/camera.h"
+#include "render/coherent_camera.h"
+#include "render/integrator.h"
+#include "render/packet.h"
+#include "scene/scene.h"
+#include "scene/scene_file.h"
+
+namespace zs {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Two overlapping polynomial objects on the coherent path (Kummer, a placed torus), a sphere
+// by march-bisect (no coherent source), a mirror material (reflection rays). 37×23 pixels in
+// tiles of 5: every 8×1 and 4×2 block is cut at a tile edge, so packets run partly invalid.
+constexpr const char* kImplicit = R"toml(
+[render]
+width = 37
+height = 23
+samples = 3
+tile_size = 5
+strategy = "sturm"
+max_depth = 2
+[camera]
+eye = [3.2, 2.6, 4.3]
+fov = 40
+[[light]]
+position = [6, 8, 7]
+[[light]]
+position = [-5, 3, 2]
+[material.mirror]
+diffuse = [0.2, 0.2, 0.3]
+reflect = 0.5
+[[object]]
+name = "kummer"
+surface = "kummer"
+[[object]]
+name = "torus"
+equation = "(x^2 + y^2 + z^2 + 0.3)^2 - 2.8*(x^2 + z^2)"
+bounds = { box = [[-1.3, -0.3, -1.3], [1.3, 0.3, 1.3]] }
+material = "mirror"
+transform = [{ rotate = { axis = [1, 0, 0], angle = 30 } }, { scale = [1.1, 0.9, 1] }, { translate = [0.4, -0.5, 0.2] }]
+[[object]]
+name = "ball"
+equation = "x^2 + y^2 + z^2 - 0.36"
+bounds = { sphere = 0.7 }
+strategy = { name = "march-bisect", step = 0.01, tolerance = 1e-9 }
+transform = [{ translate = [-1.2, 0.9, 0.8] }]
+)toml";
+
+/// A mesh (a tilted quad and a floor) in front of, behind and under implicit surfaces.
+constexpr const char* kMixed = R"toml(
+[render]
+width = 30
+height = 26
+samples = 2
+tile_size = 7
+max_depth = 1
+[camera]
+eye = [0.5, 1.5, 5]
+target = [0, 0.3, 0]
+fov = 45
+[[light]]
+position = [3, 6, 4]
+[material.mirror]
+diffuse = [0.1, 0.1, 0.1]
+reflect = 0.6
+[[object]]
+name = "ball"
+equation = "x^2 + y^2 + z^2 - 1"
+bounds = { sphere = 1.1 }
+strategy = "sturm"
+material = "mirror"
+[[object]]
+name = "cushion"
+surface = "kummer"
+transform = [{ scale = 0.4 }, { translate = [1.4, 0.6, 1.2] }]
+[[object]]
+mesh = "quad.off"
+transform = [{ rotate = { axis = [0, 1, 0], angle = 25 } }, { translate = [-0.7, 0.2, 1.4] }]
+[[object]]
+mesh = "floor.off"
+transform = [{ translate = [0, -1.05, 0] }]
+)toml";
+
+struct Scratch {
+  fs::path dir = fs::temp_directory_path() / ("zeroset_packet_" + std::to_string(getpid()));
+  Scratch() {
+    fs::create_directories(dir);
+    std::ofstream(dir / "quad.off") << "OFF\n4 1 0\n-0.6 -0.6 0\n0.6 -0.6 0\n0.6 0.6 0\n-0.6 0.6 0\n4 0 1 2 3\n";
+    std::ofstream(dir / "floor.off") << "OFF\n4 2 0\n-4 0 4\n4 0 4\n4 0 -4\n-4 0 -4\n3 0 1 2\n3 0 2 3\n";
+  }
+  ~Scratch() { fs::remove_all(dir); }
+  Scene scene(const char* text) const {
+    return build_scene(parse_scene_text(text, (dir / "scene.toml").string()));
+  }
+};
+
+RenderResult render_with(const Scene& scene, PacketShape shape, int threads) {
+  RenderOptions options;
+  options.threads = threads;
+  options.packets = shape;
+  return render(scene, options);
+}
+
+bool same_bits(float a, float b) { return std::bit_cast<uint32_t>(a) == std::bit_cast<uint32_t>(b); }
+
+/// Pixels where any plane (colour, alpha, depth, normal, work) differs in any bit.
+int differing_pixels(const Film& a, const Film& b) {
+  int n = 0;
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x) {
+      bool same = true;
+      for (int c = 0; c < 4; ++c) same = same && same_bits(a.rgba(x, y)[c], b.rgba(x, y)[c]);
+      for (int c = 0; c < 3; ++c) same = same && same_bits(a.normal(x, y)[c], b.normal(x, y)[c]);
+      same = same && same_bits(a.depth(x, y), b.depth(x, y)) &&
+             same_bits(a.evals(x, y), b.evals(x, y)) &&
+             same_bits(a.unresolved(x, y), b.unresolved(x, y));
+      if (!same) ++n;
+    }
+  return n;
+}
+
+void expect_same_render(const RenderResult& single, const RenderResult& packets,
+                        const std::string& what) {
+  SCOPED_TRACE(what);
+  EXPECT_EQ(differing_pixels(single.film, packets.film), 0);
+  EXPECT_EQ(packets.stats.primary_rays, single.stats.primary_rays);
+  EXPECT_EQ(packets.stats.hits, single.stats.hits);
+  EXPECT_EQ(packets.stats.shadow_rays, single.stats.shadow_rays);
+  EXPECT_EQ(packets.stats.reflection_rays, single.stats.reflection_rays);
+  EXPECT_EQ(packets.stats.eval.coherent, single.stats.eval.coherent);
+  EXPECT_GT(packets.stats.camera_packets, 0u);
+}
+
+const PacketShape kShapes[] = {{8, 1}, {4, 2}, {2, 2}, {1, 8}, {2, 1}};
+
+TEST(Packets, ImplicitScenesMatchSingleRays) {
+  Scratch s;
+  const Scene scene = s.scene(kImplicit);
+  const RenderResult single = render_with(scene, {}, 2);
+  EXPECT_EQ(single.stats.camera_packets, 0u);
+  // Not a trivial picture: many hits, coherent restrictions taken, mirror rays traced.
+  EXPECT_GT(single.stats.hits, 37u * 23u);
+  EXPECT_GT(single.stats.eval.coherent, 1000u);
+  EXPECT_GT(single.stats.reflection_rays, 50u);
+  for (const PacketShape& shape : kShapes)
+    for (int threads : {1, 2})
+      expect_same_render(single, render_with(scene, shape, threads),
+                         std::to_string(shape.width) + "x" + std::to_string(shape.height) + ", " +
+                             std::to_string(threads) + " threads");
+}
+
+TEST(Packets, MeshBesideImplicitsMatchesSingleRays) {
+  Scratch s;
+  const Scene scene = s.scene(kMixed);
+  const RenderResult single = render_with(scene, {}, 2);
+  EXPECT_GT(single.stats.hits, 30u * 26u);
+  for (const PacketShape& shape : kShapes)
+    expect_same_render(single, render_with(scene, shape, 2),
+                       std::to_string(shape.width) + "x" + std::to_string(shape.height));
+}
+
+TEST(Packets, EnvironmentSwitch) {
+  Scratch s;
+  const Scene scene = s.scene(kImplicit);
+  setenv("ZS_PACKETS", "0", 1);
+  const RenderResult off = render_with(scene, {8, 1}, 2);
+  setenv("ZS_PACKETS", "4x2", 1);
+  const RenderResult on = render_with(scene, {}, 2);
+  setenv("ZS_PACKETS", "3x2", 1);
+  EXPECT_THROW(render_with(scene, {8, 1}, 2), Error);
+  setenv("ZS_PACKETS", "8", 1);
+  EXPECT_THROW(render_with(scene, {8, 1}, 2), Error);
+  unsetenv("ZS_PACKETS");
+  EXPECT_EQ(off.stats.camera_packets, 0u);
+  // 4×2 blocks in 5×5 tiles of a 37×23 image, 3 samples each: 7 full tile columns of ⌈5/4⌉
+  // blocks and one 2 wide of 1; 4 full tile rows of ⌈5/2⌉ blocks and one 3 high of 2.
+  const uint64_t columns = 7 * 2 + 1, rows = 4 * 3 + 2;
+  EXPECT_EQ(on.stats.camera_packets, columns * rows * 3);
+  EXPECT_EQ(differing_pixels(off.film, on.film), 0);
+}
+
+/// A packet's lanes share one row cache per object: each lane's source must still restrict its
+/// own ray, however the lanes' rows collide in or overflow the cache.
+TEST(Packets, CoherentTileLanesKeepTheirOwnRows) {
+  Scratch s;
+  const Scene scene = s.scene(kImplicit);
+  const Camera camera(scene.desc.camera, scene.desc.render.width, scene.desc.render.height);
+  ObjectStats stats(scene.objects.size());
+  const CoherentCamera coherent(scene, camera, stats);
+  ASSERT_FALSE(coherent.empty());
+  CoherentCamera::Tile tile(coherent, max_packet_width);
+  std::mt19937 random(3);
+  std::uniform_int_distribution<int> column(0, 36), row(0, 22), distinct_rows(1, max_packet_width);
+  int compared = 0;
+  for (int round = 0; round < 200; ++round) {
+    // Between 1 and 8 distinct rows among the lanes: from all lanes on one row to a packet
+    // that alone fills the cache.
+    std::vector<double> rows(static_cast<size_t>(distinct_rows(random)));
+    for (double& r : rows) r = row(random) + (round % 3 + 0.5) / 3;
+    double px[max_packet_width], py[max_packet_width];
+    const PolynomialSource* const* sources[max_packet_width];
+    for (int lane = 0; lane < max_packet_width; ++lane) {
+      px[lane] = column(random) + 0.25;
+      py[lane] = rows[static_cast<size_t>(lane) % rows.size()];
+      sources[lane] = tile.sources(px[lane], py[lane], lane);
+    }
+    for (int lane = 0; lane < max_packet_width; ++lane)
+      for (size_t o = 0; o < scene.objects.size(); ++o) {
+        if (!sources[lane][o]) continue;
+        CoherentCamera::Tile fresh(coherent);
+        const PolynomialSource* want = fresh.sources(px[lane], py[lane])[o];
+        ASSERT_NE(want, nullptr);
+        RayQuery q;
+        q.t0 = 0.5;
+        q.t1 = 3.5;
+        q.t_offset = 4;
+        RayPolynomial got_p, want_p;
+        const bool got_ok = sources[lane][o]->restrict(q, got_p);
+        ASSERT_EQ(got_ok, want->restrict(q, want_p));
+        if (!got_ok) continue;
+        ++compared;
+        EXPECT_EQ(got_p.degree, want_p.degree);
+        EXPECT_EQ(got_p.c, want_p.c) << "lane " << lane << " object " << o;
+      }
+  }
+  EXPECT_GT(compared, 1000);
+}
+
+/// EmbreeScene::intersect_packet against intersect ray by ray, for rays from anywhere (not a
+/// camera's): every field of every lane's hit, for each packet width and lane count.
+TEST(Packets, IntersectPacketMatchesIntersect) {
+  Scratch s;
+  const Scene scene = s.scene(kMixed);
+  std::vector<const ImplicitObject*> objects;
+  for (const auto& o : scene.objects) objects.push_back(o.get());
+  std::vector<MeshInstance> meshes;
+  for (const auto& m : scene.meshes) meshes.push_back({m.mesh.get(), m.world_from_object});
+  const EmbreeScene accel(objects, meshes, scene.desc.camera.eye);
+  set_embree_thread_state();
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  int hits = 0, mesh_hits = 0, rays = 0;
+  for (int width : {4, 8})
+    for (int count = 1; count <= width; ++count)
+      for (int round = 0; round < 40; ++round) {
+        PacketRay packet[max_packet_width];
+        for (int i = 0; i < count; ++i) {
+          packet[i].origin = glm::dvec3(3 * unit(random), 2 + unit(random), 4 + unit(random));
+          const glm::dvec3 target(1.5 * unit(random), 0.5 * unit(random), 1.5 * unit(random));
+          packet[i].direction = glm::normalize(target - packet[i].origin);
+        }
+        ObjectStats packet_stats(objects.size()), single_stats(objects.size());
+        std::optional<SceneHit> got[max_packet_width];
+        accel.intersect_packet(packet, count, width, 0, 1e30, packet_stats, 0, got);
+        for (int i = 0; i < count; ++i) {
+          SCOPED_TRACE("width " + std::to_string(width) + ", lane " + std::to_string(i));
+          ++rays;
+          const auto want = accel.intersect(packet[i].origin, packet[i].direction, 0, 1e30,
+                                            single_stats);
+          ASSERT_EQ(got[i].has_value(), want.has_value());
+          if (!want) continue;
+          ++hits;
+          if (want->kind == SceneHit::Kind::mesh) ++mesh_hits;
+          EXPECT_EQ(got[i]->kind, want->kind);
+          EXPECT_EQ(got[i]->object, want->object);
+          EXPECT_EQ(got[i]->root.t, want->root.t);
+          EXPECT_EQ(got[i]->root.t_err, want->root.t_err);
+          EXPECT_EQ(got[i]->triangle, want->triangle);
+          EXPECT_EQ(got[i]->u, want->u);
+          EXPECT_EQ(got[i]->v, want->v);
+          EXPECT_EQ(got[i]->origin, want->origin);
+          EXPECT_EQ(got[i]->direction, want->direction);
+        }
+      }
+  EXPECT_GT(hits, rays / 3);
+  EXPECT_GT(mesh_hits, rays / 10);
+  EXPECT_LT(mesh_hits, hits);
+  EXPECT_THROW(
+      {
+        ObjectStats stats(objects.size());
+        PacketRay packet[max_packet_width];
+        std::optional<SceneHit> got[max_packet_width];
+        accel.intersect_packet(packet, 5, 4, 0, 1, stats, 0, got);
+      },
+      Error);
+}
+
+}  // namespace
+}  // namespace zs

@@ -5,9 +5,13 @@
 //           like ours, default build flags) and rtcIntersect1 for the same camera rays as
 //           zs::Camera makes, over the same 16×16 tiles with tbb::parallel_for on T threads;
 //           with --shadows also one rtcOccluded1 per hit towards each light that faces it, as
-//           the renderer does. Nothing else: no shading, no film.
+//           the renderer does. Nothing else: no shading, no film. With --packets the camera
+//           rays of 8×1 pixel blocks go in one rtcIntersect8 each (coherent flag), as the
+//           renderer's packets do; --packet-shadows also sends a block's shadow rays towards
+//           a light in one rtcOccluded8.
 //   zeroset zs::render() of the same Scene: camera rays, Phong shading with shadow rays, film
-//           (colour only, as for a PNG output).
+//           (colour only, as for a PNG output). Its camera rays go by packets unless
+//           ZS_PACKETS=0 (render/packet).
 //
 // It prints the median wall time of each (of --repeat runs) and the ratio bare / zeroset, which
 // is zeroset's throughput as a fraction of the bare loop's. Embree's ISA follows
@@ -146,6 +150,119 @@ long trace_bare(const Bare& b, const zs::Scene& scene, const zs::Camera& camera,
   return total;
 }
 
+/// The renderer's shadow ray for a hit, as trace_bare makes it: from the hit lifted along the
+/// facing normal towards `light`; false when the light is behind the surface.
+bool shadow_ray(const Bare& b, const zs::CameraRay& cr, float tfar, glm::dvec3 ng,
+                const zs::Light& light, glm::vec3& origin, glm::vec3& direction, float& length) {
+  ng = glm::normalize(ng);
+  if (glm::dot(ng, cr.direction) > 0) ng = -ng;
+  const glm::dvec3 p = cr.origin + static_cast<double>(tfar) * cr.direction + 1e-4 * ng;
+  glm::dvec3 l = light.position - p;
+  const double distance = glm::length(l);
+  l /= distance;
+  if (glm::dot(ng, l) <= 0) return false;
+  origin = glm::vec3(p - b.origin);
+  direction = glm::vec3(l);
+  length = static_cast<float>(distance);
+  return true;
+}
+
+/// trace_bare with the camera rays of 8×1 pixel blocks in one rtcIntersect8 each (coherent
+/// flag), as the renderer's packets (render/packet); the shadow rays of a block's hits go one
+/// rtcOccluded1 each, or with `packet_shadows` one rtcOccluded8 per block and light.
+long trace_bare_packets(const Bare& b, const zs::Scene& scene, const zs::Camera& camera,
+                        int threads, bool shadows, bool packet_shadows) {
+  const int w = scene.desc.render.width, h = scene.desc.render.height;
+  const int size = scene.desc.render.tile_size;
+  const int columns = (w + size - 1) / size, rows = (h + size - 1) / size;
+  std::vector<long> hits(static_cast<size_t>(columns) * rows, 0);
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, columns * rows, 1), [&](const tbb::blocked_range<int>& r) {
+      zs::set_embree_thread_state();
+      RTCIntersectContext context;
+      for (int tile = r.begin(); tile != r.end(); ++tile) {
+        const int x0 = (tile % columns) * size, y0 = (tile / columns) * size;
+        const int x1 = std::min(x0 + size, w), y1 = std::min(y0 + size, h);
+        long n = 0;
+        for (int y = y0; y < y1; ++y)
+          for (int xb = x0; xb < x1; xb += 8) {
+            RTCRayHit8 rh;
+            alignas(32) int valid[8];
+            zs::CameraRay cr[8];
+            for (int i = 0; i < 8; ++i) {
+              const bool on = xb + i < x1;
+              valid[i] = on ? -1 : 0;
+              cr[i] = camera.ray(xb + std::min(i, x1 - 1 - xb) + 0.5, y + 0.5);
+              const glm::dvec3 o = cr[i].origin - b.origin;
+              rh.ray.org_x[i] = static_cast<float>(o.x);
+              rh.ray.org_y[i] = static_cast<float>(o.y);
+              rh.ray.org_z[i] = static_cast<float>(o.z);
+              rh.ray.dir_x[i] = static_cast<float>(cr[i].direction.x);
+              rh.ray.dir_y[i] = static_cast<float>(cr[i].direction.y);
+              rh.ray.dir_z[i] = static_cast<float>(cr[i].direction.z);
+              rh.ray.tnear[i] = 0;
+              rh.ray.tfar[i] = std::numeric_limits<float>::infinity();
+              rh.ray.mask[i] = 0xFFFFFFFFu;
+              rh.ray.id[i] = static_cast<unsigned>(i);
+              rh.ray.flags[i] = 0;
+              rh.ray.time[i] = 0;
+              rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+            }
+            rtcInitIntersectContext(&context);
+            context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+            rtcIntersect8(valid, b.scene, &context, &rh);
+            for (int i = 0; i < 8; ++i)
+              if (valid[i] && rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) ++n;
+            if (!shadows) continue;
+            for (const zs::Light& light : scene.lights) {
+              RTCRay8 s;
+              alignas(32) int lit[8];
+              for (int i = 0; i < 8; ++i) {
+                glm::vec3 o(0), d(0, 0, 1);
+                float length = 0;
+                lit[i] = valid[i] && rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID &&
+                                 shadow_ray(b, cr[i], rh.ray.tfar[i],
+                                            {rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]},
+                                            light, o, d, length)
+                             ? -1
+                             : 0;
+                if (!lit[i]) continue;
+                if (!packet_shadows) {
+                  RTCRay one{};
+                  one.org_x = o.x, one.org_y = o.y, one.org_z = o.z;
+                  one.dir_x = d.x, one.dir_y = d.y, one.dir_z = d.z;
+                  one.tnear = 0;
+                  one.tfar = length;
+                  one.mask = 0xFFFFFFFFu;
+                  rtcInitIntersectContext(&context);
+                  rtcOccluded1(b.scene, &context, &one);
+                  continue;
+                }
+                s.org_x[i] = o.x, s.org_y[i] = o.y, s.org_z[i] = o.z;
+                s.dir_x[i] = d.x, s.dir_y[i] = d.y, s.dir_z[i] = d.z;
+                s.tnear[i] = 0;
+                s.tfar[i] = length;
+                s.mask[i] = 0xFFFFFFFFu;
+                s.id[i] = static_cast<unsigned>(i);
+                s.flags[i] = 0;
+                s.time[i] = 0;
+              }
+              if (!packet_shadows) continue;
+              rtcInitIntersectContext(&context);
+              context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+              rtcOccluded8(lit, b.scene, &context, &s);
+            }
+          }
+        hits[tile] = n;
+      }
+    });
+  });
+  long total = 0;
+  for (long n : hits) total += n;
+  return total;
+}
+
 /// User + system CPU time of the process so far, all threads (as RenderStats::cpu_seconds).
 double process_cpu_seconds() {
   rusage u{};
@@ -164,7 +281,7 @@ double median(std::vector<double> v) {
 int main(int argc, char** argv) {
   std::string path = ZS_SOURCE_DIR "/bench/scenes/bunny.toml";
   int threads = 2, repeat = 7, size = 0;
-  bool shadows = false, robust = false;
+  bool shadows = false, robust = false, packets = false, packet_shadows = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
@@ -173,11 +290,13 @@ int main(int argc, char** argv) {
     else if (a == "--size") size = std::stoi(next());
     else if (a == "--shadows") shadows = true;
     else if (a == "--robust") robust = true;
+    else if (a == "--packets") packets = true;
+    else if (a == "--packet-shadows") packets = packet_shadows = true;
     else if (a[0] != '-') path = a;
     else {
       std::fprintf(stderr,
                    "usage: zs_bench_embree_bare [SCENE.toml] [--threads T] [--repeat N] "
-                   "[--size PIXELS] [--shadows] [--robust]\n");
+                   "[--size PIXELS] [--shadows] [--robust] [--packets] [--packet-shadows]\n");
       return 2;
     }
   }
@@ -198,7 +317,8 @@ int main(int argc, char** argv) {
   for (int k = 0; k < repeat; ++k) {
     const auto t0 = clock_type::now();
     const double cpu0 = process_cpu_seconds();
-    bare_hits = trace_bare(bare, scene, camera, threads, shadows);
+    bare_hits = packets ? trace_bare_packets(bare, scene, camera, threads, shadows, packet_shadows)
+                        : trace_bare(bare, scene, camera, threads, shadows);
     bare_cpu.push_back(process_cpu_seconds() - cpu0);
     bare_s.push_back(std::chrono::duration<double>(clock_type::now() - t0).count());
     const zs::RenderResult r = zs::render(scene, options);
@@ -210,9 +330,10 @@ int main(int argc, char** argv) {
   }
   const double pixels = static_cast<double>(scene.desc.render.width) * scene.desc.render.height;
   const double b = median(bare_s), o = median(ours_loop_s);
-  fmt::print("scene {} ({}x{}, 1 spp, {} threads, {} repetitions, bare {}{})\n", path,
+  fmt::print("scene {} ({}x{}, 1 spp, {} threads, {} repetitions, bare {}{}{})\n", path,
              scene.desc.render.width, scene.desc.render.height, threads, repeat,
-             shadows ? "camera + shadow rays" : "camera rays only", robust ? ", ROBUST" : "");
+             shadows ? "camera + shadow rays" : "camera rays only", robust ? ", ROBUST" : "",
+             packet_shadows ? ", rtcIntersect8 + rtcOccluded8" : packets ? ", rtcIntersect8" : "");
   fmt::print("bare    median {:8.2f} ms  {:6.2f} Mpixels/s  hits {}\n", 1e3 * b, pixels / b / 1e6,
              bare_hits);
   fmt::print("zeroset median {:8.2f} ms  {:6.2f} Mpixels/s  hits {}  rays {} (pixel loop; +setup "

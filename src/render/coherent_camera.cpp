@@ -30,7 +30,8 @@ bool coherent_switch_on(const char* variable) {
 
 CoherentCamera::CoherentCamera(const Scene& scene, const Camera& camera, ObjectStats& stats,
                                bool enabled)
-    : objects_(scene.objects.size()), world_(camera.affine_rays()) {
+    : objects_(scene.objects.size()), world_(camera.affine_rays()),
+      hints_(coherent_switch_on("ZS_ROOT_HINTS")) {
   if (!enabled || !coherent_switch_on("ZS_COHERENT")) return;
   const double width = scene.desc.render.width, height = scene.desc.render.height;
   for (size_t i = 0; i < scene.objects.size(); ++i) {
@@ -65,7 +66,8 @@ CoherentCamera::Tile::Tile(const CoherentCamera& camera, int lanes)
       objects_(camera.objects_.size()),
       pixels_(objects_ * static_cast<size_t>(lanes)),
       pointers_(objects_ * static_cast<size_t>(lanes), nullptr),
-      rows_(objects_) {
+      rows_(objects_),
+      last_roots_(objects_, std::numeric_limits<double>::quiet_NaN()) {
   // Each lane's row must survive the other lanes' misses (below): more rows than lanes.
   const size_t capacity = std::max(cached_rows, static_cast<size_t>(lanes) + 1);
   for (size_t i = 0; i < objects_; ++i) {
@@ -75,6 +77,7 @@ CoherentCamera::Tile::Tile(const CoherentCamera& camera, int lanes)
     for (int lane = 0; lane < lanes; ++lane) {
       Pixel& pixel = pixels_[lane * objects_ + i];
       pixel.restriction = camera.objects_[i].get();
+      pixel.last_root = camera.hints_ ? &last_roots_[i] : nullptr;
       pointers_[lane * objects_ + i] = &pixel;
     }
   }
@@ -123,12 +126,12 @@ bool CoherentCamera::Tile::Pixel::restrict(const RayQuery& q, RayPolynomial& p) 
   if (!restriction->restrict(*row, u, (q.t_offset + q.t0) * inv, span * inv, span, p))
     return false;
   p.t0 = q.t0;
-  p.hint = (last_root - q.t_offset - q.t0) / span;  // NaN stays NaN
+  if (last_root) p.hint = (*last_root - q.t_offset - q.t0) / span;  // NaN stays NaN
   return true;
 }
 
 void CoherentCamera::Tile::Pixel::found(const RayQuery& q, const std::optional<Root>& root) const {
-  last_root = root ? q.t_offset + root->t : std::numeric_limits<double>::quiet_NaN();
+  if (last_root) *last_root = root ? q.t_offset + root->t : std::numeric_limits<double>::quiet_NaN();
 }
 
 }  // namespace zs

@@ -50,10 +50,11 @@ class CoherentCamera {
       const CoherentRestriction::Row* row = nullptr;
       double u = 0;
       double length = 1;  ///< world |direction(px, py)|: world t = τ·length
-      /// World t of the previous pixel's first root on this object, in the tile's scan order
-      /// (NaN after a miss): the hint for this pixel's root. Per tile, so the same for any
-      /// thread count.
-      mutable double last_root = std::numeric_limits<double>::quiet_NaN();
+      /// World t of the first root on this object of the ray traced before, in the tile's
+      /// order (NaN after a miss): the hint for this ray's root. Shared by the lanes of a
+      /// packet, which are traced in turn; per tile, so the same for any thread count. Null
+      /// when hints are off.
+      double* last_root = nullptr;
       bool restrict(const RayQuery& query, RayPolynomial& p) const override;
       void found(const RayQuery& query, const std::optional<Root>& root) const override;
     };
@@ -67,12 +68,18 @@ class CoherentCamera {
     std::vector<Pixel> pixels_;      ///< lane-major: pixels_[lane · objects_ + object]
     std::vector<const PolynomialSource*> pointers_;
     std::vector<Rows> rows_;
+    std::vector<double> last_roots_;  ///< per object, see Pixel::last_root
   };
 
  private:
   std::vector<std::unique_ptr<CoherentRestriction>> objects_;  ///< null where none
   AffineRays world_;  ///< the camera's rays in world space
   int active_ = 0;
+  /// Whether a pixel's source hints the strategy with the root of the ray traced before it
+  /// (RayPolynomial::hint; off when ZS_ROOT_HINTS=0). The hint makes the last bits of a root
+  /// depend on the order a tile is traced in — fixed by the tile and packet shape, never by
+  /// the thread count.
+  bool hints_ = true;
 };
 
 }  // namespace zs

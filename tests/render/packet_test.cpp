@@ -122,6 +122,14 @@ RenderResult render_with(const Scene& scene, PacketShape shape, int threads) {
   return render(scene, options);
 }
 
+/// The Sturm strategy's root hint (the previous ray's root, render/coherent_camera) makes a
+/// root's last bits depend on the order rays are traced in, which a packet shape changes; the
+/// bit-for-bit comparisons run without it, RootHintsKeepTheHits with it.
+struct NoRootHints {
+  NoRootHints() { setenv("ZS_ROOT_HINTS", "0", 1); }
+  ~NoRootHints() { unsetenv("ZS_ROOT_HINTS"); }
+};
+
 bool same_bits(float a, float b) { return std::bit_cast<uint32_t>(a) == std::bit_cast<uint32_t>(b); }
 
 /// Pixels where any plane (colour, alpha, depth, normal, work) differs in any bit.
@@ -155,6 +163,7 @@ void expect_same_render(const RenderResult& single, const RenderResult& packets,
 const PacketShape kShapes[] = {{8, 1}, {4, 2}, {2, 2}, {1, 8}, {2, 1}};
 
 TEST(Packets, ImplicitScenesMatchSingleRays) {
+  const NoRootHints no_hints;
   Scratch s;
   const Scene scene = s.scene(kImplicit);
   const RenderResult single = render_with(scene, {}, 2);
@@ -171,6 +180,7 @@ TEST(Packets, ImplicitScenesMatchSingleRays) {
 }
 
 TEST(Packets, MeshBesideImplicitsMatchesSingleRays) {
+  const NoRootHints no_hints;
   Scratch s;
   const Scene scene = s.scene(kMixed);
   const RenderResult single = render_with(scene, {}, 2);
@@ -181,6 +191,7 @@ TEST(Packets, MeshBesideImplicitsMatchesSingleRays) {
 }
 
 TEST(Packets, EnvironmentSwitch) {
+  const NoRootHints no_hints;
   Scratch s;
   const Scene scene = s.scene(kImplicit);
   setenv("ZS_PACKETS", "0", 1);
@@ -198,6 +209,34 @@ TEST(Packets, EnvironmentSwitch) {
   const uint64_t columns = 7 * 2 + 1, rows = 4 * 3 + 2;
   EXPECT_EQ(on.stats.camera_packets, columns * rows * 3);
   EXPECT_EQ(differing_pixels(off.film, on.film), 0);
+}
+
+/// With root hints, each packet shape traces a tile in its own order, so a hinted root may
+/// end in other bits than the single-ray one — but every hit is the same and lies within the
+/// strategy's tolerance of it (colour then differs by far less than an 8-bit step); each shape
+/// alone stays bit-identical on any thread count.
+TEST(Packets, RootHintsKeepTheHits) {
+  Scratch s;
+  const Scene scene = s.scene(kImplicit);
+  const RenderResult single = render_with(scene, {}, 2);
+  for (const PacketShape& shape : kShapes) {
+    SCOPED_TRACE(std::to_string(shape.width) + "x" + std::to_string(shape.height));
+    const RenderResult one = render_with(scene, shape, 1), two = render_with(scene, shape, 2);
+    EXPECT_EQ(differing_pixels(one.film, two.film), 0);
+    EXPECT_EQ(two.stats.hits, single.stats.hits);
+    double worst_depth = 0, worst_colour = 0;
+    for (int y = 0; y < single.film.height(); ++y)
+      for (int x = 0; x < single.film.width(); ++x) {
+        const float a = single.film.depth(x, y), b = two.film.depth(x, y);
+        ASSERT_EQ(std::isinf(a), std::isinf(b)) << x << ", " << y;
+        if (!std::isinf(a)) worst_depth = std::max(worst_depth, std::abs(double(a) - b));
+        for (int c = 0; c < 4; ++c)
+          worst_colour = std::max(worst_colour, std::abs(double(single.film.rgba(x, y)[c]) -
+                                                         two.film.rgba(x, y)[c]));
+      }
+    EXPECT_LE(worst_depth, 1e-6);  // the strategy's tolerance is ~1e-8 of the bounds here
+    EXPECT_LE(worst_colour, 1e-4);
+  }
 }
 
 /// A packet's lanes share one row cache per object: each lane's source must still restrict its

@@ -3,17 +3,21 @@
 #include <cmath>
 
 #include "roots/families.h"
+#include "roots/ray_batch.h"
 
 namespace zs {
 namespace {
 
 /// Samples g at n + 1 evenly spaced points of [t0, t1] and yields each sign change in turn.
 /// NaN samples carry no sign information and are skipped (a bracket then spans them).
+/// The samples are computed RayBatch::lanes at a time (roots/ray_batch.h), bit for bit the
+/// values g gives one by one; only the samples the scan reaches are counted in EvalStats, so the
+/// stats, the brackets and the refinement are those of a one-by-one march.
 template <class T>
 class UniformBrackets {
  public:
   UniformBrackets(const RayFunction<T>& g, const RayQuery& q, const MarchOptions& opt)
-      : g_(g), t0_(static_cast<T>(q.t0)), t1_(static_cast<T>(q.t1)), tolerance_(static_cast<T>(opt.tolerance)) {
+      : g_(g), batch_(q), t0_(static_cast<T>(q.t0)), t1_(static_cast<T>(q.t1)), tolerance_(static_cast<T>(opt.tolerance)) {
     const double span = q.t1 - q.t0;
     if (!(span > 0)) return;
     double steps = std::ceil(span / opt.step);
@@ -31,14 +35,14 @@ class UniformBrackets {
     if (n_ == 0) return std::nullopt;
     if (i_ == 0) {
       ta_ = t0_;
-      ga_ = g_(ta_);
+      ga_ = sample(0);
       ++i_;
       if (ga_ == 0) return Bracket<T>{ta_, ta_, ga_, ga_};
     }
     for (; i_ <= n_; ++i_) {
       // t from the index, not by accumulating h, so the last sample is exactly t1.
-      const T tb = i_ == n_ ? t1_ : t0_ + static_cast<T>(i_) * h_;
-      const T gb = g_(tb);
+      const T tb = t_at(i_);
+      const T gb = sample(i_);
       ++g_.stats().steps;
       if (std::isnan(gb)) {
         skipped_ = true;
@@ -78,7 +82,29 @@ class UniformBrackets {
   }
 
  private:
+  static constexpr int lanes = RayBatch<T>::lanes;
+
+  /// Sample i's t: from the index, not by accumulating h, so the last sample is exactly t1.
+  T t_at(long i) const { return i == 0 ? t0_ : i == n_ ? t1_ : t0_ + static_cast<T>(i) * h_; }
+
+  /// g(t_at(i)), from the block of samples i, i + 1, … evaluated together when i is past the
+  /// block in hand. The last block repeats t1 in its lanes beyond n.
+  T sample(long i) {
+    if (i < first_ || i >= first_ + lanes) {
+      first_ = i;
+      T t[lanes];
+      for (int l = 0; l < lanes; ++l) t[l] = t_at(std::min(i + l, n_));
+      batch_(t, g_block_);
+    }
+    const T g = g_block_[i - first_];
+    RayBatch<T>::count(g_.stats(), g);
+    return g;
+  }
+
   const RayFunction<T>& g_;
+  RayBatch<T> batch_;
+  long first_ = -lanes;  ///< the index of the sample in g_block_[0]
+  T g_block_[lanes];
   T t0_, t1_;
   T tolerance_;  ///< how closely the edge of f's domain is located
   long n_ = 0, i_ = 0;

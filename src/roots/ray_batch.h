@@ -1,0 +1,53 @@
+// roots/ray_batch: g(t) = f(o + t·d) at a block of sample points of one ray at once, through the
+// batched tape evaluator (expr/batch_eval) — each value bit for bit what RayFunction<T> gives.
+#pragma once
+
+#include <cmath>
+
+#include "core/stats.h"
+#include "expr/batch_eval.h"
+#include "roots/root_finder.h"
+
+namespace zs {
+
+/// The batched twin of RayFunction<T> (roots/refine.h): the same origin and direction in T, the
+/// same o + t·d per coordinate, so g(t[l]) is the scalar g(t[l]) in every lane. It counts
+/// nothing itself: a caller counts the samples it uses (`count`), so EvalStats stay what the
+/// scalar path reports, and evaluations past the first sign change are not counted.
+template <class T>
+class RayBatch {
+ public:
+  static constexpr int lanes = expr::batch_width;
+
+  explicit RayBatch(const RayQuery& query)
+      : field_(*query.field),
+        ox_(static_cast<T>(query.origin.x)),
+        oy_(static_cast<T>(query.origin.y)),
+        oz_(static_cast<T>(query.origin.z)),
+        dx_(static_cast<T>(query.direction.x)),
+        dy_(static_cast<T>(query.direction.y)),
+        dz_(static_cast<T>(query.direction.z)) {}
+
+  /// g[l] = g(t[l]) for l < lanes.
+  void operator()(const T* t, T* g) const {
+    T x[lanes], y[lanes], z[lanes];
+    for (int l = 0; l < lanes; ++l) {
+      x[l] = ox_ + t[l] * dx_;
+      y[l] = oy_ + t[l] * dy_;
+      z[l] = oz_ + t[l] * dz_;
+    }
+    expr::eval_batch<T, lanes>(field_, x, y, z, g);
+  }
+
+  /// What RayFunction counts for one evaluation that gave g.
+  static void count(EvalStats& stats, T g) {
+    ++stats.evals;
+    if (!std::isfinite(g)) ++stats.nonfinite;
+  }
+
+ private:
+  const expr::Tape& field_;
+  T ox_, oy_, oz_, dx_, dy_, dz_;
+};
+
+}  // namespace zs

@@ -1,0 +1,139 @@
+// The uniform march samples g a block of lanes at a time (roots/ray_batch.h); its answers must be
+// those of the march written one sample at a time: the same first sign change among the same
+// sample points, refined by the same bisection, to the same bits — and the same work counted.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <optional>
+#include <random>
+#include <string>
+
+#include <glm/geometric.hpp>
+
+#include "expr/expr.h"
+#include "roots/march.h"
+#include "roots/ray_batch.h"
+#include "roots/refine.h"
+
+namespace zs {
+namespace {
+
+/// march-bisect one sample at a time, from its definition (MarchOptions, roots/march.h): n =
+/// ⌈span/step⌉ steps, t_i = t0 + i·h (t_n = t1), the first sign change bisected. For fields
+/// finite along the ray (the cases below), where no NaN rule applies.
+template <class T>
+std::optional<Root> one_by_one(const RayQuery& q, const MarchOptions& opt, EvalStats& stats) {
+  const RayFunction<T> g(q, stats);
+  const double span = q.t1 - q.t0;
+  const long n = std::max(1L, static_cast<long>(std::ceil(span / opt.step)));
+  const T t0 = static_cast<T>(q.t0), t1 = static_cast<T>(q.t1);
+  const T h = static_cast<T>(span / static_cast<double>(n));
+  T ta = t0, ga = g(ta);
+  if (ga == 0) return Root{static_cast<double>(ta), 0};
+  for (long i = 1; i <= n; ++i) {
+    const T tb = i == n ? t1 : t0 + static_cast<T>(i) * h;
+    const T gb = g(tb);
+    if (changes_sign(ga, gb))
+      if (auto br = bisect(g, Bracket<T>{ta, tb, ga, gb}, RefineOptions{opt.tolerance, 100}, stats))
+        return to_root(*br);
+    ta = tb;
+    ga = gb;
+  }
+  return std::nullopt;
+}
+
+struct Case {
+  const char* name;
+  const char* equation;
+  double radius;  ///< rays start on a sphere of this radius and aim inside it
+};
+
+const Case cases[] = {
+    {"gyroid", "sin(2*x)*cos(2*y) + sin(2*y)*cos(2*z) + sin(2*z)*cos(2*x)", 3},
+    {"smooth_union",
+     "smin(length(x, y, z) - 0.7, length(length(x, z) - 1.1, y) - 0.25, 0.2)", 1.6},
+    {"kummer",
+     "(x^2 + y^2 + z^2 - 1.69)^2 - 2.5*(1 - z - sqrt(2)*x)*(1 - z + sqrt(2)*x)*"
+     "(1 + z + sqrt(2)*y)*(1 + z - sqrt(2)*y)",
+     2.4},
+    {"rounded_box",
+     "length(max(abs(x) - 0.5, 0), max(abs(y) - 0.3, 0), max(abs(z) - 0.4, 0)) + "
+     "min(max(abs(x) - 0.5, max(abs(y) - 0.3, abs(z) - 0.4)), 0) - 0.1",
+     1.2},
+};
+
+template <class T>
+void check_rays(const Case& c, double step) {
+  SCOPED_TRACE(std::string(c.name) + (sizeof(T) == 8 ? " double" : " float"));
+  const expr::Tape tape = expr::compile(c.equation, SourceLoc{});
+  MarchOptions opt;
+  opt.step = step;
+  opt.tolerance = 1e-9;
+  opt.precision = sizeof(T) == 8 ? Precision::double_ : Precision::single;
+  const UniformMarch march(opt);
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> normal;
+  int hits = 0, rays = 0;
+  for (; rays < 400; ++rays) {
+    const glm::dvec3 from = glm::normalize(glm::dvec3(normal(rng), normal(rng), normal(rng)));
+    const glm::dvec3 to(normal(rng) * 0.3, normal(rng) * 0.3, normal(rng) * 0.3);
+    RayQuery q;
+    q.field = &tape;
+    q.origin = from * c.radius;
+    q.direction = glm::normalize(to - q.origin);
+    q.t0 = 0;
+    q.t1 = 2 * c.radius;
+    EvalStats batched, single;
+    const std::optional<Root> got = march.first_root(q, batched);
+    const std::optional<Root> want = one_by_one<T>(q, opt, single);
+    ASSERT_EQ(got.has_value(), want.has_value()) << "ray " << rays;
+    if (got) {
+      ++hits;
+      EXPECT_EQ(got->t, want->t) << "ray " << rays;  // the same bits, not merely close
+      EXPECT_EQ(got->t_err, want->t_err) << "ray " << rays;
+    }
+    // The samples the scan used, no more: evaluations past the sign change are not counted.
+    EXPECT_EQ(batched.evals, single.evals) << "ray " << rays;
+    EvalStats shadow;
+    EXPECT_EQ(march.any_root(q, shadow), want.has_value()) << "ray " << rays;
+  }
+  EXPECT_GT(hits, rays / 8);      // the rays do meet the surface …
+  EXPECT_LT(hits, rays);          // … and some miss it, so both outcomes are compared
+}
+
+TEST(MarchBatch, AnswersAreTheOneByOneMarchsBitForBit) {
+  for (const Case& c : cases) {
+    // Steps that leave a partial last block, and ones that fill many blocks.
+    for (double step : {0.3, 0.01}) {
+      check_rays<double>(c, step);
+      check_rays<float>(c, step);
+    }
+  }
+}
+
+TEST(MarchBatch, BlockValuesAreTheRayFunctionsValues) {
+  // Each lane of RayBatch is RayFunction at that t, NaN and ±inf included (log, 1/x).
+  const expr::Tape tape = expr::compile("log(x) + 1/(y - 0.5) + z^3", SourceLoc{});
+  RayQuery q;
+  q.field = &tape;
+  q.origin = {-1, 0.2, 0.3};
+  q.direction = {0.8, 0.6, 0};
+  EvalStats stats;
+  const RayFunction<double> g(q, stats);
+  const RayBatch<double> batch(q);
+  constexpr int lanes = RayBatch<double>::lanes;
+  double t[lanes], out[lanes];
+  for (int l = 0; l < lanes; ++l) t[l] = 0.25 * l;  // x from −1 across 0, y across 0.5
+  batch(t, out);
+  int nonfinite = 0;
+  for (int l = 0; l < lanes; ++l) {
+    const double want = g(t[l]);
+    nonfinite += !std::isfinite(want);
+    if (std::isnan(want)) EXPECT_TRUE(std::isnan(out[l])) << l;
+    else EXPECT_EQ(out[l], want) << l;
+  }
+  EXPECT_GE(nonfinite, 3);
+}
+
+}  // namespace
+}  // namespace zs

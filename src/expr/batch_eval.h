@@ -7,8 +7,16 @@
 
 namespace zs::expr {
 
-/// The lane count the strategies use (bench/README.md, "SIMD tape": measured against 4 and 16).
-inline constexpr int batch_width = 8;
+/// The lane counts the strategies use (bench/README.md, "SIMD tape": 4, 8 and 16 measured).
+inline constexpr int batch_width_narrow = 8;
+inline constexpr int batch_width_wide = 16;
+
+/// The lane count that paid in whole renders: 16 where the tape is mostly vector arithmetic, 8
+/// where libm calls (lane by lane) are at least an eighth of it, since a block's lanes past the
+/// first sign change are wasted and cost the most there.
+inline int batch_width_for(const TapeProgram& program) {
+  return program.libm_calls() * 8 >= program.code().size() ? batch_width_narrow : batch_width_wide;
+}
 
 /// The instruction sets eval_batch has code for.
 enum class BatchIsa {

@@ -8,7 +8,23 @@ namespace zs::expr {
 
 TapeProgram::TapeProgram(std::vector<Instruction> code, uint32_t result, int degree,
                          std::string text)
-    : code_(std::move(code)), result_(result), degree_(degree), text_(std::move(text)) {}
+    : code_(std::move(code)), result_(result), degree_(degree), text_(std::move(text)) {
+  for (const Instruction& in : code_) {
+    switch (in.op) {
+      case Op::SIN:
+      case Op::COS:
+      case Op::TAN:
+      case Op::ASIN:
+      case Op::ACOS:
+      case Op::ATAN:
+      case Op::EXP:
+      case Op::LOG:
+      case Op::POW:
+      case Op::ATAN2: ++libm_calls_; break;
+      default: break;
+    }
+  }
+}
 
 std::shared_ptr<const TapeProgram> TapeProgram::lower(const Graph& graph, NodeId root) {
   std::vector<bool> used(graph.size(), false);

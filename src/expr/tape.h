@@ -41,12 +41,16 @@ class TapeProgram {
   int degree() const { return degree_; }
   /// The printed equation.
   const std::string& text() const { return text_; }
+  /// Instructions that call libm (sin … log, pow, atan2): what a batched evaluation cannot
+  /// vectorise (expr/batch_eval).
+  size_t libm_calls() const { return libm_calls_; }
 
  private:
   std::vector<Instruction> code_;
   uint32_t result_;
   int degree_;
   std::string text_;
+  size_t libm_calls_ = 0;
 };
 
 }  // namespace zs::expr

@@ -10,7 +10,7 @@ namespace {
 
 /// Samples g at n + 1 evenly spaced points of [t0, t1] and yields each sign change in turn.
 /// NaN samples carry no sign information and are skipped (a bracket then spans them).
-/// The samples are computed RayBatch::lanes at a time (roots/ray_batch.h), bit for bit the
+/// The samples are computed RayBatch::lanes() at a time (roots/ray_batch.h), bit for bit the
 /// values g gives one by one; only the samples the scan reaches are counted in EvalStats, so the
 /// stats, the brackets and the refinement are those of a one-by-one march.
 template <class T>
@@ -82,18 +82,16 @@ class UniformBrackets {
   }
 
  private:
-  static constexpr int lanes = RayBatch<T>::lanes;
-
   /// Sample i's t: from the index, not by accumulating h, so the last sample is exactly t1.
   T t_at(long i) const { return i == 0 ? t0_ : i == n_ ? t1_ : t0_ + static_cast<T>(i) * h_; }
 
   /// g(t_at(i)), from the block of samples i, i + 1, … evaluated together when i is past the
   /// block in hand. The last block repeats t1 in its lanes beyond n.
   T sample(long i) {
-    if (i < first_ || i >= first_ + lanes) {
+    if (i < first_ || i >= first_ + batch_.lanes()) {
       first_ = i;
-      T t[lanes];
-      for (int l = 0; l < lanes; ++l) t[l] = t_at(std::min(i + l, n_));
+      T t[RayBatch<T>::max_lanes];
+      for (int l = 0; l < batch_.lanes(); ++l) t[l] = t_at(std::min(i + l, n_));
       batch_(t, g_block_);
     }
     const T g = g_block_[i - first_];
@@ -103,8 +101,8 @@ class UniformBrackets {
 
   const RayFunction<T>& g_;
   RayBatch<T> batch_;
-  long first_ = -lanes;  ///< the index of the sample in g_block_[0]
-  T g_block_[lanes];
+  long first_ = -RayBatch<T>::max_lanes;  ///< the index of the sample in g_block_[0]
+  T g_block_[RayBatch<T>::max_lanes];
   T t0_, t1_;
   T tolerance_;  ///< how closely the edge of f's domain is located
   long n_ = 0, i_ = 0;

@@ -17,10 +17,13 @@ namespace zs {
 template <class T>
 class RayBatch {
  public:
-  static constexpr int lanes = expr::batch_width;
+  /// The most lanes a block has (the buffer size a caller needs).
+  static constexpr int max_lanes = expr::batch_width_wide;
 
   explicit RayBatch(const RayQuery& query)
       : field_(*query.field),
+        lanes_(field_.empty() ? expr::batch_width_narrow
+                              : expr::batch_width_for(field_.program())),
         ox_(static_cast<T>(query.origin.x)),
         oy_(static_cast<T>(query.origin.y)),
         oz_(static_cast<T>(query.origin.z)),
@@ -28,15 +31,13 @@ class RayBatch {
         dy_(static_cast<T>(query.direction.y)),
         dz_(static_cast<T>(query.direction.z)) {}
 
-  /// g[l] = g(t[l]) for l < lanes.
+  /// The lanes of a block for this field: expr::batch_width_for, 8 or 16.
+  int lanes() const { return lanes_; }
+
+  /// g[l] = g(t[l]) for l < lanes().
   void operator()(const T* t, T* g) const {
-    T x[lanes], y[lanes], z[lanes];
-    for (int l = 0; l < lanes; ++l) {
-      x[l] = ox_ + t[l] * dx_;
-      y[l] = oy_ + t[l] * dy_;
-      z[l] = oz_ + t[l] * dz_;
-    }
-    expr::eval_batch<T, lanes>(field_, x, y, z, g);
+    if (lanes_ == expr::batch_width_wide) block<expr::batch_width_wide>(t, g);
+    else block<expr::batch_width_narrow>(t, g);
   }
 
   /// What RayFunction counts for one evaluation that gave g.
@@ -46,7 +47,19 @@ class RayBatch {
   }
 
  private:
+  template <int N>
+  void block(const T* t, T* g) const {
+    T x[N], y[N], z[N];
+    for (int l = 0; l < N; ++l) {
+      x[l] = ox_ + t[l] * dx_;
+      y[l] = oy_ + t[l] * dy_;
+      z[l] = oz_ + t[l] * dz_;
+    }
+    expr::eval_batch<T, N>(field_, x, y, z, g);
+  }
+
   const expr::Tape& field_;
+  int lanes_;
   T ox_, oy_, oz_, dx_, dy_, dz_;
 };
 

@@ -112,27 +112,37 @@ TEST(MarchBatch, AnswersAreTheOneByOneMarchsBitForBit) {
 }
 
 TEST(MarchBatch, BlockValuesAreTheRayFunctionsValues) {
-  // Each lane of RayBatch is RayFunction at that t, NaN and ±inf included (log, 1/x).
-  const expr::Tape tape = expr::compile("log(x) + 1/(y - 0.5) + z^3", SourceLoc{});
-  RayQuery q;
-  q.field = &tape;
-  q.origin = {-1, 0.2, 0.3};
-  q.direction = {0.8, 0.6, 0};
-  EvalStats stats;
-  const RayFunction<double> g(q, stats);
-  const RayBatch<double> batch(q);
-  constexpr int lanes = RayBatch<double>::lanes;
-  double t[lanes], out[lanes];
-  for (int l = 0; l < lanes; ++l) t[l] = 0.25 * l;  // x from −1 across 0, y across 0.5
-  batch(t, out);
-  int nonfinite = 0;
-  for (int l = 0; l < lanes; ++l) {
-    const double want = g(t[l]);
-    nonfinite += !std::isfinite(want);
-    if (std::isnan(want)) EXPECT_TRUE(std::isnan(out[l])) << l;
-    else EXPECT_EQ(out[l], want) << l;
+  // Each lane of RayBatch is RayFunction at that t, NaN and ±inf included (log, 1/x), for a
+  // libm-bound field (8 lanes) and an arithmetic one (16 lanes).
+  const struct {
+    const char* equation;
+    int lanes;
+  } fields[] = {{"log(x) + log(y + 1)*z", expr::batch_width_narrow},
+                {"1/x + 1/(y - 0.5) + z^3 - sqrt(x)", expr::batch_width_wide}};
+  for (const auto& field : fields) {
+    SCOPED_TRACE(field.equation);
+    const expr::Tape tape = expr::compile(field.equation, SourceLoc{});
+    RayQuery q;
+    q.field = &tape;
+    q.origin = {-1, -1.2, 0.3};
+    q.direction = {0.8, 0.6, 0};
+    EvalStats stats;
+    const RayFunction<double> g(q, stats);
+    const RayBatch<double> batch(q);
+    const int lanes = batch.lanes();
+    EXPECT_EQ(lanes, field.lanes);
+    double t[RayBatch<double>::max_lanes], out[RayBatch<double>::max_lanes];
+    for (int l = 0; l < lanes; ++l) t[l] = 0.3125 * l;  // x across 0, y across −1 and 0.5
+    batch(t, out);
+    int nonfinite = 0;
+    for (int l = 0; l < lanes; ++l) {
+      const double want = g(t[l]);
+      nonfinite += !std::isfinite(want);
+      if (std::isnan(want)) EXPECT_TRUE(std::isnan(out[l])) << l;
+      else EXPECT_EQ(out[l], want) << l;
+    }
+    EXPECT_GE(nonfinite, 2);
   }
-  EXPECT_GE(nonfinite, 3);
 }
 
 }  // namespace

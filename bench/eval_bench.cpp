@@ -1,6 +1,8 @@
 // zs_bench_eval: tape evaluation throughput, number type × surface. One item is one evaluation
 // of f (for "jet", one restriction of f to a ray: restrict_to_ray, what sturm/descartes/
 // closed-form do once per ray). Names: eval/<type>/<surface>; the label is the tape length.
+// The batched evaluator (expr/batch_eval): eval/batch<N>_<isa>/<float|double>/<surface>, one
+// item still one point, so its ns per item compares with eval/<float|double>/<surface> directly.
 #include <benchmark/benchmark.h>
 
 #include <array>
@@ -10,7 +12,9 @@
 #include <vector>
 
 #include "bench/surfaces.h"
+#include "expr/batch_eval.h"
 #include "expr/expr.h"
+#include "expr/tape.h"
 #include "math/dual.h"
 #include "math/interval.h"
 #include "math/interval_dual.h"
@@ -115,6 +119,87 @@ void eval_jet(benchmark::State& state, size_t surface_index) {
                  std::to_string(jet_size_for_degree(tape.degree())) + ">");
 }
 
+/// The gyroid of surfaces/gyroid.toml (k = 2), for the batched evaluator only: trigonometric,
+/// so its lanes call libm one by one (bench/surfaces.h stays as it is, since every figure uses it).
+const Surface& gyroid() {
+  static const Surface s{"gyroid",
+                         "sin(k*x)*cos(k*y) + sin(k*y)*cos(k*z) + sin(k*z)*cos(k*x) - level",
+                         {{"k", 2.0}, {"level", 0.0}},
+                         Bounds::box(glm::dvec3(-3.14159), glm::dvec3(3.14159))};
+  return s;
+}
+
+/// The same points as eval_type, N at a time through eval_batch.
+template <class T, int N>
+void eval_batched(benchmark::State& state, const Surface& s, expr::BatchIsa isa) {
+  const expr::Tape tape = compile_surface(s);
+  const std::vector<glm::dvec3> points = points_in(s.bounds, point_count, 1);
+  std::vector<T> x, y, z, out(points.size());
+  for (const glm::dvec3& p : points) {
+    x.push_back(static_cast<T>(p.x));
+    y.push_back(static_cast<T>(p.y));
+    z.push_back(static_cast<T>(p.z));
+  }
+  for (auto _ : state) {
+    for (size_t i = 0; i + N <= points.size(); i += N)
+      expr::eval_batch<T, N>(isa, tape.program(), &x[i], &y[i], &z[i], &out[i]);
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(points.size()));
+  state.SetLabel(std::to_string(tape.size()) + " instr");
+}
+
+/// Scalar float/double on the gyroid, for the comparison with its batched figures.
+template <class T>
+void eval_scalar_surface(benchmark::State& state, const Surface& s) {
+  const expr::Tape tape = compile_surface(s);
+  const std::vector<glm::dvec3> points = points_in(s.bounds, point_count, 1);
+  for (auto _ : state) {
+    for (const glm::dvec3& p : points) {
+      T r = tape.eval<T>(static_cast<T>(p.x), static_cast<T>(p.y), static_cast<T>(p.z));
+      benchmark::DoNotOptimize(r);
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(points.size()));
+  state.SetLabel(std::to_string(tape.size()) + " instr");
+}
+
+void register_batched() {
+  std::vector<const Surface*> list;
+  for (const Surface& s : surfaces()) list.push_back(&s);
+  list.push_back(&gyroid());
+  using BatchRunner = std::function<void(benchmark::State&, const Surface&, expr::BatchIsa)>;
+  const std::vector<std::pair<std::string, BatchRunner>> kinds = {
+      {"batch4", eval_batched<double, 4>},  {"batch8", eval_batched<double, 8>},
+      {"batch16", eval_batched<double, 16>},
+  };
+  const std::vector<std::pair<std::string, BatchRunner>> float_kinds = {
+      {"batch8", eval_batched<float, 8>},
+      {"batch16", eval_batched<float, 16>},
+  };
+  std::vector<expr::BatchIsa> isas = {expr::BatchIsa::sse2};
+  if (expr::best_batch_isa() == expr::BatchIsa::avx2) isas.push_back(expr::BatchIsa::avx2);
+  for (const Surface* s : list) {
+    for (expr::BatchIsa isa : isas) {
+      for (const auto& [kind, run] : kinds)
+        benchmark::RegisterBenchmark(
+            ("eval/" + kind + "_" + to_string(isa) + "/double/" + s->name).c_str(),
+            [run = run, s, isa](benchmark::State& state) { run(state, *s, isa); });
+      for (const auto& [kind, run] : float_kinds)
+        benchmark::RegisterBenchmark(
+            ("eval/" + kind + "_" + to_string(isa) + "/float/" + s->name).c_str(),
+            [run = run, s, isa](benchmark::State& state) { run(state, *s, isa); });
+    }
+  }
+  benchmark::RegisterBenchmark("eval/double/gyroid", [](benchmark::State& state) {
+    eval_scalar_surface<double>(state, gyroid());
+  });
+  benchmark::RegisterBenchmark("eval/float/gyroid", [](benchmark::State& state) {
+    eval_scalar_surface<float>(state, gyroid());
+  });
+}
+
 using Runner = std::function<void(benchmark::State&, size_t)>;
 
 void register_all() {
@@ -137,6 +222,7 @@ void register_all() {
     benchmark::RegisterBenchmark((std::string("eval/jet/") + surfaces()[i].name).c_str(),
                                  [i](benchmark::State& state) { eval_jet(state, i); });
   }
+  register_batched();
 }
 
 }  // namespace

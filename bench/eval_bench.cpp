@@ -171,7 +171,8 @@ void register_batched() {
   list.push_back(&gyroid());
   using BatchRunner = std::function<void(benchmark::State&, const Surface&, expr::BatchIsa)>;
   const std::vector<std::pair<std::string, BatchRunner>> kinds = {
-      {"batch4", eval_batched<double, 4>},  {"batch8", eval_batched<double, 8>},
+      {"batch4", eval_batched<double, 4>},
+      {"batch8", eval_batched<double, 8>},
       {"batch16", eval_batched<double, 16>},
   };
   const std::vector<std::pair<std::string, BatchRunner>> float_kinds = {

@@ -187,7 +187,7 @@ ZS_ALWAYS_INLINE void run(const Instruction* code, size_t n, uint32_t result, T*
 #define ZS_BATCH_A(ID)                                   \
   case Op::ID:                                           \
     if constexpr (selects(Op::ID))                       \
-      select_op<Op::ID, N, B>(r, a, b, c);                  \
+      select_op<Op::ID, N, B>(r, a, b, c);               \
     else                                                 \
       lanes<N>(r, a, [](T u) { return op_##ID<T>(u); }); \
     break;
@@ -195,17 +195,17 @@ ZS_ALWAYS_INLINE void run(const Instruction* code, size_t n, uint32_t result, T*
   case Op::ID:              \
     pow_int<N>(r, a, in.k); \
     break;
-#define ZS_BATCH_AB(ID)                                                 \
-  case Op::ID:                                                          \
-    if constexpr (selects(Op::ID))                                      \
-      select_op<Op::ID, N, B>(r, a, b, c);                                 \
-    else                                                                \
-      lanes<N>(r, a, b, [](T u, T v) { return op_##ID<T>(u, v); });    \
+#define ZS_BATCH_AB(ID)                                             \
+  case Op::ID:                                                      \
+    if constexpr (selects(Op::ID))                                  \
+      select_op<Op::ID, N, B>(r, a, b, c);                          \
+    else                                                            \
+      lanes<N>(r, a, b, [](T u, T v) { return op_##ID<T>(u, v); }); \
     break;
 #define ZS_BATCH_ABC(ID)                                                       \
   case Op::ID:                                                                 \
     if constexpr (selects(Op::ID))                                             \
-      select_op<Op::ID, N, B>(r, a, b, c);                                        \
+      select_op<Op::ID, N, B>(r, a, b, c);                                     \
     else                                                                       \
       lanes<N>(r, a, b, c, [](T u, T v, T w) { return op_##ID<T>(u, v, w); }); \
     break;
@@ -232,8 +232,8 @@ static_assert([] {
 }());
 
 template <class T, int N, int B>
-ZS_ALWAYS_INLINE void run_buffered(const TapeProgram& program, const T* x, const T* y,
-                                   const T* z, T* out) {
+ZS_ALWAYS_INLINE void run_buffered(const TapeProgram& program, const T* x, const T* y, const T* z,
+                                   T* out) {
   const size_t n = program.code().size();
   constexpr size_t stack_slots = stack_bytes / (sizeof(T) * N);
   if (n <= stack_slots) {
@@ -253,8 +253,8 @@ void run_sse2(const TapeProgram& program, const T* x, const T* y, const T* z, T*
 }
 
 template <class T, int N>
-__attribute__((target("avx2"))) void run_avx2(const TapeProgram& program, const T* x,
-                                                const T* y, const T* z, T* out) {
+__attribute__((target("avx2"))) void run_avx2(const TapeProgram& program, const T* x, const T* y,
+                                              const T* z, T* out) {
   run_buffered<T, N, 32>(program, x, y, z, out);
 }
 
@@ -273,7 +273,8 @@ void eval_batch(BatchIsa isa, const TapeProgram& program, const T* x, const T* y
   // An AVX2 request on a CPU without it runs the SSE2 code rather than fault.
   if (isa == BatchIsa::avx2 && best_batch_isa() == BatchIsa::avx2)
     run_avx2<T, N>(program, x, y, z, out);
-  else run_sse2<T, N>(program, x, y, z, out);
+  else
+    run_sse2<T, N>(program, x, y, z, out);
 }
 
 template <class T, int N>
@@ -290,10 +291,9 @@ void eval_batch(const Tape& tape, const T* x, const T* y, const T* z, T* out) {
   eval_batch<T, N>(tape.program(), x, y, z, out);
 }
 
-#define ZS_INSTANTIATE(T, N)                                                                    \
-  template void eval_batch<T, N>(BatchIsa, const TapeProgram&, const T*, const T*, const T*,   \
-                                 T*);                                                          \
-  template void eval_batch<T, N>(const TapeProgram&, const T*, const T*, const T*, T*);        \
+#define ZS_INSTANTIATE(T, N)                                                                      \
+  template void eval_batch<T, N>(BatchIsa, const TapeProgram&, const T*, const T*, const T*, T*); \
+  template void eval_batch<T, N>(const TapeProgram&, const T*, const T*, const T*, T*);           \
   template void eval_batch<T, N>(const Tape&, const T*, const T*, const T*, T*);
 ZS_INSTANTIATE(float, 4)
 ZS_INSTANTIATE(float, 8)

@@ -22,8 +22,7 @@ class RayBatch {
 
   explicit RayBatch(const RayQuery& query)
       : field_(*query.field),
-        lanes_(field_.empty() ? expr::batch_width_narrow
-                              : expr::batch_width_for(field_.program())),
+        lanes_(field_.empty() ? expr::batch_width_narrow : expr::batch_width_for(field_.program())),
         ox_(static_cast<T>(query.origin.x)),
         oy_(static_cast<T>(query.origin.y)),
         oz_(static_cast<T>(query.origin.z)),
@@ -36,8 +35,10 @@ class RayBatch {
 
   /// g[l] = g(t[l]) for l < lanes().
   void operator()(const T* t, T* g) const {
-    if (lanes_ == expr::batch_width_wide) block<expr::batch_width_wide>(t, g);
-    else block<expr::batch_width_narrow>(t, g);
+    if (lanes_ == expr::batch_width_wide)
+      block<expr::batch_width_wide>(t, g);
+    else
+      block<expr::batch_width_narrow>(t, g);
   }
 
   /// What RayFunction counts for one evaluation that gave g.

@@ -3,6 +3,8 @@
 // and double, 4, 8 and 16 lanes. Equal means the same bits, except that two NaNs are equal
 // whatever their payloads (which operand's payload survives an add depends on operand order;
 // nothing in zeroset reads a payload).
+#include "expr/batch_eval.h"
+
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -15,7 +17,6 @@
 #include <string>
 #include <vector>
 
-#include "expr/batch_eval.h"
 #include "expr/expr.h"
 #include "expr/tape.h"
 
@@ -53,9 +54,12 @@ std::vector<T> inputs(size_t count, uint64_t seed) {
   std::vector<T> v(count);
   for (T& x : v) {
     const double u = unit(rng);
-    if (u < 0.25) x = special[rng() % std::size(special)];
-    else if (u < 0.5) x = static_cast<T>(near(rng));
-    else x = static_cast<T>((unit(rng) < 0.5 ? -1 : 1) * std::pow(10.0, exponent(rng)));
+    if (u < 0.25)
+      x = special[rng() % std::size(special)];
+    else if (u < 0.5)
+      x = static_cast<T>(near(rng));
+    else
+      x = static_cast<T>((unit(rng) < 0.5 ? -1 : 1) * std::pow(10.0, exponent(rng)));
   }
   return v;
 }
@@ -76,8 +80,8 @@ int mismatches(const TapeProgram& program, const std::vector<T>& x, const std::v
         if (!same(out[l], want) && ++bad <= 5)
           ADD_FAILURE() << what << " [" << to_string(isa) << ", " << N << " lanes of "
                         << (sizeof(T) == 8 ? "double" : "float") << "] at (" << x[i + l] << ", "
-                        << y[i + l] << ", " << z[i + l] << "): batched " << out[l]
-                        << ", scalar " << want;
+                        << y[i + l] << ", " << z[i + l] << "): batched " << out[l] << ", scalar "
+                        << want;
       }
     }
   }
@@ -148,7 +152,8 @@ TEST(BatchEval, SminSelectsPerLaneOnTheSignOfK) {
   EXPECT_EQ(out[3], 1.0);
 }
 
-/// The catalogue's equations (surfaces/*.toml: `equation = "…"`, `[params]` `name = { default = v …`).
+/// The catalogue's equations (surfaces/*.toml: `equation = "…"`, `[params]` `name = { default = v
+/// …`).
 struct Equation {
   std::string name, text;
   Params params;
@@ -163,7 +168,8 @@ std::vector<Equation> catalogue() {
     bool in_params = false;
     for (std::string line; std::getline(in, line);) {
       if (line.rfind("equation = \"", 0) == 0) e.text = line.substr(12, line.rfind('"') - 12);
-      if (line.rfind('[', 0) == 0) in_params = line.find("param") != std::string::npos;
+      if (line.rfind('[', 0) == 0)
+        in_params = line.find("param") != std::string::npos;
       else if (const size_t at = line.find("default = "); in_params && at != std::string::npos)
         e.params[line.substr(0, line.find(' '))] = std::stod(line.substr(at + 10));
     }

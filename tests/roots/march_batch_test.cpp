@@ -4,11 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <glm/geometric.hpp>
 #include <optional>
 #include <random>
 #include <string>
-
-#include <glm/geometric.hpp>
 
 #include "expr/expr.h"
 #include "roots/march.h"
@@ -50,8 +49,7 @@ struct Case {
 
 const Case cases[] = {
     {"gyroid", "sin(2*x)*cos(2*y) + sin(2*y)*cos(2*z) + sin(2*z)*cos(2*x)", 3},
-    {"smooth_union",
-     "smin(length(x, y, z) - 0.7, length(length(x, z) - 1.1, y) - 0.25, 0.2)", 1.6},
+    {"smooth_union", "smin(length(x, y, z) - 0.7, length(length(x, z) - 1.1, y) - 0.25, 0.2)", 1.6},
     {"kummer",
      "(x^2 + y^2 + z^2 - 1.69)^2 - 2.5*(1 - z - sqrt(2)*x)*(1 - z + sqrt(2)*x)*"
      "(1 + z + sqrt(2)*y)*(1 + z - sqrt(2)*y)",
@@ -97,8 +95,8 @@ void check_rays(const Case& c, double step) {
     EvalStats shadow;
     EXPECT_EQ(march.any_root(q, shadow), want.has_value()) << "ray " << rays;
   }
-  EXPECT_GT(hits, rays / 8);      // the rays do meet the surface …
-  EXPECT_LT(hits, rays);          // … and some miss it, so both outcomes are compared
+  EXPECT_GT(hits, rays / 8);  // the rays do meet the surface …
+  EXPECT_LT(hits, rays);      // … and some miss it, so both outcomes are compared
 }
 
 TEST(MarchBatch, AnswersAreTheOneByOneMarchsBitForBit) {
@@ -138,8 +136,10 @@ TEST(MarchBatch, BlockValuesAreTheRayFunctionsValues) {
     for (int l = 0; l < lanes; ++l) {
       const double want = g(t[l]);
       nonfinite += !std::isfinite(want);
-      if (std::isnan(want)) EXPECT_TRUE(std::isnan(out[l])) << l;
-      else EXPECT_EQ(out[l], want) << l;
+      if (std::isnan(want))
+        EXPECT_TRUE(std::isnan(out[l])) << l;
+      else
+        EXPECT_EQ(out[l], want) << l;
     }
     EXPECT_GE(nonfinite, 2);
   }

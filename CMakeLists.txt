@@ -58,7 +58,7 @@ zs_module(expr   SOURCES src/expr/opcodes.cpp src/expr/parser.cpp src/expr/graph
 # roots grows one file per strategy family; a glob keeps parallel work off one CMake line.
 file(GLOB zs_roots_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/roots/*.cpp)
 zs_module(roots  SOURCES ${zs_roots_sources} DEPS zs_expr Boost::headers)
-zs_module(geom   SOURCES src/geom/bounds.cpp src/geom/implicit.cpp src/geom/mesh.cpp src/geom/off_reader.cpp
+zs_module(geom   SOURCES src/geom/bounds.cpp src/geom/bricks.cpp src/geom/implicit.cpp src/geom/mesh.cpp src/geom/off_reader.cpp
                  src/geom/mesh_import.cpp
                  src/geom/inr_reader.cpp src/geom/volume.cpp DEPS zs_roots assimp::assimp)
 zs_module(image  SOURCES src/image/film.cpp src/image/image_io.cpp src/image/compare.cpp

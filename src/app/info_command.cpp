@@ -20,6 +20,9 @@ int run_info(const InfoArgs& args) {
     fmt::print("  tape:       {} instructions\n", f.size());
     fmt::print("  bounds:     {}\n", object->bounds().to_string());
     fmt::print("  strategy:   {}\n", object->strategy_label());
+    if (const BrickGrid* b = object->bricks())
+      fmt::print("  bricks:     {} of {}³ may hold the surface (interval culling)\n",
+                 b->occupied_count(), b->resolution());
     fmt::print("  materials:  {} outside, {} inside\n",
                scene.materials[object->front_material].name,
                scene.materials[object->back_material].name);

@@ -10,6 +10,7 @@
 #include "math/dual.h"
 #include "math/interval.h"
 #include "math/transform.h"
+#include "roots/restrict.h"
 
 namespace zs {
 namespace {
@@ -86,19 +87,92 @@ std::optional<Root> ImplicitObject::first_hit(const glm::dvec3& o, const glm::dv
   auto q = local_query(o, d, t_min, t_max, offset);
   if (!q) return std::nullopt;
   q->spread = spread;
-  RayPolynomial coherent;
-  if (source && source->restrict(*q, coherent)) q->polynomial = &coherent;
-  auto root = finder_->first_root(*q, stats);
-  // A sign change across a pole is no surface: look on past it (a few poles per ray at most).
-  for (int pole = 0; root && pole < 8 && !field_.is_polynomial() && encloses_pole(*q, *root, stats); ++pole) {
-    RayQuery rest = *q;
-    rest.t0 = std::nextafter(root->t + root->t_err, q->t1);
-    if (!(rest.t0 < rest.t1)) return std::nullopt;
-    root = finder_->first_root(rest, stats);
+  std::optional<Root> root;
+  if (bricks_) {
+    root = search_bricks(*q, stats, source, false);
+  } else {
+    RayPolynomial coherent;
+    if (source && source->restrict(*q, coherent)) q->polynomial = &coherent;
+    root = search(*q, stats);
   }
   if (!root) return std::nullopt;
   root->t += offset;
   return root;
+}
+
+std::optional<Root> ImplicitObject::search(const RayQuery& q, EvalStats& stats) const {
+  auto root = finder_->first_root(q, stats);
+  // A sign change across a pole is no surface: look on past it (a few poles per ray at most).
+  for (int pole = 0; root && pole < 8 && !field_.is_polynomial() && encloses_pole(q, *root, stats); ++pole) {
+    RayQuery rest = q;
+    rest.t0 = std::nextafter(root->t + root->t_err, q.t1);
+    if (!(rest.t0 < rest.t1)) return std::nullopt;
+    root = finder_->first_root(rest, stats);
+  }
+  return root;
+}
+
+void ImplicitObject::set_bricks(int res) {
+  if (res <= 0) {
+    bricks_.reset();
+    return;
+  }
+  bricks_ = std::make_shared<const BrickGrid>(field_, bounds_.lo, bounds_.hi, res);
+  const StrategyInfo* strategy = find_strategy(strategy_name);
+  derive_polynomial_ = strategy && strategy->polynomial_only &&
+                       jet_size_for_degree(field_.degree()) > 0;
+}
+
+std::optional<Root> ImplicitObject::search_bricks(const RayQuery& q, EvalStats& stats,
+                                                  const PolynomialSource* source,
+                                                  bool any) const {
+  // A polynomial strategy's runs share the ray's restriction to the whole span (the camera's
+  // coherent fit, a light's pencil, or one Jet evaluation), made on the first run and shifted
+  // to each run's sub-span: P(s) on [0, 1] ↦ P((a − t0)/span + s·(b − a)/span).
+  RayPolynomial whole;
+  enum { not_yet, ready, failed } state = not_yet;
+  auto whole_polynomial = [&] {
+    if (state != not_yet) return state == ready;
+    state = failed;
+    if (source) {
+      const bool ok = source->restrict(q, whole);
+      if (any) ++(ok ? stats.shadow_restrictions : stats.shadow_fallbacks);
+      if (ok) return (state = ready), true;
+    }
+    RayQuery plain = q;
+    plain.polynomial = nullptr;
+    if (auto p = restrict_to_ray(plain, stats)) whole = *p, state = ready;
+    return state == ready;
+  };
+  std::optional<Root> found;
+  auto solve_run = [&](double a, double b) {
+    RayQuery run = q;
+    run.t0 = a;
+    run.t1 = b;
+    RayPolynomial part;
+    if (derive_polynomial_ && whole_polynomial()) {
+      if (a == q.t0 && b == q.t1) {
+        run.polynomial = &whole;
+      } else {
+        part = whole;
+        if (shift_and_scale(part.c.data(), whole.degree, (a - whole.t0) / whole.span,
+                            (b - a) / whole.span)) {
+          trim_restriction(part, whole.degree);
+          part.t0 = a;
+          part.span = b - a;
+          run.polynomial = &part;
+        }
+      }
+    }
+    if (any) {
+      if (finder_->any_root(run, stats)) found = Root{a, b - a};
+    } else {
+      found = search(run, stats);
+    }
+    return found.has_value();
+  };
+  bricks_->for_each_run(q.origin, q.direction, q.t0, q.t1, solve_run);
+  return found;
 }
 
 bool ImplicitObject::occluded(const glm::dvec3& o, const glm::dvec3& d, double t_min,
@@ -107,6 +181,7 @@ bool ImplicitObject::occluded(const glm::dvec3& o, const glm::dvec3& d, double t
   double offset = 0;
   auto q = local_query(o, d, t_min, t_max, offset);
   if (!q) return false;
+  if (bricks_) return search_bricks(*q, stats, source, true).has_value();
   RayPolynomial restricted;
   if (source) {
     if (source->restrict(*q, restricted)) {

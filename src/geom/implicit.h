@@ -13,6 +13,7 @@
 
 #include "expr/expr.h"
 #include "geom/bounds.h"
+#include "geom/bricks.h"
 #include "roots/coherent.h"
 #include "roots/root_finder.h"
 
@@ -61,6 +62,14 @@ class ImplicitObject {
   const std::string& strategy_label() const { return strategy_label_; }
   const glm::dmat4& world_from_object() const { return world_from_object_; }
 
+  /// Interval culling of empty space (geom/bricks): splits the bounds box into res³ bricks and
+  /// from then on searches only the runs of non-empty bricks along each ray, in order; 0 turns
+  /// it off. Call after strategy_name is set: a polynomial strategy's runs get their
+  /// polynomial from the ray's whole-span restriction by a Taylor shift, not a new restriction.
+  void set_bricks(int res);
+  /// The brick grid, or null when culling is off.
+  const BrickGrid* bricks() const { return bricks_.get(); }
+
   std::string strategy_name;         ///< the registry name, e.g. "lipschitz-bisect"
   Precision precision = Precision::double_;  ///< the strategy's arithmetic (for error bounds)
   StrategyOptions strategy_options;  ///< every option's value, defaults included
@@ -72,6 +81,11 @@ class ImplicitObject {
   /// point; `offset` is the t of that new origin. Nothing when the ray misses the bounds.
   std::optional<RayQuery> local_query(const glm::dvec3& o, const glm::dvec3& d, double t_min,
                                       double t_max, double& offset) const;
+  /// The first root of q, looking on past poles (non-polynomial fields).
+  std::optional<Root> search(const RayQuery& q, EvalStats& stats) const;
+  /// first_hit / occluded through the brick grid: the runs of non-empty bricks of q in order.
+  std::optional<Root> search_bricks(const RayQuery& q, EvalStats& stats,
+                                    const PolynomialSource* source, bool any) const;
   /// ∇f at p (object space), and f itself in `value`.
   glm::dvec3 object_gradient(const glm::dvec3& p, EvalStats& stats, double& value) const;
 
@@ -83,6 +97,8 @@ class ImplicitObject {
   glm::dmat4 world_from_object_;
   glm::dmat4 object_from_world_;
   glm::dmat3 normal_to_world_;  ///< (M⁻¹)ᵀ of the linear part
+  std::shared_ptr<const BrickGrid> bricks_;
+  bool derive_polynomial_ = false;  ///< runs take shifted copies of the whole-span polynomial
 };
 
 }  // namespace zs

@@ -1,0 +1,57 @@
+#include "geom/bricks.h"
+
+#include <cstdlib>
+#include <string>
+
+#include "core/error.h"
+#include "math/interval.h"
+
+namespace zs {
+
+BrickGrid::BrickGrid(const expr::Tape& field, const glm::dvec3& lo, const glm::dvec3& hi, int res)
+    : res_(res), lo_(lo), hi_(hi), width_((hi - lo) / static_cast<double>(res)) {
+  if (res < 1 || res > max_resolution || (res & (res - 1)) != 0)
+    throw Error({}, "brick resolution must be a power of two in 1 … " +
+                        std::to_string(max_resolution) + ", not " + std::to_string(res));
+  occupied_.assign(static_cast<size_t>(res) * res * res, 0);
+  classify(field, 0, 0, 0, res);
+}
+
+glm::dvec3 BrickGrid::corner(int i, int j, int k) const {
+  const int c[3] = {i, j, k};
+  glm::dvec3 p;
+  for (int a = 0; a < 3; ++a) p[a] = c[a] == res_ ? hi_[a] : lo_[a] + c[a] * width_[a];
+  return p;
+}
+
+double BrickGrid::pad_for(const glm::dvec3& d) const {
+  const double edge = std::min({width_.x, width_.y, width_.z});
+  const double speed = std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
+  return speed > 0 ? 1e-6 * edge / speed : 0;
+}
+
+void BrickGrid::classify(const expr::Tape& field, int i, int j, int k, int size) {
+  using I = Interval<double>;
+  const glm::dvec3 a = corner(i, j, k), b = corner(i + size, j + size, k + size);
+  const I f = field.eval<I>(I(a.x, b.x), I(a.y, b.y), I(a.z, b.z));
+  ++evaluations_;
+  // Empty only with a sign proven everywhere: an undefined point (maybe_nan) or a wholly
+  // undefined box claims nothing, so the strategies keep seeing what they saw without bricks.
+  const bool empty = !f.is_empty() && !f.maybe_nan && (f.lo > 0 || f.hi < 0);
+  if (empty) return;
+  if (size == 1) {
+    occupied_[(static_cast<size_t>(k) * res_ + j) * res_ + i] = 1;
+    ++occupied_count_;
+    return;
+  }
+  const int h = size / 2;
+  for (int c = 0; c < 8; ++c)
+    classify(field, i + (c & 1 ? h : 0), j + (c & 2 ? h : 0), k + (c & 4 ? h : 0), h);
+}
+
+int brick_resolution(int requested, int automatic) {
+  if (const char* e = std::getenv("ZS_BRICKS"); e && *e) return std::atoi(e);
+  return requested >= 0 ? requested : automatic;
+}
+
+}  // namespace zs

@@ -1,0 +1,127 @@
+// geom/bricks: interval culling of empty space — an object's bounds box split into a grid of
+// bricks, those where interval arithmetic proves f ≠ 0 marked empty, and a 3D-DDA that hands a
+// ray the runs of non-empty bricks it crosses, front to back (issue 8, "Interval culling").
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "expr/expr.h"
+
+namespace zs {
+
+/// A res × res × res grid over the box [lo, hi] of an object's own space. A brick is empty when
+/// the tape's interval evaluation over it (math/interval: outward rounding, so it encloses every
+/// value a double point evaluation computes there) excludes 0 and cannot be undefined: no root
+/// of f, exact or computed, lies in it. Built by octree subdivision (an empty parent's children
+/// are empty without evaluation), so res is a power of two. Immutable; shared by all threads.
+class BrickGrid {
+ public:
+  static constexpr int max_resolution = 128;
+
+  /// Classifies the bricks of [lo, hi] for `field` (res a power of two, 1 … max_resolution).
+  BrickGrid(const expr::Tape& field, const glm::dvec3& lo, const glm::dvec3& hi, int res);
+
+  int resolution() const { return res_; }
+  /// Whether brick (i, j, k) may hold a root (i along x, from lo).
+  bool occupied(int i, int j, int k) const {
+    return occupied_[(static_cast<size_t>(k) * res_ + j) * res_ + i] != 0;
+  }
+  /// Bricks that may hold a root, of res³.
+  size_t occupied_count() const { return occupied_count_; }
+  /// Interval evaluations the classification took.
+  size_t evaluations() const { return evaluations_; }
+  /// Corners of brick (i, j, k): the same expression for a brick's far face and its
+  /// neighbour's near face, so the bricks tile the box without gaps.
+  glm::dvec3 corner(int i, int j, int k) const;
+
+  /// Calls visit(a, b) for each maximal run of consecutive non-empty bricks that o + t·d crosses
+  /// for t in [t0, t1], front to back, [a, b] ⊆ [t0, t1] widened by `pad` each way (clipped to
+  /// [t0, t1]) against the DDA's rounding; stops when visit returns true. Returns whether some
+  /// visit did. A ray that crosses only empty bricks makes no call. Points of [t0, t1] outside
+  /// the box are not searched (the caller clips to bounds inside the box).
+  template <class Visit>
+  bool for_each_run(const glm::dvec3& o, const glm::dvec3& d, double t0, double t1, Visit&& visit) const;
+
+  /// The t-padding for_each_run needs for a ray of direction d: a millionth of the smallest
+  /// brick edge, in t. The DDA's crossings are computed to a few ulps of t (≤ res bricks), far
+  /// below this.
+  double pad_for(const glm::dvec3& d) const;
+
+ private:
+  void classify(const expr::Tape& field, int i, int j, int k, int size);
+
+  int res_ = 1;
+  glm::dvec3 lo_{0}, hi_{0}, width_{0};
+  std::vector<uint8_t> occupied_;
+  size_t occupied_count_ = 0;
+  size_t evaluations_ = 0;
+};
+
+/// The brick resolution for an object: ZS_BRICKS=N (a power of two; 0 disables) overrides; else
+/// `requested` (a scene's choice: −1 = automatic), automatic being what bench/README.md
+/// ("Interval culling of empty space") measured to pay: `automatic` for a field and strategy.
+int brick_resolution(int requested, int automatic);
+
+template <class Visit>
+bool BrickGrid::for_each_run(const glm::dvec3& o, const glm::dvec3& d, double t0, double t1,
+                             Visit&& visit) const {
+  if (!(t0 <= t1)) return false;
+  const double pad = pad_for(d);
+  // Amanatides & Woo (1987): the brick holding the start, then the next face crossed per step.
+  // The crossing t of a face is computed afresh from the face's coordinate (no accumulated
+  // increments), so its error stays a few ulps.
+  const glm::dvec3 start = o + t0 * d;
+  int cell[3], step[3], stop[3];
+  double next[3];
+  for (int a = 0; a < 3; ++a) {
+    const double x = (start[a] - lo_[a]) / width_[a];
+    int c = std::isfinite(x) ? static_cast<int>(std::floor(x)) : 0;
+    c = c < 0 ? 0 : (c >= res_ ? res_ - 1 : c);
+    cell[a] = c;
+    if (d[a] > 0) {
+      step[a] = 1, stop[a] = res_;
+    } else if (d[a] < 0) {
+      step[a] = -1, stop[a] = -1;
+    } else {
+      step[a] = 0, stop[a] = -2;
+    }
+  }
+  auto face_t = [&](int a) {
+    if (step[a] == 0) return std::numeric_limits<double>::infinity();
+    const int face = step[a] > 0 ? cell[a] + 1 : cell[a];
+    const double x = face == res_ ? hi_[a] : lo_[a] + face * width_[a];
+    return (x - o[a]) / d[a];
+  };
+  for (int a = 0; a < 3; ++a) next[a] = face_t(a);
+  double t = t0, t_exit = t0;
+  bool in_run = false;
+  double run_start = 0;
+  auto emit = [&](double a, double b) {
+    return visit(std::max(t0, a - pad), std::min(t1, b + pad));
+  };
+  for (;;) {
+    const int a = next[0] <= next[1] ? (next[0] <= next[2] ? 0 : 2) : (next[1] <= next[2] ? 1 : 2);
+    t_exit = std::min(next[a], t1);
+    if (occupied(cell[0], cell[1], cell[2])) {
+      if (!in_run) in_run = true, run_start = t;
+    } else if (in_run) {
+      in_run = false;
+      if (emit(run_start, t)) return true;
+    }
+    if (!(next[a] < t1)) break;
+    t = std::max(t, t_exit);
+    cell[a] += step[a];
+    if (cell[a] == stop[a]) break;  // left the box before t1
+    next[a] = face_t(a);
+  }
+  if (in_run) return emit(run_start, t_exit);
+  return false;
+}
+
+}  // namespace zs

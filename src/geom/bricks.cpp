@@ -55,3 +55,13 @@ int brick_resolution(int requested, int automatic) {
 }
 
 }  // namespace zs
+
+namespace zs {
+
+int automatic_brick_resolution(const std::string& strategy) {
+  if (strategy.rfind("march-", 0) == 0) return 32;
+  if (strategy == "adaptive-march") return 16;
+  return 0;
+}
+
+}  // namespace zs

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -63,10 +64,17 @@ class BrickGrid {
   size_t evaluations_ = 0;
 };
 
-/// The brick resolution for an object: ZS_BRICKS=N (a power of two; 0 disables) overrides; else
-/// `requested` (a scene's choice: −1 = automatic), automatic being what bench/README.md
-/// ("Interval culling of empty space") measured to pay: `automatic` for a field and strategy.
+/// The brick resolution for an object: ZS_BRICKS=N (a power of two; 0 disables) overrides
+/// `requested` (a scene's choice; −1 = automatic), automatic being `automatic`.
 int brick_resolution(int requested, int automatic);
+
+/// What bench/README.md ("Interval culling of empty space") measured to pay, per strategy: 32
+/// for the uniform marchers (march-*: their cost is steps through the span, 1.6–5.9× less CPU),
+/// 16 for adaptive-march (3×); 0 (off) for the strategies that already skip empty space as
+/// cheaply as a DDA can — the polynomial ones behind their coherent restriction and Bernstein
+/// certificates (1.3–2× slower with bricks), sphere tracing (up to 1.3× slower), interval and
+/// lipschitz-bisect (within noise).
+int automatic_brick_resolution(const std::string& strategy);
 
 template <class Visit>
 bool BrickGrid::for_each_run(const glm::dvec3& o, const glm::dvec3& d, double t0, double t1,

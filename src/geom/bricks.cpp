@@ -60,7 +60,6 @@ namespace zs {
 
 int automatic_brick_resolution(const std::string& strategy) {
   if (strategy.rfind("march-", 0) == 0) return 32;
-  if (strategy == "adaptive-march") return 16;
   return 0;
 }
 

@@ -69,11 +69,12 @@ class BrickGrid {
 int brick_resolution(int requested, int automatic);
 
 /// What bench/README.md ("Interval culling of empty space") measured to pay, per strategy: 32
-/// for the uniform marchers (march-*: their cost is steps through the span, 1.6–5.9× less CPU),
-/// 16 for adaptive-march (3×); 0 (off) for the strategies that already skip empty space as
-/// cheaply as a DDA can — the polynomial ones behind their coherent restriction and Bernstein
-/// certificates (1.3–2× slower with bricks), sphere tracing (up to 1.3× slower), interval and
-/// lipschitz-bisect (within noise).
+/// for the uniform marchers (march-*: their cost is steps through the span, 1.8–5.5× less CPU);
+/// 0 (off) for the rest: the polynomial strategies already skip empty space more cheaply than a
+/// DDA (behind their coherent restriction and Bernstein certificates; 1.1–1.8× slower with
+/// bricks), sphere tracing (up to 1.3× slower), interval and lipschitz-bisect (within noise),
+/// and adaptive-march (2.8× faster, but one more tangent-contact mismatch against the
+/// long-double reference: ZS_BRICKS=16 turns it on).
 int automatic_brick_resolution(const std::string& strategy);
 
 template <class Visit>

@@ -45,10 +45,13 @@ int certain_bernstein_variations(const RayPolynomial& p, double margin) {
     b[i] = s;
     largest = std::max(largest, std::abs(s));
   }
+  // b_0 = P(0) = c_0 exactly (no conversion rounds it), so any nonzero b_0 has a certain sign:
+  // a ray that starts on a surface (a shadow ray leaving its hit point) has a tiny P(0) and is
+  // still decided here, as the Sturm count of the same polynomial would decide it.
   const double clear = margin * largest;
   int changes = 0;
   for (int i = 0; i <= n; ++i) {
-    if (!(std::abs(b[i]) > clear)) return -1;
+    if (!(std::abs(b[i]) > (i == 0 ? 0.0 : clear))) return -1;
     if (i > 0 && (b[i] < 0) != (b[i - 1] < 0)) ++changes;
   }
   return changes;

@@ -10,13 +10,14 @@
 namespace zs {
 
 /// True only when P certainly has no root on [0, 1]: every Bernstein coefficient has the sign
-/// of the others and exceeds `margin`·max|b| — a margin far above rounding (~n·ε·Σ|c|) and
+/// of the others and exceeds `margin`·max|b| (b_0 = P(0), exact: nonzero) — a margin far above rounding (~n·ε·Σ|c|) and
 /// above the Sturm remainder threshold that merges close roots into a tangent one, so a ray it
 /// excludes is one the Sturm count would also find empty. False means "not decided".
 bool certainly_no_root(const RayPolynomial& p, double margin = 1e-6);
 
 /// The sign variations of P's Bernstein coefficients on [0, 1] when every coefficient exceeds
-/// `margin`·max|b| in magnitude (so rounding cannot flip a sign), else −1. 0 means no root in
+/// `margin`·max|b| in magnitude (so rounding cannot flip a sign) — b_0 = P(0) = c_0, exact,
+/// needs only to be nonzero — else −1. 0 means no root in
 /// [0, 1]; 1 means exactly one root in (0, 1), a simple one (Descartes' rule in Bernstein form
 /// is exact for 0 and 1).
 int certain_bernstein_variations(const RayPolynomial& p, double margin = 1e-6);

@@ -53,6 +53,22 @@ TEST(Exclusion, NoRootOnlyWhereThereIsNone) {
   }
 }
 
+// A shadow ray leaves the surface it starts on: P(0) is tiny. b_0 = P(0) exactly, so only its
+// sign matters — a root just behind the start leaves [0, 1] empty, one just after it is a root.
+TEST(Exclusion, ARayStartingOnTheSurfaceIsDecided) {
+  for (double delta : {1e-9, 1e-13, 1e-300}) {
+    const RayPolynomial behind = from_roots({-delta, 1.5, 2.5, -0.7}, -1);
+    EXPECT_EQ(certain_bernstein_variations(behind), 0) << delta;
+    EXPECT_TRUE(certainly_no_root(behind)) << delta;
+    const RayPolynomial ahead = from_roots({delta, 1.5, 2.5, -0.7}, -1);
+    EXPECT_EQ(certain_bernstein_variations(ahead), 1) << delta;
+    EXPECT_FALSE(certainly_no_root(ahead)) << delta;
+    // A second root inside: the tiny P(0) does not hide it.
+    const RayPolynomial through = from_roots({-delta, 0.6, 2.5, -0.7, 1.9, -3, 4, 5});
+    EXPECT_FALSE(certainly_no_root(through)) << delta;
+  }
+}
+
 TEST(Exclusion, SignChangeOnlyWhereThereIsOne) {
   EXPECT_TRUE(certain_sign_change(from_roots({0.4})));
   EXPECT_TRUE(certain_sign_change(from_roots({0.2, 0.5, 0.9}, -1)));

@@ -21,7 +21,10 @@ include(cmake/dependencies.cmake)
 # Warnings and flags shared by every zeroset target (not by the dependencies).
 add_library(zs_options INTERFACE)
 target_compile_options(zs_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-  -Wno-sign-conversion -Wnon-virtual-dtor -fno-math-errno)
+  -Wno-sign-conversion -Wnon-virtual-dtor -fno-math-errno
+  # No fused multiply-adds behind our backs: the batched tape (expr/batch_eval) must round as
+  # the scalar interpreter does, also under ZS_NATIVE on a CPU with FMA.
+  -ffp-contract=off)
 if(ZS_NATIVE)
   target_compile_options(zs_options INTERFACE -march=native)
 endif()

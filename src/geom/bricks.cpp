@@ -25,7 +25,11 @@ glm::dvec3 BrickGrid::corner(int i, int j, int k) const {
 }
 
 double BrickGrid::pad_for(const glm::dvec3& d) const {
-  const double edge = std::min({width_.x, width_.y, width_.z});
+  // The smallest edge that is not flat: one zero-width axis must not zero every axis' pad.
+  double edge = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a)
+    if (width_[a] > 0) edge = std::min(edge, width_[a]);
+  if (!std::isfinite(edge)) return 0;
   const double speed = std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
   return speed > 0 ? 1e-6 * edge / speed : 0;
 }
@@ -58,7 +62,8 @@ int brick_resolution(int requested, int automatic) {
 
 namespace zs {
 
-int automatic_brick_resolution(const std::string& strategy) {
+int automatic_brick_resolution(const std::string& strategy, Precision precision) {
+  if (precision == Precision::single) return 0;
   if (strategy.rfind("march-", 0) == 0) return 32;
   return 0;
 }

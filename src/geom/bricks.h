@@ -13,6 +13,7 @@
 #include <glm/vec3.hpp>
 
 #include "expr/expr.h"
+#include "roots/root_finder.h"
 
 namespace zs {
 
@@ -75,7 +76,9 @@ int brick_resolution(int requested, int automatic);
 /// bricks), sphere tracing (up to 1.3× slower), interval and lipschitz-bisect (within noise),
 /// and adaptive-march (2.8× faster, but one more tangent-contact mismatch against the
 /// long-double reference: ZS_BRICKS=16 turns it on).
-int automatic_brick_resolution(const std::string& strategy);
+/// Off in float precision: the interval enclosure covers what a double evaluation computes,
+/// not float's coarser rounding of points and values.
+int automatic_brick_resolution(const std::string& strategy, Precision precision);
 
 template <class Visit>
 bool BrickGrid::for_each_run(const glm::dvec3& o, const glm::dvec3& d, double t0, double t1,
@@ -90,7 +93,8 @@ bool BrickGrid::for_each_run(const glm::dvec3& o, const glm::dvec3& d, double t0
   double next[3];
   for (int a = 0; a < 3; ++a) {
     const double x = (start[a] - lo_[a]) / width_[a];
-    int c = std::isfinite(x) ? static_cast<int>(std::floor(x)) : 0;
+    // Clamped in double first: a finite x beyond int's range (a flat box) must not be cast.
+    int c = std::isfinite(x) ? static_cast<int>(std::floor(std::clamp(x, -1.0, double(res_)))) : 0;
     c = c < 0 ? 0 : (c >= res_ ? res_ - 1 : c);
     cell[a] = c;
     if (d[a] > 0) {

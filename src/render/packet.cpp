@@ -10,6 +10,12 @@
 namespace zs {
 
 PacketShape packet_shape_from_environment(PacketShape shape) {
+  const int given = shape.width * shape.height;
+  if (!(shape.width == 0 && shape.height == 0) &&
+      (shape.width < 1 || shape.height < 1 || !(given == 2 || given == 4 || given == 8)))
+    throw Error({}, "packet shape " + std::to_string(shape.width) + "x" + std::to_string(shape.height) +
+                        ": expected 0x0 (off) or W·H = 2, 4 or 8 pixels",
+                ErrorKind::runtime);
   const char* e = std::getenv("ZS_PACKETS");
   if (!e || !*e) return shape;
   const std::string value = e;

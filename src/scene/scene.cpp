@@ -205,7 +205,7 @@ Scene build_scene(SceneDesc desc, const SceneOverrides& overrides) {
     object->strategy_options = std::move(options);
     object->precision = precision == "float" ? Precision::single : Precision::double_;
     materials_of(o, object->front_material, object->back_material);
-    object->set_bricks(brick_resolution(-1, automatic_brick_resolution(object->strategy_name)));  // interval culling (geom/bricks)
+    object->set_bricks(brick_resolution(-1, automatic_brick_resolution(object->strategy_name, object->precision)));  // interval culling (geom/bricks)
     scene.objects.push_back(std::move(object));
   }
   scene.volumes = build_volumes(desc.volumes, scene.warnings);

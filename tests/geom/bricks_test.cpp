@@ -113,6 +113,29 @@ TEST(BrickGrid, RejectsResolutionsThatAreNotPowersOfTwo) {
   EXPECT_THROW(BrickGrid(field, glm::dvec3(-1), glm::dvec3(1), 0), Error);
 }
 
+// A flat box (one axis of zero width) seen along that axis: the walk neither casts an
+// out-of-range coordinate nor loses its pad on the other axes; its runs still reach the
+// surface x = 0.25 crossing the box (at t = 1.25).
+TEST(BrickGrid, AFlatBoxIsWalkedSafely) {
+  const expr::Tape field = expr::compile("x - 0.25", {});
+  const BrickGrid grid(field, glm::dvec3(-1, -1, 0), glm::dvec3(1, 1, 0), 8);
+  int runs = 0;
+  grid.for_each_run(glm::dvec3(-1, 0.1, 0), glm::dvec3(1, 0, 0), 0, 2, [&](double a, double b) {
+    ++runs;
+    EXPECT_LE(a, 1.25);
+    EXPECT_GE(b, 1.25);
+    return true;
+  });
+  EXPECT_EQ(runs, 1);
+}
+
+TEST(BrickGrid, OnByDefaultOnlyForUniformMarchersInDouble) {
+  EXPECT_EQ(automatic_brick_resolution("march-bisect", Precision::double_), 32);
+  EXPECT_EQ(automatic_brick_resolution("march-bisect", Precision::single), 0);
+  EXPECT_EQ(automatic_brick_resolution("sturm", Precision::double_), 0);
+  EXPECT_EQ(automatic_brick_resolution("sphere-trace", Precision::double_), 0);
+}
+
 /// The brick index of p, or false when p is within `margin` (in bricks) of a face or outside.
 bool brick_of(const BrickGrid& grid, const glm::dvec3& lo, const glm::dvec3& hi,
               const glm::dvec3& p, double margin, int* cell) {

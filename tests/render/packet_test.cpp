@@ -203,6 +203,9 @@ TEST(Packets, EnvironmentSwitch) {
   setenv("ZS_PACKETS", "8", 1);
   EXPECT_THROW(render_with(scene, {8, 1}, 2), Error);
   unsetenv("ZS_PACKETS");
+  // A shape given in code is checked as strictly: more lanes than a packet holds, or none.
+  for (PacketShape bad : {PacketShape{16, 1}, PacketShape{4, 4}, PacketShape{-1, -8}, PacketShape{3, 1}})
+    EXPECT_THROW(render_with(scene, bad, 2), Error) << bad.width << "x" << bad.height;
   EXPECT_EQ(off.stats.camera_packets, 0u);
   // 4×2 blocks in 5×5 tiles of a 37×23 image, 3 samples each: 7 full tile columns of ⌈5/4⌉
   // blocks and one 2 wide of 1; 4 full tile rows of ⌈5/2⌉ blocks and one 3 high of 2.

@@ -38,8 +38,7 @@ void implicit_bounds(const RTCBoundsFunctionArguments* args) {
   b->upper_z = std::nextafter(static_cast<float>(hi.z), INFINITY);
 }
 
-/// Writes lane i's hit record for an accepted implicit root (a packet lane's; the single ray
-/// writes the same fields inline below).
+/// Writes lane i's hit record for an accepted implicit root.
 void set_implicit_hit(const RTCIntersectFunctionNArguments* args, RTCHitN* hit, unsigned n,
                       unsigned i) {
   RTCHitN_Ng_x(hit, n, i) = 0;  // the normal is computed once, for the closest hit
@@ -92,14 +91,7 @@ void implicit_intersect(const RTCIntersectFunctionNArguments* args) {
     if (!(t > tnear && t < tfar)) continue;
     tfar = t;
     context->root = *root;
-    RTCHitN_Ng_x(hit, n, i) = 0;  // the normal is computed once, for the closest hit
-    RTCHitN_Ng_y(hit, n, i) = 0;
-    RTCHitN_Ng_z(hit, n, i) = 0;
-    RTCHitN_u(hit, n, i) = 0;
-    RTCHitN_v(hit, n, i) = 0;
-    RTCHitN_primID(hit, n, i) = args->primID;
-    RTCHitN_geomID(hit, n, i) = args->geomID;
-    RTCHitN_instID(hit, n, i, 0) = args->context->instID[0];
+    set_implicit_hit(args, hit, n, i);
   }
 }
 

@@ -79,9 +79,11 @@ Bare build_bare(const zs::Scene& scene, bool robust) {
   return b;
 }
 
-/// One frame of the bare loop; returns the hit count (so nothing is optimised away).
-long trace_bare(const Bare& b, const zs::Scene& scene, const zs::Camera& camera, int threads,
-                bool shadows) {
+/// The renderer's tiles of `scene`, traced on `threads` threads as the renderer schedules them:
+/// trace(x0, y0, x1, y1, context) returns a tile's hit count; the sum over tiles is returned (so
+/// nothing is optimised away).
+template <class TraceTile>
+long over_tiles(const zs::Scene& scene, int threads, TraceTile&& trace) {
   const int w = scene.desc.render.width, h = scene.desc.render.height;
   const int size = scene.desc.render.tile_size;
   const int columns = (w + size - 1) / size, rows = (h + size - 1) / size;
@@ -93,7 +95,36 @@ long trace_bare(const Bare& b, const zs::Scene& scene, const zs::Camera& camera,
       RTCIntersectContext context;
       for (int tile = r.begin(); tile != r.end(); ++tile) {
         const int x0 = (tile % columns) * size, y0 = (tile / columns) * size;
-        const int x1 = std::min(x0 + size, w), y1 = std::min(y0 + size, h);
+        hits[static_cast<size_t>(tile)] = trace(x0, y0, std::min(x0 + size, w), std::min(y0 + size, h), context);
+      }
+    });
+  });
+  long total = 0;
+  for (long n : hits) total += n;
+  return total;
+}
+
+/// The renderer's shadow ray for a hit: from the hit lifted along the facing normal towards
+/// `light`; false when the light is behind the surface.
+bool shadow_ray(const Bare& b, const zs::CameraRay& cr, float tfar, glm::dvec3 ng,
+                const zs::Light& light, glm::vec3& origin, glm::vec3& direction, float& length) {
+  ng = glm::normalize(ng);
+  if (glm::dot(ng, cr.direction) > 0) ng = -ng;
+  const glm::dvec3 p = cr.origin + static_cast<double>(tfar) * cr.direction + 1e-4 * ng;
+  glm::dvec3 l = light.position - p;
+  const double distance = glm::length(l);
+  l /= distance;
+  if (glm::dot(ng, l) <= 0) return false;
+  origin = glm::vec3(p - b.origin);
+  direction = glm::vec3(l);
+  length = static_cast<float>(distance);
+  return true;
+}
+
+/// One frame of the bare loop; returns the hit count.
+long trace_bare(const Bare& b, const zs::Scene& scene, const zs::Camera& camera, int threads,
+                bool shadows) {
+  return over_tiles(scene, threads, [&](int x0, int y0, int x1, int y1, RTCIntersectContext& context) {
         long n = 0;
         for (int y = y0; y < y1; ++y)
           for (int x = x0; x < x1; ++x) {
@@ -115,56 +146,25 @@ long trace_bare(const Bare& b, const zs::Scene& scene, const zs::Camera& camera,
             if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
             ++n;
             if (!shadows) continue;
-            // The renderer's shadow test: from the hit, lifted along the facing normal, to each
-            // light in front of it.
-            glm::dvec3 ng = glm::normalize(glm::dvec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
-            if (glm::dot(ng, cr.direction) > 0) ng = -ng;
-            const glm::dvec3 p = cr.origin + static_cast<double>(rh.ray.tfar) * cr.direction +
-                                 1e-4 * ng;
+            // The renderer's shadow test: to each light in front of the hit.
             for (const zs::Light& light : scene.lights) {
-              glm::dvec3 l = light.position - p;
-              const double distance = glm::length(l);
-              l /= distance;
-              if (glm::dot(ng, l) <= 0) continue;
-              const glm::dvec3 q = p - b.origin;
+              glm::vec3 from, d;
+              float length = 0;
+              if (!shadow_ray(b, cr, rh.ray.tfar, {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z}, light, from,
+                              d, length))
+                continue;
               RTCRay s{};
-              s.org_x = static_cast<float>(q.x);
-              s.org_y = static_cast<float>(q.y);
-              s.org_z = static_cast<float>(q.z);
-              s.dir_x = static_cast<float>(l.x);
-              s.dir_y = static_cast<float>(l.y);
-              s.dir_z = static_cast<float>(l.z);
+              s.org_x = from.x, s.org_y = from.y, s.org_z = from.z;
+              s.dir_x = d.x, s.dir_y = d.y, s.dir_z = d.z;
               s.tnear = 0;
-              s.tfar = static_cast<float>(distance);
+              s.tfar = length;
               s.mask = 0xFFFFFFFFu;
               rtcInitIntersectContext(&context);
               rtcOccluded1(b.scene, &context, &s);
             }
           }
-        hits[tile] = n;
-      }
-    });
-  });
-  long total = 0;
-  for (long n : hits) total += n;
-  return total;
-}
-
-/// The renderer's shadow ray for a hit, as trace_bare makes it: from the hit lifted along the
-/// facing normal towards `light`; false when the light is behind the surface.
-bool shadow_ray(const Bare& b, const zs::CameraRay& cr, float tfar, glm::dvec3 ng,
-                const zs::Light& light, glm::vec3& origin, glm::vec3& direction, float& length) {
-  ng = glm::normalize(ng);
-  if (glm::dot(ng, cr.direction) > 0) ng = -ng;
-  const glm::dvec3 p = cr.origin + static_cast<double>(tfar) * cr.direction + 1e-4 * ng;
-  glm::dvec3 l = light.position - p;
-  const double distance = glm::length(l);
-  l /= distance;
-  if (glm::dot(ng, l) <= 0) return false;
-  origin = glm::vec3(p - b.origin);
-  direction = glm::vec3(l);
-  length = static_cast<float>(distance);
-  return true;
+        return n;
+      });
 }
 
 /// trace_bare with the camera rays of 8×1 pixel blocks in one rtcIntersect8 each (coherent
@@ -172,18 +172,7 @@ bool shadow_ray(const Bare& b, const zs::CameraRay& cr, float tfar, glm::dvec3 n
 /// rtcOccluded1 each, or with `packet_shadows` one rtcOccluded8 per block and light.
 long trace_bare_packets(const Bare& b, const zs::Scene& scene, const zs::Camera& camera,
                         int threads, bool shadows, bool packet_shadows) {
-  const int w = scene.desc.render.width, h = scene.desc.render.height;
-  const int size = scene.desc.render.tile_size;
-  const int columns = (w + size - 1) / size, rows = (h + size - 1) / size;
-  std::vector<long> hits(static_cast<size_t>(columns) * rows, 0);
-  tbb::task_arena arena(threads);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<int>(0, columns * rows, 1), [&](const tbb::blocked_range<int>& r) {
-      zs::set_embree_thread_state();
-      RTCIntersectContext context;
-      for (int tile = r.begin(); tile != r.end(); ++tile) {
-        const int x0 = (tile % columns) * size, y0 = (tile / columns) * size;
-        const int x1 = std::min(x0 + size, w), y1 = std::min(y0 + size, h);
+  return over_tiles(scene, threads, [&](int x0, int y0, int x1, int y1, RTCIntersectContext& context) {
         long n = 0;
         for (int y = y0; y < y1; ++y)
           for (int xb = x0; xb < x1; xb += 8) {
@@ -254,13 +243,8 @@ long trace_bare_packets(const Bare& b, const zs::Scene& scene, const zs::Camera&
               rtcOccluded8(lit, b.scene, &context, &s);
             }
           }
-        hits[tile] = n;
-      }
-    });
-  });
-  long total = 0;
-  for (long n : hits) total += n;
-  return total;
+        return n;
+      });
 }
 
 /// User + system CPU time of the process so far, all threads (as RenderStats::cpu_seconds).

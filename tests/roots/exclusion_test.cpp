@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "known_roots.h"
 #include "roots/exclusion.h"
 
 namespace zs {
@@ -12,17 +13,7 @@ namespace {
 
 /// scale·Π (s − r) as a RayPolynomial on [0, 1].
 RayPolynomial from_roots(const std::vector<double>& roots, double scale = 1) {
-  RayPolynomial p;
-  p.c[0] = scale;
-  int n = 0;
-  for (double r : roots) {
-    for (int k = n + 1; k >= 1; --k) p.c[static_cast<size_t>(k)] = p.c[static_cast<size_t>(k - 1)] - r * p.c[static_cast<size_t>(k)];
-    p.c[0] *= -r;
-    ++n;
-  }
-  p.degree = n;
-  p.span = 1;
-  return p;
+  return testing_support::from_roots(roots, {}, scale);
 }
 
 TEST(Exclusion, NoRootOnlyWhereThereIsNone) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "expr/expr.h"
+#include "known_roots.h"
 #include "roots/interval_solver.h"
 
 namespace zs {
@@ -121,16 +122,9 @@ TEST(Restriction, VanishingLeadingTermsAreTrimmed) {
   EXPECT_DOUBLE_EQ(p->c[0], -0.75);
 }
 
-/// The polynomial Π (s − r_i) on [0, 1].
+/// The polynomial lead·Π (s − r_i) on [0, 1].
 RayPolynomial from_roots(const std::vector<double>& roots, double lead = 1) {
-  Coeffs c{lead};
-  for (double r : roots) c = mul(c, {-r, 1});
-  RayPolynomial p;
-  p.degree = static_cast<int>(c.size()) - 1;
-  for (size_t k = 0; k < c.size(); ++k) p.c[k] = c[k];
-  p.t0 = 0;
-  p.span = 1;
-  return p;
+  return testing_support::from_roots(roots, {}, lead);
 }
 
 TEST(Sturm, CountsDistinctRoots) {

@@ -6,11 +6,12 @@
 
 #include "core/stats.h"
 #include "expr/batch_eval.h"
+#include "roots/refine.h"
 #include "roots/root_finder.h"
 
 namespace zs {
 
-/// The batched twin of RayFunction<T> (roots/refine.h): the same origin and direction in T, the
+/// The batched twin of RayFunction<T> (roots/refine.h): the same RayIn<T> origin and direction, the
 /// same o + t·d per coordinate, so g(t[l]) is the scalar g(t[l]) in every lane. It counts
 /// nothing itself: a caller counts the samples it uses (`count`), so EvalStats stay what the
 /// scalar path reports, and evaluations past the first sign change are not counted.
@@ -23,12 +24,7 @@ class RayBatch {
   explicit RayBatch(const RayQuery& query)
       : field_(*query.field),
         lanes_(field_.empty() ? expr::batch_width_narrow : expr::batch_width_for(field_.program())),
-        ox_(static_cast<T>(query.origin.x)),
-        oy_(static_cast<T>(query.origin.y)),
-        oz_(static_cast<T>(query.origin.z)),
-        dx_(static_cast<T>(query.direction.x)),
-        dy_(static_cast<T>(query.direction.y)),
-        dz_(static_cast<T>(query.direction.z)) {}
+        ray_(query) {}
 
   /// The lanes of a block for this field: expr::batch_width_for, 8 or 16.
   int lanes() const { return lanes_; }
@@ -42,26 +38,24 @@ class RayBatch {
   }
 
   /// What RayFunction counts for one evaluation that gave g.
-  static void count(EvalStats& stats, T g) {
-    ++stats.evals;
-    if (!std::isfinite(g)) ++stats.nonfinite;
-  }
+  static void count(EvalStats& stats, T g) { count_evaluation(stats, g); }
 
  private:
   template <int N>
   void block(const T* t, T* g) const {
+    const RayIn<T>& r = ray_;
     T x[N], y[N], z[N];
     for (int l = 0; l < N; ++l) {
-      x[l] = ox_ + t[l] * dx_;
-      y[l] = oy_ + t[l] * dy_;
-      z[l] = oz_ + t[l] * dz_;
+      x[l] = r.ox + t[l] * r.dx;
+      y[l] = r.oy + t[l] * r.dy;
+      z[l] = r.oz + t[l] * r.dz;
     }
     expr::eval_batch<T, N>(field_, x, y, z, g);
   }
 
   const expr::Tape& field_;
   int lanes_;
-  T ox_, oy_, oz_, dx_, dy_, dz_;
+  RayIn<T> ray_;
 };
 
 }  // namespace zs

@@ -14,6 +14,28 @@
 
 namespace zs {
 
+/// A query's ray in T (float or double): the origin and direction every evaluation of g(t) =
+/// f(o + t·d) in T starts from, one by one (RayFunction) or in blocks (roots/ray_batch).
+template <class T>
+struct RayIn {
+  explicit RayIn(const RayQuery& query)
+      : ox(static_cast<T>(query.origin.x)),
+        oy(static_cast<T>(query.origin.y)),
+        oz(static_cast<T>(query.origin.z)),
+        dx(static_cast<T>(query.direction.x)),
+        dy(static_cast<T>(query.direction.y)),
+        dz(static_cast<T>(query.direction.z)) {}
+  T ox, oy, oz, dx, dy, dz;
+};
+
+/// What one evaluation of g that gave `g` counts: one in `evals`, and one in `nonfinite` when
+/// g is NaN or ±inf.
+template <class T>
+void count_evaluation(EvalStats& stats, T g) {
+  ++stats.evals;
+  if (!std::isfinite(g)) ++stats.nonfinite;
+}
+
 /// g(t) = f(origin + t·direction) computed in T (float or double). Every evaluation — value
 /// alone or value and derivative — counts once in `evals`; a NaN or ±inf value counts in
 /// `nonfinite`. Lives on the stack for one ray.
@@ -21,44 +43,36 @@ template <class T>
 class RayFunction {
  public:
   RayFunction(const RayQuery& query, EvalStats& stats)
-      : field_(*query.field),
-        stats_(stats),
-        ox_(static_cast<T>(query.origin.x)),
-        oy_(static_cast<T>(query.origin.y)),
-        oz_(static_cast<T>(query.origin.z)),
-        dx_(static_cast<T>(query.direction.x)),
-        dy_(static_cast<T>(query.direction.y)),
-        dz_(static_cast<T>(query.direction.z)) {}
+      : field_(*query.field), stats_(stats), ray_(query) {}
 
   /// g(t).
   T operator()(T t) const {
-    const T g = field_.eval<T>(ox_ + t * dx_, oy_ + t * dy_, oz_ + t * dz_);
-    count(g);
+    const RayIn<T>& r = ray_;
+    const T g = field_.eval<T>(r.ox + t * r.dx, r.oy + t * r.dy, r.oz + t * r.dz);
+    count_evaluation(stats_, g);
     return g;
   }
 
   /// g(t) and g′(t) from Dual<T,1> seeded with x = o + t·d, x′ = d (one evaluation).
   Dual<T, 1> with_derivative(T t) const {
     using D = Dual<T, 1>;
-    const Dual<T, 1> g = field_.eval<D>(D(ox_ + t * dx_, {dx_}), D(oy_ + t * dy_, {dy_}),
-                                        D(oz_ + t * dz_, {dz_}));
-    count(g.v);
+    const RayIn<T>& r = ray_;
+    const Dual<T, 1> g = field_.eval<D>(D(r.ox + t * r.dx, {r.dx}), D(r.oy + t * r.dy, {r.dy}),
+                                        D(r.oz + t * r.dz, {r.dz}));
+    count_evaluation(stats_, g.v);
     return g;
   }
 
   /// |direction|: a slope bound L on |∇f| bounds |g′| by L·|direction|.
-  T direction_length() const { return std::sqrt(dx_ * dx_ + dy_ * dy_ + dz_ * dz_); }
+  T direction_length() const {
+    return std::sqrt(ray_.dx * ray_.dx + ray_.dy * ray_.dy + ray_.dz * ray_.dz);
+  }
   EvalStats& stats() const { return stats_; }
 
  private:
-  void count(T g) const {
-    ++stats_.evals;
-    if (!std::isfinite(g)) ++stats_.nonfinite;
-  }
-
   const expr::Tape& field_;
   EvalStats& stats_;
-  T ox_, oy_, oz_, dx_, dy_, dz_;
+  RayIn<T> ray_;
 };
 
 /// A span [a, b] of the ray in which g changes sign: g(a) and g(b) have opposite signs, or one of

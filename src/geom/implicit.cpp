@@ -262,6 +262,11 @@ SurfacePoint ImplicitObject::surface_at(const glm::dvec3& o, const glm::dvec3& d
   return s;
 }
 
+void ImplicitObject::surfaces_at(int n, const glm::dvec3* o, const glm::dvec3* d,
+                                 const Root* roots, EvalStats& stats, SurfacePoint* out) const {
+  for (int i = 0; i < n; ++i) out[i] = surface_at(o[i], d[i], roots[i], stats);
+}
+
 std::pair<glm::dvec3, glm::dvec3> ImplicitObject::world_box() const {
   glm::dvec3 lo(std::numeric_limits<double>::infinity());
   glm::dvec3 hi(-std::numeric_limits<double>::infinity());

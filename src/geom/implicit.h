@@ -52,6 +52,11 @@ class ImplicitObject {
   /// Position, normal and error bound for a hit found by first_hit on the same ray.
   SurfacePoint surface_at(const glm::dvec3& o, const glm::dvec3& d, const Root& root,
                           EvalStats& stats) const;
+  /// surface_at for n hits on this object at once (o[i], d[i], roots[i] → out[i]), each the
+  /// same bits as surface_at on its own: the packet shading path's entry, where the gradients
+  /// can share one vector evaluation of the tape.
+  void surfaces_at(int n, const glm::dvec3* o, const glm::dvec3* d, const Root* roots,
+                   EvalStats& stats, SurfacePoint* out) const;
 
   /// Corners of a world-space box containing the bounds.
   std::pair<glm::dvec3, glm::dvec3> world_box() const;

@@ -27,7 +27,11 @@ target_compile_definitions(zs_bench_triangles PRIVATE ZS_SOURCE_DIR="${PROJECT_S
 add_executable(zs_bench_embree_bare embree_bare.cpp)
 target_link_libraries(zs_bench_embree_bare PRIVATE zs_render)
 target_compile_definitions(zs_bench_embree_bare PRIVATE ZS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The per-ray floor of an implicit scene: its rays through Embree user geometry, no root finding.
+add_executable(zs_bench_floor floor.cpp)
+target_link_libraries(zs_bench_floor PRIVATE zs_render)
+target_compile_definitions(zs_bench_floor PRIVATE ZS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The programs that reach the image module link its OpenImageIO side directly (CMakeLists.txt).
-foreach(name zs_bench_render zs_bench_volume zs_bench_primary zs_bench_triangles zs_bench_embree_bare)
+foreach(name zs_bench_render zs_bench_volume zs_bench_primary zs_bench_triangles zs_bench_embree_bare zs_bench_floor)
   target_link_libraries(${name} PRIVATE zs_image_oiio)
 endforeach()

@@ -1,0 +1,340 @@
+// zs_bench_floor: the per-ray floor under an implicit scene's frame — what the same camera and
+// shadow rays cost through Embree with user geometry when finding the root costs nothing. It
+// reads one scene (default bench/scenes/kummer.toml), renders it once with zeroset for the
+// answers (each pixel's hit depth and normal), then times, alternately in one process:
+//
+//   floor   a bare Embree scene with one user geometry per implicit object (its world box,
+//           shifted by the eye as EmbreeScene does) and rtcIntersect1 for the renderer's camera
+//           rays over the renderer's 16×16 tiles on T threads. The intersect callback converts
+//           the ray to double and clips it against the object's bounds — the glue every ray
+//           pays before a root finder runs — and reports the hit zeroset found for that pixel,
+//           so the same pixels hit. Each hit then sends one rtcOccluded1 per light in front of
+//           its normal, whose callback clips the same way and answers "not occluded".
+//           Nothing else: no root finding, no normals, no shading, no film.
+//   zeroset zs::render() of the same scene, colour only, as `zeroset render -o x.png`.
+//
+// It prints both CPU times (medians of --repeat), the rays each traced, and the throughput the
+// floor alone would allow on T threads: the ceiling of any design that asks a user-geometry
+// callback for every ray.
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <embree3/rtcore.h>
+#include <fmt/format.h>
+#include <glm/geometric.hpp>
+#include <sys/resource.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "accel/embree_scene.h"
+#include "geom/implicit.h"
+#include "render/camera.h"
+#include "render/integrator.h"
+#include "scene/scene.h"
+#include "scene/scene_file.h"
+
+namespace {
+
+/// What the callbacks of one user geometry need: the object's bounds and the eye shift.
+struct FloorObject {
+  const zs::ImplicitObject* object = nullptr;
+  glm::dvec3 frame_origin{0};
+  std::pair<glm::dvec3, glm::dvec3> box;  ///< world box, unshifted
+};
+
+/// The intersect context with the answers for the rays in flight, by ray id (+inf: a miss).
+struct FloorContext {
+  RTCIntersectContext context;
+  float answer_t[8] = {};
+};
+
+struct Floor {
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  std::vector<FloorObject> objects;
+  glm::dvec3 origin{0};
+};
+
+/// The double-precision ray in world coordinates and its clip against the bounds: the glue of
+/// the renderer's user-geometry callback and ImplicitObject::local_query before a root finder.
+bool clipped(const FloorObject& o, RTCRayN* rays, unsigned n, unsigned i) {
+  const glm::dvec3 org(RTCRayN_org_x(rays, n, i), RTCRayN_org_y(rays, n, i), RTCRayN_org_z(rays, n, i));
+  const glm::dvec3 dir(RTCRayN_dir_x(rays, n, i), RTCRayN_dir_y(rays, n, i), RTCRayN_dir_z(rays, n, i));
+  const auto span = o.object->bounds().clip(org + o.frame_origin, dir, RTCRayN_tnear(rays, n, i),
+                                            RTCRayN_tfar(rays, n, i));
+  return span.has_value();
+}
+
+void floor_bounds(const RTCBoundsFunctionArguments* args) {
+  const auto* o = static_cast<const FloorObject*>(args->geometryUserPtr);
+  const glm::dvec3 lo = o->box.first - o->frame_origin, hi = o->box.second - o->frame_origin;
+  RTCBounds* b = args->bounds_o;
+  b->lower_x = std::nextafter(static_cast<float>(lo.x), -INFINITY);
+  b->lower_y = std::nextafter(static_cast<float>(lo.y), -INFINITY);
+  b->lower_z = std::nextafter(static_cast<float>(lo.z), -INFINITY);
+  b->upper_x = std::nextafter(static_cast<float>(hi.x), INFINITY);
+  b->upper_y = std::nextafter(static_cast<float>(hi.y), INFINITY);
+  b->upper_z = std::nextafter(static_cast<float>(hi.z), INFINITY);
+}
+
+void floor_intersect(const RTCIntersectFunctionNArguments* args) {
+  const auto* o = static_cast<const FloorObject*>(args->geometryUserPtr);
+  const auto* c = reinterpret_cast<const FloorContext*>(args->context);
+  RTCRayN* rays = RTCRayHitN_RayN(args->rayhit, args->N);
+  RTCHitN* hits = RTCRayHitN_HitN(args->rayhit, args->N);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (!args->valid[i] || !clipped(*o, rays, args->N, i)) continue;
+    const float t = c->answer_t[RTCRayN_id(rays, args->N, i)];
+    if (!(t < RTCRayN_tfar(rays, args->N, i))) continue;
+    RTCRayN_tfar(rays, args->N, i) = t;
+    RTCHitN_geomID(hits, args->N, i) = args->geomID;
+    RTCHitN_primID(hits, args->N, i) = args->primID;
+  }
+}
+
+void floor_occluded(const RTCOccludedFunctionNArguments* args) {
+  const auto* o = static_cast<const FloorObject*>(args->geometryUserPtr);
+  for (unsigned i = 0; i < args->N; ++i)
+    if (args->valid[i]) (void)clipped(*o, args->ray, args->N, i);  // never occluded
+}
+
+Floor build_floor(const zs::Scene& scene) {
+  Floor f;
+  const char* config = std::getenv("ZS_EMBREE_CONFIG");
+  f.device = rtcNewDevice(config && *config ? config : nullptr);
+  f.scene = rtcNewScene(f.device);
+  f.origin = scene.desc.camera.eye;
+  f.objects.reserve(scene.objects.size());
+  for (const auto& object : scene.objects) {
+    f.objects.push_back({object.get(), f.origin, object->world_box()});
+    RTCGeometry g = rtcNewGeometry(f.device, RTC_GEOMETRY_TYPE_USER);
+    rtcSetGeometryUserPrimitiveCount(g, 1);
+    rtcSetGeometryUserData(g, &f.objects.back());
+    rtcSetGeometryBoundsFunction(g, floor_bounds, nullptr);
+    rtcSetGeometryIntersectFunction(g, floor_intersect);
+    rtcSetGeometryOccludedFunction(g, floor_occluded);
+    rtcCommitGeometry(g);
+    rtcAttachGeometry(f.scene, g);
+    rtcReleaseGeometry(g);
+  }
+  rtcCommitScene(f.scene);
+  return f;
+}
+
+/// The renderer's shadow ray from a pixel's answer towards `light` (in the eye-shifted frame):
+/// false when the light is behind the answer's normal.
+bool shadow_ray(const Floor& f, const zs::CameraRay& cr, float t, const std::array<float, 3>& normal,
+                const zs::Light& light, glm::vec3& from, glm::vec3& direction, float& length) {
+  glm::dvec3 ng(normal[0], normal[1], normal[2]);
+  if (glm::dot(ng, cr.direction) > 0) ng = -ng;
+  const glm::dvec3 p = cr.origin + static_cast<double>(t) * cr.direction + 1e-6 * ng;
+  glm::dvec3 l = light.directional ? -light.direction : light.position - p;
+  const double distance = light.directional ? std::numeric_limits<double>::infinity() : glm::length(l);
+  l = glm::normalize(l);
+  if (glm::dot(ng, l) <= 0) return false;
+  from = glm::vec3(p - f.origin);
+  direction = glm::vec3(l);
+  length = static_cast<float>(distance);
+  return true;
+}
+
+/// A tile's rays one by one (rtcIntersect1, rtcOccluded1); returns the rays traced.
+long tile_single(const Floor& f, const zs::Scene& scene, const zs::Camera& camera, const zs::Film& answers,
+                 int x0, int y0, int x1, int y1, FloorContext& fc) {
+  long n = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) {
+      const zs::CameraRay cr = camera.ray(x + 0.5, y + 0.5);
+      const glm::dvec3 o = cr.origin - f.origin;
+      RTCRayHit rh{};
+      rh.ray.org_x = static_cast<float>(o.x);
+      rh.ray.org_y = static_cast<float>(o.y);
+      rh.ray.org_z = static_cast<float>(o.z);
+      rh.ray.dir_x = static_cast<float>(cr.direction.x);
+      rh.ray.dir_y = static_cast<float>(cr.direction.y);
+      rh.ray.dir_z = static_cast<float>(cr.direction.z);
+      rh.ray.tfar = std::numeric_limits<float>::infinity();
+      rh.ray.mask = 0xFFFFFFFFu;
+      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      rtcInitIntersectContext(&fc.context);
+      fc.answer_t[0] = answers.depth(x, y);
+      rtcIntersect1(f.scene, &fc.context, &rh);
+      ++n;
+      if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
+      for (const zs::Light& light : scene.lights) {
+        glm::vec3 from, d;
+        float length = 0;
+        if (!shadow_ray(f, cr, rh.ray.tfar, answers.normal(x, y), light, from, d, length)) continue;
+        RTCRay s{};
+        s.org_x = from.x, s.org_y = from.y, s.org_z = from.z;
+        s.dir_x = d.x, s.dir_y = d.y, s.dir_z = d.z;
+        s.tfar = length;
+        s.mask = 0xFFFFFFFFu;
+        rtcInitIntersectContext(&fc.context);
+        rtcOccluded1(f.scene, &fc.context, &s);
+        ++n;
+      }
+    }
+  return n;
+}
+
+/// A tile's rays by 8×1 pixel blocks (rtcIntersect8, then one rtcOccluded8 per light, coherent
+/// flag), as the renderer's packets would send them; returns the rays traced.
+long tile_packets(const Floor& f, const zs::Scene& scene, const zs::Camera& camera, const zs::Film& answers,
+                  int x0, int y0, int x1, int y1, FloorContext& fc) {
+  long n = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int xb = x0; xb < x1; xb += 8) {
+      RTCRayHit8 rh{};
+      alignas(32) int valid[8];
+      zs::CameraRay cr[8];
+      for (int i = 0; i < 8; ++i) {
+        const int x = std::min(xb + i, x1 - 1);
+        valid[i] = xb + i < x1 ? -1 : 0;
+        cr[i] = camera.ray(x + 0.5, y + 0.5);
+        const glm::dvec3 o = cr[i].origin - f.origin;
+        rh.ray.org_x[i] = static_cast<float>(o.x);
+        rh.ray.org_y[i] = static_cast<float>(o.y);
+        rh.ray.org_z[i] = static_cast<float>(o.z);
+        rh.ray.dir_x[i] = static_cast<float>(cr[i].direction.x);
+        rh.ray.dir_y[i] = static_cast<float>(cr[i].direction.y);
+        rh.ray.dir_z[i] = static_cast<float>(cr[i].direction.z);
+        rh.ray.tfar[i] = std::numeric_limits<float>::infinity();
+        rh.ray.mask[i] = 0xFFFFFFFFu;
+        rh.ray.id[i] = static_cast<unsigned>(i);
+        rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+        fc.answer_t[i] = answers.depth(x, y);
+        if (valid[i]) ++n;
+      }
+      rtcInitIntersectContext(&fc.context);
+      fc.context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+      rtcIntersect8(valid, f.scene, &fc.context, &rh);
+      for (const zs::Light& light : scene.lights) {
+        RTCRay8 s{};
+        alignas(32) int lit[8];
+        for (int i = 0; i < 8; ++i) {
+          glm::vec3 from(0), d(0, 0, 1);
+          float length = 0;
+          lit[i] = valid[i] && rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID &&
+                           shadow_ray(f, cr[i], rh.ray.tfar[i], answers.normal(std::min(xb + i, x1 - 1), y),
+                                      light, from, d, length)
+                       ? -1
+                       : 0;
+          if (!lit[i]) continue;
+          ++n;
+          s.org_x[i] = from.x, s.org_y[i] = from.y, s.org_z[i] = from.z;
+          s.dir_x[i] = d.x, s.dir_y[i] = d.y, s.dir_z[i] = d.z;
+          s.tfar[i] = length;
+          s.mask[i] = 0xFFFFFFFFu;
+          s.id[i] = static_cast<unsigned>(i);
+        }
+        rtcInitIntersectContext(&fc.context);
+        fc.context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+        rtcOccluded8(lit, f.scene, &fc.context, &s);
+      }
+    }
+  return n;
+}
+
+/// One frame of the floor loop over the renderer's tiles; returns the rays traced.
+long trace_floor(const Floor& f, const zs::Scene& scene, const zs::Camera& camera, const zs::Film& answers,
+                 int threads, bool packets) {
+  const int w = scene.desc.render.width, h = scene.desc.render.height;
+  const int size = scene.desc.render.tile_size;
+  const int columns = (w + size - 1) / size, rows = (h + size - 1) / size;
+  std::vector<long> rays(static_cast<size_t>(columns) * rows, 0);
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, columns * rows, 1), [&](const tbb::blocked_range<int>& r) {
+      zs::set_embree_thread_state();
+      FloorContext fc;
+      for (int tile = r.begin(); tile != r.end(); ++tile) {
+        const int x0 = (tile % columns) * size, y0 = (tile / columns) * size;
+        const int x1 = std::min(x0 + size, w), y1 = std::min(y0 + size, h);
+        rays[static_cast<size_t>(tile)] = packets ? tile_packets(f, scene, camera, answers, x0, y0, x1, y1, fc)
+                                                  : tile_single(f, scene, camera, answers, x0, y0, x1, y1, fc);
+      }
+    });
+  });
+  long total = 0;
+  for (long n : rays) total += n;
+  return total;
+}
+
+double process_cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return seconds(u.ru_utime) + seconds(u.ru_stime);
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string path = ZS_SOURCE_DIR "/bench/scenes/kummer.toml";
+  int threads = 2, repeat = 7;
+  bool packets = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
+    if (a == "--threads") threads = std::stoi(next());
+    else if (a == "--repeat") repeat = std::stoi(next());
+    else if (a == "--packets") packets = true;
+    else if (a[0] != '-') path = a;
+    else {
+      std::fprintf(stderr, "usage: zs_bench_floor [SCENE.toml] [--threads T] [--repeat N] [--packets]\n");
+      return 2;
+    }
+  }
+  zs::SceneOverrides overrides;
+  overrides.samples = 1;
+  const zs::Scene scene = zs::build_scene(zs::read_scene_file(path), overrides);
+  if (!scene.meshes.empty()) {
+    std::fprintf(stderr, "zs_bench_floor: %s has meshes; the floor is for implicit-only scenes\n", path.c_str());
+    return 2;
+  }
+  const zs::Camera camera(scene.desc.camera, scene.desc.render.width, scene.desc.render.height);
+  zs::RenderOptions answer_options;
+  answer_options.threads = threads;
+  const zs::RenderResult answers = zs::render(scene, answer_options);  // depth and normal planes
+  const Floor floor = build_floor(scene);
+  zs::RenderOptions options;
+  options.threads = threads;
+  options.planes = zs::FilmPlanes::colour_only();
+
+  std::vector<double> floor_cpu, ours_cpu;
+  long floor_rays = 0;
+  uint64_t ours_rays = 0;
+  for (int k = 0; k < repeat; ++k) {
+    const double cpu0 = process_cpu_seconds();
+    floor_rays = trace_floor(floor, scene, camera, answers.film, threads, packets);
+    floor_cpu.push_back(process_cpu_seconds() - cpu0);
+    const zs::RenderResult r = zs::render(scene, options);
+    ours_cpu.push_back(r.stats.cpu_seconds);
+    ours_rays = r.stats.primary_rays + r.stats.shadow_rays + r.stats.reflection_rays;
+  }
+  const double fc = median(floor_cpu), oc = median(ours_cpu);
+  fmt::print("scene {} ({}x{}, 1 spp, {} threads, {} repetitions, floor by {})\n", path,
+             scene.desc.render.width, scene.desc.render.height, threads, repeat,
+             packets ? "rtcIntersect8 + rtcOccluded8" : "rtcIntersect1 + rtcOccluded1");
+  fmt::print("floor   median {:7.1f} CPU-ms  rays {}  {:5.1f} ns/ray  ceiling {:5.1f} Mrays/s on {} threads\n",
+             1e3 * fc, floor_rays, 1e9 * fc / static_cast<double>(floor_rays),
+             threads * static_cast<double>(floor_rays) / fc / 1e6, threads);
+  fmt::print("zeroset median {:7.1f} CPU-ms  rays {}  {:5.1f} ns/ray  {:5.1f} Mrays/s of CPU on {} threads\n",
+             1e3 * oc, ours_rays, 1e9 * oc / static_cast<double>(ours_rays),
+             threads * static_cast<double>(ours_rays) / oc / 1e6, threads);
+  fmt::print("share   the floor is {:.0f} % of zeroset's frame\n", 100 * fc / oc);
+  rtcReleaseScene(floor.scene);
+  rtcReleaseDevice(floor.device);
+  return 0;
+}

@@ -20,6 +20,10 @@
 # REFERENCE (long-double, or a strategy: compare then renders its reference with one Jet
 # restriction per ray), CHECK_SIZE (256 for long-double, else SIZE), SURFACES (the list below),
 # OUT (a temporary directory).
+# FLOOR=path/to/zs_bench_floor (cmake --preset bench) adds two columns: the 10× bar (POV-Ray's
+# CPU s / 10) and the floor, the CPU s of the same rays through Embree user geometry with no
+# root finding, normals or shading (zs_bench_floor --packets, median of $REPEAT): no design that
+# sends every ray through a user-geometry callback can go below it.
 # Installs POV-Ray (Debian package povray) when it is missing.
 set -euo pipefail
 
@@ -43,8 +47,13 @@ mkdir -p "$OUT"
 
 median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 
-echo "| surface | degree | POV-Ray trace s | zeroset render s | ratio | POV-Ray CPU s | zeroset CPU s | CPU ratio | zeroset mismatches vs $REFERENCE ($CHECK_SIZE²) |"
-echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|"
+if [ -n "${FLOOR:-}" ]; then
+  echo "| surface | degree | POV-Ray trace s | zeroset render s | ratio | POV-Ray CPU s | zeroset CPU s | CPU ratio | zeroset mismatches vs $REFERENCE ($CHECK_SIZE²) | 10× bar CPU s | floor CPU s |"
+  echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+else
+  echo "| surface | degree | POV-Ray trace s | zeroset render s | ratio | POV-Ray CPU s | zeroset CPU s | CPU ratio | zeroset mismatches vs $REFERENCE ($CHECK_SIZE²) |"
+  echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|"
+fi
 for s in $SURFACES; do
   scene="$OUT/$s.toml"
   cat >"$scene" <<TOML
@@ -87,7 +96,13 @@ TOML
   fi
   ratio=$(awk -v p="$pov" -v z="$zs" 'BEGIN { printf "%.1f", p / z }')
   cpu_ratio=$(awk -v p="$pov_cpu" -v z="$zs_cpu" 'BEGIN { printf "%.1f", p / z }')
-  printf '| %s | %s | %.3f | %.3f | %s | %.3f | %.3f | %s | %s |\n' "$s" "$degree" "$pov" "$zs" \
-    "$ratio" "$pov_cpu" "$zs_cpu" "$cpu_ratio" "$mismatch"
+  row=$(printf '| %s | %s | %.3f | %.3f | %s | %.3f | %.3f | %s | %s |' "$s" "$degree" "$pov" "$zs" \
+    "$ratio" "$pov_cpu" "$zs_cpu" "$cpu_ratio" "$mismatch")
+  if [ -n "${FLOOR:-}" ]; then
+    floor=$("$FLOOR" "$scene" --packets --repeat "$REPEAT" --threads "$THREADS" |
+            sed -n 's/^floor *median *\([0-9.]*\) CPU-ms.*/\1/p')
+    row+=$(awk -v p="$pov_cpu" -v f="$floor" 'BEGIN { printf " %.3f | %.3f |", p / 10, f / 1000 }')
+  fi
+  echo "$row"
 done
 echo "(images and scenes in $OUT)" >&2

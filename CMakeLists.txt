@@ -61,6 +61,8 @@ zs_module(expr   SOURCES src/expr/opcodes.cpp src/expr/parser.cpp src/expr/graph
 target_sources(zs_expr PRIVATE src/expr/batch_eval.cpp)
 # Bit-identical lanes: no a*b + c → fma in the batched interpreter (src/expr/batch_eval.cpp).
 set_source_files_properties(src/expr/batch_eval.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-trapping-math;-Wno-psabi")
+target_sources(zs_expr PRIVATE src/expr/batch_gradient.cpp)
+set_source_files_properties(src/expr/batch_gradient.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-trapping-math;-Wno-psabi")
 # roots grows one file per strategy family; a glob keeps parallel work off one CMake line.
 file(GLOB zs_roots_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/roots/*.cpp)
 zs_module(roots  SOURCES ${zs_roots_sources} DEPS zs_expr Boost::headers)

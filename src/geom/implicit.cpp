@@ -7,6 +7,7 @@
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
+#include "expr/batch_gradient.h"
 #include "math/dual.h"
 #include "math/interval.h"
 #include "math/transform.h"
@@ -17,10 +18,6 @@ namespace {
 
 glm::dvec3 transform_point(const glm::dmat4& m, const glm::dvec3& p) {
   return glm::dvec3(m * glm::dvec4(p, 1.0));
-}
-
-glm::dvec3 transform_vector(const glm::dmat4& m, const glm::dvec3& v) {
-  return glm::dvec3(m * glm::dvec4(v, 0.0));
 }
 
 bool is_finite(const glm::dvec3& v) {
@@ -57,13 +54,18 @@ ImplicitObject::ImplicitObject(std::string name, expr::Tape field, Bounds bounds
       strategy_label_(std::move(strategy_label)),
       world_from_object_(world_from_object),
       object_from_world_(glm::inverse(world_from_object)),
-      normal_to_world_(normal_matrix(world_from_object)) {}
+      normal_to_world_(normal_matrix(world_from_object)),
+      to_object_(object_from_world_) {
+  const glm::dmat3 linear(world_from_object_);
+  stretch_ = std::sqrt(glm::dot(linear[0], linear[0]) + glm::dot(linear[1], linear[1]) +
+                       glm::dot(linear[2], linear[2]));
+}
 
 std::optional<RayQuery> ImplicitObject::local_query(const glm::dvec3& o, const glm::dvec3& d,
                                                     double t_min, double t_max,
                                                     double& offset) const {
-  const glm::dvec3 lo = transform_point(object_from_world_, o);
-  const glm::dvec3 ld = transform_vector(object_from_world_, d);
+  const glm::dvec3 lo = to_object_.point(o);
+  const glm::dvec3 ld = to_object_.vector(d);
   auto span = bounds_.clip(lo, ld, t_min, t_max);
   if (!span) return std::nullopt;
   // Evaluate near the object, never at the world coordinates of a far-away camera: the origin
@@ -207,13 +209,19 @@ glm::dvec3 ImplicitObject::object_gradient(const glm::dvec3& p, EvalStats& stats
 
 SurfacePoint ImplicitObject::surface_at(const glm::dvec3& o, const glm::dvec3& d,
                                         const Root& root, EvalStats& stats) const {
-  SurfacePoint s;
-  const glm::dvec3 lo = transform_point(object_from_world_, o);
-  const glm::dvec3 ld = transform_vector(object_from_world_, d);
+  const glm::dvec3 lo = to_object_.point(o);
+  const glm::dvec3 ld = to_object_.vector(d);
   const glm::dvec3 p = lo + root.t * ld;
-
   double value = 0;
-  glm::dvec3 g = object_gradient(p, stats, value);
+  const glm::dvec3 g = object_gradient(p, stats, value);
+  return surface_from(o, d, root, ld, p, g, value, stats);
+}
+
+SurfacePoint ImplicitObject::surface_from(const glm::dvec3& o, const glm::dvec3& d,
+                                          const Root& root, const glm::dvec3& ld,
+                                          const glm::dvec3& p, glm::dvec3 g, double value,
+                                          EvalStats& stats) const {
+  SurfacePoint s;
   double length = glm::length(g);
   if (!(length > 0) || !std::isfinite(length)) {
     // A singular point (node, cusp, apex): ∇f = 0 there. Central differences over a small
@@ -245,9 +253,6 @@ SurfacePoint ImplicitObject::surface_at(const glm::dvec3& o, const glm::dvec3& d
   // distance (in object units; the transform stretches it by at most its Frobenius norm).
   const double magnitude = std::max({std::abs(s.position.x), std::abs(s.position.y),
                                      std::abs(s.position.z), glm::length(o)});
-  const glm::dmat3 linear(world_from_object_);
-  const double stretch = std::sqrt(glm::dot(linear[0], linear[0]) + glm::dot(linear[1], linear[1]) +
-                                   glm::dot(linear[2], linear[2]));
   double off_surface = std::isfinite(value) && !s.singular ? std::abs(value) / length : 0;
   if (precision == Precision::single && !s.singular) {
     // A float strategy sees f through float rounding: its zero set is a band as wide as that
@@ -257,14 +262,46 @@ SurfacePoint ImplicitObject::surface_at(const glm::dvec3& o, const glm::dvec3& d
     const I f = field_.eval<I>(I::enclosing(p.x, p.x), I::enclosing(p.y, p.y), I::enclosing(p.z, p.z));
     if (std::isfinite(f.width())) off_surface += 2 * static_cast<double>(f.width()) / length;
   }
-  s.position_error = root.t_err * glm::length(d) + off_surface * stretch +
+  s.position_error = root.t_err * glm::length(d) + off_surface * stretch_ +
                      8 * std::numeric_limits<double>::epsilon() * magnitude;
   return s;
 }
 
 void ImplicitObject::surfaces_at(int n, const glm::dvec3* o, const glm::dvec3* d,
                                  const Root* roots, EvalStats& stats, SurfacePoint* out) const {
-  for (int i = 0; i < n; ++i) out[i] = surface_at(o[i], d[i], roots[i], stats);
+  // Eight hits at a time share one vector evaluation of f and ∇f (expr/batch_gradient, each lane
+  // the bits of object_gradient); a group of 1 stays scalar, 2–4 use 4 lanes, 5–8 use 8. Unused
+  // lanes repeat the first point, so they cost nothing unusual (no NaN or subnormal slow path).
+  using D = Dual<double, 3>;
+  for (int first = 0; first < n; first += 8) {
+    const int count = std::min(8, n - first);
+    if (count == 1 || field_.empty()) {
+      for (int i = first; i < first + count; ++i) out[i] = surface_at(o[i], d[i], roots[i], stats);
+      continue;
+    }
+    glm::dvec3 ld[8], p[8];
+    alignas(64) double x[8], y[8], z[8];
+    for (int l = 0; l < 8; ++l) {
+      const int i = first + (l < count ? l : 0);
+      if (l < count) {
+        ld[l] = to_object_.vector(d[i]);
+        p[l] = to_object_.point(o[i]) + roots[i].t * ld[l];
+      }
+      const glm::dvec3& q = p[l < count ? l : 0];
+      x[l] = q.x, y[l] = q.y, z[l] = q.z;
+    }
+    D f[8];
+    if (count <= 4)
+      expr::eval_batch_gradient<4>(field_.program(), x, y, z, f);
+    else
+      expr::eval_batch_gradient<8>(field_.program(), x, y, z, f);
+    stats.gradient_evals += static_cast<uint64_t>(count);
+    for (int l = 0; l < count; ++l) {
+      const int i = first + l;
+      out[i] = surface_from(o[i], d[i], roots[i], ld[l], p[l], {f[l].d[0], f[l].d[1], f[l].d[2]},
+                            f[l].v, stats);
+    }
+  }
 }
 
 std::pair<glm::dvec3, glm::dvec3> ImplicitObject::world_box() const {

@@ -14,6 +14,7 @@
 #include "expr/expr.h"
 #include "geom/bounds.h"
 #include "geom/bricks.h"
+#include "geom/placement.h"
 #include "roots/coherent.h"
 #include "roots/root_finder.h"
 
@@ -93,6 +94,10 @@ class ImplicitObject {
                                     const PolynomialSource* source, bool any) const;
   /// ∇f at p (object space), and f itself in `value`.
   glm::dvec3 object_gradient(const glm::dvec3& p, EvalStats& stats, double& value) const;
+  /// surface_at from the object-space hit p (direction ld) on, given ∇f = g and f = value there.
+  SurfacePoint surface_from(const glm::dvec3& o, const glm::dvec3& d, const Root& root,
+                            const glm::dvec3& ld, const glm::dvec3& p, glm::dvec3 g,
+                            double value, EvalStats& stats) const;
 
   std::string name_;
   expr::Tape field_;
@@ -104,6 +109,8 @@ class ImplicitObject {
   glm::dmat3 normal_to_world_;  ///< (M⁻¹)ᵀ of the linear part
   std::shared_ptr<const BrickGrid> bricks_;
   bool derive_polynomial_ = false;  ///< runs take shifted copies of the whole-span polynomial
+  Placement to_object_;  ///< object_from_world_, with the identity's shortcut
+  double stretch_;       ///< Frobenius norm of world_from_object_'s linear part
 };
 
 }  // namespace zs

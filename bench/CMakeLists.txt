@@ -16,6 +16,7 @@ endfunction()
 
 zs_bench(zs_bench_eval   SOURCES eval_bench.cpp   LINK zs_roots zs_geom)
 zs_bench(zs_bench_roots  SOURCES roots_bench.cpp  LINK zs_roots zs_geom)
+zs_bench(zs_bench_surfaces_at SOURCES surfaces_at_bench.cpp LINK zs_roots zs_geom)
 zs_bench(zs_bench_render SOURCES render_bench.cpp LINK zs_render MAIN)
 zs_bench(zs_bench_volume SOURCES volume_bench.cpp LINK zs_render MAIN)
 zs_bench(zs_bench_primary SOURCES primary_bench.cpp LINK zs_render MAIN)

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <utility>
 #include <vector>
 
 namespace zs::expr {
@@ -288,6 +289,14 @@ ZS_ALWAYS_INLINE DV<B> vector_op(const DV<B>& a, const DV<B>& b, const DV<B>& c,
   }
 }
 
+/// One op on all N lanes, a register's worth at a time.
+template <Op op, int N, int B>
+ZS_ALWAYS_INLINE void vector_lanes(double* r, const double* a, const double* b, const double* c,
+                                   double k) {
+  for (int l = 0; l < N; l += B / 8)
+    store<N, B>(r, l, vector_op<op, B>(load<N, B>(a, l), load<N, B>(b, l), load<N, B>(c, l), k));
+}
+
 template <int N, int B>
 ZS_ALWAYS_INLINE void run(const Instruction* code, size_t n, uint32_t result, double* s,
                           const double* x, const double* y, const double* z, D* out) {
@@ -300,7 +309,6 @@ ZS_ALWAYS_INLINE void run(const Instruction* code, size_t n, uint32_t result, do
       for (int j = 0; j < 3; ++j) slot[(j + 1) * N + l] = j == var ? 1.0 : 0.0;
     }
   }
-  constexpr int per = B / 8;
   for (size_t i = 3; i < n; ++i) {
     const Instruction& ins = code[i];
     double* r = s + i * stride;
@@ -311,18 +319,17 @@ ZS_ALWAYS_INLINE void run(const Instruction* code, size_t n, uint32_t result, do
 #define ZS_GRAD_V(ID) \
   case Op::ID:        \
     break;  // only in slots 0..2, filled above
-#define ZS_GRAD_K(ID)                                       \
-  case Op::ID: {                                            \
-    const D value = op_##ID<D>(ins.k);                      \
-    for (int l = 0; l < N; ++l) set_lane<N>(r, l, value);   \
+#define ZS_GRAD_K(ID)                                                                  \
+  case Op::ID: {                                                                       \
+    /* op_CONST<Dual>(k) is (k; 0, 0, 0): whole-register stores, so the loads of the   \
+       ops that read it soon after forward from them (scalar stores would stall those). */ \
+    static_assert(Op::ID == Op::CONST);                                                \
+    for (int l = 0; l < N; l += B / 8) store<N, B>(r, l, constant<B>(splat<B>(ins.k))); \
   } break;
 #define ZS_GRAD_ANY(ID)                                                                     \
   case Op::ID:                                                                            \
     if constexpr (vectorised(Op::ID))                                                     \
-      for (int l = 0; l < N; l += per)                                                    \
-        store<N, B>(r, l,                                                                 \
-                    vector_op<Op::ID, B>(load<N, B>(a, l), load<N, B>(b, l),              \
-                                         load<N, B>(c, l), ins.k));                       \
+      vector_lanes<Op::ID, N, B>(r, a, b, c, ins.k);                                      \
     else                                                                                  \
       for (int l = 0; l < N; ++l)                                                         \
         set_lane<N>(r, l, apply<D>(Op::ID, lane<N>(a, l), lane<N>(b, l), lane<N>(c, l), ins.k)); \
@@ -380,10 +387,14 @@ __attribute__((target("avx2"))) void run_avx2(const TapeProgram& program, const 
 template <int N>
 void eval_batch_gradient(BatchIsa isa, const TapeProgram& program, const double* x,
                          const double* y, const double* z, D* out) {
-  if (isa == BatchIsa::avx2 && best_batch_isa() == BatchIsa::avx2)
-    run_avx2<N>(program, x, y, z, out);
-  else
+  if (isa == BatchIsa::avx2 && best_batch_isa() == BatchIsa::avx2) {
+    // AVX2 runs 8 lanes as two passes of 4: in one pass of two registers per row GCC 12 kept the
+    // Duals in memory and ran at the scalar interpreter's speed, a quarter of the 4-lane pass
+    // (bench/README.md, "Gradients").
+    for (int l = 0; l < N; l += 4) run_avx2<4>(program, x + l, y + l, z + l, out + l);
+  } else {
     run_sse2<N>(program, x, y, z, out);
+  }
 }
 
 template <int N>

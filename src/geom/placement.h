@@ -2,8 +2,8 @@
 // with a shortcut for the identity transform that returns the bits the dmat4 product returns.
 #pragma once
 
-#include <cmath>
-#include <cstring>
+#include <bit>
+#include <cstdint>
 
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
@@ -11,24 +11,25 @@
 
 namespace zs {
 
-/// object_from_world applied to points and directions. When the matrix is the identity (bit for
-/// bit) a finite input skips the 16 multiplications: glm computes (m0·x + m1·y) + (m2·z + m3·w)
-/// per row, which for the identity and finite x, y, z is x + 0 exactly (the zeros only turn a
-/// −0 coordinate into +0, as x + 0.0 does). An inf or NaN coordinate takes the full product, so
-/// 0·inf = NaN spreads to the other coordinates as before.
+/// object_from_world applied to points and directions. When the matrix is the identity in value
+/// (glm::inverse of the identity has −0 entries, so not in bits) a point or direction whose
+/// coordinates are all finite and non-zero skips the 16 multiplications: glm computes
+/// (m0·x + m1·y) + (m2·z + m3·w) per row, and with entries 1 and ±0 that is x + ±0 + ±0, which
+/// is x exactly for finite non-zero x. A zero coordinate (whose sign the ±0 terms decide), an inf
+/// or a NaN (0·inf = NaN spreads to the other rows) takes the full product, as before.
 class Placement {
  public:
   explicit Placement(const glm::dmat4& object_from_world)
-      : m_(object_from_world), identity_(bits_equal(object_from_world, glm::dmat4(1.0))) {}
+      : m_(object_from_world), identity_(object_from_world == glm::dmat4(1.0)) {}
 
   /// object_from_world · (p, 1).
   glm::dvec3 point(const glm::dvec3& p) const {
-    if (identity_ && finite(p)) return p + 0.0;
+    if (identity_ && plain(p)) return p;
     return glm::dvec3(m_ * glm::dvec4(p, 1.0));
   }
   /// object_from_world · (v, 0).
   glm::dvec3 vector(const glm::dvec3& v) const {
-    if (identity_ && finite(v)) return v + 0.0;
+    if (identity_ && plain(v)) return v;
     return glm::dvec3(m_ * glm::dvec4(v, 0.0));
   }
 
@@ -36,11 +37,13 @@ class Placement {
   const glm::dmat4& matrix() const { return m_; }
 
  private:
-  static bool bits_equal(const glm::dmat4& a, const glm::dmat4& b) {
-    return std::memcmp(&a, &b, sizeof a) == 0;  // −0 entries are no identity: they sign zeros
+  /// Every coordinate finite and non-zero: |x| in [denorm_min, max], by its bits.
+  static bool plain(const glm::dvec3& v) {
+    return plain(v.x) & plain(v.y) & plain(v.z);
   }
-  static bool finite(const glm::dvec3& v) {
-    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+  static bool plain(double x) {
+    const uint64_t magnitude = std::bit_cast<uint64_t>(x) & 0x7fff'ffff'ffff'ffffull;
+    return magnitude - 1 < 0x7fef'ffff'ffff'ffffull;  // 0 wraps around; inf and NaN are above
   }
 
   glm::dmat4 m_;

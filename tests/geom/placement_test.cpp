@@ -1,6 +1,6 @@
 // Placement (world → object for the per-hit path) against the plain dmat4 product, bit for bit:
-// the identity's shortcut must give what the 16 multiplications give on ±0, subnormals, huge
-// values, and hand inf and NaN to the full product.
+// the identity's shortcut (also for glm::inverse of the identity, which has −0 entries) must give
+// what the 16 multiplications give on ±0, subnormals and huge values, and on inf and NaN.
 #include "geom/placement.h"
 
 #include <bit>
@@ -10,6 +10,8 @@
 #include <random>
 
 #include <gtest/gtest.h>
+
+#include <glm/matrix.hpp>
 
 #include "math/transform.h"
 
@@ -52,15 +54,16 @@ void expect_matches_product(const glm::dmat4& m, bool identity) {
 
 TEST(Placement, IdentityShortcutGivesTheProductsBits) {
   expect_matches_product(glm::dmat4(1.0), true);
+  expect_matches_product(glm::inverse(glm::dmat4(1.0)), true);  // −0 entries
   EXPECT_TRUE(same(Placement(glm::dmat4(1.0)).point({-0.0, 1, 2}).x, 0.0));  // −0 + 0 = +0
   EXPECT_TRUE(std::isnan(Placement(glm::dmat4(1.0)).point({1, INFINITY, 2}).x));  // 0·inf
 }
 
 TEST(Placement, OtherMatricesTakeTheProduct) {
   expect_matches_product(translation({1, -2, 3}) * rotation({1, 1, 0}, 30), false);
-  glm::dmat4 signed_zero(1.0);
-  signed_zero[1][0] = -0.0;  // equal to the identity by ==, not by bits: −0·y changes zeros' signs
-  expect_matches_product(signed_zero, false);
+  glm::dmat4 nearly(1.0);
+  nearly[1][0] = 1e-300;  // no identity: 1e-300·y is no zero
+  expect_matches_product(nearly, false);
 }
 
 }  // namespace

@@ -32,8 +32,17 @@ bool same(const D& a, const D& b) {
   return same(a.v, b.v) && same(a.d[0], b.d[0]) && same(a.d[1], b.d[1]) && same(a.d[2], b.d[2]);
 }
 std::string show(const D& a) {
-  return "(" + std::to_string(a.v) + "; " + std::to_string(a.d[0]) + ", " +
-         std::to_string(a.d[1]) + ", " + std::to_string(a.d[2]) + ")";
+  // Appends, not "(" + …: GCC 12 warns falsely (-Wrestrict) on a literal + std::string chain.
+  std::string s = "(";
+  s += std::to_string(a.v);
+  s += "; ";
+  s += std::to_string(a.d[0]);
+  s += ", ";
+  s += std::to_string(a.d[1]);
+  s += ", ";
+  s += std::to_string(a.d[2]);
+  s += ")";
+  return s;
 }
 
 /// A quarter special values, the rest over many magnitudes and both signs, and values near the

@@ -9,34 +9,31 @@ namespace {
 
 constexpr int cap = RayPolynomial::max_degree + 1;
 
-/// ratio[n][i][j] = C(i, j) / C(n, j): b_i = Σ_{j ≤ i} ratio[n][i][j]·a_j.
-struct BernsteinTable {
-  std::array<std::array<std::array<double, cap>, cap>, cap> ratio{};
-  BernsteinTable() {
-    double binomial[cap][cap] = {};
-    for (int n = 0; n < cap; ++n) {
-      binomial[n][0] = binomial[n][n] = 1;
-      for (int k = 1; k < n; ++k) binomial[n][k] = binomial[n - 1][k - 1] + binomial[n - 1][k];
-    }
-    for (int n = 0; n < cap; ++n)
-      for (int i = 0; i <= n; ++i)
-        for (int j = 0; j <= i; ++j)
-          ratio[static_cast<size_t>(n)][static_cast<size_t>(i)][static_cast<size_t>(j)] =
-              binomial[i][j] / binomial[n][j];
+/// ratio[n][i][j] = C(i, j) / C(n, j): b_i = Σ_{j ≤ i} ratio[n][i][j]·a_j. Computed at compile
+/// time (IEEE division either way), so a fixed-degree conversion reads constants.
+using RatioTable = std::array<std::array<std::array<double, cap>, cap>, cap>;
+constexpr RatioTable make_ratio_table() {
+  RatioTable ratio{};
+  double binomial[cap][cap] = {};
+  for (int n = 0; n < cap; ++n) {
+    binomial[n][0] = binomial[n][n] = 1;
+    for (int k = 1; k < n; ++k) binomial[n][k] = binomial[n - 1][k - 1] + binomial[n - 1][k];
   }
-};
-
-const BernsteinTable& table() {
-  static const BernsteinTable t;
-  return t;
+  for (int n = 0; n < cap; ++n)
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; j <= i; ++j)
+        ratio[static_cast<size_t>(n)][static_cast<size_t>(i)][static_cast<size_t>(j)] =
+            binomial[i][j] / binomial[n][j];
+  return ratio;
 }
+constexpr RatioTable ratio_table = make_ratio_table();
 
-}  // namespace
-
-int certain_bernstein_variations(const RayPolynomial& p, double margin) {
-  const int n = p.degree;
-  const auto& ratio = table().ratio[static_cast<size_t>(n)];
-  double b[cap];
+/// b_i = Σ_{j ≤ i} ratio·c_j for degree N (N > 0: the loops unrolled) or p.degree (N = 0), in
+/// the same order either way; returns max |b_i|.
+template <int N>
+double convert(const RayPolynomial& p, double* b) {
+  const int n = N > 0 ? N : p.degree;
+  const auto& ratio = ratio_table[static_cast<size_t>(n)];
   double largest = 0;
   for (int i = 0; i <= n; ++i) {
     const auto& row = ratio[static_cast<size_t>(i)];
@@ -45,16 +42,145 @@ int certain_bernstein_variations(const RayPolynomial& p, double margin) {
     b[i] = s;
     largest = std::max(largest, std::abs(s));
   }
+  return largest;
+}
+
+}  // namespace
+
+BernsteinForm bernstein_form(const RayPolynomial& p) {
+  BernsteinForm f;
+  f.degree = p.degree;
+  double* b = f.b.data();
+  switch (p.degree) {
+    case 2:
+      f.largest = convert<2>(p, b);
+      break;
+    case 3:
+      f.largest = convert<3>(p, b);
+      break;
+    case 4:
+      f.largest = convert<4>(p, b);
+      break;
+    case 5:
+      f.largest = convert<5>(p, b);
+      break;
+    case 6:
+      f.largest = convert<6>(p, b);
+      break;
+    case 7:
+      f.largest = convert<7>(p, b);
+      break;
+    case 8:
+      f.largest = convert<8>(p, b);
+      break;
+    default:
+      f.largest = convert<0>(p, b);
+      break;
+  }
+  return f;
+}
+
+int certain_variations(const BernsteinForm& f, double margin) {
   // b_0 = P(0) = c_0 exactly (no conversion rounds it), so any nonzero b_0 has a certain sign:
   // a ray that starts on a surface (a shadow ray leaving its hit point) has a tiny P(0) and is
   // still decided here, as the Sturm count of the same polynomial would decide it.
-  const double clear = margin * largest;
+  const double clear = margin * f.largest;
   int changes = 0;
-  for (int i = 0; i <= n; ++i) {
-    if (!(std::abs(b[i]) > (i == 0 ? 0.0 : clear))) return -1;
-    if (i > 0 && (b[i] < 0) != (b[i - 1] < 0)) ++changes;
+  for (int i = 0; i <= f.degree; ++i) {
+    const double b = f.b[static_cast<size_t>(i)];
+    if (!(std::abs(b) > (i == 0 ? 0.0 : clear))) return -1;
+    if (i > 0 && (b < 0) != (f.b[static_cast<size_t>(i - 1)] < 0)) ++changes;
   }
   return changes;
+}
+
+int certain_bernstein_variations(const RayPolynomial& p, double margin) {
+  return certain_variations(bernstein_form(p), margin);
+}
+
+namespace {
+
+/// certain_first_isolation for degree N = n (N > 0: fixed, the loops unrolled) or any n ≤
+/// RayPolynomial::max_degree (N = 0).
+template <int N>
+BernsteinIsolation isolate(const BernsteinForm& f, int max_depth, double margin) {
+  constexpr int size = N > 0 ? N + 1 : cap;
+  const int n = N > 0 ? N : f.degree;
+  constexpr int max_levels = 16;
+  max_depth = std::clamp(max_depth, 0, max_levels);
+  // A depth-first search, left half first; the right halves wait on a stack, one per level.
+  struct Leaf {
+    double b[size];
+    double lo;
+    int depth;
+  };
+  Leaf stack[max_levels + 1];
+  Leaf* leaf = stack;
+  for (int i = 0; i <= n; ++i) leaf->b[i] = f.b[static_cast<size_t>(i)];
+  leaf->lo = 0;
+  leaf->depth = 0;
+  const double clear = margin * f.largest;
+  int halvings = 0;
+  for (;;) {
+    double* b = leaf->b;
+    bool certain = std::abs(b[0]) > (leaf->lo == 0 ? 0.0 : clear);
+    int changes = 0;
+    for (int i = 1; i <= n; ++i) {
+      certain &= std::abs(b[i]) > clear;
+      changes += (b[i] < 0) != (b[i - 1] < 0);
+    }
+    const double width = std::ldexp(1.0, -leaf->depth);
+    if (certain && changes <= 1) {
+      if (changes == 1)
+        return {BernsteinIsolation::Kind::one, leaf->lo, leaf->lo + width, halvings};
+      if (leaf == stack) return {BernsteinIsolation::Kind::none, 0, 0, halvings};
+      --leaf;  // the pending right half
+      continue;
+    }
+    if (leaf->depth == max_depth) return {BernsteinIsolation::Kind::undecided, 0, 1, halvings};
+    ++halvings;
+    // Halve: the left half's coefficients are the first entries of de Casteljau's triangle
+    // (kept here), the right half's the last (moved down a slot; the left one goes on top).
+    Leaf& right = *leaf;
+    Leaf& left = *(leaf + 1);
+    left.b[0] = b[0];
+    for (int level = 1; level <= n; ++level) {
+      for (int i = 0; i <= n - level; ++i) b[i] = 0.5 * (b[i] + b[i + 1]);
+      left.b[level] = b[0];
+    }
+    // b now holds the right half's coefficients: b[n − level] was set at `level`.
+    left.lo = right.lo;
+    right.lo += 0.5 * width;
+    left.depth = ++right.depth;
+    ++leaf;
+  }
+}
+
+}  // namespace
+
+BernsteinIsolation certain_first_isolation(const BernsteinForm& p, int max_depth, double margin) {
+  switch (p.degree) {
+    case 2:
+      return isolate<2>(p, max_depth, margin);
+    case 3:
+      return isolate<3>(p, max_depth, margin);
+    case 4:
+      return isolate<4>(p, max_depth, margin);
+    case 5:
+      return isolate<5>(p, max_depth, margin);
+    case 6:
+      return isolate<6>(p, max_depth, margin);
+    case 7:
+      return isolate<7>(p, max_depth, margin);
+    case 8:
+      return isolate<8>(p, max_depth, margin);
+    default:
+      return isolate<0>(p, max_depth, margin);
+  }
+}
+
+BernsteinIsolation certain_first_isolation(const RayPolynomial& p, int max_depth, double margin) {
+  return certain_first_isolation(bernstein_form(p), max_depth, margin);
 }
 
 bool certainly_no_root(const RayPolynomial& p, double margin) {

@@ -45,6 +45,9 @@ bool nearly_vanishes(const RayPolynomial& p, double s) {
 constexpr double hint_reach = 1.0 / 128;
 constexpr double hint_half_width = 1.0 / 1024;
 
+/// Halvings of [0, 1] the Bernstein isolation tries before the Sturm sequence decides.
+constexpr int isolation_depth = 4;
+
 /// The first root of P when the neighbouring pixel's root (p.hint) proves where it is: P has
 /// exactly one root in (0, b], b = hint + reach — the Bernstein coefficients of P(b·u) have one
 /// sign variation by a clear margin (Descartes: exactly one root), and P(0), P(b) differ in sign
@@ -150,7 +153,8 @@ std::optional<Root> SturmFinder::solve(const RayQuery& q, EvalStats& stats, bool
   // Certificates that decide most rays without the sequence (roots/exclusion): no root; or
   // exactly one, simple, with a sign change — where the count bisection below would refine
   // [0, 1] at once too.
-  const int variations = certain_bernstein_variations(p);
+  const BernsteinForm bernstein = bernstein_form(p);
+  const int variations = certain_variations(bernstein);
   if (variations == 0) return std::nullopt;
   if (variations == 1 || any) {
     const double p_end = p(1.0);
@@ -159,6 +163,23 @@ std::optional<Root> SturmFinder::solve(const RayQuery& q, EvalStats& stats, bool
       if (any) return Root{p.t0, p.span};
       if (variations == 1)
         return p.root_of(refine_sign_change(p, 0.0, 1.0, p.c[0], p_end, options_.tolerance / p.span, stats));
+    }
+  }
+  // Halving the Bernstein form decides most of the rest (two sheets, a ray between them, a
+  // shadow ray through another part of its surface) before any sequence is built.
+  const BernsteinIsolation isolated = certain_first_isolation(bernstein, isolation_depth);
+  stats.steps += static_cast<uint64_t>(isolated.halvings);
+  if (isolated.kind == BernsteinIsolation::Kind::none) return std::nullopt;
+  if (isolated.kind == BernsteinIsolation::Kind::one) {
+    if (any) {
+      ++stats.brackets;
+      return Root{p.t0, p.span};
+    }
+    const double p_lo = p(isolated.lo), p_hi = p(isolated.hi);
+    if ((p_lo < 0) != (p_hi < 0) && p_lo != 0 && p_hi != 0) {
+      ++stats.brackets;
+      return p.root_of(refine_sign_change(p, isolated.lo, isolated.hi, p_lo, p_hi,
+                                          options_.tolerance / p.span, stats));
     }
   }
   const SturmSequence sturm(p);

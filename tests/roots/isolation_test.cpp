@@ -1,0 +1,149 @@
+// roots/exclusion's Bernstein form (fixed-degree conversion) and its halving isolation of the
+// first root, on polynomials built from known roots: the form reproduces P, and the isolation
+// never reports "no root" where there is one, nor a leaf that misses the first root or holds
+// a second one.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <random>
+#include <vector>
+
+#include "known_roots.h"
+#include "roots/exclusion.h"
+
+namespace zs {
+namespace {
+
+using testing_support::from_roots;
+using Kind = BernsteinIsolation::Kind;
+
+/// Σ b_i·C(n, i)·s^i·(1 − s)^(n−i): the Bernstein form summed directly (no de Casteljau, no
+/// conversion table), to check the form against Horner's P.
+double bernstein_sum(const BernsteinForm& f, double s) {
+  double sum = 0, binomial = 1;
+  for (int i = 0; i <= f.degree; ++i) {
+    sum += f.b[static_cast<size_t>(i)] * binomial * std::pow(s, i) * std::pow(1 - s, f.degree - i);
+    binomial = binomial * (f.degree - i) / (i + 1);
+  }
+  return sum;
+}
+
+TEST(BernsteinForm, ReproducesThePolynomialAtEveryDegree) {
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> root(-1.5, 2.5);
+  for (int degree = 1; degree <= 12; ++degree)
+    for (int trial = 0; trial < 20; ++trial) {
+      std::vector<double> roots(static_cast<size_t>(degree));
+      for (double& r : roots) r = root(random);
+      const RayPolynomial p = from_roots(roots);
+      const BernsteinForm f = bernstein_form(p);
+      ASSERT_EQ(f.degree, degree);
+      double largest = 0;
+      for (int i = 0; i <= degree; ++i)
+        largest = std::max(largest, std::abs(f.b[static_cast<size_t>(i)]));
+      EXPECT_EQ(f.largest, largest);
+      EXPECT_EQ(f.b[0], p.c[0]);  // b_0 = P(0), exact
+      for (double s : {0.0, 0.13, 0.5, 0.77, 1.0})
+        EXPECT_NEAR(bernstein_sum(f, s), p(s), 1e-12 * (1 + largest))
+            << "degree " << degree << " s " << s;
+      EXPECT_EQ(certain_variations(f), certain_bernstein_variations(p));
+    }
+}
+
+TEST(BernsteinIsolation, TwoRootsAreSeparatedAndTheFirstIsTaken) {
+  // Two simple roots in [0, 1] (two sheets): [0, 1] has two variations; halving separates them.
+  const BernsteinIsolation two = certain_first_isolation(from_roots({0.3, 0.7, 2, -1}), 6);
+  ASSERT_EQ(two.kind, Kind::one);
+  EXPECT_GT(two.halvings, 0);
+  EXPECT_LT(two.lo, 0.3);
+  EXPECT_GT(two.hi, 0.3);
+  EXPECT_LE(two.hi, 0.7);
+  // The first root just past a dyadic point, the second close behind.
+  const BernsteinIsolation close = certain_first_isolation(from_roots({0.52, 0.6}), 6);
+  ASSERT_EQ(close.kind, Kind::one);
+  EXPECT_GE(close.lo, 0.5);
+  EXPECT_GT(close.hi, 0.52);
+  EXPECT_LT(close.hi, 0.6);
+}
+
+TEST(BernsteinIsolation, NoRealRootBetweenTwoSheets) {
+  // A complex pair over [0, 1]: variations on [0, 1] but no root; halving proves it empty.
+  const RayPolynomial pair = from_roots({-0.5, 1.8}, {{0.5, 0.08}});
+  EXPECT_NE(certain_bernstein_variations(pair), 0);
+  EXPECT_EQ(certain_first_isolation(pair, 6).kind, Kind::none);
+  // Too close to a tangent for the halvings allowed: undecided, never "none" or "one". At
+  // the dyadic 0.5 the halves' coefficients are ≥ 1e-10 > 0, so only the margin (far above
+  // rounding, 1e-6·max|b|) keeps them undecided: P's minimum is within what rounding of a
+  // restriction could move.
+  for (double centre : {0.4, 0.5}) {
+    const RayPolynomial near_tangent = from_roots({}, {{centre, 1e-5}});
+    EXPECT_EQ(certain_first_isolation(near_tangent, 6).kind, Kind::undecided) << centre;
+  }
+  // A double root (a tangent ray): never excluded.
+  EXPECT_EQ(certain_first_isolation(from_roots({0.4, 0.4, 3}), 8).kind, Kind::undecided);
+}
+
+TEST(BernsteinIsolation, AShadowRayLeavingItsSurfaceThroughAnotherSheet) {
+  // P(0) tiny (the ray starts on the surface), two roots further on: b_0 = P(0) is exact, so
+  // only its sign counts on the leaves starting at 0.
+  for (double delta : {1e-9, 1e-13}) {
+    const BernsteinIsolation through =
+        certain_first_isolation(from_roots({-delta, 0.45, 0.8, 3}), 6);
+    ASSERT_EQ(through.kind, Kind::one) << delta;
+    EXPECT_LT(through.lo, 0.45);
+    EXPECT_GT(through.hi, 0.45);
+    EXPECT_LT(through.hi, 0.8);
+    EXPECT_EQ(certain_first_isolation(from_roots({-delta, 1.5, 2.5}, {{0.5, 0.1}}), 6).kind,
+              Kind::none)
+        << delta;
+  }
+}
+
+// Random polynomials of degree 2…12 from real roots and complex pairs: whatever the isolation
+// decides is true of the known roots.
+TEST(BernsteinIsolation, NeverWrongOnRandomPolynomials) {
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> real(-0.5, 1.5), im(0.0, 0.3), unit(0, 1);
+  int decided = 0, total = 0;
+  for (int degree = 2; degree <= 12; ++degree)
+    for (int trial = 0; trial < 400; ++trial) {
+      std::vector<double> roots;
+      std::vector<std::complex<double>> pairs;
+      while (static_cast<int>(roots.size() + 2 * pairs.size()) < degree) {
+        if (degree - static_cast<int>(roots.size() + 2 * pairs.size()) >= 2 && unit(random) < 0.4)
+          pairs.emplace_back(real(random), im(random));
+        else
+          roots.push_back(real(random));
+      }
+      const RayPolynomial p = from_roots(roots, pairs, unit(random) < 0.5 ? 1 : -2);
+      std::vector<double> inside;
+      for (double r : roots)
+        if (r >= 0 && r <= 1) inside.push_back(r);
+      std::sort(inside.begin(), inside.end());
+      const BernsteinIsolation iso = certain_first_isolation(p, 6);
+      ++total;
+      if (iso.kind == Kind::undecided) continue;
+      ++decided;
+      if (iso.kind == Kind::none) {
+        EXPECT_TRUE(inside.empty()) << "degree " << degree << " trial " << trial;
+        continue;
+      }
+      ASSERT_FALSE(inside.empty()) << "degree " << degree << " trial " << trial;
+      // The first root lies in the leaf (to the roots' own rounding), the second beyond it.
+      EXPECT_GE(inside[0], iso.lo - 1e-9) << "degree " << degree << " trial " << trial;
+      EXPECT_LE(inside[0], iso.hi + 1e-9) << "degree " << degree << " trial " << trial;
+      if (inside.size() > 1) {
+        EXPECT_GE(inside[1], iso.hi - 1e-9) << "degree " << degree;
+      }
+      // The leaf is dyadic: a power-of-two width at a multiple of it.
+      const double width = iso.hi - iso.lo;
+      EXPECT_EQ(std::exp2(std::round(std::log2(width))), width);
+      EXPECT_EQ(std::fmod(iso.lo, width), 0.0);
+    }
+  EXPECT_GT(decided, total / 2);  // the certificate decides most of them
+}
+
+}  // namespace
+}  // namespace zs

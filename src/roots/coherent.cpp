@@ -4,24 +4,6 @@
 
 namespace zs {
 
-void chebyshev_values(double x, int n, double* t) {
-  t[0] = 1;
-  if (n >= 1) t[1] = x;
-  for (int i = 2; i <= n; ++i) t[i] = 2 * x * t[i - 1] - t[i - 2];
-}
-
-bool shift_and_scale(double* c, int n, double shift, double span) {
-  for (int i = 0; i < n; ++i)
-    for (int k = n - 1; k >= i; --k) c[k] += shift * c[k + 1];
-  double scale = 1;
-  for (int k = 0; k <= n; ++k) {
-    c[k] *= scale;
-    if (!std::isfinite(c[k])) return false;
-    scale *= span;
-  }
-  return true;
-}
-
 CoherentRestriction::CoherentRestriction(const expr::Tape& field, const AffineRays& rays,
                                          double u0, double u1, double v0, double v1,
                                          double tau_c, EvalStats& stats)
@@ -90,24 +72,57 @@ void CoherentRestriction::row(double v, Row& out) const {
   }
 }
 
-void CoherentRestriction::coefficients(const Row& row, double u, double* q) const {
-  const int m = n_ + 1;
+namespace {
+
+/// q[k] = Σ_i c[k·m + i]·T_i(x), m = n + 1, for degree N (N > 0: the loops unrolled, the same
+/// sums in the same order) or n (N = 0).
+template <int N>
+void row_sums(int n_any, const double* row, double x, double* q) {
+  constexpr int cap = CoherentRestriction::cap;
+  const int n = N > 0 ? N : n_any;
+  const int m = n + 1;
   double tu[cap];
-  chebyshev_values((u - u0_) * u_scale_ - 1, n_, tu);
+  chebyshev_values(x, n, tu);
   for (int k = 0; k < m; ++k) {
-    const double* c = row.c.data() + k * m;
+    const double* c = row + k * m;
     double s = 0;
     for (int i = 0; i < m; ++i) s += c[i] * tu[i];
     q[k] = s;
   }
 }
 
+/// row_sums, then shift_and_scale, with the degree fixed once per call.
+template <int N>
+bool restrict_row(int n_any, const double* row, double x, double shift, double span, double* q) {
+  row_sums<N>(n_any, row, x, q);
+  return shift_and_scale(q, N > 0 ? N : n_any, shift, span);
+}
+
+bool restrict_row_any(int n, const double* row, double x, double shift, double span, double* q) {
+  switch (n) {
+    case 2: return restrict_row<2>(n, row, x, shift, span, q);
+    case 3: return restrict_row<3>(n, row, x, shift, span, q);
+    case 4: return restrict_row<4>(n, row, x, shift, span, q);
+    case 5: return restrict_row<5>(n, row, x, shift, span, q);
+    case 6: return restrict_row<6>(n, row, x, shift, span, q);
+    case 7: return restrict_row<7>(n, row, x, shift, span, q);
+    case 8: return restrict_row<8>(n, row, x, shift, span, q);
+    default: return restrict_row<0>(n, row, x, shift, span, q);
+  }
+}
+
+}  // namespace
+
+void CoherentRestriction::coefficients(const Row& row, double u, double* q) const {
+  row_sums<0>(n_, row.c.data(), (u - u0_) * u_scale_ - 1, q);
+}
+
 bool CoherentRestriction::restrict(const Row& row, double u, double tau0, double tau_span,
                                    double t_span, RayPolynomial& p) const {
-  double* c = p.c.data();
-  coefficients(row, u, c);
   // g(σ0 + y) with y = τ_span·s.
-  if (!shift_and_scale(c, n_, tau0 - tau_c_, tau_span)) return false;
+  if (!restrict_row_any(n_, row.c.data(), (u - u0_) * u_scale_ - 1, tau0 - tau_c_, tau_span,
+                        p.c.data()))
+    return false;
   p.t0 = 0;
   p.span = t_span;
   trim_restriction(p, n_);

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <optional>
 #include <vector>
 
@@ -80,13 +81,29 @@ class CoherentRestriction {
   std::vector<double> t_;  ///< t_[(k·(n+1) + i)·(n+1) + j]: coefficient of T_i(û)·T_j(v̂) in q_k
 };
 
-/// T_0(x) … T_n(x) into t[0..n] by the three-term recurrence (stable for |x| ≤ 1).
-void chebyshev_values(double x, int n, double* t);
+/// T_0(x) … T_n(x) into t[0..n] by the three-term recurrence (stable for |x| ≤ 1). Inline, so
+/// that a caller with a fixed degree gets the loop unrolled.
+inline void chebyshev_values(double x, int n, double* t) {
+  t[0] = 1;
+  if (n >= 1) t[1] = x;
+  for (int i = 2; i <= n; ++i) t[i] = 2 * x * t[i - 1] - t[i - 2];
+}
 
 /// Rewrites g(σ) = Σ c[k] σ^k (k ≤ n) in place as the coefficients of g(shift + span·s) in s:
 /// a Taylor shift by repeated synthetic division (Horner), then a rescaling. False when a
-/// coefficient is not finite.
-bool shift_and_scale(double* c, int n, double shift, double span);
+/// coefficient is not finite. Inline, as chebyshev_values.
+inline bool shift_and_scale(double* c, int n, double shift, double span) {
+  for (int i = 0; i < n; ++i)
+    for (int k = n - 1; k >= i; --k) c[k] += shift * c[k + 1];
+  double scale = 1;
+  bool finite = true;
+  for (int k = 0; k <= n; ++k) {
+    c[k] *= scale;
+    finite &= std::isfinite(c[k]);
+    scale *= span;
+  }
+  return finite;
+}
 
 /// Something that can hand a polynomial strategy its restriction without a Jet evaluation —
 /// for the ray a query describes, in the query's own frame (t measured from query.origin).

@@ -15,13 +15,60 @@ namespace {
 constexpr double line_tolerance = 1e-9;
 
 /// The highest i + j of the fit kept for q_k.
-int limit(LinePencil::Kind kind, int n, int k) { return kind == LinePencil::Kind::point ? n : n - k; }
+constexpr int limit(LinePencil::Kind kind, int n, int k) { return kind == LinePencil::Kind::point ? n : n - k; }
 
 /// σ of the point nearest the centre c on the line m + σ·d of a point pencil, m − c = u·a + v·b
 /// ⟂ e, d = e + u·a + v·b, |e| = e_length: −(u² + v²)/|d|².
 double nearest_centre(double u, double v, double e_length) {
   const double w = u * u + v * v;
   return -w / (e_length * e_length + w);
+}
+
+/// q_k = Σ_{i + j ≤ limit(k)} t_kij·T_i(û)·T_j(v̂) for k = 0 … n, from a tile's packed fit t:
+/// for degree N (N > 0: the loops unrolled, chosen once per pencil by degree) or n (N = 0), the
+/// same sums in the same order either way.
+template <int N, LinePencil::Kind K>
+bool fit_sum_of(int n_any, const double* t, double uh, double vh, double shift, double span,
+                double* c) {
+  constexpr int cap = RayPolynomial::max_degree + 1;
+  const int n = N > 0 ? N : n_any;
+  double tu[cap], tv[cap];
+  chebyshev_values(uh, n, tu);
+  chebyshev_values(vh, n, tv);
+  for (int k = 0; k <= n; ++k) {
+    const int top = limit(K, n, k);
+    double s = 0;
+    for (int i = 0; i <= top; ++i) {
+      double row = 0;
+      for (int j = 0; j <= top - i; ++j) row += *t++ * tv[j];
+      s += row * tu[i];
+    }
+    c[k] = s;
+  }
+  return shift_and_scale(c, n, shift, span);
+}
+
+template <LinePencil::Kind K>
+bool fit_sum_kind(int n, const double* t, double uh, double vh, double shift, double span,
+                  double* c) {
+  switch (n) {
+    case 2: return fit_sum_of<2, K>(n, t, uh, vh, shift, span, c);
+    case 3: return fit_sum_of<3, K>(n, t, uh, vh, shift, span, c);
+    case 4: return fit_sum_of<4, K>(n, t, uh, vh, shift, span, c);
+    case 5: return fit_sum_of<5, K>(n, t, uh, vh, shift, span, c);
+    case 6: return fit_sum_of<6, K>(n, t, uh, vh, shift, span, c);
+    case 7: return fit_sum_of<7, K>(n, t, uh, vh, shift, span, c);
+    case 8: return fit_sum_of<8, K>(n, t, uh, vh, shift, span, c);
+    default: return fit_sum_of<0, K>(n, t, uh, vh, shift, span, c);
+  }
+}
+
+/// The fit's q_k at (û, v̂), shifted and scaled (shift_and_scale) to the query's span.
+bool fit_sum(int n, LinePencil::Kind kind, const double* t, double uh, double vh, double shift,
+             double span, double* c) {
+  if (kind == LinePencil::Kind::point)
+    return fit_sum_kind<LinePencil::Kind::point>(n, t, uh, vh, shift, span, c);
+  return fit_sum_kind<LinePencil::Kind::direction>(n, t, uh, vh, shift, span, c);
 }
 
 }  // namespace
@@ -188,26 +235,12 @@ bool LinePencil::restrict(const RayQuery& q, RayPolynomial& p) const {
   const Tile& tile = tile_[static_cast<size_t>(iv * tiles_ + iu)];
   const double uh = (u - tile.u0) * tile.u_scale - 1, vh = (v - tile.v0) * tile.v_scale - 1;
   if (!(std::abs(uh) <= 1 && std::abs(vh) <= 1)) return false;
-  constexpr int cap = RayPolynomial::max_degree + 1;
-  double tu[cap], tv[cap];
-  chebyshev_values(uh, n_, tu);
-  chebyshev_values(vh, n_, tv);
-  double* c = p.c.data();
-  const double* t = tile.t.data();
-  for (int k = 0; k <= n_; ++k) {
-    const int top = limit(kind_, n_, k);
-    double s = 0;
-    for (int i = 0; i <= top; ++i) {
-      double row = 0;
-      for (int j = 0; j <= top - i; ++j) row += *t++ * tv[j];
-      s += row * tu[i];
-    }
-    c[k] = s;
-  }
   // σ = σ0 + t·(d·ê)/|e| along the query, and the tile's fit is in σ − σc; the solvers want
   // s ∈ [0, 1] over [t0, t1].
   const double rate = dn / e_length_;
-  if (!shift_and_scale(c, n_, sigma0 - tile.sigma_c + q.t0 * rate, span * rate)) return false;
+  if (!fit_sum(n_, kind_, tile.t.data(), uh, vh, sigma0 - tile.sigma_c + q.t0 * rate, span * rate,
+               p.c.data()))
+    return false;
   p.t0 = q.t0;
   p.span = span;
   trim_restriction(p, n_);

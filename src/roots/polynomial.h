@@ -67,7 +67,8 @@ std::vector<double> closed_form_roots(const RayPolynomial& p, int polish);
 
 /// Sturm sequence: counts distinct roots in (t0, t1], bisects on counts to isolate the first one,
 /// then refines by Illinois on the polynomial. Double (tangent) roots are counted and found by
-/// the count bisection.
+/// the count bisection. Certificates decide most rays before a sequence is built
+/// (roots/exclusion: the root hint's, the [0, 1] Bernstein form's, its halving isolation's).
 class SturmFinder final : public RootFinder {
  public:
   explicit SturmFinder(const PolynomialOptions& options) : options_(options) {}

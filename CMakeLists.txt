@@ -108,6 +108,7 @@ zs_module(render SOURCES src/render/camera.cpp src/render/phong.cpp src/render/i
                  src/render/progress.cpp src/render/volume.cpp src/render/stereo.cpp
                  src/render/coherent_camera.cpp src/render/coherent_shadow.cpp DEPS zs_scene zs_accel zs_image TBB::tbb)
 target_sources(zs_render PRIVATE src/render/packet.cpp)  # camera rays by Embree packets
+target_sources(zs_render PRIVATE src/render/packet_shade.cpp)  # packets shaded together, packet shadow rays
 
 zs_module(app    SOURCES src/app/render_command.cpp src/app/info_command.cpp
                  src/app/compare_command.cpp src/app/compare_report.cpp

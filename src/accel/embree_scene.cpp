@@ -214,9 +214,34 @@ void trace_packet(const int* valid, RTCScene scene, RTCIntersectContext* context
   rtcIntersect8(valid, scene, context, &rh);
 }
 
-/// intersect_packet for one packet type (RTCRayHit4 or RTCRayHit8): fill the lanes as
-/// fill_ray fills a single ray (the ray id names the lane for the callbacks), trace, and read
-/// each lane's hit as intersect() reads a single one.
+void trace_packet(const int* valid, RTCScene scene, RTCIntersectContext* context, RTCRay4& r) {
+  rtcOccluded4(valid, scene, context, &r);
+}
+void trace_packet(const int* valid, RTCScene scene, RTCIntersectContext* context, RTCRay8& r) {
+  rtcOccluded8(valid, scene, context, &r);
+}
+
+/// Fills lane i of a packet (RTCRay4 or RTCRay8) as fill_ray fills a single ray, `o` already in
+/// Embree's frame; the ray id names the lane for the callbacks (RayContext::lanes).
+template <class RayK>
+void fill_lane(RayK& ray, int i, const glm::dvec3& o, const glm::dvec3& d, double t_min,
+               double t_max) {
+  ray.org_x[i] = static_cast<float>(o.x);
+  ray.org_y[i] = static_cast<float>(o.y);
+  ray.org_z[i] = static_cast<float>(o.z);
+  ray.dir_x[i] = static_cast<float>(d.x);
+  ray.dir_y[i] = static_cast<float>(d.y);
+  ray.dir_z[i] = static_cast<float>(d.z);
+  ray.tnear[i] = static_cast<float>(t_min);
+  ray.tfar[i] = to_embree_t(t_max);
+  ray.mask[i] = 0xFFFFFFFFu;
+  ray.id[i] = static_cast<unsigned>(i);
+  ray.flags[i] = 0;
+  ray.time[i] = 0;
+}
+
+/// intersect_packet for one packet type (RTCRayHit4 or RTCRayHit8): fill the lanes, trace, and
+/// read each lane's hit as intersect() reads a single one.
 template <class RayHitK, int K>
 void intersect_lanes(const EmbreeScene::Impl& impl, const PacketRay* rays, int count,
                      double t_min, double t_max, RayContext& context,
@@ -226,20 +251,8 @@ void intersect_lanes(const EmbreeScene::Impl& impl, const PacketRay* rays, int c
   for (int i = 0; i < K; ++i) {
     const bool on = i < count;
     valid[i] = on ? -1 : 0;
-    const glm::dvec3 o = on ? rays[i].origin - impl.frame_origin : glm::dvec3(0);
-    const glm::dvec3 d = on ? rays[i].direction : glm::dvec3(0, 0, 1);
-    rh.ray.org_x[i] = static_cast<float>(o.x);
-    rh.ray.org_y[i] = static_cast<float>(o.y);
-    rh.ray.org_z[i] = static_cast<float>(o.z);
-    rh.ray.dir_x[i] = static_cast<float>(d.x);
-    rh.ray.dir_y[i] = static_cast<float>(d.y);
-    rh.ray.dir_z[i] = static_cast<float>(d.z);
-    rh.ray.tnear[i] = static_cast<float>(t_min);
-    rh.ray.tfar[i] = to_embree_t(t_max);
-    rh.ray.mask[i] = 0xFFFFFFFFu;
-    rh.ray.id[i] = static_cast<unsigned>(i);
-    rh.ray.flags[i] = 0;
-    rh.ray.time[i] = 0;
+    fill_lane(rh.ray, i, on ? rays[i].origin - impl.frame_origin : glm::dvec3(0),
+              on ? rays[i].direction : glm::dvec3(0, 0, 1), t_min, t_max);
     rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
   }
@@ -266,21 +279,69 @@ void intersect_lanes(const EmbreeScene::Impl& impl, const PacketRay* rays, int c
   }
 }
 
-}  // namespace
+/// occluded_packet for one packet type (RTCRay4 or RTCRay8): fill the lanes, trace, and read
+/// each lane as occluded() reads a single ray.
+template <class RayK, int K>
+void occluded_lanes(const EmbreeScene::Impl& impl, const OcclusionRay* rays, int count,
+                    RayContext& context, bool* blocked) {
+  RayK ray;
+  alignas(64) int valid[K];
+  for (int i = 0; i < K; ++i) {
+    const bool on = i < count;
+    valid[i] = on ? -1 : 0;
+    fill_lane(ray, i, on ? rays[i].origin - impl.frame_origin : glm::dvec3(0),
+              on ? rays[i].direction : glm::dvec3(0, 0, 1), on ? rays[i].t_min : 0,
+              on ? rays[i].t_max : 0);
+  }
+  trace_packet(valid, impl.scene, &context.embree, ray);
+  for (int i = 0; i < count; ++i) blocked[i] = ray.tfar[i] < 0;
+}
 
-void EmbreeScene::intersect_packet(const PacketRay* rays, int count, int width, double t_min,
-                                   double t_max, ObjectStats& object_stats, double spread,
-                                   std::optional<SceneHit>* hits, ObjectStats* lane_stats) const {
-  if (!(width == 4 || width == 8) || count < 1 || count > width)
-    throw Error({}, "intersect_packet: " + std::to_string(count) + " rays in a packet of " +
-                        std::to_string(width), ErrorKind::runtime);
-  PacketLane lanes[max_packet_width];
+/// The callbacks' view of a packet's rays (RayContext::lanes); the lanes' own counters are the
+/// caller's to set.
+template <class Ray>
+void packet_lanes(const Ray* rays, int count, PacketLane* lanes) {
   for (int i = 0; i < count; ++i) {
     lanes[i].origin = &rays[i].origin;
     lanes[i].direction = &rays[i].direction;
     lanes[i].sources = rays[i].sources;
-    lanes[i].object_stats = lane_stats ? lane_stats[i].data() : nullptr;
   }
+}
+
+void check_packet(const char* what, int count, int width) {
+  if (!(width == 4 || width == 8) || count < 1 || count > width)
+    throw Error({}, std::string(what) + ": " + std::to_string(count) + " rays in a packet of " +
+                        std::to_string(width), ErrorKind::runtime);
+}
+
+}  // namespace
+
+void EmbreeScene::occluded_packet(const OcclusionRay* rays, int count, int width,
+                                  ObjectStats& object_stats, bool* blocked) const {
+  check_packet("occluded_packet", count, width);
+  PacketLane lanes[max_packet_width];
+  packet_lanes(rays, count, lanes);
+  for (int i = 0; i < count; ++i) lanes[i].object_stats = rays[i].object_stats;
+  RayContext context;
+  rtcInitIntersectContext(&context.embree);
+  // Not flagged coherent: Embree's coherent packet traversal visits boxes in another order than
+  // rtcOccluded1 does, and an occlusion query stops at the first blocker, so a lane's work (which
+  // object searched how far) would differ from the single ray's (tests/render/packet_test).
+  context.object_stats = object_stats.data();
+  context.lanes = lanes;
+  if (width == 4)
+    occluded_lanes<RTCRay4, 4>(*impl_, rays, count, context, blocked);
+  else
+    occluded_lanes<RTCRay8, 8>(*impl_, rays, count, context, blocked);
+}
+
+void EmbreeScene::intersect_packet(const PacketRay* rays, int count, int width, double t_min,
+                                   double t_max, ObjectStats& object_stats, double spread,
+                                   std::optional<SceneHit>* hits, ObjectStats* lane_stats) const {
+  check_packet("intersect_packet", count, width);
+  PacketLane lanes[max_packet_width];
+  packet_lanes(rays, count, lanes);
+  for (int i = 0; i < count; ++i) lanes[i].object_stats = lane_stats ? lane_stats[i].data() : nullptr;
   RayContext context;
   rtcInitIntersectContext(&context.embree);
   // Camera rays of neighbouring pixels: Embree may trace them as one packet throughout.

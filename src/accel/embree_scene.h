@@ -43,7 +43,19 @@ struct PacketRay {
   const PolynomialSource* const* sources = nullptr;
 };
 
-/// The widest packet EmbreeScene::intersect_packet traces (rtcIntersect8).
+/// One shadow ray of a packet (EmbreeScene::occluded_packet): the ray, its t range and
+/// sources, as EmbreeScene::occluded takes them.
+struct OcclusionRay {
+  glm::dvec3 origin{0};
+  glm::dvec3 direction{0};
+  double t_min = 0;
+  double t_max = 0;
+  const PolynomialSource* const* sources = nullptr;
+  EvalStats* object_stats = nullptr;  ///< the ray's own counters (one per object), or null
+};
+
+/// The widest packet EmbreeScene::intersect_packet and occluded_packet trace (rtcIntersect8,
+/// rtcOccluded8).
 inline constexpr int max_packet_width = 8;
 
 /// Embree device + scene over fixed lists of implicit objects and mesh instances (not owned;
@@ -86,6 +98,13 @@ class EmbreeScene {
   bool occluded(const glm::dvec3& o, const glm::dvec3& d, double t_min, double t_max,
                 ObjectStats& object_stats,
                 const PolynomialSource* const* sources = nullptr) const;
+  /// Whether anything blocks each of rays[0 .. count), as one Embree packet of `width` (4 or 8,
+  /// ≥ count) lanes — rtcOccluded4/8 (incoherent: the single ray's box order, so its work); lanes
+  /// from count on are invalid.
+  /// blocked[i] is what occluded() gives for rays[i] with its t range and sources, and the work
+  /// is counted as occluded() counts it: in `object_stats`, or in the ray's own object_stats.
+  void occluded_packet(const OcclusionRay* rays, int count, int width, ObjectStats& object_stats,
+                       bool* blocked) const;
 
   size_t object_count() const;
   /// The world point Embree's float coordinates are relative to.

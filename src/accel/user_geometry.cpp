@@ -51,11 +51,46 @@ void set_implicit_hit(const RTCIntersectFunctionNArguments* args, RTCHitN* hit, 
   RTCHitN_instID(hit, n, i, 0) = args->context->instID[0];
 }
 
+/// What lane i of a callback searches: the double ray, the counters and the restriction source
+/// — a packet lane's own (RayContext::lanes, found by the Embree ray id), or else the single
+/// ray's: the caller's double ray, or Embree's float one moved back to world space.
+struct CallbackRay {
+  glm::dvec3 origin{0}, direction{0};
+  EvalStats* stats = nullptr;
+  const PolynomialSource* source = nullptr;
+  PacketLane* lane = nullptr;  ///< null: a single ray
+};
+
+CallbackRay callback_ray(const RayContext& context, const ImplicitGeometry& geometry,
+                         RTCRayN* ray, unsigned n, unsigned i) {
+  CallbackRay r;
+  if (context.lanes) {
+    // A packet lane: the same root search as a single ray, on the lane's own double ray.
+    PacketLane& lane = context.lanes[RTCRayN_id(ray, n, i)];
+    r.lane = &lane;
+    r.origin = *lane.origin;
+    r.direction = *lane.direction;
+    r.stats = lane.object_stats ? &lane.object_stats[geometry.index]
+                                : &context.object_stats[geometry.index];
+    r.source = lane.sources ? lane.sources[geometry.index] : nullptr;
+    return r;
+  }
+  r.stats = &context.object_stats[geometry.index];
+  r.source = context.sources ? context.sources[geometry.index] : nullptr;
+  if (context.origin) {
+    r.origin = *context.origin;
+    r.direction = *context.direction;
+  } else {
+    r.origin = ray_origin(ray, n, i) + geometry.frame_origin;
+    r.direction = ray_direction(ray, n, i);
+  }
+  return r;
+}
+
 void implicit_intersect(const RTCIntersectFunctionNArguments* args) {
   const auto& geometry = *static_cast<const ImplicitGeometry*>(args->geometryUserPtr);
   const ImplicitObject& object = *geometry.object;
   auto* context = reinterpret_cast<RayContext*>(args->context);
-  EvalStats& stats = context->object_stats[geometry.index];
   const unsigned n = args->N;
   RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, n);
   RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, n);
@@ -63,34 +98,15 @@ void implicit_intersect(const RTCIntersectFunctionNArguments* args) {
     if (args->valid[i] != -1) continue;
     const float tnear = RTCRayN_tnear(ray, n, i);
     float& tfar = RTCRayN_tfar(ray, n, i);
-    if (context->lanes) {
-      // A packet lane: the same root search as a single ray, on the lane's own double ray.
-      PacketLane& lane = context->lanes[RTCRayN_id(ray, n, i)];
-      EvalStats& lane_stats = lane.object_stats ? lane.object_stats[geometry.index] : stats;
-      const PolynomialSource* source = lane.sources ? lane.sources[geometry.index] : nullptr;
-      auto root = object.first_hit(*lane.origin, *lane.direction, tnear, tfar, lane_stats,
-                                   context->spread, source);
-      if (!root) continue;
-      const float t = static_cast<float>(root->t);
-      if (!(t > tnear && t < tfar)) continue;
-      tfar = t;
-      lane.root = *root;
-      set_implicit_hit(args, hit, n, i);
-      continue;
-    }
-    const PolynomialSource* source = context->sources ? context->sources[geometry.index] : nullptr;
-    auto root = context->origin
-                    ? object.first_hit(*context->origin, *context->direction, tnear, tfar, stats,
-                                       context->spread, source)
-                    : object.first_hit(ray_origin(ray, n, i) + geometry.frame_origin,
-                                       ray_direction(ray, n, i), tnear, tfar, stats,
-                                       context->spread, source);
+    const CallbackRay r = callback_ray(*context, geometry, ray, n, i);
+    auto root = object.first_hit(r.origin, r.direction, tnear, tfar, *r.stats, context->spread,
+                                 r.source);
     if (!root) continue;
     // Embree keeps t in float: accept only if the rounded t is still inside (tnear, tfar).
     const float t = static_cast<float>(root->t);
     if (!(t > tnear && t < tfar)) continue;
     tfar = t;
-    context->root = *root;
+    (r.lane ? r.lane->root : context->root) = *root;
     set_implicit_hit(args, hit, n, i);
   }
 }
@@ -99,20 +115,14 @@ void implicit_occluded(const RTCOccludedFunctionNArguments* args) {
   const auto& geometry = *static_cast<const ImplicitGeometry*>(args->geometryUserPtr);
   const ImplicitObject& object = *geometry.object;
   auto* context = reinterpret_cast<RayContext*>(args->context);
-  EvalStats& stats = context->object_stats[geometry.index];
   const unsigned n = args->N;
   RTCRayN* ray = args->ray;
-  const PolynomialSource* source = context->sources ? context->sources[geometry.index] : nullptr;
   for (unsigned i = 0; i < n; ++i) {
     if (args->valid[i] != -1) continue;
     float& tfar = RTCRayN_tfar(ray, n, i);
     const float tnear = RTCRayN_tnear(ray, n, i);
-    const bool blocked =
-        context->origin
-            ? object.occluded(*context->origin, *context->direction, tnear, tfar, stats, source)
-            : object.occluded(ray_origin(ray, n, i) + geometry.frame_origin,
-                              ray_direction(ray, n, i), tnear, tfar, stats, source);
-    if (blocked)
+    const CallbackRay r = callback_ray(*context, geometry, ray, n, i);
+    if (object.occluded(r.origin, r.direction, tnear, tfar, *r.stats, r.source))
       tfar = -std::numeric_limits<float>::infinity();
   }
 }

@@ -9,7 +9,8 @@
 
 namespace zs {
 
-/// One ray of a packet as the callbacks see it (EmbreeScene::intersect_packet), found by the
+/// One ray of a packet as the callbacks see it (EmbreeScene::intersect_packet and
+/// occluded_packet), found by the
 /// Embree ray's `id`: Embree may split or reorder a packet before calling back.
 struct PacketLane {
   const glm::dvec3* origin = nullptr;  ///< the double ray, as RayContext::origin
@@ -36,8 +37,9 @@ struct RayContext {
   /// null (roots/coherent, roots/pencil); null as a whole when the ray has none (any ray but a
   /// camera ray or a shadow ray toward a light with pencils).
   const PolynomialSource* const* sources = nullptr;
-  /// A packet's lanes, indexed by the Embree ray id; null for a single ray. The intersect
-  /// callback then reads each lane's ray and sources from here and writes its root here.
+  /// A packet's lanes, indexed by the Embree ray id; null for a single ray. The intersect and
+  /// occluded callbacks then read each lane's ray, sources and counters from here, and the
+  /// intersect callback writes the lane's root here.
   PacketLane* lanes = nullptr;
 };
 

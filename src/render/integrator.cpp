@@ -19,6 +19,7 @@
 #include "render/coherent_shadow.h"
 #include "render/environment.h"
 #include "render/packet.h"
+#include "render/packet_shade.h"
 #include "render/phong.h"
 #include "render/progress.h"
 #include "render/volume.h"
@@ -64,6 +65,7 @@ struct Context {
   const ShadeContext& shading;
   const CoherentCamera* coherent = nullptr;  ///< primary rays' polynomial restrictions
   PacketShape packets{};  ///< camera rays by packets of this pixel block, or one by one
+  bool packet_shading = false;  ///< packets' hits shaded together (render/packet_shade)
 };
 
 glm::dvec3 escaped(const Context& c, const glm::dvec3& direction) {
@@ -109,9 +111,10 @@ struct PixelSum {
   uint64_t evals = 0, unresolved = 0;  ///< the pixel's work, when the film keeps it
 };
 
-/// Adds one camera sample, its hit already found, to `pixel`: shading, reflections, volumes.
+/// Adds one camera sample, its hit already found, to `pixel`: shading (unless `shaded` gives
+/// the hit's local shading already), reflections, volumes.
 void add_sample(const Context& c, const CameraRay& ray, const std::optional<SceneHit>& hit,
-                PixelSum& pixel, TileStats& stats) {
+                PixelSum& pixel, TileStats& stats, const ShadedSample* shaded = nullptr) {
   glm::dvec3& color = pixel.color;
   const glm::dvec3 color_before = color;
   const VolumeSegment fog = volumes_along(c, ray.origin, ray.direction, hit, stats);
@@ -123,7 +126,8 @@ void add_sample(const Context& c, const CameraRay& ray, const std::optional<Scen
   }
   ++stats.render.hits;
   ++pixel.hits;
-  const ShadedSample s = shade(c.shading, *hit, ray.direction, stats.objects, stats.shade);
+  const ShadedSample s =
+      shaded ? *shaded : shade(c.shading, *hit, ray.direction, stats.objects, stats.shade);
   color += s.color;
   const int max_depth = c.scene.desc.render.max_depth;
   if (max_depth > 0 && s.reflect != glm::dvec3(0)) {
@@ -177,8 +181,11 @@ void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, T
   if (c.coherent) coherent.emplace(*c.coherent, std::max(c.packets.lanes(), 1));
   if (c.packets.on()) {
     // Blocks of pixels, each sample of a block's pixels traced as one packet; every lane
-    // shaded as a single ray is. A pixel's samples still add up in sample order.
+    // shaded as a single ray is (with packet shading, the hits together, to the same bits). A
+    // pixel's samples still add up in sample order.
     CameraPacket packet(accel, camera, coherent ? &*coherent : nullptr, c.packets, count_work);
+    std::optional<PacketShader> shader;
+    if (c.packet_shading) shader.emplace(c.shading, count_work);
     PixelSum sums[max_packet_width];
     for (int y = y0; y < y1; y += c.packets.height)
       for (int x = x0; x < x1; x += c.packets.width) {
@@ -189,14 +196,19 @@ void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, T
           packet.trace(x, y, x1, y1, sx, sy, stats.objects);
           stats.render.primary_rays += static_cast<uint64_t>(packet.count());
           ++stats.render.camera_packets;
+          if (shader) shader->shade(packet, stats.objects, stats.shade);
           for (int lane = 0; lane < packet.count(); ++lane) {
             const uint64_t evals_before = count_work ? evals() : 0;
             const uint64_t unresolved_before = count_work ? unresolved() : 0;
-            add_sample(c, packet.ray(lane), packet.hit(lane), sums[lane], stats);
+            add_sample(c, packet.ray(lane), packet.hit(lane), sums[lane], stats,
+                       shader && packet.hit(lane) ? &shader->sample(lane) : nullptr);
             if (!count_work) continue;
             sums[lane].evals += evals() - evals_before + packet.lane_work(lane).evals;
             sums[lane].unresolved +=
                 unresolved() - unresolved_before + packet.lane_work(lane).unresolved;
+            if (!shader) continue;
+            sums[lane].evals += shader->lane_work(lane).evals;
+            sums[lane].unresolved += shader->lane_work(lane).unresolved;
           }
         }
         for (int lane = 0; lane < packet.count(); ++lane)
@@ -280,7 +292,8 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
   if (shadows.count() > 0) shading.shadows = &shadows;
   const Context context{scene, accel, camera, environment.get(), shading,
                         coherent.empty() ? nullptr : &coherent,
-                        packet_shape_from_environment(options.packets)};
+                        packet_shape_from_environment(options.packets),
+                        packet_shadows_from_environment(options.packet_shadows)};
   const auto start = clock::now();
   const double cpu_start = process_cpu_seconds();
 

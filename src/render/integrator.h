@@ -29,6 +29,10 @@ struct RenderOptions {
   /// Camera rays traced as Embree packets of this pixel block (render/packet), each lane
   /// finding what a single ray finds; {0, 0}: one rtcIntersect1 per ray. ZS_PACKETS overrides.
   PacketShape packets{8, 1};
+  /// A packet's hits shaded together, each light's shadow rays as one Embree packet
+  /// (render/packet_shade), with the bits shading ray by ray gives; false: each lane shaded
+  /// alone. ZS_PACKET_SHADOWS overrides.
+  bool packet_shadows = true;
 };
 
 /// What a render cost and found.

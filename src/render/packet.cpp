@@ -56,17 +56,19 @@ void CameraPacket::trace(int x, int y, int x_end, int y_end, double sx, double s
                           std::numeric_limits<double>::infinity(), stats, camera_.pixel_spread(),
                           hits_.data(), count_work_ ? lane_stats_.data() : nullptr);
   if (!count_work_) return;
-  for (int lane = 0; lane < count_; ++lane) {
-    Work& w = work_[lane];
-    w = {};
-    for (size_t o = 0; o < stats.size(); ++o) {
-      EvalStats& s = lane_stats_[lane][o];
-      w.evals += s.evals + s.gradient_evals;
-      w.unresolved += s.unresolved;
-      stats[o] += s;
-      s = {};
-    }
+  for (int lane = 0; lane < count_; ++lane) work_[lane] = move_work(lane_stats_[lane], stats);
+}
+
+CameraPacket::Work CameraPacket::move_work(ObjectStats& lane, ObjectStats& total) {
+  Work w;
+  for (size_t o = 0; o < total.size(); ++o) {
+    EvalStats& s = lane[o];
+    w.evals += s.evals + s.gradient_evals;
+    w.unresolved += s.unresolved;
+    total[o] += s;
+    s = {};
   }
+  return w;
 }
 
 }  // namespace zs

@@ -55,6 +55,8 @@ class CameraPacket {
     uint64_t unresolved = 0;
   };
   const Work& lane_work(int lane) const { return work_[lane]; }
+  /// Moves a lane's counters into `total` (entry by entry) and returns what they sum to.
+  static Work move_work(ObjectStats& lane, ObjectStats& total);
 
  private:
   const EmbreeScene& accel_;

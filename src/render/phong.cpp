@@ -10,66 +10,6 @@
 namespace zs {
 namespace {
 
-/// Where a ray met a surface, in world space, whichever kind of object it was.
-struct ShadingPoint {
-  glm::dvec3 position{0};
-  glm::dvec3 geometric_normal{0};  ///< unit; for implicits the ∇f direction
-  glm::dvec3 shading_normal{0};    ///< unit; interpolated for smooth meshes
-  double position_error = 0;
-  int front_material = 0, back_material = 0;
-  bool singular = false;
-  glm::dvec3 object_position{0}, object_normal{0};  ///< for texture mappings
-  bool has_uv = false;
-  double uv_s = 0, uv_t = 0;  ///< the mesh's texture coordinates, t = 0 at the image top
-};
-
-ShadingPoint implicit_point(const Scene& scene, const SceneHit& hit, ObjectStats& eval) {
-  const ImplicitObject& object = *scene.objects[hit.object];
-  const SurfacePoint s = object.surface_at(hit.origin, hit.direction, hit.root, eval[hit.object]);
-  ShadingPoint p;
-  p.position = s.position;
-  p.geometric_normal = p.shading_normal = s.normal;
-  p.position_error = s.position_error;
-  p.front_material = object.front_material;
-  p.back_material = object.back_material;
-  p.singular = s.singular;
-  p.object_position = s.object_position;
-  p.object_normal = s.object_normal;
-  return p;
-}
-
-ShadingPoint mesh_point(const Scene& scene, const SceneHit& hit, const glm::dvec3& frame_origin) {
-  const MeshObject& object = scene.meshes[hit.object];
-  const TriangleMesh& mesh = *object.mesh;
-  const uint32_t* corner = &mesh.indices[3 * static_cast<size_t>(hit.triangle)];
-  const glm::dvec3 p0(mesh.positions[corner[0]]), p1(mesh.positions[corner[1]]),
-      p2(mesh.positions[corner[2]]);
-  ShadingPoint s;
-  s.position = hit.origin + hit.root.t * hit.direction;
-  s.geometric_normal = glm::normalize(object.normal_to_world * glm::cross(p1 - p0, p2 - p0));
-  s.shading_normal = s.geometric_normal;
-  if (!object.flat && !mesh.normals.empty()) {
-    const double w = 1.0 - hit.u - hit.v;
-    const glm::dvec3 n = w * glm::dvec3(mesh.normals[corner[0]]) +
-                         static_cast<double>(hit.u) * glm::dvec3(mesh.normals[corner[1]]) +
-                         static_cast<double>(hit.v) * glm::dvec3(mesh.normals[corner[2]]);
-    const glm::dvec3 world = object.normal_to_world * n;
-    // glm::length, then glm::normalize (v · (1 / √(v·v))), with the square root taken once.
-    const double root = std::sqrt(glm::dot(world, world));
-    if (root > 0) s.shading_normal = world * (1.0 / root);
-  }
-  // Embree intersects in float: t and the hit are good to a few float ulps of the coordinates
-  // involved (the hit in Embree's frame and the ray's travel to it); 32 ulps leaves room for the
-  // instance transform.
-  constexpr double float_epsilon = 1.0 / (1 << 24);
-  const glm::dvec3 a = glm::abs(s.position - frame_origin);
-  s.position_error = 32 * float_epsilon *
-                     (std::max({a.x, a.y, a.z}) + hit.root.t * glm::length(hit.direction));
-  s.front_material = object.front_material;
-  s.back_material = object.back_material;
-  return s;
-}
-
 /// The texture-mapping fields of a mesh hit (object position and normal, UV), which shading
 /// reads only for a textured material.
 void mesh_texture_fields(const Scene& scene, const SceneHit& hit, ShadingPoint& s) {
@@ -138,14 +78,56 @@ void spherical_coordinates(const glm::dvec3& p, double scale, double& s, double&
   t = (r > 0 ? std::acos(std::clamp(p.y / r, -1.0, 1.0)) / M_PI : 0.5) * scale;
 }
 
-ShadedSample shade(const ShadeContext& context, const SceneHit& hit, const glm::dvec3& direction,
-                   ObjectStats& eval, ShadeStats& stats) {
-  const Scene& scene = context.scene;
-  const EmbreeScene& accel = context.accel;
-  ShadingPoint surface =
-      hit.kind == SceneHit::Kind::mesh ? mesh_point(scene, hit, accel.frame_origin()) : implicit_point(scene, hit, eval);
-  if (surface.singular) ++stats.singular_normals;
+ShadingPoint implicit_point(const ImplicitObject& object, const SurfacePoint& s) {
+  ShadingPoint p;
+  p.position = s.position;
+  p.geometric_normal = p.shading_normal = s.normal;
+  p.position_error = s.position_error;
+  p.front_material = object.front_material;
+  p.back_material = object.back_material;
+  p.singular = s.singular;
+  p.object_position = s.object_position;
+  p.object_normal = s.object_normal;
+  return p;
+}
 
+ShadingPoint mesh_point(const Scene& scene, const SceneHit& hit, const glm::dvec3& frame_origin) {
+  const MeshObject& object = scene.meshes[hit.object];
+  const TriangleMesh& mesh = *object.mesh;
+  const uint32_t* corner = &mesh.indices[3 * static_cast<size_t>(hit.triangle)];
+  const glm::dvec3 p0(mesh.positions[corner[0]]), p1(mesh.positions[corner[1]]),
+      p2(mesh.positions[corner[2]]);
+  ShadingPoint s;
+  s.position = hit.origin + hit.root.t * hit.direction;
+  s.geometric_normal = glm::normalize(object.normal_to_world * glm::cross(p1 - p0, p2 - p0));
+  s.shading_normal = s.geometric_normal;
+  if (!object.flat && !mesh.normals.empty()) {
+    const double w = 1.0 - hit.u - hit.v;
+    const glm::dvec3 n = w * glm::dvec3(mesh.normals[corner[0]]) +
+                         static_cast<double>(hit.u) * glm::dvec3(mesh.normals[corner[1]]) +
+                         static_cast<double>(hit.v) * glm::dvec3(mesh.normals[corner[2]]);
+    const glm::dvec3 world = object.normal_to_world * n;
+    // glm::length, then glm::normalize (v · (1 / √(v·v))), with the square root taken once.
+    const double root = std::sqrt(glm::dot(world, world));
+    if (root > 0) s.shading_normal = world * (1.0 / root);
+  }
+  // Embree intersects in float: t and the hit are good to a few float ulps of the coordinates
+  // involved (the hit in Embree's frame and the ray's travel to it); 32 ulps leaves room for the
+  // instance transform.
+  constexpr double float_epsilon = 1.0 / (1 << 24);
+  const glm::dvec3 a = glm::abs(s.position - frame_origin);
+  s.position_error = 32 * float_epsilon *
+                     (std::max({a.x, a.y, a.z}) + hit.root.t * glm::length(hit.direction));
+  s.front_material = object.front_material;
+  s.back_material = object.back_material;
+  return s;
+}
+
+LitPoint lit_point(const ShadeContext& context, const SceneHit& hit, const glm::dvec3& direction,
+                   ShadingPoint& surface, ShadeStats& stats) {
+  const Scene& scene = context.scene;
+  if (surface.singular) ++stats.singular_normals;
+  LitPoint point;
   // The side the viewer sees: for implicits f < 0 is the inside, seen when the ray runs along
   // ∇f; for meshes the back of the counter-clockwise front face.
   glm::dvec3 ng = surface.geometric_normal;
@@ -155,13 +137,15 @@ ShadedSample shade(const ShadeContext& context, const SceneHit& hit, const glm::
   if (glm::dot(n, ng) < 0) n = -n;
   const int material = inside ? surface.back_material : surface.front_material;
   const Material& m = scene.materials[material];
-  glm::dvec3 diffuse = m.diffuse, ambient = m.ambient;
+  point.material = &m;
+  point.diffuse = m.diffuse;
+  point.ambient = m.ambient;
   if (m.diffuse_texture && context.textures) {
     if (hit.kind == SceneHit::Kind::mesh) mesh_texture_fields(scene, hit, surface);
     const glm::dvec3 texel = texture_color(*context.textures, context.material_texture[material],
                                            *m.diffuse_texture, surface);
-    diffuse *= texel;
-    if (m.ambient_follows_texture) ambient = 0.15 * diffuse;
+    point.diffuse *= texel;
+    if (m.ambient_follows_texture) point.ambient = 0.15 * point.diffuse;
   }
 
   const glm::dvec3 p = surface.position;
@@ -169,43 +153,83 @@ ShadedSample shade(const ShadeContext& context, const SceneHit& hit, const glm::
   // normal can point into the surface.
   // Embree rounds the spawned origin to float in its frame (centred on the camera), so the
   // rounding to step over is that of p − frame origin.
-  const glm::dvec3 spawn = p + offset_distance(p - accel.frame_origin(), ng, surface.position_error) * ng;
-  const glm::dvec3 view = -direction;
+  const glm::dvec3& frame = context.accel.frame_origin();
+  point.spawn = p + offset_distance(p - frame, ng, surface.position_error) * ng;
+  point.view = -direction;
+  point.n = n;
+  point.ng = ng;
+  point.depth = hit.root.t;
+  point.color = point.ambient;
+  return point;
+}
 
-  glm::dvec3 color = ambient;
-  for (const Light& light : scene.lights) {
-    glm::dvec3 to_light;
-    double distance;
-    if (light.directional) {
-      to_light = -light.direction;
-      distance = std::numeric_limits<double>::infinity();
-    } else {
-      to_light = light.position - spawn;
-      distance = glm::length(to_light);
-      to_light /= distance;
-    }
-    const double n_dot_l = glm::dot(n, to_light);
-    if (n_dot_l <= 0 || glm::dot(ng, to_light) <= 0) continue;
-    ++stats.shadow_rays;
-    const PolynomialSource* const* sources =
-        context.shadows ? context.shadows->sources(static_cast<size_t>(&light - scene.lights.data())) : nullptr;
-    if (accel.occluded(spawn, to_light, 0, distance, eval, sources)) continue;
-    // Lambert–Beer: volumes on the way to the light let e^(−∫μ ds) of it through.
-    glm::dvec3 radiance = light.radiance;
-    if (context.volumes)
-      radiance *= context.volumes->transmittance(spawn, to_light, 0, distance, stats.volume);
-    const glm::dvec3 reflected = 2 * n_dot_l * n - to_light;
-    const double r_dot_v = std::max(0.0, glm::dot(reflected, view));
-    glm::dvec3 lit = diffuse * n_dot_l;
-    // No pow for a material without specular: its term is exactly +0 (pow of r·v ∈ [0, 1] is
-    // finite), so the sum keeps its bits.
-    if (m.specular != glm::dvec3(0)) {
-      const double specular = m.shininess > 0 ? std::pow(r_dot_v, m.shininess) : 1.0;
-      lit += m.specular * specular;
-    }
-    color += radiance * lit;
+bool light_ray(const Light& light, const LitPoint& point, LightRay& ray) {
+  if (light.directional) {
+    ray.to_light = -light.direction;
+    ray.distance = std::numeric_limits<double>::infinity();
+  } else {
+    ray.to_light = light.position - point.spawn;
+    ray.distance = glm::length(ray.to_light);
+    ray.to_light /= ray.distance;
   }
-  return {color, n, hit.root.t, m.reflect, spawn};
+  ray.n_dot_l = glm::dot(point.n, ray.to_light);
+  // Written as the skip test so that a NaN casts its ray as before.
+  return !(ray.n_dot_l <= 0 || glm::dot(point.ng, ray.to_light) <= 0);
+}
+
+const PolynomialSource* const* light_sources(const ShadeContext& context, size_t light) {
+  return context.shadows ? context.shadows->sources(light) : nullptr;
+}
+
+void add_light(const ShadeContext& context, const Light& light, const LightRay& ray,
+               LitPoint& point, ShadeStats& stats) {
+  const Material& m = *point.material;
+  // Lambert–Beer: volumes on the way to the light let e^(−∫μ ds) of it through.
+  glm::dvec3 radiance = light.radiance;
+  if (context.volumes)
+    radiance *= context.volumes->transmittance(point.spawn, ray.to_light, 0, ray.distance, stats.volume);
+  const glm::dvec3 reflected = 2 * ray.n_dot_l * point.n - ray.to_light;
+  const double r_dot_v = std::max(0.0, glm::dot(reflected, point.view));
+  glm::dvec3 lit = point.diffuse * ray.n_dot_l;
+  // No pow for a material without specular: its term is exactly +0 (pow of r·v ∈ [0, 1] is
+  // finite), so the sum keeps its bits.
+  if (m.specular != glm::dvec3(0)) {
+    const double specular = m.shininess > 0 ? std::pow(r_dot_v, m.shininess) : 1.0;
+    lit += m.specular * specular;
+  }
+  point.color += radiance * lit;
+}
+
+ShadedSample shaded_sample(const LitPoint& point) {
+  return {point.color, point.n, point.depth, point.material->reflect, point.spawn};
+}
+
+// Flattened: the stages inline into one function, as shade() was before it was staged (out of
+// line they cost the kummer bench 2–3 % of its CPU time).
+[[gnu::flatten]] ShadedSample shade(const ShadeContext& context, const SceneHit& hit,
+                                    const glm::dvec3& direction, ObjectStats& eval,
+                                    ShadeStats& stats) {
+  const Scene& scene = context.scene;
+  ShadingPoint surface;
+  if (hit.kind == SceneHit::Kind::mesh) {
+    surface = mesh_point(scene, hit, context.accel.frame_origin());
+  } else {
+    const ImplicitObject& object = *scene.objects[hit.object];
+    surface = implicit_point(object, object.surface_at(hit.origin, hit.direction, hit.root,
+                                                       eval[hit.object]));
+  }
+  LitPoint point = lit_point(context, hit, direction, surface, stats);
+  for (size_t i = 0; i < scene.lights.size(); ++i) {
+    const Light& light = scene.lights[i];
+    LightRay ray;
+    if (!light_ray(light, point, ray)) continue;
+    ++stats.shadow_rays;
+    if (context.accel.occluded(point.spawn, ray.to_light, 0, ray.distance, eval,
+                               light_sources(context, i)))
+      continue;
+    add_light(context, light, ray, point, stats);
+  }
+  return shaded_sample(point);
 }
 
 }  // namespace zs

@@ -47,6 +47,61 @@ struct ShadeContext {
 ShadedSample shade(const ShadeContext& context, const SceneHit& hit, const glm::dvec3& direction,
                    ObjectStats& eval, ShadeStats& stats);
 
+// shade() in stages, so that a camera packet's hits can be shaded together
+// (render/packet_shade) with the same arithmetic: (a) the surface point of the hit, (b) the
+// point made ready for lighting, then per light (c) the shadow ray toward it and, if nothing
+// blocks that, (d) the light's Phong term; (e) the sample.
+
+/// Where a ray met a surface, in world space, whichever kind of object it was.
+struct ShadingPoint {
+  glm::dvec3 position{0};
+  glm::dvec3 geometric_normal{0};  ///< unit; for implicits the ∇f direction
+  glm::dvec3 shading_normal{0};    ///< unit; interpolated for smooth meshes
+  double position_error = 0;
+  int front_material = 0, back_material = 0;
+  bool singular = false;
+  glm::dvec3 object_position{0}, object_normal{0};  ///< for texture mappings
+  bool has_uv = false;
+  double uv_s = 0, uv_t = 0;  ///< the mesh's texture coordinates, t = 0 at the image top
+};
+
+/// (a) An implicit hit's point from its SurfacePoint (ImplicitObject::surface_at / surfaces_at).
+ShadingPoint implicit_point(const ImplicitObject& object, const SurfacePoint& s);
+/// (a) A mesh hit's point; `frame_origin` is Embree's (EmbreeScene::frame_origin).
+ShadingPoint mesh_point(const Scene& scene, const SceneHit& hit, const glm::dvec3& frame_origin);
+
+/// A hit ready to be lit: its shading frame facing the viewer, material colours (textured),
+/// where its shadow rays start, and the colour the lights add up to so far.
+struct LitPoint {
+  glm::dvec3 n{0}, ng{0};  ///< shading and geometric normal, on the viewer's side
+  glm::dvec3 spawn{0};     ///< the hit moved off the surface: shadow and reflection rays' origin
+  glm::dvec3 view{0};      ///< toward the viewer (−direction)
+  glm::dvec3 diffuse{0}, ambient{0};
+  const Material* material = nullptr;
+  double depth = 0;        ///< the hit's ray t
+  glm::dvec3 color{0};     ///< ambient, plus each light added so far
+};
+
+/// (b) `surface` (of `hit`, seen along `direction`) ready for lighting; counts a singular normal.
+LitPoint lit_point(const ShadeContext& context, const SceneHit& hit, const glm::dvec3& direction,
+                   ShadingPoint& surface, ShadeStats& stats);
+
+/// (c) The shadow ray from a lit point toward a light.
+struct LightRay {
+  glm::dvec3 to_light{0};  ///< unit
+  double distance = 0;     ///< to the light (∞ for a directional one)
+  double n_dot_l = 0;
+};
+/// (c) The ray toward `light`, or false when the light is behind the surface (no shadow ray).
+bool light_ray(const Light& light, const LitPoint& point, LightRay& ray);
+/// (c) The shadow sources (ShadeContext::shadows) for rays toward scene light `light`, or null.
+const PolynomialSource* const* light_sources(const ShadeContext& context, size_t light);
+/// (d) Adds the Phong term of `light` along the unblocked `ray` (through volumes) to point.color.
+void add_light(const ShadeContext& context, const Light& light, const LightRay& ray,
+               LitPoint& point, ShadeStats& stats);
+/// (e) The shaded sample of a lit point.
+ShadedSample shaded_sample(const LitPoint& point);
+
 /// Texture coordinates (s, t) of an object-space point for spherical mapping: s from the
 /// longitude about +y, t from the polar angle (t = 0 at +y), both times `scale`.
 void spherical_coordinates(const glm::dvec3& p, double scale, double& s, double& t);

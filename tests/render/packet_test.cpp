@@ -4,11 +4,13 @@
 // left invalid), several samples per pixel, and any thread count.
 #include <unistd.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 
 #include <glm/geometric.hpp>
@@ -20,6 +22,7 @@
 #include "render/camera.h"
 #include "render/coherent_camera.h"
 #include "render/integrator.h"
+#include "render/coherent_shadow.h"
 #include "render/packet.h"
 #include "scene/scene.h"
 #include "scene/scene_file.h"
@@ -102,12 +105,73 @@ mesh = "floor.off"
 transform = [{ translate = [0, -1.05, 0] }]
 )toml";
 
+/// Shadows every way round under three lights (two points, one directional): an implicit ball
+/// over a mesh floor, a mesh quad over an implicit cushion (textured), implicits on implicits, a
+/// mirror torus (reflection rays), a fog slab (shadow-ray transmittance) and an environment.
+constexpr const char* kShadows = R"toml(
+[render]
+width = 33
+height = 27
+samples = 2
+tile_size = 6
+max_depth = 1
+[camera]
+eye = [1.0, 3.2, 5.5]
+target = [0, 0, 0]
+fov = 50
+[environment]
+color = [0.2, 0.3, 0.4]
+[[light]]
+position = [2, 5, 3]
+[[light]]
+position = [-3, 4, 1]
+intensity = 0.6
+[[light]]
+direction = [0.3, -1, -0.4]
+intensity = 0.5
+[material.checker]
+diffuse = { texture = "checker.ppm", mapping = "triplanar", scale = 2 }
+[material.mirror]
+diffuse = [0.1, 0.1, 0.1]
+reflect = 0.5
+[[object]]
+name = "ball"
+equation = "x^2 + y^2 + z^2 - 0.25"
+bounds = { sphere = 0.6 }
+strategy = "sturm"
+transform = [{ translate = [0.6, 0.2, 0.3] }]
+[[object]]
+name = "cushion"
+surface = "kummer"
+material = "checker"
+transform = [{ scale = 0.3 }, { translate = [-1.0, 0.1, 0.4] }]
+[[object]]
+name = "torus"
+equation = "(x^2 + y^2 + z^2 + 0.05)^2 - 0.8*(x^2 + z^2)"
+bounds = { box = [[-0.9, -0.2, -0.9], [0.9, 0.2, 0.9]] }
+strategy = "sturm"
+material = "mirror"
+transform = [{ translate = [0.3, -0.25, -1.2] }]
+[[object]]
+mesh = "quad.off"
+transform = [{ rotate = { axis = [1, 0, 0], angle = 90 } }, { translate = [-1.0, 1.4, 0.4] }]
+[[object]]
+mesh = "floor.off"
+transform = [{ translate = [0, -0.5, 0] }]
+[[volume]]
+density = "1"
+bounds = { box = [[1.2, 0.8, -1], [2.2, 1.2, 2]] }
+transfer = [{ density = 1, color = [0.5, 0.5, 0.5], opacity = 0.7 }]
+step = 0.05
+)toml";
+
 struct Scratch {
   fs::path dir = fs::temp_directory_path() / ("zeroset_packet_" + std::to_string(getpid()));
   Scratch() {
     fs::create_directories(dir);
     std::ofstream(dir / "quad.off") << "OFF\n4 1 0\n-0.6 -0.6 0\n0.6 -0.6 0\n0.6 0.6 0\n-0.6 0.6 0\n4 0 1 2 3\n";
     std::ofstream(dir / "floor.off") << "OFF\n4 2 0\n-4 0 4\n4 0 4\n4 0 -4\n-4 0 -4\n3 0 1 2\n3 0 2 3\n";
+    std::ofstream(dir / "checker.ppm") << "P3\n2 2\n255\n250 40 40  40 40 250\n40 250 40  250 250 40\n";
   }
   ~Scratch() { fs::remove_all(dir); }
   Scene scene(const char* text) const {
@@ -115,10 +179,13 @@ struct Scratch {
   }
 };
 
-RenderResult render_with(const Scene& scene, PacketShape shape, int threads) {
+RenderResult render_with(const Scene& scene, PacketShape shape, int threads,
+                         bool packet_shadows = true, FilmPlanes planes = FilmPlanes::all()) {
   RenderOptions options;
   options.threads = threads;
   options.packets = shape;
+  options.packet_shadows = packet_shadows;
+  options.planes = planes;
   return render(scene, options);
 }
 
@@ -157,6 +224,12 @@ void expect_same_render(const RenderResult& single, const RenderResult& packets,
   EXPECT_EQ(packets.stats.shadow_rays, single.stats.shadow_rays);
   EXPECT_EQ(packets.stats.reflection_rays, single.stats.reflection_rays);
   EXPECT_EQ(packets.stats.eval.coherent, single.stats.eval.coherent);
+  EXPECT_EQ(packets.stats.eval.evals, single.stats.eval.evals);
+  EXPECT_EQ(packets.stats.eval.gradient_evals, single.stats.eval.gradient_evals);
+  EXPECT_EQ(packets.stats.eval.steps, single.stats.eval.steps);
+  EXPECT_EQ(packets.stats.eval.shadow_restrictions, single.stats.eval.shadow_restrictions);
+  EXPECT_EQ(packets.stats.singular_normals, single.stats.singular_normals);
+  EXPECT_EQ(packets.stats.volumes.shadow_samples, single.stats.volumes.shadow_samples);
   EXPECT_GT(packets.stats.camera_packets, 0u);
 }
 
@@ -344,6 +417,173 @@ TEST(Packets, IntersectPacketMatchesIntersect) {
         PacketRay packet[max_packet_width];
         std::optional<SceneHit> got[max_packet_width];
         accel.intersect_packet(packet, 5, 4, 0, 1, stats, 0, got);
+      },
+      Error);
+}
+
+/// Packets shaded together (render/packet_shade, shadow rays by rtcOccluded4/8) and lane by
+/// lane (ZS_PACKET_SHADOWS=0's path) against single rays: every film plane bit-identical, with
+/// and without the per-pixel work planes (without them, a packet's hits on one object find
+/// their surface points together), on any thread count.
+TEST(Packets, PacketShadowsMatchSingleRays) {
+  const NoRootHints no_hints;
+  Scratch s;
+  FilmPlanes no_work = FilmPlanes::all();
+  no_work.evals = no_work.unresolved = false;
+  for (const char* text : {kShadows, kMixed, kImplicit}) {
+    const Scene scene = s.scene(text);
+    for (const FilmPlanes& planes : {FilmPlanes::all(), no_work}) {
+      const RenderResult single = render_with(scene, {}, 2, true, planes);
+      EXPECT_GT(single.stats.shadow_rays, single.stats.hits / 2);
+      for (bool packet_shadows : {true, false})
+        for (const PacketShape& shape : kShapes)
+          for (int threads : {1, 2})
+            expect_same_render(single, render_with(scene, shape, threads, packet_shadows, planes),
+                               std::to_string(shape.width) + "x" + std::to_string(shape.height) +
+                                   (packet_shadows ? " packet shadows, " : " lane by lane, ") +
+                                   std::to_string(threads) + " threads, work planes " +
+                                   std::to_string(planes.evals));
+    }
+  }
+  // kShadows is not a trivial picture: three lights' shadow rays, through fog, mirror rays.
+  const RenderResult single = render_with(s.scene(kShadows), {}, 2);
+  EXPECT_GT(single.stats.shadow_rays, 2 * single.stats.hits);
+  EXPECT_GT(single.stats.reflection_rays, 10u);
+  EXPECT_GT(single.stats.volumes.shadow_samples, 100u);
+  EXPECT_GT(single.stats.shadow_pencils, 0);
+}
+
+TEST(Packets, PacketShadowsSwitch) {
+  Scratch s;
+  const Scene scene = s.scene(kShadows);
+  setenv("ZS_PACKET_SHADOWS", "yes", 1);
+  EXPECT_THROW(render_with(scene, {8, 1}, 2), Error);
+  setenv("ZS_PACKET_SHADOWS", "0", 1);
+  const RenderResult off = render_with(scene, {8, 1}, 2, true);
+  setenv("ZS_PACKET_SHADOWS", "1", 1);
+  const RenderResult on = render_with(scene, {8, 1}, 2, false);
+  unsetenv("ZS_PACKET_SHADOWS");
+  EXPECT_EQ(differing_pixels(off.film, on.film), 0);
+  EXPECT_EQ(off.stats.shadow_rays, on.stats.shadow_rays);
+}
+
+bool same_work(const EvalStats& a, const EvalStats& b) {
+  return a.evals == b.evals && a.gradient_evals == b.gradient_evals && a.steps == b.steps &&
+         a.refine_iterations == b.refine_iterations && a.brackets == b.brackets &&
+         a.unresolved == b.unresolved && a.coherent == b.coherent &&
+         a.shadow_restrictions == b.shadow_restrictions && a.shadow_fallbacks == b.shadow_fallbacks;
+}
+
+/// Whether the segment o + t·d, t in (0, t_max), passes through the sphere |p − c| < r with a
+/// margin of `margin` (so rounding cannot decide it).
+bool segment_in_sphere(const glm::dvec3& o, const glm::dvec3& d, double t_max,
+                       const glm::dvec3& c, double r, double margin) {
+  const double t = std::clamp(glm::dot(c - o, d) / glm::dot(d, d), 0.0, t_max);
+  return glm::length(o + t * d - c) < r - margin && t > margin && t < t_max - margin;
+}
+
+/// EmbreeScene::occluded_packet against occluded ray by ray, at every lane count of both packet
+/// widths: shadow rays from the floor toward each light (the lights' line pencils as sources,
+/// the t range ending at a point light) and rays from anywhere over random t ranges without
+/// sources; the same answer and, per lane, the same work. Rays the ball or the quad block by
+/// closed form must come out blocked, and some rays must pass.
+TEST(Packets, OccludedPacketMatchesOccluded) {
+  Scratch s;
+  const Scene scene = s.scene(kShadows);
+  std::vector<const ImplicitObject*> objects;
+  for (const auto& o : scene.objects) objects.push_back(o.get());
+  std::vector<MeshInstance> meshes;
+  for (const auto& m : scene.meshes) meshes.push_back({m.mesh.get(), m.world_from_object});
+  const EmbreeScene accel(objects, meshes, scene.desc.camera.eye);
+  ObjectStats pencil_stats(objects.size());
+  const CoherentShadows shadows(scene, pencil_stats);
+  ASSERT_GT(shadows.count(), 0);
+  set_embree_thread_state();
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  const glm::dvec3 ball(0.6, 0.2, 0.3);
+  int rays = 0, blocked_rays = 0, by_ball = 0, by_quad = 0, with_sources = 0;
+  for (int width : {4, 8})
+    for (int count = 1; count <= width; ++count)
+      for (int round = 0; round < 60; ++round) {
+        OcclusionRay packet[max_packet_width];
+        ObjectStats lane_stats[max_packet_width];
+        int light_of[max_packet_width];
+        const bool own_counters = round % 2 == 1;
+        for (int i = 0; i < count; ++i) {
+          OcclusionRay& r = packet[i];
+          light_of[i] = (round + i) % 4;  // 3: no light, a ray from anywhere
+          if (light_of[i] < 3) {
+            const Light& light = scene.lights[static_cast<size_t>(light_of[i])];
+            r.origin = glm::dvec3(2 * unit(random), -0.5 + 1e-4, 1.5 * unit(random));
+            if (light.directional) {
+              r.direction = -light.direction;
+              r.t_max = std::numeric_limits<double>::infinity();
+            } else {
+              r.direction = glm::normalize(light.position - r.origin);
+              r.t_max = glm::length(light.position - r.origin);
+            }
+            r.t_min = 0;
+            r.sources = shadows.sources(static_cast<size_t>(light_of[i]));
+            if (r.sources) ++with_sources;
+          } else {
+            r.origin = glm::dvec3(3 * unit(random), 1 + 2 * unit(random), 3 * unit(random));
+            r.direction = glm::normalize(glm::dvec3(unit(random), unit(random), unit(random)));
+            r.t_min = 0.5 + 0.5 * unit(random);
+            r.t_max = r.t_min + 2 + 2 * unit(random);
+            r.sources = nullptr;
+          }
+          lane_stats[i].assign(objects.size(), EvalStats{});
+          r.object_stats = own_counters ? lane_stats[i].data() : nullptr;
+        }
+        ObjectStats packet_stats(objects.size()), single_stats(objects.size());
+        bool got[max_packet_width];
+        accel.occluded_packet(packet, count, width, packet_stats, got);
+        for (int i = 0; i < count; ++i) {
+          SCOPED_TRACE("width " + std::to_string(width) + ", " + std::to_string(count) +
+                       " lanes, lane " + std::to_string(i));
+          const OcclusionRay& r = packet[i];
+          ++rays;
+          ObjectStats one(objects.size());
+          const bool want = accel.occluded(r.origin, r.direction, r.t_min, r.t_max, one, r.sources);
+          EXPECT_EQ(got[i], want);
+          blocked_rays += want;
+          for (size_t o = 0; o < objects.size(); ++o) {
+            if (own_counters) {
+              EXPECT_TRUE(same_work(lane_stats[i][o], one[o])) << "object " << o;
+            }
+            single_stats[o] += one[o];
+          }
+          if (light_of[i] == 3) continue;
+          const double t_end = std::min(r.t_max, 100.0);
+          if (segment_in_sphere(r.origin, r.direction, t_end, ball, 0.5, 1e-3)) {
+            ++by_ball;
+            EXPECT_TRUE(got[i]) << "the ball blocks it";
+          }
+          // The quad: y = 1.4, x in [-1.6, -0.4], z in [-0.2, 1.0] (rotated flat).
+          const double t = (1.4 - r.origin.y) / r.direction.y;
+          const glm::dvec3 q = r.origin + t * r.direction;
+          if (t > 0 && t < r.t_max && std::abs(q.x + 1.0) < 0.59 && std::abs(q.z - 0.4) < 0.59) {
+            ++by_quad;
+            EXPECT_TRUE(got[i]) << "the quad blocks it";
+          }
+        }
+        if (own_counters) continue;
+        for (size_t o = 0; o < objects.size(); ++o) {
+          EXPECT_TRUE(same_work(packet_stats[o], single_stats[o])) << "object " << o;
+        }
+      }
+  EXPECT_GT(by_ball, 20);
+  EXPECT_GT(by_quad, 20);
+  EXPECT_GT(with_sources, rays / 4);
+  EXPECT_GT(blocked_rays, rays / 10);
+  EXPECT_LT(blocked_rays, rays * 9 / 10);
+  EXPECT_THROW(
+      {
+        ObjectStats stats(objects.size());
+        OcclusionRay packet[max_packet_width];
+        bool got[max_packet_width];
+        accel.occluded_packet(packet, 9, 8, stats, got);
       },
       Error);
 }

@@ -1,0 +1,48 @@
+// render/packet_shade: a camera packet's hits shaded together — the implicit hits' surface
+// points found per object at once (ImplicitObject::surfaces_at), and each light's shadow rays
+// traced as one Embree packet (EmbreeScene::occluded_packet) — with shade()'s arithmetic
+// (render/phong's stages), so every lane's sample has the bits shade() gives it.
+#pragma once
+
+#include <array>
+
+#include "render/packet.h"
+#include "render/phong.h"
+
+namespace zs {
+
+/// `on`, unless the environment variable ZS_PACKET_SHADOWS overrides it: "0" (off: each lane
+/// shaded alone by shade(), one rtcOccluded1 per shadow ray, for measurements) or "1" (on).
+/// Anything else is an error naming the variable.
+bool packet_shadows_from_environment(bool on);
+
+/// Shades the hit lanes of camera packets, one packet at a time; made once per tile.
+class PacketShader {
+ public:
+  /// With `count_work`, each lane's work is counted apart (lane_work) before it is added to
+  /// the caller's statistics, and surface points are then found lane by lane.
+  PacketShader(const ShadeContext& context, bool count_work);
+
+  /// Shades every lane of `packet` that has a hit (sample(lane)); the work goes into `eval`,
+  /// the counters into `stats`, as shade() per lane would count them.
+  void shade(const CameraPacket& packet, ObjectStats& eval, ShadeStats& stats);
+
+  /// Lane's shaded sample; only for a lane with a hit.
+  const ShadedSample& sample(int lane) const { return samples_[lane]; }
+  /// What shading lane cost (with count_work), as CameraPacket::lane_work counts it.
+  const CameraPacket::Work& lane_work(int lane) const { return work_[lane]; }
+
+ private:
+  /// (a) The surface points of the hit lanes: meshes one by one, implicit hits per object.
+  void surface_points(const CameraPacket& packet, ObjectStats& eval);
+
+  const ShadeContext& context_;
+  bool count_work_;
+  std::array<ShadingPoint, max_packet_width> surfaces_{};
+  std::array<LitPoint, max_packet_width> points_{};
+  std::array<ShadedSample, max_packet_width> samples_{};
+  std::array<ObjectStats, max_packet_width> lane_stats_{};
+  std::array<CameraPacket::Work, max_packet_width> work_{};
+};
+
+}  // namespace zs

@@ -23,6 +23,9 @@ struct EmbreeScene::Impl {
   std::unordered_map<unsigned, int> mesh_of_instance;
   glm::dvec3 frame_origin{0};
   double device_seconds = 0;
+  /// Whether occluded_packet may flag its packets coherent (faster on triangles, bench/README):
+  /// with no implicit object, whose work the coherent traversal would change.
+  bool coherent_occlusion = false;
 };
 
 namespace {
@@ -145,6 +148,7 @@ EmbreeScene::EmbreeScene(const std::vector<const ImplicitObject*>& objects,
     impl_->mesh_of_instance[id] = static_cast<int>(i);
   }
   rtcCommitScene(impl_->scene);
+  impl_->coherent_occlusion = objects.empty();
   const RTCError error = rtcGetDeviceError(impl_->device);
   if (error != RTC_ERROR_NONE)
     throw Error({}, "Embree failed to build the scene (error " +
@@ -324,9 +328,11 @@ void EmbreeScene::occluded_packet(const OcclusionRay* rays, int count, int width
   for (int i = 0; i < count; ++i) lanes[i].object_stats = rays[i].object_stats;
   RayContext context;
   rtcInitIntersectContext(&context.embree);
-  // Not flagged coherent: Embree's coherent packet traversal visits boxes in another order than
-  // rtcOccluded1 does, and an occlusion query stops at the first blocker, so a lane's work (which
-  // object searched how far) would differ from the single ray's (tests/render/packet_test).
+  // Embree's coherent packet traversal visits boxes in another order than rtcOccluded1 does
+  // (and an occlusion query stops at the first blocker), and calls an implicit object back for
+  // lanes whose own ray misses its box: a lane's work would then differ from the single ray's
+  // (tests/render/packet_test). So coherent only without implicit objects.
+  if (impl_->coherent_occlusion) context.embree.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   context.object_stats = object_stats.data();
   context.lanes = lanes;
   if (width == 4)

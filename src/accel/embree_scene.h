@@ -99,8 +99,8 @@ class EmbreeScene {
                 ObjectStats& object_stats,
                 const PolynomialSource* const* sources = nullptr) const;
   /// Whether anything blocks each of rays[0 .. count), as one Embree packet of `width` (4 or 8,
-  /// ≥ count) lanes — rtcOccluded4/8 (incoherent: the single ray's box order, so its work); lanes
-  /// from count on are invalid.
+  /// ≥ count) lanes — rtcOccluded4/8, flagged coherent only when there is no implicit object
+  /// (Embree's coherent traversal would change their work); lanes from count on are invalid.
   /// blocked[i] is what occluded() gives for rays[i] with its t range and sources, and the work
   /// is counted as occluded() counts it: in `object_stats`, or in the ray's own object_stats.
   void occluded_packet(const OcclusionRay* rays, int count, int width, ObjectStats& object_stats,

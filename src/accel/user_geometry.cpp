@@ -53,38 +53,42 @@ void set_implicit_hit(const RTCIntersectFunctionNArguments* args, RTCHitN* hit, 
 
 /// What lane i of a callback searches: the double ray, the counters and the restriction source
 /// — a packet lane's own (RayContext::lanes, found by the Embree ray id), or else the single
-/// ray's: the caller's double ray, or Embree's float one moved back to world space.
+/// ray's: the caller's double ray, or Embree's float one moved back to world space (kept in
+/// `storage`). Pointers, not copies: the callbacks run once per ray and box.
 struct CallbackRay {
-  glm::dvec3 origin{0}, direction{0};
+  const glm::dvec3* origin = nullptr;
+  const glm::dvec3* direction = nullptr;
   EvalStats* stats = nullptr;
   const PolynomialSource* source = nullptr;
   PacketLane* lane = nullptr;  ///< null: a single ray
+  glm::dvec3 storage[2];
 };
 
-CallbackRay callback_ray(const RayContext& context, const ImplicitGeometry& geometry,
-                         RTCRayN* ray, unsigned n, unsigned i) {
-  CallbackRay r;
+void callback_ray(const RayContext& context, const ImplicitGeometry& geometry, RTCRayN* ray,
+                  unsigned n, unsigned i, CallbackRay& r) {
   if (context.lanes) {
     // A packet lane: the same root search as a single ray, on the lane's own double ray.
     PacketLane& lane = context.lanes[RTCRayN_id(ray, n, i)];
     r.lane = &lane;
-    r.origin = *lane.origin;
-    r.direction = *lane.direction;
+    r.origin = lane.origin;
+    r.direction = lane.direction;
     r.stats = lane.object_stats ? &lane.object_stats[geometry.index]
                                 : &context.object_stats[geometry.index];
     r.source = lane.sources ? lane.sources[geometry.index] : nullptr;
-    return r;
+    return;
   }
+  r.lane = nullptr;
   r.stats = &context.object_stats[geometry.index];
   r.source = context.sources ? context.sources[geometry.index] : nullptr;
   if (context.origin) {
-    r.origin = *context.origin;
-    r.direction = *context.direction;
-  } else {
-    r.origin = ray_origin(ray, n, i) + geometry.frame_origin;
-    r.direction = ray_direction(ray, n, i);
+    r.origin = context.origin;
+    r.direction = context.direction;
+    return;
   }
-  return r;
+  r.storage[0] = ray_origin(ray, n, i) + geometry.frame_origin;
+  r.storage[1] = ray_direction(ray, n, i);
+  r.origin = &r.storage[0];
+  r.direction = &r.storage[1];
 }
 
 void implicit_intersect(const RTCIntersectFunctionNArguments* args) {
@@ -98,8 +102,9 @@ void implicit_intersect(const RTCIntersectFunctionNArguments* args) {
     if (args->valid[i] != -1) continue;
     const float tnear = RTCRayN_tnear(ray, n, i);
     float& tfar = RTCRayN_tfar(ray, n, i);
-    const CallbackRay r = callback_ray(*context, geometry, ray, n, i);
-    auto root = object.first_hit(r.origin, r.direction, tnear, tfar, *r.stats, context->spread,
+    CallbackRay r;
+    callback_ray(*context, geometry, ray, n, i, r);
+    auto root = object.first_hit(*r.origin, *r.direction, tnear, tfar, *r.stats, context->spread,
                                  r.source);
     if (!root) continue;
     // Embree keeps t in float: accept only if the rounded t is still inside (tnear, tfar).
@@ -121,8 +126,9 @@ void implicit_occluded(const RTCOccludedFunctionNArguments* args) {
     if (args->valid[i] != -1) continue;
     float& tfar = RTCRayN_tfar(ray, n, i);
     const float tnear = RTCRayN_tnear(ray, n, i);
-    const CallbackRay r = callback_ray(*context, geometry, ray, n, i);
-    if (object.occluded(r.origin, r.direction, tnear, tfar, *r.stats, r.source))
+    CallbackRay r;
+    callback_ray(*context, geometry, ray, n, i, r);
+    if (object.occluded(*r.origin, *r.direction, tnear, tfar, *r.stats, r.source))
       tfar = -std::numeric_limits<float>::infinity();
   }
 }

@@ -293,7 +293,7 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
   const Context context{scene, accel, camera, environment.get(), shading,
                         coherent.empty() ? nullptr : &coherent,
                         packet_shape_from_environment(options.packets),
-                        packet_shadows_from_environment(options.packet_shadows)};
+                        packet_shading_on(options.packet_shadows, scene)};
   const auto start = clock::now();
   const double cpu_start = process_cpu_seconds();
 
@@ -326,6 +326,7 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
     total.hits += t.render.hits;
     total.misses += t.render.misses;
     total.shadow_rays += t.shade.shadow_rays;
+    total.shadow_packets += t.shade.shadow_packets;
     total.reflection_rays += t.render.reflection_rays;
     total.singular_normals += t.shade.singular_normals;
     total.volumes += t.shade.volume;

@@ -9,6 +9,7 @@
 #include "image/film.h"
 #include "render/camera.h"
 #include "render/packet.h"
+#include "render/packet_shade.h"
 #include "render/volume.h"
 #include "scene/scene.h"
 
@@ -30,9 +31,9 @@ struct RenderOptions {
   /// finding what a single ray finds; {0, 0}: one rtcIntersect1 per ray. ZS_PACKETS overrides.
   PacketShape packets{8, 1};
   /// A packet's hits shaded together, each light's shadow rays as one Embree packet
-  /// (render/packet_shade), with the bits shading ray by ray gives; false: each lane shaded
-  /// alone. ZS_PACKET_SHADOWS overrides.
-  bool packet_shadows = true;
+  /// (render/packet_shade), with the bits shading ray by ray gives; or each lane alone.
+  /// ZS_PACKET_SHADOWS overrides.
+  PacketShading packet_shadows = PacketShading::automatic;
 };
 
 /// What a render cost and found.
@@ -53,6 +54,7 @@ struct RenderStats {
   uint64_t singular_normals = 0;
   int shadow_pencils = 0;        ///< light × object pairs whose shadow rays had a line pencil
   uint64_t camera_packets = 0;   ///< Embree packets of camera rays (0: traced one by one)
+  uint64_t shadow_packets = 0;   ///< Embree packets of shadow rays (0: packets shaded lane by lane)
   EvalStats eval;                     ///< all objects together
   std::vector<EvalStats> per_object;  ///< indexed like the scene's objects
   VolumeStats volumes;                ///< ray marching through [[volume]]s

@@ -7,7 +7,9 @@
 
 namespace zs {
 
-bool packet_shadows_from_environment(bool on) {
+bool packet_shading_on(PacketShading mode, const Scene& scene) {
+  const bool on = mode == PacketShading::on ||
+                  (mode == PacketShading::automatic && scene.objects.empty());
   const char* e = std::getenv("ZS_PACKET_SHADOWS");
   if (!e || !*e) return on;
   const std::string value = e;
@@ -92,6 +94,7 @@ void PacketShader::shade(const CameraPacket& packet, ObjectStats& eval, ShadeSta
     }
     if (n == 0) continue;
     bool blocked[max_packet_width];
+    ++stats.shadow_packets;
     context_.accel.occluded_packet(rays, n, n <= 4 ? 4 : 8, eval, blocked);
     for (int k = 0; k < n; ++k)
       if (!blocked[k]) add_light(context_, light, light_rays[k], points_[lanes[k]], stats);

@@ -11,10 +11,16 @@
 
 namespace zs {
 
-/// `on`, unless the environment variable ZS_PACKET_SHADOWS overrides it: "0" (off: each lane
-/// shaded alone by shade(), one rtcOccluded1 per shadow ray, for measurements) or "1" (on).
-/// Anything else is an error naming the variable.
-bool packet_shadows_from_environment(bool on);
+/// Whether camera packets' hits are shaded together (PacketShader) or lane by lane (shade()):
+/// the same image either way. `automatic`: together where it was measured to pay — scenes
+/// without implicit objects, whose shadow packets Embree traces coherent
+/// (EmbreeScene::occluded_packet; bench/README.md "Packet shading").
+enum class PacketShading { automatic, off, on };
+
+/// Whether `scene` is shaded by packets under `mode`, unless the environment variable
+/// ZS_PACKET_SHADOWS overrides it: "0" (lane by lane, one rtcOccluded1 per shadow ray) or "1"
+/// (by packets). Anything else is an error naming the variable.
+bool packet_shading_on(PacketShading mode, const Scene& scene);
 
 /// Shades the hit lanes of camera packets, one packet at a time; made once per tile.
 class PacketShader {

@@ -27,6 +27,7 @@ struct ShadedSample {
 /// Counters of the shading pass.
 struct ShadeStats {
   uint64_t shadow_rays = 0;
+  uint64_t shadow_packets = 0;    ///< of packet shading (render/packet_shade): Embree packets
   uint64_t singular_normals = 0;  ///< hits where ∇f vanished and the normal is a fallback
   VolumeStats volume;             ///< marching, for camera rays and shadow rays alike
 };

@@ -165,6 +165,49 @@ transfer = [{ density = 1, color = [0.5, 0.5, 0.5], opacity = 0.7 }]
 step = 0.05
 )toml";
 
+/// One implicit surface alone, and meshes alone (whose shadow packets Embree traces coherent,
+/// EmbreeScene::occluded_packet).
+constexpr const char* kAlone = R"toml(
+[render]
+width = 31
+height = 21
+samples = 2
+tile_size = 8
+[camera]
+eye = [3.0, 3.5, 5.0]
+fov = 45
+[[light]]
+position = [4, 6, 2]
+[[light]]
+direction = [-0.4, -1, -0.2]
+intensity = 0.7
+[[object]]
+name = "kummer"
+surface = "kummer"
+)toml";
+constexpr const char* kMeshesAlone = R"toml(
+[render]
+width = 29
+height = 23
+samples = 2
+tile_size = 8
+[camera]
+eye = [0.5, 3.5, 5]
+target = [-0.5, 0, 0]
+fov = 50
+[[light]]
+position = [2, 5, 3]
+[[light]]
+direction = [0.3, -1, -0.4]
+intensity = 0.5
+[[object]]
+mesh = "quad.off"
+transform = [{ rotate = { axis = [1, 0, 0], angle = 90 } }, { translate = [-1.0, 1.4, 0.4] }]
+[[object]]
+mesh = "floor.off"
+transform = [{ translate = [0, -0.5, 0] }]
+)toml";
+
 struct Scratch {
   fs::path dir = fs::temp_directory_path() / ("zeroset_packet_" + std::to_string(getpid()));
   Scratch() {
@@ -184,7 +227,7 @@ RenderResult render_with(const Scene& scene, PacketShape shape, int threads,
   RenderOptions options;
   options.threads = threads;
   options.packets = shape;
-  options.packet_shadows = packet_shadows;
+  options.packet_shadows = packet_shadows ? PacketShading::on : PacketShading::off;
   options.planes = planes;
   return render(scene, options);
 }
@@ -430,7 +473,7 @@ TEST(Packets, PacketShadowsMatchSingleRays) {
   Scratch s;
   FilmPlanes no_work = FilmPlanes::all();
   no_work.evals = no_work.unresolved = false;
-  for (const char* text : {kShadows, kMixed, kImplicit}) {
+  for (const char* text : {kShadows, kMixed, kImplicit, kAlone, kMeshesAlone}) {
     const Scene scene = s.scene(text);
     for (const FilmPlanes& planes : {FilmPlanes::all(), no_work}) {
       const RenderResult single = render_with(scene, {}, 2, true, planes);
@@ -465,6 +508,18 @@ TEST(Packets, PacketShadowsSwitch) {
   unsetenv("ZS_PACKET_SHADOWS");
   EXPECT_EQ(differing_pixels(off.film, on.film), 0);
   EXPECT_EQ(off.stats.shadow_rays, on.stats.shadow_rays);
+  EXPECT_EQ(off.stats.shadow_packets, 0u);
+  // At most one packet per light and camera packet, and fewer rays than lanes could carry.
+  EXPECT_GT(on.stats.shadow_packets, 0u);
+  EXPECT_LE(on.stats.shadow_packets, on.stats.camera_packets * scene.lights.size());
+  EXPECT_LT(on.stats.shadow_packets * 2, on.stats.shadow_rays);
+  // Automatic: by packets only without implicit objects.
+  RenderOptions options;
+  options.threads = 2;
+  EXPECT_EQ(render(scene, options).stats.shadow_packets, 0u);
+  EXPECT_GT(render(s.scene(kMeshesAlone), options).stats.shadow_packets, 0u);
+  options.packets = {};
+  EXPECT_EQ(render(s.scene(kMeshesAlone), options).stats.shadow_packets, 0u);
 }
 
 bool same_work(const EvalStats& a, const EvalStats& b) {
@@ -486,16 +541,22 @@ bool segment_in_sphere(const glm::dvec3& o, const glm::dvec3& d, double t_max,
 /// widths: shadow rays from the floor toward each light (the lights' line pencils as sources,
 /// the t range ending at a point light) and rays from anywhere over random t ranges without
 /// sources; the same answer and, per lane, the same work. Rays the ball or the quad block by
-/// closed form must come out blocked, and some rays must pass.
-TEST(Packets, OccludedPacketMatchesOccluded) {
+/// closed form must come out blocked, and some rays must pass. Over kShadows' whole scene, the
+/// ball alone and the meshes alone (the one case traced coherent).
+enum class Occluders { all, ball, meshes };
+
+void check_occluded_packet(Occluders which) {
   Scratch s;
   const Scene scene = s.scene(kShadows);
   std::vector<const ImplicitObject*> objects;
-  for (const auto& o : scene.objects) objects.push_back(o.get());
+  if (which == Occluders::all)
+    for (const auto& o : scene.objects) objects.push_back(o.get());
+  if (which == Occluders::ball) objects.push_back(scene.objects[0].get());  // the ball
   std::vector<MeshInstance> meshes;
-  for (const auto& m : scene.meshes) meshes.push_back({m.mesh.get(), m.world_from_object});
+  if (which != Occluders::ball)
+    for (const auto& m : scene.meshes) meshes.push_back({m.mesh.get(), m.world_from_object});
   const EmbreeScene accel(objects, meshes, scene.desc.camera.eye);
-  ObjectStats pencil_stats(objects.size());
+  ObjectStats pencil_stats(scene.objects.size());
   const CoherentShadows shadows(scene, pencil_stats);
   ASSERT_GT(shadows.count(), 0);
   set_embree_thread_state();
@@ -556,14 +617,16 @@ TEST(Packets, OccludedPacketMatchesOccluded) {
           }
           if (light_of[i] == 3) continue;
           const double t_end = std::min(r.t_max, 100.0);
-          if (segment_in_sphere(r.origin, r.direction, t_end, ball, 0.5, 1e-3)) {
+          if (which != Occluders::meshes &&
+              segment_in_sphere(r.origin, r.direction, t_end, ball, 0.5, 1e-3)) {
             ++by_ball;
             EXPECT_TRUE(got[i]) << "the ball blocks it";
           }
           // The quad: y = 1.4, x in [-1.6, -0.4], z in [-0.2, 1.0] (rotated flat).
           const double t = (1.4 - r.origin.y) / r.direction.y;
           const glm::dvec3 q = r.origin + t * r.direction;
-          if (t > 0 && t < r.t_max && std::abs(q.x + 1.0) < 0.59 && std::abs(q.z - 0.4) < 0.59) {
+          if (which != Occluders::ball && t > 0 && t < r.t_max && std::abs(q.x + 1.0) < 0.59 &&
+              std::abs(q.z - 0.4) < 0.59) {
             ++by_quad;
             EXPECT_TRUE(got[i]) << "the quad blocks it";
           }
@@ -573,10 +636,14 @@ TEST(Packets, OccludedPacketMatchesOccluded) {
           EXPECT_TRUE(same_work(packet_stats[o], single_stats[o])) << "object " << o;
         }
       }
-  EXPECT_GT(by_ball, 20);
-  EXPECT_GT(by_quad, 20);
+  if (which != Occluders::meshes) {
+    EXPECT_GT(by_ball, 20);
+  }
+  if (which != Occluders::ball) {
+    EXPECT_GT(by_quad, 20);
+  }
   EXPECT_GT(with_sources, rays / 4);
-  EXPECT_GT(blocked_rays, rays / 10);
+  EXPECT_GT(blocked_rays, rays / 20);
   EXPECT_LT(blocked_rays, rays * 9 / 10);
   EXPECT_THROW(
       {
@@ -586,6 +653,13 @@ TEST(Packets, OccludedPacketMatchesOccluded) {
         accel.occluded_packet(packet, 9, 8, stats, got);
       },
       Error);
+}
+
+TEST(Packets, OccludedPacketMatchesOccluded) {
+  for (Occluders which : {Occluders::all, Occluders::ball, Occluders::meshes}) {
+    SCOPED_TRACE("occluders " + std::to_string(static_cast<int>(which)));
+    check_occluded_packet(which);
+  }
 }
 
 }  // namespace

@@ -51,44 +51,32 @@ void set_implicit_hit(const RTCIntersectFunctionNArguments* args, RTCHitN* hit, 
   RTCHitN_instID(hit, n, i, 0) = args->context->instID[0];
 }
 
-/// What lane i of a callback searches: the double ray, the counters and the restriction source
-/// — a packet lane's own (RayContext::lanes, found by the Embree ray id), or else the single
-/// ray's: the caller's double ray, or Embree's float one moved back to world space (kept in
-/// `storage`). Pointers, not copies: the callbacks run once per ray and box.
-struct CallbackRay {
-  const glm::dvec3* origin = nullptr;
-  const glm::dvec3* direction = nullptr;
-  EvalStats* stats = nullptr;
-  const PolynomialSource* source = nullptr;
-  PacketLane* lane = nullptr;  ///< null: a single ray
-  glm::dvec3 storage[2];
-};
-
-void callback_ray(const RayContext& context, const ImplicitGeometry& geometry, RTCRayN* ray,
-                  unsigned n, unsigned i, CallbackRay& r) {
+/// Calls search(origin, direction, stats, source, lane) with what lane i of a callback searches:
+/// a packet lane's own double ray, counters and restriction source (RayContext::lanes, found by
+/// the Embree ray id; `lane` its PacketLane), or else the single ray's (`lane` null): the
+/// caller's double ray, or Embree's float one moved back to world space. Inlined per branch, as
+/// the callbacks run once per ray and box.
+template <class Search>
+[[gnu::always_inline]] inline void with_callback_ray(const RayContext& context,
+                                                     const ImplicitGeometry& geometry,
+                                                     RTCRayN* ray, unsigned n, unsigned i,
+                                                     Search&& search) {
   if (context.lanes) {
     // A packet lane: the same root search as a single ray, on the lane's own double ray.
     PacketLane& lane = context.lanes[RTCRayN_id(ray, n, i)];
-    r.lane = &lane;
-    r.origin = lane.origin;
-    r.direction = lane.direction;
-    r.stats = lane.object_stats ? &lane.object_stats[geometry.index]
-                                : &context.object_stats[geometry.index];
-    r.source = lane.sources ? lane.sources[geometry.index] : nullptr;
+    EvalStats& stats = lane.object_stats ? lane.object_stats[geometry.index]
+                                         : context.object_stats[geometry.index];
+    search(*lane.origin, *lane.direction, stats,
+           lane.sources ? lane.sources[geometry.index] : nullptr, &lane);
     return;
   }
-  r.lane = nullptr;
-  r.stats = &context.object_stats[geometry.index];
-  r.source = context.sources ? context.sources[geometry.index] : nullptr;
-  if (context.origin) {
-    r.origin = context.origin;
-    r.direction = context.direction;
-    return;
-  }
-  r.storage[0] = ray_origin(ray, n, i) + geometry.frame_origin;
-  r.storage[1] = ray_direction(ray, n, i);
-  r.origin = &r.storage[0];
-  r.direction = &r.storage[1];
+  EvalStats& stats = context.object_stats[geometry.index];
+  const PolynomialSource* source = context.sources ? context.sources[geometry.index] : nullptr;
+  if (context.origin)
+    search(*context.origin, *context.direction, stats, source, nullptr);
+  else
+    search(ray_origin(ray, n, i) + geometry.frame_origin, ray_direction(ray, n, i), stats, source,
+           nullptr);
 }
 
 void implicit_intersect(const RTCIntersectFunctionNArguments* args) {
@@ -102,17 +90,19 @@ void implicit_intersect(const RTCIntersectFunctionNArguments* args) {
     if (args->valid[i] != -1) continue;
     const float tnear = RTCRayN_tnear(ray, n, i);
     float& tfar = RTCRayN_tfar(ray, n, i);
-    CallbackRay r;
-    callback_ray(*context, geometry, ray, n, i, r);
-    auto root = object.first_hit(*r.origin, *r.direction, tnear, tfar, *r.stats, context->spread,
-                                 r.source);
-    if (!root) continue;
-    // Embree keeps t in float: accept only if the rounded t is still inside (tnear, tfar).
-    const float t = static_cast<float>(root->t);
-    if (!(t > tnear && t < tfar)) continue;
-    tfar = t;
-    (r.lane ? r.lane->root : context->root) = *root;
-    set_implicit_hit(args, hit, n, i);
+    with_callback_ray(*context, geometry, ray, n, i,
+                      [&](const glm::dvec3& o, const glm::dvec3& d, EvalStats& stats,
+                          const PolynomialSource* source, PacketLane* lane) {
+                        auto root = object.first_hit(o, d, tnear, tfar, stats, context->spread, source);
+                        if (!root) return;
+                        // Embree keeps t in float: accept only if the rounded t is still inside
+                        // (tnear, tfar).
+                        const float t = static_cast<float>(root->t);
+                        if (!(t > tnear && t < tfar)) return;
+                        tfar = t;
+                        (lane ? lane->root : context->root) = *root;
+                        set_implicit_hit(args, hit, n, i);
+                      });
   }
 }
 
@@ -126,10 +116,12 @@ void implicit_occluded(const RTCOccludedFunctionNArguments* args) {
     if (args->valid[i] != -1) continue;
     float& tfar = RTCRayN_tfar(ray, n, i);
     const float tnear = RTCRayN_tnear(ray, n, i);
-    CallbackRay r;
-    callback_ray(*context, geometry, ray, n, i, r);
-    if (object.occluded(*r.origin, *r.direction, tnear, tfar, *r.stats, r.source))
-      tfar = -std::numeric_limits<float>::infinity();
+    with_callback_ray(*context, geometry, ray, n, i,
+                      [&](const glm::dvec3& o, const glm::dvec3& d, EvalStats& stats,
+                          const PolynomialSource* source, PacketLane*) {
+                        if (object.occluded(o, d, tnear, tfar, stats, source))
+                          tfar = -std::numeric_limits<float>::infinity();
+                      });
   }
 }
 

@@ -51,11 +51,38 @@ void set_implicit_hit(const RTCIntersectFunctionNArguments* args, RTCHitN* hit, 
   RTCHitN_instID(hit, n, i, 0) = args->context->instID[0];
 }
 
+/// Calls search(origin, direction, stats, source, lane) with what lane i of a callback searches:
+/// a packet lane's own double ray, counters and restriction source (RayContext::lanes, found by
+/// the Embree ray id; `lane` its PacketLane), or else the single ray's (`lane` null): the
+/// caller's double ray, or Embree's float one moved back to world space. Inlined per branch, as
+/// the callbacks run once per ray and box.
+template <class Search>
+[[gnu::always_inline]] inline void with_callback_ray(const RayContext& context,
+                                                     const ImplicitGeometry& geometry,
+                                                     RTCRayN* ray, unsigned n, unsigned i,
+                                                     Search&& search) {
+  if (context.lanes) {
+    // A packet lane: the same root search as a single ray, on the lane's own double ray.
+    PacketLane& lane = context.lanes[RTCRayN_id(ray, n, i)];
+    EvalStats& stats = lane.object_stats ? lane.object_stats[geometry.index]
+                                         : context.object_stats[geometry.index];
+    search(*lane.origin, *lane.direction, stats,
+           lane.sources ? lane.sources[geometry.index] : nullptr, &lane);
+    return;
+  }
+  EvalStats& stats = context.object_stats[geometry.index];
+  const PolynomialSource* source = context.sources ? context.sources[geometry.index] : nullptr;
+  if (context.origin)
+    search(*context.origin, *context.direction, stats, source, nullptr);
+  else
+    search(ray_origin(ray, n, i) + geometry.frame_origin, ray_direction(ray, n, i), stats, source,
+           nullptr);
+}
+
 void implicit_intersect(const RTCIntersectFunctionNArguments* args) {
   const auto& geometry = *static_cast<const ImplicitGeometry*>(args->geometryUserPtr);
   const ImplicitObject& object = *geometry.object;
   auto* context = reinterpret_cast<RayContext*>(args->context);
-  EvalStats& stats = context->object_stats[geometry.index];
   const unsigned n = args->N;
   RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, n);
   RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, n);
@@ -63,35 +90,19 @@ void implicit_intersect(const RTCIntersectFunctionNArguments* args) {
     if (args->valid[i] != -1) continue;
     const float tnear = RTCRayN_tnear(ray, n, i);
     float& tfar = RTCRayN_tfar(ray, n, i);
-    if (context->lanes) {
-      // A packet lane: the same root search as a single ray, on the lane's own double ray.
-      PacketLane& lane = context->lanes[RTCRayN_id(ray, n, i)];
-      EvalStats& lane_stats = lane.object_stats ? lane.object_stats[geometry.index] : stats;
-      const PolynomialSource* source = lane.sources ? lane.sources[geometry.index] : nullptr;
-      auto root = object.first_hit(*lane.origin, *lane.direction, tnear, tfar, lane_stats,
-                                   context->spread, source);
-      if (!root) continue;
-      const float t = static_cast<float>(root->t);
-      if (!(t > tnear && t < tfar)) continue;
-      tfar = t;
-      lane.root = *root;
-      set_implicit_hit(args, hit, n, i);
-      continue;
-    }
-    const PolynomialSource* source = context->sources ? context->sources[geometry.index] : nullptr;
-    auto root = context->origin
-                    ? object.first_hit(*context->origin, *context->direction, tnear, tfar, stats,
-                                       context->spread, source)
-                    : object.first_hit(ray_origin(ray, n, i) + geometry.frame_origin,
-                                       ray_direction(ray, n, i), tnear, tfar, stats,
-                                       context->spread, source);
-    if (!root) continue;
-    // Embree keeps t in float: accept only if the rounded t is still inside (tnear, tfar).
-    const float t = static_cast<float>(root->t);
-    if (!(t > tnear && t < tfar)) continue;
-    tfar = t;
-    context->root = *root;
-    set_implicit_hit(args, hit, n, i);
+    with_callback_ray(*context, geometry, ray, n, i,
+                      [&](const glm::dvec3& o, const glm::dvec3& d, EvalStats& stats,
+                          const PolynomialSource* source, PacketLane* lane) {
+                        auto root = object.first_hit(o, d, tnear, tfar, stats, context->spread, source);
+                        if (!root) return;
+                        // Embree keeps t in float: accept only if the rounded t is still inside
+                        // (tnear, tfar).
+                        const float t = static_cast<float>(root->t);
+                        if (!(t > tnear && t < tfar)) return;
+                        tfar = t;
+                        (lane ? lane->root : context->root) = *root;
+                        set_implicit_hit(args, hit, n, i);
+                      });
   }
 }
 
@@ -99,21 +110,18 @@ void implicit_occluded(const RTCOccludedFunctionNArguments* args) {
   const auto& geometry = *static_cast<const ImplicitGeometry*>(args->geometryUserPtr);
   const ImplicitObject& object = *geometry.object;
   auto* context = reinterpret_cast<RayContext*>(args->context);
-  EvalStats& stats = context->object_stats[geometry.index];
   const unsigned n = args->N;
   RTCRayN* ray = args->ray;
-  const PolynomialSource* source = context->sources ? context->sources[geometry.index] : nullptr;
   for (unsigned i = 0; i < n; ++i) {
     if (args->valid[i] != -1) continue;
     float& tfar = RTCRayN_tfar(ray, n, i);
     const float tnear = RTCRayN_tnear(ray, n, i);
-    const bool blocked =
-        context->origin
-            ? object.occluded(*context->origin, *context->direction, tnear, tfar, stats, source)
-            : object.occluded(ray_origin(ray, n, i) + geometry.frame_origin,
-                              ray_direction(ray, n, i), tnear, tfar, stats, source);
-    if (blocked)
-      tfar = -std::numeric_limits<float>::infinity();
+    with_callback_ray(*context, geometry, ray, n, i,
+                      [&](const glm::dvec3& o, const glm::dvec3& d, EvalStats& stats,
+                          const PolynomialSource* source, PacketLane*) {
+                        if (object.occluded(o, d, tnear, tfar, stats, source))
+                          tfar = -std::numeric_limits<float>::infinity();
+                      });
   }
 }
 

@@ -293,7 +293,7 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
   const Context context{scene, accel, camera, environment.get(), shading,
                         coherent.empty() ? nullptr : &coherent,
                         packet_shape_from_environment(options.packets),
-                        packet_shading_on(options.packet_shadows, scene)};
+                        packet_shading_on(options.packet_shadows)};
   const auto start = clock::now();
   const double cpu_start = process_cpu_seconds();
 

@@ -7,9 +7,8 @@
 
 namespace zs {
 
-bool packet_shading_on(PacketShading mode, const Scene& scene) {
-  const bool on = mode == PacketShading::on ||
-                  (mode == PacketShading::automatic && scene.objects.empty());
+bool packet_shading_on(PacketShading mode) {
+  const bool on = mode != PacketShading::off;
   const char* e = std::getenv("ZS_PACKET_SHADOWS");
   if (!e || !*e) return on;
   const std::string value = e;

@@ -12,15 +12,16 @@
 namespace zs {
 
 /// Whether camera packets' hits are shaded together (PacketShader) or lane by lane (shade()):
-/// the same image either way. `automatic`: together where it was measured to pay — scenes
-/// without implicit objects, whose shadow packets Embree traces coherent
-/// (EmbreeScene::occluded_packet; bench/README.md "Packet shading").
+/// the same image either way. `automatic`: together, which was measured to pay in every scene
+/// once a group's gradients share one vector pass (ImplicitObject::surfaces_at); shadow packets
+/// go coherent only without implicit objects (EmbreeScene::occluded_packet; bench/README.md
+/// "Packet shading").
 enum class PacketShading { automatic, off, on };
 
-/// Whether `scene` is shaded by packets under `mode`, unless the environment variable
+/// Whether camera packets are shaded together under `mode`, unless the environment variable
 /// ZS_PACKET_SHADOWS overrides it: "0" (lane by lane, one rtcOccluded1 per shadow ray) or "1"
 /// (by packets). Anything else is an error naming the variable.
-bool packet_shading_on(PacketShading mode, const Scene& scene);
+bool packet_shading_on(PacketShading mode);
 
 /// Shades the hit lanes of camera packets, one packet at a time; made once per tile.
 class PacketShader {

@@ -66,11 +66,14 @@ TEST(Packets, PacketShadowsSwitch) {
   EXPECT_GT(on.stats.shadow_packets, 0u);
   EXPECT_LE(on.stats.shadow_packets, on.stats.camera_packets * scene.lights.size());
   EXPECT_LT(on.stats.shadow_packets * 2, on.stats.shadow_rays);
-  // Automatic: by packets only without implicit objects.
+  // Automatic: by packets in every scene; off, or without camera packets, never.
   RenderOptions options;
   options.threads = 2;
-  EXPECT_EQ(render(scene, options).stats.shadow_packets, 0u);
+  EXPECT_GT(render(scene, options).stats.shadow_packets, 0u);
   EXPECT_GT(render(s.scene(kMeshesAlone), options).stats.shadow_packets, 0u);
+  options.packet_shadows = PacketShading::off;
+  EXPECT_EQ(render(scene, options).stats.shadow_packets, 0u);
+  options.packet_shadows = PacketShading::automatic;
   options.packets = {};
   EXPECT_EQ(render(s.scene(kMeshesAlone), options).stats.shadow_packets, 0u);
 }

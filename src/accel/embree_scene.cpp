@@ -218,10 +218,10 @@ void trace_packet(const int* valid, RTCScene scene, RTCIntersectContext* context
   rtcIntersect8(valid, scene, context, &rh);
 }
 
-void trace_packet(const int* valid, RTCScene scene, RTCIntersectContext* context, RTCRay4& r) {
+void occlude_packet(const int* valid, RTCScene scene, RTCIntersectContext* context, RTCRay4& r) {
   rtcOccluded4(valid, scene, context, &r);
 }
-void trace_packet(const int* valid, RTCScene scene, RTCIntersectContext* context, RTCRay8& r) {
+void occlude_packet(const int* valid, RTCScene scene, RTCIntersectContext* context, RTCRay8& r) {
   rtcOccluded8(valid, scene, context, &r);
 }
 
@@ -297,7 +297,7 @@ void occluded_lanes(const EmbreeScene::Impl& impl, const OcclusionRay* rays, int
               on ? rays[i].direction : glm::dvec3(0, 0, 1), on ? rays[i].t_min : 0,
               on ? rays[i].t_max : 0);
   }
-  trace_packet(valid, impl.scene, &context.embree, ray);
+  occlude_packet(valid, impl.scene, &context.embree, ray);
   for (int i = 0; i < count; ++i) blocked[i] = ray.tfar[i] < 0;
 }
 

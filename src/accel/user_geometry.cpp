@@ -1,5 +1,6 @@
 #include "accel/user_geometry.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -23,9 +24,16 @@ void implicit_bounds(const RTCBoundsFunctionArguments* args) {
   auto [lo, hi] = object.world_box();
   lo -= frame;
   hi -= frame;
-  // The callbacks intersect the double ray, Embree traverses with its float copy: widen the box
-  // by a millionth of its size so that the float ray does not skip a box the double one grazes.
-  const glm::dvec3 margin(1e-6 * glm::length(hi - lo));
+  // The callbacks intersect the double ray, Embree traverses with its float copy, whose points
+  // stray from the double ray's by the rounding of its origin and direction to float: about
+  // 2⁻²⁴·(|o| + t·|d|), o the origin in this frame — 0 for camera rays, on a surface for shadow
+  // rays — and o + t·d in the box. Widen the box by a millionth of its size and by 2⁻²⁰ of its
+  // largest coordinate here, so that the float ray does not skip a box the double one grazes:
+  // a single ray and a packet's lane (whose occluded callback Embree may call even when that
+  // lane's float ray misses the box) then both leave the decision to the double clip.
+  const double reach = std::max({std::abs(lo.x), std::abs(lo.y), std::abs(lo.z), std::abs(hi.x),
+                                 std::abs(hi.y), std::abs(hi.z)});
+  const glm::dvec3 margin(1e-6 * glm::length(hi - lo) + std::ldexp(reach, -20));
   lo -= margin;
   hi += margin;
   // Round outward so the float box still contains the double one.

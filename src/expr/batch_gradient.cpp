@@ -73,7 +73,7 @@ ZS_ALWAYS_INLINE void set_lane(double* slot, int l, const D& r) {
 
 template <int B>
 ZS_ALWAYS_INLINE vec<B> splat(double c) {
-  return vec<B>{} + c;
+  return c - vec<B>{};  // c − (+0) is c for every c; (+0) + c would turn −0 into +0
 }
 
 /// std::abs: the sign bit cleared.

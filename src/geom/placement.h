@@ -37,13 +37,16 @@ class Placement {
   const glm::dmat4& matrix() const { return m_; }
 
  private:
-  /// Every coordinate finite and non-zero: |x| in [denorm_min, max], by its bits.
+  /// Every coordinate a normal number: |x| in [DBL_MIN, DBL_MAX], by its bits. Zeros, inf and
+  /// NaN need the product's ±0 and NaN terms; subnormals too, since render threads run with
+  /// denormals-are-zero, under which the product flushes them and the shortcut would not.
   static bool plain(const glm::dvec3& v) {
     return plain(v.x) & plain(v.y) & plain(v.z);
   }
   static bool plain(double x) {
     const uint64_t magnitude = std::bit_cast<uint64_t>(x) & 0x7fff'ffff'ffff'ffffull;
-    return magnitude - 1 < 0x7fef'ffff'ffff'ffffull;  // 0 wraps around; inf and NaN are above
+    // Subnormals and 0 wrap around below; inf and NaN are above.
+    return magnitude - 0x0010'0000'0000'0000ull < 0x7fe0'0000'0000'0000ull;
   }
 
   glm::dmat4 m_;

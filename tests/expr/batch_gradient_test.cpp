@@ -147,7 +147,7 @@ TEST(BatchGradient, EveryOpcodeMatchesTheScalarDualInterpreterLaneForLane) {
   for (const OpInfo& row : op_table) {
     if (row.operands == Operands::V) continue;  // slots 0..2 of every program
     std::vector<double> ks = {0};
-    if (row.operands == Operands::K) ks = {0, -2.5, 1e300, std::numeric_limits<double>::infinity()};
+    if (row.operands == Operands::K) ks = {0, -0.0, -2.5, 1e300, std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
     if (row.operands == Operands::AK) ks = {2, 3, 0, 1, -1, -2, -3, 4, 5, 8, 12, 13, -7};
     for (double k : ks) {
       const std::string what = std::string(row.id) + " k=" + std::to_string(k);

@@ -10,6 +10,8 @@
 #include <random>
 
 #include <gtest/gtest.h>
+#include <pmmintrin.h>
+#include <xmmintrin.h>
 
 #include <glm/matrix.hpp>
 
@@ -57,6 +59,21 @@ TEST(Placement, IdentityShortcutGivesTheProductsBits) {
   expect_matches_product(glm::inverse(glm::dmat4(1.0)), true);  // −0 entries
   EXPECT_TRUE(same(Placement(glm::dmat4(1.0)).point({-0.0, 1, 2}).x, 0.0));  // −0 + 0 = +0
   EXPECT_TRUE(std::isnan(Placement(glm::dmat4(1.0)).point({1, INFINITY, 2}).x));  // 0·inf
+}
+
+TEST(Placement, IdentityShortcutUnderDenormalsAreZero) {
+  // Render threads run with FTZ and DAZ (set_embree_thread_state): there the product reads a
+  // subnormal coordinate as 0, so the shortcut must not return it unchanged.
+  const unsigned saved = _mm_getcsr();
+  _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+  _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+  const glm::dvec3 d(-1e-310, 0.6, 0.8);
+  const glm::dvec3 shortcut = Placement(glm::inverse(glm::dmat4(1.0))).vector(d);
+  const glm::dvec3 product(glm::inverse(glm::dmat4(1.0)) * glm::dvec4(d, 0.0));
+  expect_matches_product(glm::dmat4(1.0), true);
+  expect_matches_product(glm::inverse(glm::dmat4(1.0)), true);
+  _mm_setcsr(saved);
+  for (int axis = 0; axis < 3; ++axis) EXPECT_TRUE(same(shortcut[axis], product[axis])) << axis;
 }
 
 TEST(Placement, OtherMatricesTakeTheProduct) {

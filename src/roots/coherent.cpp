@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "roots/fixed_degree.h"
+
 namespace zs {
 
 CoherentRestriction::CoherentRestriction(const expr::Tape& field, const AffineRays& rays,
@@ -99,16 +101,7 @@ bool restrict_row(int n_any, const double* row, double x, double shift, double s
 }
 
 bool restrict_row_any(int n, const double* row, double x, double shift, double span, double* q) {
-  switch (n) {
-    case 2: return restrict_row<2>(n, row, x, shift, span, q);
-    case 3: return restrict_row<3>(n, row, x, shift, span, q);
-    case 4: return restrict_row<4>(n, row, x, shift, span, q);
-    case 5: return restrict_row<5>(n, row, x, shift, span, q);
-    case 6: return restrict_row<6>(n, row, x, shift, span, q);
-    case 7: return restrict_row<7>(n, row, x, shift, span, q);
-    case 8: return restrict_row<8>(n, row, x, shift, span, q);
-    default: return restrict_row<0>(n, row, x, shift, span, q);
-  }
+  return with_fixed_degree(n, [&](auto k) { return restrict_row<k()>(n, row, x, shift, span, q); });
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 
+#include "roots/fixed_degree.h"
+
 namespace zs {
 namespace {
 
@@ -51,32 +53,7 @@ BernsteinForm bernstein_form(const RayPolynomial& p) {
   BernsteinForm f;
   f.degree = p.degree;
   double* b = f.b.data();
-  switch (p.degree) {
-    case 2:
-      f.largest = convert<2>(p, b);
-      break;
-    case 3:
-      f.largest = convert<3>(p, b);
-      break;
-    case 4:
-      f.largest = convert<4>(p, b);
-      break;
-    case 5:
-      f.largest = convert<5>(p, b);
-      break;
-    case 6:
-      f.largest = convert<6>(p, b);
-      break;
-    case 7:
-      f.largest = convert<7>(p, b);
-      break;
-    case 8:
-      f.largest = convert<8>(p, b);
-      break;
-    default:
-      f.largest = convert<0>(p, b);
-      break;
-  }
+  f.largest = with_fixed_degree(p.degree, [&](auto n) { return convert<n()>(p, b); });
   return f;
 }
 
@@ -159,24 +136,7 @@ BernsteinIsolation isolate(const BernsteinForm& f, int max_depth, double margin)
 }  // namespace
 
 BernsteinIsolation certain_first_isolation(const BernsteinForm& p, int max_depth, double margin) {
-  switch (p.degree) {
-    case 2:
-      return isolate<2>(p, max_depth, margin);
-    case 3:
-      return isolate<3>(p, max_depth, margin);
-    case 4:
-      return isolate<4>(p, max_depth, margin);
-    case 5:
-      return isolate<5>(p, max_depth, margin);
-    case 6:
-      return isolate<6>(p, max_depth, margin);
-    case 7:
-      return isolate<7>(p, max_depth, margin);
-    case 8:
-      return isolate<8>(p, max_depth, margin);
-    default:
-      return isolate<0>(p, max_depth, margin);
-  }
+  return with_fixed_degree(p.degree, [&](auto n) { return isolate<n()>(p, max_depth, margin); });
 }
 
 BernsteinIsolation certain_first_isolation(const RayPolynomial& p, int max_depth, double margin) {

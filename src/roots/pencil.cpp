@@ -6,6 +6,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "roots/fixed_degree.h"
+
 namespace zs {
 namespace {
 
@@ -51,16 +53,7 @@ bool fit_sum_of(int n_any, const double* t, double uh, double vh, double shift, 
 template <LinePencil::Kind K>
 bool fit_sum_kind(int n, const double* t, double uh, double vh, double shift, double span,
                   double* c) {
-  switch (n) {
-    case 2: return fit_sum_of<2, K>(n, t, uh, vh, shift, span, c);
-    case 3: return fit_sum_of<3, K>(n, t, uh, vh, shift, span, c);
-    case 4: return fit_sum_of<4, K>(n, t, uh, vh, shift, span, c);
-    case 5: return fit_sum_of<5, K>(n, t, uh, vh, shift, span, c);
-    case 6: return fit_sum_of<6, K>(n, t, uh, vh, shift, span, c);
-    case 7: return fit_sum_of<7, K>(n, t, uh, vh, shift, span, c);
-    case 8: return fit_sum_of<8, K>(n, t, uh, vh, shift, span, c);
-    default: return fit_sum_of<0, K>(n, t, uh, vh, shift, span, c);
-  }
+  return with_fixed_degree(n, [&](auto k) { return fit_sum_of<k(), K>(n, t, uh, vh, shift, span, c); });
 }
 
 /// The fit's q_k at (û, v̂), shifted and scaled (shift_and_scale) to the query's span.

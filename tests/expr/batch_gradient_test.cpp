@@ -19,6 +19,8 @@
 #include "expr/expr.h"
 #include "expr/tape.h"
 
+#include "catalogue_equations.h"
+
 namespace zs::expr {
 namespace {
 
@@ -179,34 +181,9 @@ TEST(BatchGradient, SminSelectsPerLaneOnTheSignOfK) {
   EXPECT_EQ(out[1].d[1], 0.0);
 }
 
-struct Equation {
-  std::string name, text;
-  Params params;
-};
-
-/// The catalogue's equations (surfaces/*.toml), read as batch_eval_test.cpp does.
-std::vector<Equation> catalogue() {
-  std::vector<Equation> all;
-  for (const auto& entry : std::filesystem::directory_iterator(ZS_SOURCE_DIR "/surfaces")) {
-    if (entry.path().extension() != ".toml") continue;
-    std::ifstream in(entry.path());
-    Equation e{entry.path().stem().string(), "", {}};
-    bool in_params = false;
-    for (std::string line; std::getline(in, line);) {
-      if (line.rfind("equation = \"", 0) == 0) e.text = line.substr(12, line.rfind('"') - 12);
-      if (line.rfind('[', 0) == 0)
-        in_params = line.find("param") != std::string::npos;
-      else if (const size_t at = line.find("default = "); in_params && at != std::string::npos)
-        e.params[line.substr(0, line.find(' '))] = std::stod(line.substr(at + 10));
-    }
-    if (!e.text.empty()) all.push_back(e);
-  }
-  return all;
-}
-
 TEST(BatchGradient, CatalogueEquationsMatchTheScalarDualInterpreter) {
   int compiled = 0;
-  for (const Equation& e : catalogue()) {
+  for (const CatalogueEquation& e : catalogue_equations()) {
     SCOPED_TRACE(e.name);
     Tape tape;
     try {

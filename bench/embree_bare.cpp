@@ -25,19 +25,20 @@
 
 #include <embree3/rtcore.h>
 #include <fmt/format.h>
-#include <sys/resource.h>
 #include <glm/geometric.hpp>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include "accel/embree_scene.h"
+#include "bare_loop.h"
 #include "render/camera.h"
 #include "render/integrator.h"
 #include "scene/scene.h"
 #include "scene/scene_file.h"
 
 namespace {
+
+using zs_bench::median;
+using zs_bench::over_tiles;
+using zs_bench::process_cpu_seconds;
 
 using clock_type = std::chrono::steady_clock;
 
@@ -79,31 +80,6 @@ Bare build_bare(const zs::Scene& scene, bool robust) {
   return b;
 }
 
-/// The renderer's tiles of `scene`, traced on `threads` threads as the renderer schedules them:
-/// trace(x0, y0, x1, y1, context) returns a tile's hit count; the sum over tiles is returned (so
-/// nothing is optimised away).
-template <class TraceTile>
-long over_tiles(const zs::Scene& scene, int threads, TraceTile&& trace) {
-  const int w = scene.desc.render.width, h = scene.desc.render.height;
-  const int size = scene.desc.render.tile_size;
-  const int columns = (w + size - 1) / size, rows = (h + size - 1) / size;
-  std::vector<long> hits(static_cast<size_t>(columns) * rows, 0);
-  tbb::task_arena arena(threads);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<int>(0, columns * rows, 1), [&](const tbb::blocked_range<int>& r) {
-      zs::set_embree_thread_state();
-      RTCIntersectContext context;
-      for (int tile = r.begin(); tile != r.end(); ++tile) {
-        const int x0 = (tile % columns) * size, y0 = (tile / columns) * size;
-        hits[static_cast<size_t>(tile)] = trace(x0, y0, std::min(x0 + size, w), std::min(y0 + size, h), context);
-      }
-    });
-  });
-  long total = 0;
-  for (long n : hits) total += n;
-  return total;
-}
-
 /// The renderer's shadow ray for a hit: from the hit lifted along the facing normal towards
 /// `light`; false when the light is behind the surface.
 bool shadow_ray(const Bare& b, const zs::CameraRay& cr, float tfar, glm::dvec3 ng,
@@ -124,7 +100,7 @@ bool shadow_ray(const Bare& b, const zs::CameraRay& cr, float tfar, glm::dvec3 n
 /// One frame of the bare loop; returns the hit count.
 long trace_bare(const Bare& b, const zs::Scene& scene, const zs::Camera& camera, int threads,
                 bool shadows) {
-  return over_tiles(scene, threads, [&](int x0, int y0, int x1, int y1, RTCIntersectContext& context) {
+  return over_tiles<RTCIntersectContext>(scene, threads, [&](int x0, int y0, int x1, int y1, RTCIntersectContext& context) {
         long n = 0;
         for (int y = y0; y < y1; ++y)
           for (int x = x0; x < x1; ++x) {
@@ -172,7 +148,7 @@ long trace_bare(const Bare& b, const zs::Scene& scene, const zs::Camera& camera,
 /// rtcOccluded1 each, or with `packet_shadows` one rtcOccluded8 per block and light.
 long trace_bare_packets(const Bare& b, const zs::Scene& scene, const zs::Camera& camera,
                         int threads, bool shadows, bool packet_shadows) {
-  return over_tiles(scene, threads, [&](int x0, int y0, int x1, int y1, RTCIntersectContext& context) {
+  return over_tiles<RTCIntersectContext>(scene, threads, [&](int x0, int y0, int x1, int y1, RTCIntersectContext& context) {
         long n = 0;
         for (int y = y0; y < y1; ++y)
           for (int xb = x0; xb < x1; xb += 8) {
@@ -245,19 +221,6 @@ long trace_bare_packets(const Bare& b, const zs::Scene& scene, const zs::Camera&
           }
         return n;
       });
-}
-
-/// User + system CPU time of the process so far, all threads (as RenderStats::cpu_seconds).
-double process_cpu_seconds() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
-  return seconds(u.ru_utime) + seconds(u.ru_stime);
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
 }  // namespace

@@ -26,12 +26,9 @@
 #include <embree3/rtcore.h>
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
-#include <sys/resource.h>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include "accel/embree_scene.h"
+#include "bare_loop.h"
 #include "geom/implicit.h"
 #include "render/camera.h"
 #include "render/integrator.h"
@@ -244,38 +241,10 @@ long tile_packets(const Floor& f, const zs::Scene& scene, const zs::Camera& came
 /// One frame of the floor loop over the renderer's tiles; returns the rays traced.
 long trace_floor(const Floor& f, const zs::Scene& scene, const zs::Camera& camera, const zs::Film& answers,
                  int threads, bool packets) {
-  const int w = scene.desc.render.width, h = scene.desc.render.height;
-  const int size = scene.desc.render.tile_size;
-  const int columns = (w + size - 1) / size, rows = (h + size - 1) / size;
-  std::vector<long> rays(static_cast<size_t>(columns) * rows, 0);
-  tbb::task_arena arena(threads);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<int>(0, columns * rows, 1), [&](const tbb::blocked_range<int>& r) {
-      zs::set_embree_thread_state();
-      FloorContext fc;
-      for (int tile = r.begin(); tile != r.end(); ++tile) {
-        const int x0 = (tile % columns) * size, y0 = (tile / columns) * size;
-        const int x1 = std::min(x0 + size, w), y1 = std::min(y0 + size, h);
-        rays[static_cast<size_t>(tile)] = packets ? tile_packets(f, scene, camera, answers, x0, y0, x1, y1, fc)
-                                                  : tile_single(f, scene, camera, answers, x0, y0, x1, y1, fc);
-      }
-    });
+  return zs_bench::over_tiles<FloorContext>(scene, threads, [&](int x0, int y0, int x1, int y1, FloorContext& fc) {
+    return packets ? tile_packets(f, scene, camera, answers, x0, y0, x1, y1, fc)
+                   : tile_single(f, scene, camera, answers, x0, y0, x1, y1, fc);
   });
-  long total = 0;
-  for (long n : rays) total += n;
-  return total;
-}
-
-double process_cpu_seconds() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
-  return seconds(u.ru_utime) + seconds(u.ru_stime);
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
 }  // namespace
@@ -316,14 +285,14 @@ int main(int argc, char** argv) {
   long floor_rays = 0;
   uint64_t ours_rays = 0;
   for (int k = 0; k < repeat; ++k) {
-    const double cpu0 = process_cpu_seconds();
+    const double cpu0 = zs_bench::process_cpu_seconds();
     floor_rays = trace_floor(floor, scene, camera, answers.film, threads, packets);
-    floor_cpu.push_back(process_cpu_seconds() - cpu0);
+    floor_cpu.push_back(zs_bench::process_cpu_seconds() - cpu0);
     const zs::RenderResult r = zs::render(scene, options);
     ours_cpu.push_back(r.stats.cpu_seconds);
     ours_rays = r.stats.primary_rays + r.stats.shadow_rays + r.stats.reflection_rays;
   }
-  const double fc = median(floor_cpu), oc = median(ours_cpu);
+  const double fc = zs_bench::median(floor_cpu), oc = zs_bench::median(ours_cpu);
   fmt::print("scene {} ({}x{}, 1 spp, {} threads, {} repetitions, floor by {})\n", path,
              scene.desc.render.width, scene.desc.render.height, threads, repeat,
              packets ? "rtcIntersect8 + rtcOccluded8" : "rtcIntersect1 + rtcOccluded1");

@@ -20,7 +20,7 @@
 #include "expr/expr.h"
 #include "expr/tape.h"
 
-#include "catalogue_equations.h"
+#include "batch_fixtures.h"
 
 namespace zs::expr {
 namespace {
@@ -30,40 +30,6 @@ bool same(T a, T b) {
   if (std::isnan(a) || std::isnan(b)) return std::isnan(a) && std::isnan(b);
   using Bits = std::conditional_t<sizeof(T) == 8, uint64_t, uint32_t>;
   return std::bit_cast<Bits>(a) == std::bit_cast<Bits>(b);  // tells +0 from −0
-}
-
-/// Inputs that exercise the edges: a quarter special values, the rest over many magnitudes and
-/// both signs, and values near the branch points of the ops (0, ±1, integers).
-template <class T>
-std::vector<T> inputs(size_t count, uint64_t seed) {
-  const T inf = std::numeric_limits<T>::infinity();
-  const T special[] = {T(0),
-                       -T(0),
-                       T(1),
-                       T(-1),
-                       T(2),
-                       T(0.5),
-                       inf,
-                       -inf,
-                       std::numeric_limits<T>::quiet_NaN(),
-                       -std::numeric_limits<T>::quiet_NaN(),
-                       std::numeric_limits<T>::denorm_min(),
-                       -std::numeric_limits<T>::min() / 4,
-                       std::numeric_limits<T>::max(),
-                       std::numeric_limits<T>::lowest()};
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> unit(0, 1), exponent(-12, 12), near(-3, 3);
-  std::vector<T> v(count);
-  for (T& x : v) {
-    const double u = unit(rng);
-    if (u < 0.25)
-      x = special[rng() % std::size(special)];
-    else if (u < 0.5)
-      x = static_cast<T>(near(rng));
-    else
-      x = static_cast<T>((unit(rng) < 0.5 ? -1 : 1) * std::pow(10.0, exponent(rng)));
-  }
-  return v;
 }
 
 /// Runs `program` batched on every (isa, lane-block) over the inputs and compares each lane with
@@ -93,8 +59,8 @@ int mismatches(const TapeProgram& program, const std::vector<T>& x, const std::v
 template <class T>
 void check_every_width(const TapeProgram& program, const std::string& what, uint64_t seed) {
   const size_t count = 16 * 64;
-  const std::vector<T> x = inputs<T>(count, seed), y = inputs<T>(count, seed + 1),
-                       z = inputs<T>(count, seed + 2);
+  const std::vector<T> x = lane_inputs<T>(count, seed), y = lane_inputs<T>(count, seed + 1),
+                       z = lane_inputs<T>(count, seed + 2);
   EXPECT_EQ((mismatches<T, 4>(program, x, y, z, what)), 0);
   EXPECT_EQ((mismatches<T, 8>(program, x, y, z, what)), 0);
   EXPECT_EQ((mismatches<T, 16>(program, x, y, z, what)), 0);

@@ -19,7 +19,7 @@
 #include "expr/expr.h"
 #include "expr/tape.h"
 
-#include "catalogue_equations.h"
+#include "batch_fixtures.h"
 
 namespace zs::expr {
 namespace {
@@ -45,32 +45,6 @@ std::string show(const D& a) {
   s += std::to_string(a.d[2]);
   s += ")";
   return s;
-}
-
-/// A quarter special values, the rest over many magnitudes and both signs, and values near the
-/// branch points of the ops (0, ±1, small integers).
-std::vector<double> inputs(size_t count, uint64_t seed) {
-  const double inf = std::numeric_limits<double>::infinity();
-  const double special[] = {0.0,  -0.0, 1.0, -1.0, 2.0, 0.5, inf, -inf,
-                            std::numeric_limits<double>::quiet_NaN(),
-                            -std::numeric_limits<double>::quiet_NaN(),
-                            std::numeric_limits<double>::denorm_min(),
-                            -std::numeric_limits<double>::min() / 4,
-                            std::numeric_limits<double>::max(),
-                            std::numeric_limits<double>::lowest()};
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> unit(0, 1), exponent(-12, 12), near(-3, 3);
-  std::vector<double> v(count);
-  for (double& x : v) {
-    const double u = unit(rng);
-    if (u < 0.25)
-      x = special[rng() % std::size(special)];
-    else if (u < 0.5)
-      x = near(rng);
-    else
-      x = (unit(rng) < 0.5 ? -1 : 1) * std::pow(10.0, exponent(rng));
-  }
-  return v;
 }
 
 D scalar(const TapeProgram& program, double x, double y, double z) {
@@ -101,8 +75,9 @@ int mismatches(const TapeProgram& program, const std::vector<double>& x,
 
 void check_both_widths(const TapeProgram& program, const std::string& what, uint64_t seed) {
   const size_t count = 8 * 96;
-  const std::vector<double> x = inputs(count, seed), y = inputs(count, seed + 1),
-                            z = inputs(count, seed + 2);
+  const std::vector<double> x = lane_inputs<double>(count, seed),
+                            y = lane_inputs<double>(count, seed + 1),
+                            z = lane_inputs<double>(count, seed + 2);
   EXPECT_EQ(mismatches<4>(program, x, y, z, what), 0);
   EXPECT_EQ(mismatches<8>(program, x, y, z, what), 0);
 }

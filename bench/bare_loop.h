@@ -3,7 +3,11 @@
 #pragma once
 
 #include <algorithm>
+#include <limits>
 #include <vector>
+
+#include <embree3/rtcore.h>
+#include <glm/vec3.hpp>
 
 #include <sys/resource.h>
 #include <tbb/blocked_range.h>
@@ -11,6 +15,7 @@
 #include <tbb/task_arena.h>
 
 #include "accel/embree_scene.h"
+#include "render/camera.h"
 #include "scene/scene.h"
 
 namespace zs_bench {
@@ -39,6 +44,24 @@ long over_tiles(const zs::Scene& scene, int threads, TraceTile&& trace) {
   long total = 0;
   for (long n : counts) total += n;
   return total;
+}
+
+/// The camera ray `cr` as Embree's single ray in the frame centred on `frame_origin` (the eye,
+/// as EmbreeScene uses), t from 0 to +inf, no hit yet.
+inline RTCRayHit camera_rayhit(const zs::CameraRay& cr, const glm::dvec3& frame_origin) {
+  const glm::dvec3 o = cr.origin - frame_origin;
+  RTCRayHit rh{};
+  rh.ray.org_x = static_cast<float>(o.x);
+  rh.ray.org_y = static_cast<float>(o.y);
+  rh.ray.org_z = static_cast<float>(o.z);
+  rh.ray.dir_x = static_cast<float>(cr.direction.x);
+  rh.ray.dir_y = static_cast<float>(cr.direction.y);
+  rh.ray.dir_z = static_cast<float>(cr.direction.z);
+  rh.ray.tnear = 0;
+  rh.ray.tfar = std::numeric_limits<float>::infinity();
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  return rh;
 }
 
 /// User + system CPU time of the process so far, all threads (as RenderStats::cpu_seconds).

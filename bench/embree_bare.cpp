@@ -105,18 +105,7 @@ long trace_bare(const Bare& b, const zs::Scene& scene, const zs::Camera& camera,
         for (int y = y0; y < y1; ++y)
           for (int x = x0; x < x1; ++x) {
             const zs::CameraRay cr = camera.ray(x + 0.5, y + 0.5);
-            const glm::dvec3 o = cr.origin - b.origin;
-            RTCRayHit rh{};
-            rh.ray.org_x = static_cast<float>(o.x);
-            rh.ray.org_y = static_cast<float>(o.y);
-            rh.ray.org_z = static_cast<float>(o.z);
-            rh.ray.dir_x = static_cast<float>(cr.direction.x);
-            rh.ray.dir_y = static_cast<float>(cr.direction.y);
-            rh.ray.dir_z = static_cast<float>(cr.direction.z);
-            rh.ray.tnear = 0;
-            rh.ray.tfar = std::numeric_limits<float>::infinity();
-            rh.ray.mask = 0xFFFFFFFFu;
-            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+            RTCRayHit rh = zs_bench::camera_rayhit(cr, b.origin);
             rtcInitIntersectContext(&context);
             rtcIntersect1(b.scene, &context, &rh);
             if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;

@@ -147,17 +147,7 @@ long tile_single(const Floor& f, const zs::Scene& scene, const zs::Camera& camer
   for (int y = y0; y < y1; ++y)
     for (int x = x0; x < x1; ++x) {
       const zs::CameraRay cr = camera.ray(x + 0.5, y + 0.5);
-      const glm::dvec3 o = cr.origin - f.origin;
-      RTCRayHit rh{};
-      rh.ray.org_x = static_cast<float>(o.x);
-      rh.ray.org_y = static_cast<float>(o.y);
-      rh.ray.org_z = static_cast<float>(o.z);
-      rh.ray.dir_x = static_cast<float>(cr.direction.x);
-      rh.ray.dir_y = static_cast<float>(cr.direction.y);
-      rh.ray.dir_z = static_cast<float>(cr.direction.z);
-      rh.ray.tfar = std::numeric_limits<float>::infinity();
-      rh.ray.mask = 0xFFFFFFFFu;
-      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      RTCRayHit rh = zs_bench::camera_rayhit(cr, f.origin);
       rtcInitIntersectContext(&fc.context);
       fc.answer_t[0] = answers.depth(x, y);
       rtcIntersect1(f.scene, &fc.context, &rh);

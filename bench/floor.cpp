@@ -18,6 +18,7 @@
 // callback for every ray.
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <string>
@@ -69,7 +70,14 @@ bool clipped(const FloorObject& o, RTCRayN* rays, unsigned n, unsigned i) {
 
 void floor_bounds(const RTCBoundsFunctionArguments* args) {
   const auto* o = static_cast<const FloorObject*>(args->geometryUserPtr);
-  const glm::dvec3 lo = o->box.first - o->frame_origin, hi = o->box.second - o->frame_origin;
+  glm::dvec3 lo = o->box.first - o->frame_origin, hi = o->box.second - o->frame_origin;
+  // The renderer's box (accel/user_geometry): widened by a millionth of its size and 2⁻²⁰ of its
+  // largest coordinate, then rounded outward to float.
+  const double reach = std::max({std::abs(lo.x), std::abs(lo.y), std::abs(lo.z), std::abs(hi.x),
+                                 std::abs(hi.y), std::abs(hi.z)});
+  const glm::dvec3 margin(1e-6 * glm::length(hi - lo) + std::ldexp(reach, -20));
+  lo -= margin;
+  hi += margin;
   RTCBounds* b = args->bounds_o;
   b->lower_x = std::nextafter(static_cast<float>(lo.x), -INFINITY);
   b->lower_y = std::nextafter(static_cast<float>(lo.y), -INFINITY);

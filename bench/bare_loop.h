@@ -64,6 +64,24 @@ inline RTCRayHit camera_rayhit(const zs::CameraRay& cr, const glm::dvec3& frame_
   return rh;
 }
 
+/// Lane i of a camera packet as camera_rayhit fills a single ray; the ray id names the lane.
+inline void set_camera_lane(RTCRayHit8& rh, int i, const zs::CameraRay& cr, const glm::dvec3& frame_origin) {
+  const glm::dvec3 o = cr.origin - frame_origin;
+  rh.ray.org_x[i] = static_cast<float>(o.x);
+  rh.ray.org_y[i] = static_cast<float>(o.y);
+  rh.ray.org_z[i] = static_cast<float>(o.z);
+  rh.ray.dir_x[i] = static_cast<float>(cr.direction.x);
+  rh.ray.dir_y[i] = static_cast<float>(cr.direction.y);
+  rh.ray.dir_z[i] = static_cast<float>(cr.direction.z);
+  rh.ray.tnear[i] = 0;
+  rh.ray.tfar[i] = std::numeric_limits<float>::infinity();
+  rh.ray.mask[i] = 0xFFFFFFFFu;
+  rh.ray.id[i] = static_cast<unsigned>(i);
+  rh.ray.flags[i] = 0;
+  rh.ray.time[i] = 0;
+  rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+}
+
 /// User + system CPU time of the process so far, all threads (as RenderStats::cpu_seconds).
 inline double process_cpu_seconds() {
   rusage u{};

@@ -148,20 +148,7 @@ long trace_bare_packets(const Bare& b, const zs::Scene& scene, const zs::Camera&
               const bool on = xb + i < x1;
               valid[i] = on ? -1 : 0;
               cr[i] = camera.ray(xb + std::min(i, x1 - 1 - xb) + 0.5, y + 0.5);
-              const glm::dvec3 o = cr[i].origin - b.origin;
-              rh.ray.org_x[i] = static_cast<float>(o.x);
-              rh.ray.org_y[i] = static_cast<float>(o.y);
-              rh.ray.org_z[i] = static_cast<float>(o.z);
-              rh.ray.dir_x[i] = static_cast<float>(cr[i].direction.x);
-              rh.ray.dir_y[i] = static_cast<float>(cr[i].direction.y);
-              rh.ray.dir_z[i] = static_cast<float>(cr[i].direction.z);
-              rh.ray.tnear[i] = 0;
-              rh.ray.tfar[i] = std::numeric_limits<float>::infinity();
-              rh.ray.mask[i] = 0xFFFFFFFFu;
-              rh.ray.id[i] = static_cast<unsigned>(i);
-              rh.ray.flags[i] = 0;
-              rh.ray.time[i] = 0;
-              rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+              zs_bench::set_camera_lane(rh, i, cr[i], b.origin);
             }
             rtcInitIntersectContext(&context);
             context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;

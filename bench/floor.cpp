@@ -192,17 +192,7 @@ long tile_packets(const Floor& f, const zs::Scene& scene, const zs::Camera& came
         const int x = std::min(xb + i, x1 - 1);
         valid[i] = xb + i < x1 ? -1 : 0;
         cr[i] = camera.ray(x + 0.5, y + 0.5);
-        const glm::dvec3 o = cr[i].origin - f.origin;
-        rh.ray.org_x[i] = static_cast<float>(o.x);
-        rh.ray.org_y[i] = static_cast<float>(o.y);
-        rh.ray.org_z[i] = static_cast<float>(o.z);
-        rh.ray.dir_x[i] = static_cast<float>(cr[i].direction.x);
-        rh.ray.dir_y[i] = static_cast<float>(cr[i].direction.y);
-        rh.ray.dir_z[i] = static_cast<float>(cr[i].direction.z);
-        rh.ray.tfar[i] = std::numeric_limits<float>::infinity();
-        rh.ray.mask[i] = 0xFFFFFFFFu;
-        rh.ray.id[i] = static_cast<unsigned>(i);
-        rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+        zs_bench::set_camera_lane(rh, i, cr[i], f.origin);
         fc.answer_t[i] = answers.depth(x, y);
         if (valid[i]) ++n;
       }

@@ -32,7 +32,11 @@ target_compile_definitions(zs_bench_embree_bare PRIVATE ZS_SOURCE_DIR="${PROJECT
 add_executable(zs_bench_floor floor.cpp)
 target_link_libraries(zs_bench_floor PRIVATE zs_render)
 target_compile_definitions(zs_bench_floor PRIVATE ZS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# A scene without meshes traced with and without Embree, alternately in one process.
+add_executable(zs_bench_traversal traversal.cpp)
+target_link_libraries(zs_bench_traversal PRIVATE zs_render)
+target_compile_definitions(zs_bench_traversal PRIVATE ZS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The programs that reach the image module link its OpenImageIO side directly (CMakeLists.txt).
-foreach(name zs_bench_render zs_bench_volume zs_bench_primary zs_bench_triangles zs_bench_embree_bare zs_bench_floor)
+foreach(name zs_bench_render zs_bench_volume zs_bench_primary zs_bench_triangles zs_bench_embree_bare zs_bench_floor zs_bench_traversal)
   target_link_libraries(${name} PRIVATE zs_image_oiio)
 endforeach()

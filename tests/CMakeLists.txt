@@ -28,7 +28,7 @@ zs_test_suite(roots)
 zs_test_suite(geom)
 zs_test_suite(image)
 zs_test_suite(scene)
-zs_test_suite(accel)
+zs_test_suite(accel LINK zs_accel zs_scene)
 zs_test_suite(render)
 zs_test_suite(app)
 # Real data no one here wrote (Debian packages' meshes and images, fetched by scripts/fetch-data);

@@ -9,12 +9,17 @@
 #include <pmmintrin.h>
 #include <xmmintrin.h>
 
+#include "accel/object_list.h"
 #include "accel/user_geometry.h"
 #include "core/error.h"
 
 namespace zs {
 
 struct EmbreeScene::Impl {
+  /// A scene without meshes and with few implicit objects: traced without Embree (no device,
+  /// no scene). Null when Embree traces the scene.
+  std::unique_ptr<ObjectList> direct;
+  size_t object_count = 0;
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
   std::vector<RTCScene> mesh_scenes;         ///< one per distinct mesh, instanced into `scene`
@@ -100,9 +105,17 @@ void set_embree_thread_state() {
 
 EmbreeScene::EmbreeScene(const std::vector<const ImplicitObject*>& objects,
                          const std::vector<MeshInstance>& meshes,
-                         const glm::dvec3& frame_origin)
+                         const glm::dvec3& frame_origin, Traversal traversal)
     : impl_(std::make_unique<Impl>()) {
   impl_->frame_origin = frame_origin;
+  impl_->object_count = objects.size();
+  // Pay only for what the scene uses: without meshes, a few implicit objects need no BVH, and
+  // Embree's device start, build and per-ray callback are pure cost (bench/README.md).
+  if (traversal == Traversal::automatic && meshes.empty() &&
+      objects.size() <= ObjectList::max_objects) {
+    impl_->direct = std::make_unique<ObjectList>(objects);
+    return;
+  }
   // ZS_EMBREE_CONFIG passes an Embree configuration, e.g. "isa=avx2" to pin the kernels for
   // benchmark figures compared over time (Embree 3 reads no configuration of its own).
   const char* config = std::getenv("ZS_EMBREE_CONFIG");
@@ -156,7 +169,8 @@ EmbreeScene::EmbreeScene(const std::vector<const ImplicitObject*>& objects,
                 ErrorKind::runtime);
 }
 
-size_t EmbreeScene::object_count() const { return impl_->geometries.size(); }
+size_t EmbreeScene::object_count() const { return impl_->object_count; }
+bool EmbreeScene::uses_embree() const { return impl_->direct == nullptr; }
 size_t EmbreeScene::mesh_prototype_count() const { return impl_->mesh_scenes.size(); }
 double EmbreeScene::device_seconds() const { return impl_->device_seconds; }
 const glm::dvec3& EmbreeScene::frame_origin() const { return impl_->frame_origin; }
@@ -172,6 +186,19 @@ std::optional<SceneHit> EmbreeScene::intersect(const glm::dvec3& o, const glm::d
                                                ObjectStats& object_stats,
                                                double spread,
                                                const PolynomialSource* const* sources) const {
+  if (impl_->direct) {
+    std::optional<SceneHit> result;
+    int object = -1;
+    auto root = impl_->direct->intersect(o, d, t_min, t_max, object_stats.data(), spread, sources,
+                                         object);
+    if (!root) return result;
+    SceneHit& hit = result.emplace();
+    hit.object = object;
+    hit.root = *root;
+    hit.origin = o;
+    hit.direction = d;
+    return result;
+  }
   RayContext context;
   rtcInitIntersectContext(&context.embree);
   context.object_stats = object_stats.data();
@@ -323,6 +350,16 @@ void check_packet(const char* what, int count, int width) {
 void EmbreeScene::occluded_packet(const OcclusionRay* rays, int count, int width,
                                   ObjectStats& object_stats, bool* blocked) const {
   check_packet("occluded_packet", count, width);
+  if (impl_->direct) {
+    // Lane by lane: what a packet lane finds is what its single ray finds.
+    for (int i = 0; i < count; ++i) {
+      const OcclusionRay& r = rays[i];
+      blocked[i] = impl_->direct->occluded(r.origin, r.direction, r.t_min, r.t_max,
+                                           r.object_stats ? r.object_stats : object_stats.data(),
+                                           r.sources);
+    }
+    return;
+  }
   PacketLane lanes[max_packet_width];
   packet_lanes(rays, count, lanes);
   for (int i = 0; i < count; ++i) lanes[i].object_stats = rays[i].object_stats;
@@ -345,6 +382,12 @@ void EmbreeScene::intersect_packet(const PacketRay* rays, int count, int width, 
                                    double t_max, ObjectStats& object_stats, double spread,
                                    std::optional<SceneHit>* hits, ObjectStats* lane_stats) const {
   check_packet("intersect_packet", count, width);
+  if (impl_->direct) {
+    for (int i = 0; i < count; ++i)
+      hits[i] = intersect(rays[i].origin, rays[i].direction, t_min, t_max,
+                          lane_stats ? lane_stats[i] : object_stats, spread, rays[i].sources);
+    return;
+  }
   PacketLane lanes[max_packet_width];
   packet_lanes(rays, count, lanes);
   for (int i = 0; i < count; ++i) lanes[i].object_stats = lane_stats ? lane_stats[i].data() : nullptr;
@@ -362,6 +405,7 @@ void EmbreeScene::intersect_packet(const PacketRay* rays, int count, int width, 
 }
 
 bool EmbreeScene::native_packets(int width) const {
+  if (impl_->direct) return false;
   const RTCDeviceProperty property = width == 4   ? RTC_DEVICE_PROPERTY_NATIVE_RAY4_SUPPORTED
                                      : width == 8 ? RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED
                                                   : RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED;
@@ -371,6 +415,8 @@ bool EmbreeScene::native_packets(int width) const {
 bool EmbreeScene::occluded(const glm::dvec3& o, const glm::dvec3& d, double t_min,
                            double t_max, ObjectStats& object_stats,
                            const PolynomialSource* const* sources) const {
+  if (impl_->direct)
+    return impl_->direct->occluded(o, d, t_min, t_max, object_stats.data(), sources);
   RayContext context;
   rtcInitIntersectContext(&context.embree);
   context.object_stats = object_stats.data();

@@ -58,15 +58,25 @@ struct OcclusionRay {
 /// rtcOccluded8).
 inline constexpr int max_packet_width = 8;
 
+/// How a scene's rays find their objects.
+enum class Traversal {
+  automatic,  ///< Embree only where it pays: meshes, or more implicit objects than
+              ///< ObjectList::max_objects; otherwise accel/object_list, no Embree at all
+  embree,     ///< always an Embree scene (measurements, tests of the Embree path)
+};
+
 /// Embree device + scene over fixed lists of implicit objects and mesh instances (not owned;
 /// they must outlive it). Meshes go in as instances of one triangle scene per distinct mesh.
 /// Embree works in float, in a frame centred on `frame_origin` (the camera, for a render):
 /// float then keeps its digits where the rays are, however far the scene is from the origin.
+/// A scene with no meshes and a few implicit objects builds no Embree device or scene (see
+/// Traversal): the same queries then run over an ObjectList, with the same hits.
 class EmbreeScene {
  public:
   EmbreeScene(const std::vector<const ImplicitObject*>& objects,
               const std::vector<MeshInstance>& meshes = {},
-              const glm::dvec3& frame_origin = glm::dvec3(0));
+              const glm::dvec3& frame_origin = glm::dvec3(0),
+              Traversal traversal = Traversal::automatic);
   ~EmbreeScene();
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
@@ -107,6 +117,8 @@ class EmbreeScene {
                        bool* blocked) const;
 
   size_t object_count() const;
+  /// Whether an Embree scene traces the rays (false: accel/object_list, no device).
+  bool uses_embree() const;
   /// The world point Embree's float coordinates are relative to.
   const glm::dvec3& frame_origin() const;
   /// Triangle scenes built: one per distinct mesh, however many instances use it.

@@ -115,7 +115,7 @@ void print_stats(const RenderArgs& args, const std::string& output, const Scene&
       "  \"hits\": {}, \"misses\": {},\n"
       "  \"steps\": {}, \"refine_iterations\": {}, \"brackets\": {},\n"
       "  \"nonfinite_evaluations\": {}, \"budget_exhausted_rays\": {}, \"singular_normals\": {},\n"
-      "  \"mesh_prototypes\": {}, \"texture_system\": {},\n"
+      "  \"mesh_prototypes\": {}, \"texture_system\": {}, \"embree\": {},\n"
       "  \"cpu_seconds\": {:.6f}, \"coherent_restrictions\": {},\n"
       "  \"shadow_pencils\": {}, \"shadow_restrictions\": {}, \"shadow_fallbacks\": {},\n"
       "{}"
@@ -129,7 +129,7 @@ void print_stats(const RenderArgs& args, const std::string& output, const Scene&
       rays ? static_cast<double>(evaluations) / static_cast<double>(rays) : 0.0, s.eval.evals,
       s.eval.gradient_evals, s.hits, s.misses, s.eval.steps, s.eval.refine_iterations,
       s.eval.brackets, s.eval.nonfinite, s.eval.budget_exhausted, s.singular_normals,
-      s.mesh_prototypes, s.texture_system, s.cpu_seconds, s.eval.coherent,
+      s.mesh_prototypes, s.texture_system, s.embree, s.cpu_seconds, s.eval.coherent,
       s.shadow_pencils, s.eval.shadow_restrictions, s.eval.shadow_fallbacks, volume_stats(scene, s),
       objects);
 }

@@ -266,7 +266,7 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
   std::vector<MeshInstance> meshes;
   for (const auto& m : scene.meshes) meshes.push_back({m.mesh.get(), m.world_from_object});
   // Embree's float frame is centred on the camera: a scene far from the origin keeps its digits.
-  const EmbreeScene accel(objects, meshes, scene.desc.camera.eye);
+  const EmbreeScene accel(objects, meshes, scene.desc.camera.eye, options.traversal);
   // Pay only for what the scene uses: no image anywhere, no texture system.
   const bool environment_images = scene.desc.environment.kind == EnvironmentDesc::Kind::latlong ||
                                   scene.desc.environment.kind == EnvironmentDesc::Kind::cubemap;
@@ -335,6 +335,7 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
   total.threads = arena.max_concurrency();
   total.shadow_pencils = shadows.count();
   total.mesh_prototypes = accel.mesh_prototype_count();
+  total.embree = accel.uses_embree();
   total.device_seconds = accel.device_seconds();
   total.texture_system = textures != nullptr;
   total.setup_seconds = std::chrono::duration<double>(start - setup_start).count();

@@ -34,6 +34,9 @@ struct RenderOptions {
   /// (render/packet_shade), with the bits shading ray by ray gives; or each lane alone.
   /// ZS_PACKET_SHADOWS overrides.
   PacketShading packet_shadows = PacketShading::automatic;
+  /// Embree only where it pays (no meshes and few implicit objects: accel/object_list), or
+  /// always (measuring the Embree path). The same hits either way.
+  Traversal traversal = Traversal::automatic;
 };
 
 /// What a render cost and found.
@@ -45,6 +48,7 @@ struct RenderStats {
   double device_seconds = 0;     ///< of setup_seconds: creating the Embree device
   int threads = 0;               ///< worker threads the pixel loop ran on
   size_t mesh_prototypes = 0;    ///< triangle scenes built (one per distinct mesh file)
+  bool embree = false;           ///< whether an Embree scene traced the rays (EmbreeScene)
   bool texture_system = false;   ///< whether an OpenImageIO TextureSystem was started
   uint64_t primary_rays = 0;
   uint64_t shadow_rays = 0;

@@ -223,8 +223,10 @@ struct Scratch {
 };
 
 inline RenderResult render_with(const Scene& scene, PacketShape shape, int threads,
-                         bool packet_shadows = true, FilmPlanes planes = FilmPlanes::all()) {
+                         bool packet_shadows = true, FilmPlanes planes = FilmPlanes::all(),
+                         Traversal traversal = Traversal::automatic) {
   RenderOptions options;
+  options.traversal = traversal;
   options.threads = threads;
   options.packets = shape;
   options.packet_shadows = packet_shadows ? PacketShading::on : PacketShading::off;

@@ -101,7 +101,7 @@ bool segment_in_sphere(const glm::dvec3& o, const glm::dvec3& d, double t_max,
 /// ball alone and the meshes alone (the one case traced coherent).
 enum class Occluders { all, ball, meshes };
 
-void check_occluded_packet(Occluders which) {
+void check_occluded_packet(Occluders which, Traversal traversal) {
   Scratch s;
   const Scene scene = s.scene(kShadows);
   std::vector<const ImplicitObject*> objects;
@@ -111,7 +111,7 @@ void check_occluded_packet(Occluders which) {
   std::vector<MeshInstance> meshes;
   if (which != Occluders::ball)
     for (const auto& m : scene.meshes) meshes.push_back({m.mesh.get(), m.world_from_object});
-  const EmbreeScene accel(objects, meshes, scene.desc.camera.eye);
+  const EmbreeScene accel(objects, meshes, scene.desc.camera.eye, traversal);
   ObjectStats pencil_stats(scene.objects.size());
   const CoherentShadows shadows(scene, pencil_stats);
   ASSERT_GT(shadows.count(), 0);
@@ -214,8 +214,11 @@ void check_occluded_packet(Occluders which) {
 TEST(Packets, OccludedPacketMatchesOccluded) {
   for (Occluders which : {Occluders::all, Occluders::ball, Occluders::meshes}) {
     SCOPED_TRACE("occluders " + std::to_string(static_cast<int>(which)));
-    check_occluded_packet(which);
+    check_occluded_packet(which, Traversal::automatic);
   }
+  // The ball alone has no mesh: traced without Embree above; through Embree's packet here.
+  SCOPED_TRACE("ball through Embree");
+  check_occluded_packet(Occluders::ball, Traversal::embree);
 }
 
 }  // namespace

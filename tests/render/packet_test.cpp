@@ -13,21 +13,60 @@ namespace {
 
 using namespace packet_testing;
 
+/// Both ways of tracing an implicit scene: without Embree (accel/object_list, the default for a
+/// scene without meshes) and through Embree's user geometry.
 TEST(Packets, ImplicitScenesMatchSingleRays) {
   const NoRootHints no_hints;
   Scratch s;
   const Scene scene = s.scene(kImplicit);
-  const RenderResult single = render_with(scene, {}, 2);
-  EXPECT_EQ(single.stats.camera_packets, 0u);
-  // Not a trivial picture: many hits, coherent restrictions taken, mirror rays traced.
-  EXPECT_GT(single.stats.hits, 37u * 23u);
-  EXPECT_GT(single.stats.eval.coherent, 1000u);
-  EXPECT_GT(single.stats.reflection_rays, 50u);
-  for (const PacketShape& shape : kShapes)
-    for (int threads : {1, 2})
-      expect_same_render(single, render_with(scene, shape, threads),
-                         std::to_string(shape.width) + "x" + std::to_string(shape.height) + ", " +
-                             std::to_string(threads) + " threads");
+  for (Traversal traversal : {Traversal::automatic, Traversal::embree}) {
+    SCOPED_TRACE(traversal == Traversal::embree ? "embree" : "direct");
+    const RenderResult single = render_with(scene, {}, 2, true, FilmPlanes::all(), traversal);
+    EXPECT_EQ(single.stats.camera_packets, 0u);
+    EXPECT_EQ(single.stats.embree, traversal == Traversal::embree);
+    // Not a trivial picture: many hits, coherent restrictions taken, mirror rays traced.
+    EXPECT_GT(single.stats.hits, 37u * 23u);
+    EXPECT_GT(single.stats.eval.coherent, 1000u);
+    EXPECT_GT(single.stats.reflection_rays, 50u);
+    for (const PacketShape& shape : kShapes)
+      for (int threads : {1, 2})
+        expect_same_render(single,
+                           render_with(scene, shape, threads, true, FilmPlanes::all(), traversal),
+                           std::to_string(shape.width) + "x" + std::to_string(shape.height) +
+                               ", " + std::to_string(threads) + " threads");
+  }
+}
+
+/// The two traversals find the same surfaces: every pixel's coverage and colour agree, depth to
+/// the strategies' tolerance (the objects are searched in another order, each on the t range
+/// left so far, so a root's last bits may differ where boxes overlap).
+TEST(Packets, DirectTraversalMatchesEmbree) {
+  const NoRootHints no_hints;
+  Scratch s;
+  const Scene scene = s.scene(kImplicit);
+  const RenderResult direct = render_with(scene, {8, 1}, 2);
+  const RenderResult embree =
+      render_with(scene, {8, 1}, 2, true, FilmPlanes::all(), Traversal::embree);
+  ASSERT_FALSE(direct.stats.embree);
+  ASSERT_TRUE(embree.stats.embree);
+  EXPECT_EQ(direct.stats.hits, embree.stats.hits);
+  EXPECT_EQ(direct.stats.shadow_rays, embree.stats.shadow_rays);
+  EXPECT_EQ(direct.stats.reflection_rays, embree.stats.reflection_rays);
+  int compared = 0;
+  for (int y = 0; y < direct.film.height(); ++y)
+    for (int x = 0; x < direct.film.width(); ++x) {
+      const auto a = direct.film.rgba(x, y), b = embree.film.rgba(x, y);
+      EXPECT_EQ(a[3], b[3]) << x << "," << y;
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(a[c], b[c], 1e-5) << x << "," << y;
+      const float da = direct.film.depth(x, y), db = embree.film.depth(x, y);
+      if (std::isinf(da) || std::isinf(db)) {
+        EXPECT_EQ(da, db) << x << "," << y;
+        continue;
+      }
+      EXPECT_NEAR(da, db, 1e-6 * da) << x << "," << y;
+      ++compared;
+    }
+  EXPECT_GT(compared, 300);  // of 851 pixels: all three objects in view
 }
 
 TEST(Packets, MeshBesideImplicitsMatchesSingleRays) {

@@ -1,0 +1,50 @@
+// accel/object_list: ray queries over a few implicit objects without Embree — each object's
+// world box clipped in double, the boxes a ray enters taken nearest first. What a scene without
+// meshes is traced with: no device, no build, no callback per ray and box.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "core/stats.h"
+#include "geom/implicit.h"
+
+namespace zs {
+
+/// The implicit objects of a scene (not owned) and their world boxes. Its queries accept a
+/// root as Embree's traversal of the same objects does (accel/user_geometry): the ray range in
+/// float, a root taken when its float t lies inside it, the range then shortened to it. So a
+/// scene gives the same hits whether or not it has meshes, and, with one object, the same
+/// image either way.
+class ObjectList {
+ public:
+  /// The most objects a list serves: past this a BVH (Embree's) picks a ray's candidates
+  /// faster than trying every box.
+  static constexpr size_t max_objects = 16;
+
+  explicit ObjectList(const std::vector<const ImplicitObject*>& objects);
+
+  /// The closest root along o + t·d for t in (t_min, t_max) as EmbreeScene::intersect finds it,
+  /// with the object it lies on (`object`, an index into the list); work counted per object.
+  std::optional<Root> intersect(const glm::dvec3& o, const glm::dvec3& d, double t_min,
+                                double t_max, EvalStats* object_stats, double spread,
+                                const PolynomialSource* const* sources, int& object) const;
+  /// Whether any object blocks o + t·d for t in (t_min, t_max), as EmbreeScene::occluded.
+  bool occluded(const glm::dvec3& o, const glm::dvec3& d, double t_min, double t_max,
+                EvalStats* object_stats, const PolynomialSource* const* sources) const;
+
+  size_t size() const { return objects_.size(); }
+
+ private:
+  /// The objects whose world box o + t·d meets within [t_min, t_max], nearest entry first,
+  /// written to `order` (at most size() of them); returns how many.
+  int candidates(const glm::dvec3& o, const glm::dvec3& d, double t_min, double t_max,
+                 int* order, double* entry) const;
+
+  std::vector<const ImplicitObject*> objects_;
+  std::vector<glm::dvec3> lo_, hi_;  ///< world boxes, widened by their rounding margin
+};
+
+}  // namespace zs

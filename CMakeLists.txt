@@ -72,7 +72,7 @@ zs_module(geom   SOURCES src/geom/bounds.cpp src/geom/bricks.cpp src/geom/implic
 zs_module(image  SOURCES src/image/film.cpp src/image/image_io.cpp src/image/compare.cpp
                  src/image/film_metrics.cpp src/image/heatmap.cpp src/image/image_check.cpp
                  src/image/srgb8.cpp src/image/image_file.cpp src/image/png_writer.cpp
-                 DEPS zs_core glm::glm PNG::PNG)
+                 DEPS zs_core glm::glm PNG::PNG ZLIB::ZLIB TBB::tbb)
 # What the image module does through OpenImageIO (src/image/oiio/, behind image/image_backend.h).
 # The zeroset executable does not link it: Debian's libOpenImageIO brings ~260 shared libraries
 # and ~0.4 s of relocation to every process start. It loads the module zeroset-oiio.so (built
@@ -89,7 +89,7 @@ add_library(zeroset-oiio MODULE ${zs_image_oiio_sources} src/image/oiio/oiio_mod
             src/image/image_io.cpp src/image/image_file.cpp src/image/png_writer.cpp
             src/image/srgb8.cpp src/image/film.cpp src/core/error.cpp)
 target_include_directories(zeroset-oiio PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(zeroset-oiio PRIVATE zs_options fmt::fmt glm::glm PNG::PNG
+target_link_libraries(zeroset-oiio PRIVATE zs_options fmt::fmt glm::glm PNG::PNG ZLIB::ZLIB TBB::tbb
                       OpenImageIO::OpenImageIO)
 set_target_properties(zeroset-oiio PROPERTIES PREFIX "" POSITION_INDEPENDENT_CODE ON
                       CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

@@ -9,6 +9,7 @@ find_package(fmt CONFIG REQUIRED)                   # fmt::fmt
 find_package(Boost 1.74 CONFIG REQUIRED)            # Boost::headers (Math root bracketing)
 find_package(nlohmann_json 3 CONFIG REQUIRED)      # nlohmann_json::nlohmann_json (batch results.json)
 find_package(assimp CONFIG REQUIRED)                # assimp::assimp (5.2.4; ask no version, DESIGN.md §6)
+find_package(ZLIB REQUIRED)                         # ZLIB::ZLIB (PNG image data deflated in parallel)
 find_package(PNG REQUIRED)                          # PNG::PNG (libpng: PNG output without OpenImageIO)
 if(ZS_BUILD_TESTS)
   find_package(GTest CONFIG REQUIRED)

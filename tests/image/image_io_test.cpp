@@ -157,6 +157,42 @@ TEST(WriteImage, PngRoundTripIsSrgbEncodedAndClamped) {
   EXPECT_NEAR(linear.at(2, 0, 0), 0.5, 0.005);
 }
 
+/// A PNG big enough to be deflated in many bands of rows at once (image/png_writer), with rows
+/// no two alike (a band primed with the wrong rows, a band dropped or two swapped would show),
+/// read back by OpenImageIO's own PNG reader: every byte as written, and the chunks valid
+/// (OpenImageIO's libpng checks every CRC and the Adler-32 of the stream).
+TEST(WriteImage, PngInManyBandsReadsBackExactly) {
+  TempDir dir;
+  const int w = 613, h = 1031;  // bands of ~72 rows: 14 of them, the last one shorter
+  Film film(w, h);
+  auto code = [](int x, int y, int c) { return (x * 7 + y * 13 + c * 101 + (x * y) % 17) % 256; };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      // Exact 8-bit codes: the linear value whose sRGB encoding is the code.
+      auto v = [&](int c) { return srgb_decode(static_cast<float>(code(x, y, c)) / 255.0f); };
+      // Half the rows flat, as a render's background is: long matches across band edges.
+      film.rgba(x, y) = y % 200 < 100 ? std::array<float, 4>{v(0), v(1), v(2), 1.0f}
+                                      : std::array<float, 4>{0.25f, 0.5f, 0.75f, 1.0f};
+    }
+  const std::string path = dir.file("big.png");
+  write_image(path, film);
+  const LoadedImage stored = read_image_values(path);
+  ASSERT_EQ(stored.width, w);
+  ASSERT_EQ(stored.height, h);
+  ASSERT_EQ(stored.channels, 3);
+  int wrong = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c) {
+        const double want = y % 200 < 100 ? code(x, y, c) / 255.0
+                                          : std::round(255 * reference_encode(0.25 * (c + 1))) / 255;
+        if (std::abs(stored.at(x, y, c) - want) > 1e-6) ++wrong;
+      }
+  EXPECT_EQ(wrong, 0);
+  // And compressed: the flat rows cost next to nothing (3·w·h = 1.9 MB raw).
+  EXPECT_LT(fs::file_size(path), 1'400'000u);
+}
+
 TEST(WriteImage, JpegIsRgbSrgbEncoded) {
   TempDir dir;
   Film film(16, 16);

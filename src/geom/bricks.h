@@ -87,29 +87,34 @@ bool BrickGrid::for_each_run(const glm::dvec3& o, const glm::dvec3& d, double t0
   const double pad = pad_for(d);
   // Amanatides & Woo (1987): the brick holding the start, then the next face crossed per step.
   // The crossing t of a face is computed afresh from the face's coordinate (no accumulated
-  // increments), so its error stays a few ulps.
+  // increments), so its error stays a few ulps: one rounding more for the reciprocal of d,
+  // far below `pad`. A multiplication, not a division, per step: the division's latency was
+  // most of the walk (bench/README.md, "Brick walk").
   const glm::dvec3 start = o + t0 * d;
   int cell[3], step[3], stop[3];
-  double next[3];
+  double next[3], inv[3];
   for (int a = 0; a < 3; ++a) {
     const double x = (start[a] - lo_[a]) / width_[a];
     // Clamped in double first: a finite x beyond int's range (a flat box) must not be cast.
     int c = std::isfinite(x) ? static_cast<int>(std::floor(std::clamp(x, -1.0, double(res_)))) : 0;
     c = c < 0 ? 0 : (c >= res_ ? res_ - 1 : c);
     cell[a] = c;
-    if (d[a] > 0) {
-      step[a] = 1, stop[a] = res_;
-    } else if (d[a] < 0) {
-      step[a] = -1, stop[a] = -1;
-    } else {
+    inv[a] = 1.0 / d[a];
+    // A component of 0, or so small that its reciprocal overflows (a subnormal, which render
+    // threads read as 0 anyway), keeps the ray in its column along that axis.
+    if (!std::isfinite(inv[a])) {
       step[a] = 0, stop[a] = -2;
+    } else if (d[a] > 0) {
+      step[a] = 1, stop[a] = res_;
+    } else {
+      step[a] = -1, stop[a] = -1;
     }
   }
   auto face_t = [&](int a) {
     if (step[a] == 0) return std::numeric_limits<double>::infinity();
     const int face = step[a] > 0 ? cell[a] + 1 : cell[a];
     const double x = face == res_ ? hi_[a] : lo_[a] + face * width_[a];
-    return (x - o[a]) / d[a];
+    return (x - o[a]) * inv[a];
   };
   for (int a = 0; a < 3; ++a) next[a] = face_t(a);
   double t = t0, t_exit = t0;

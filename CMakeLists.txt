@@ -45,7 +45,8 @@ if(ZS_FUZZ)
   target_link_options(zs_options INTERFACE -fsanitize=address,undefined)
 endif()
 
-# One static library per module; the dependency rule of DESIGN.md §2 is the link graph here.
+# One static library per module; the dependency rule of docs/architecture.md §3 is the link graph
+# here.
 function(zs_module name)
   cmake_parse_arguments(M "" "" "SOURCES;DEPS" ${ARGN})
   add_library(zs_${name} STATIC ${M_SOURCES})

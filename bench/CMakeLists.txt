@@ -1,5 +1,5 @@
-# Google Benchmark programs (DESIGN.md §2): built with -DZS_BUILD_BENCH=ON, i.e. the `bench`
-# preset. Not tests: nothing here is run by ctest. bench/README.md says how to run them.
+# Google Benchmark programs (docs/architecture.md §3): built with -DZS_BUILD_BENCH=ON, i.e. the
+# `bench` preset. Not tests: nothing here is run by ctest. bench/README.md says how to run them.
 #
 # zs_bench_eval and zs_bench_roots have their own main(): they register one benchmark per
 # (type|strategy) × surface after compiling the surfaces, which a static initialiser cannot do

@@ -1,4 +1,5 @@
-# Every dependency is a Debian 12 package (scripts/setup installs them); DESIGN.md §6 lists the traps.
+# Every dependency is a Debian 12 package (scripts/setup installs them); docs/architecture.md §11
+# lists the traps.
 find_package(embree 3.13 CONFIG REQUIRED)           # target: embree (no namespace)
 find_package(TBB CONFIG REQUIRED COMPONENTS tbb)    # TBB::tbb
 find_package(OpenImageIO 2.4 CONFIG REQUIRED)       # OpenImageIO::OpenImageIO
@@ -8,7 +9,7 @@ find_package(CLI11 CONFIG REQUIRED)                 # CLI11::CLI11, included by 
 find_package(fmt CONFIG REQUIRED)                   # fmt::fmt
 find_package(Boost 1.74 CONFIG REQUIRED)            # Boost::headers (Math root bracketing)
 find_package(nlohmann_json 3 CONFIG REQUIRED)      # nlohmann_json::nlohmann_json (batch results.json)
-find_package(assimp CONFIG REQUIRED)                # assimp::assimp (5.2.4; ask no version, DESIGN.md §6)
+find_package(assimp CONFIG REQUIRED)                # assimp::assimp (5.2.4; ask no version, docs/architecture.md §11)
 find_package(PNG REQUIRED)                          # PNG::PNG (libpng: PNG output without OpenImageIO)
 if(ZS_BUILD_TESTS)
   find_package(GTest CONFIG REQUIRED)

@@ -1,5 +1,5 @@
 // accel/embree_scene: the one acceleration structure of a scene. Implicit objects go in as
-// Embree user geometry; this is the only module that includes Embree (DESIGN.md §2).
+// Embree user geometry; this is the only module that includes Embree (docs/architecture.md §3).
 #pragma once
 
 #include <memory>

@@ -43,7 +43,7 @@ struct Ray {
   V3 o, d;  ///< d unit
 };
 
-/// The camera ray through (px, py) by DESIGN.md §4, in long double.
+/// The camera ray through (px, py) by docs/architecture.md §4, in long double.
 Ray camera_ray(const CameraDesc& c, int width, int height, LD px, LD py) {
   const V3 w = normalize(of(c.eye) - of(c.target));
   const V3 u = normalize(cross(of(c.up), w));

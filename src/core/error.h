@@ -1,5 +1,5 @@
 // core/error: the one exception type of zeroset and the place it points at.
-// Every bad input is reported as "file:line:col: error: message" (DESIGN.md §4).
+// Every bad input is reported as "file:line:col: error: message" (docs/architecture.md §4).
 #pragma once
 
 #include <stdexcept>

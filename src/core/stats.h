@@ -1,5 +1,5 @@
 // core/stats: counters of the work a root finder does, kept per tile and merged in tile order so
-// that totals do not depend on the thread count (DESIGN.md §4).
+// that totals do not depend on the thread count (docs/architecture.md §4).
 #pragma once
 
 #include <cstdint>

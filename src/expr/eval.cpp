@@ -87,7 +87,7 @@ T Tape::eval(const T& x, const T& y, const T& z) const {
   return program_->eval(x, y, z);
 }
 
-// The supported number types (DESIGN.md §1).
+// The supported number types (docs/architecture.md §1).
 #define ZS_INSTANTIATE(...)                                                      \
   template __VA_ARGS__ TapeProgram::eval(const __VA_ARGS__&, const __VA_ARGS__&, \
                                          const __VA_ARGS__&) const;              \

@@ -69,7 +69,7 @@ std::optional<RayQuery> ImplicitObject::local_query(const glm::dvec3& o, const g
   auto span = bounds_.clip(lo, ld, t_min, t_max);
   if (!span) return std::nullopt;
   // Evaluate near the object, never at the world coordinates of a far-away camera: the origin
-  // moves to the bounds entry and t restarts from 0 (DESIGN.md §4).
+  // moves to the bounds entry and t restarts from 0 (docs/architecture.md §4).
   offset = span->first;
   RayQuery q;
   q.field = &field_;

@@ -1,5 +1,5 @@
 // geom/off_reader: our strict reader for Geomview's OFF format (assimp 5.2 silently drops faces
-// near '#' lines, DESIGN.md §6). It fills a TriangleMesh; load_mesh then finishes it.
+// near '#' lines, docs/architecture.md §11). It fills a TriangleMesh; load_mesh then finishes it.
 #pragma once
 
 #include <string>

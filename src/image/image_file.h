@@ -1,5 +1,6 @@
 // image/image_file: what every image writer shares — the 8-bit sRGB encoding of a film and
-// writing through a temporary file that is synced and renamed over the target (DESIGN.md §4).
+// writing through a temporary file that is synced and renamed over the target
+// (docs/architecture.md §4).
 #pragma once
 
 #include <cstdint>

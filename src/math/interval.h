@@ -1,5 +1,6 @@
 // math/interval: guaranteed enclosures. Interval<T> bounds every value a tape takes over a box of
-// inputs; the interval root finder culls with it and certifies monotone spans (DESIGN.md §1).
+// inputs; the interval root finder culls with it and certifies monotone spans
+// (docs/architecture.md §1).
 #pragma once
 
 #include <algorithm>

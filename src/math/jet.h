@@ -1,6 +1,6 @@
 // math/jet: truncated Taylor series in one variable. A tape evaluated on Jet<T,N> inputs
 // x = o + s·d gives the coefficients of g(s) = f(o + s·d) exactly when f is a polynomial of degree
-// ≤ N — the restriction the polynomial root finders start from (DESIGN.md §1).
+// ≤ N — the restriction the polynomial root finders start from (docs/architecture.md §1).
 #pragma once
 
 #include <array>
@@ -20,7 +20,8 @@ namespace zs {
 /// series quotient) and integer powers. Every other function (sqrt, sin, min, …) is applied to a
 /// constant jet as to a number and gives NaN coefficients for a non-constant one: the polynomial
 /// strategies run only on tapes the compiler proved polynomial, where those ops never see a
-/// variable (DESIGN.md §1; StrategyInfo::polynomial_only rejects the rest before rendering).
+/// variable (docs/architecture.md §1; StrategyInfo::polynomial_only rejects the rest before
+/// rendering).
 template <class T, int N>
 struct Jet {
   static_assert(N >= 1, "a Jet needs at least the linear term");

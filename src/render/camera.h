@@ -1,4 +1,4 @@
-// render/camera: primary rays for pixel positions, by the convention of DESIGN.md §4.
+// render/camera: primary rays for pixel positions, by the convention of docs/architecture.md §4.
 #pragma once
 
 #include <glm/vec3.hpp>

@@ -1,5 +1,5 @@
 // roots/root_finder: the one interface every root-finding strategy implements, and the registry
-// that finds a strategy by name with its typed options (DESIGN.md §1, §3).
+// that finds a strategy by name with its typed options (docs/architecture.md §1, §5).
 #pragma once
 
 #include <functional>

@@ -1,5 +1,6 @@
-// scene/catalog: the named surfaces of surfaces/*.toml (DESIGN.md §5) — one checked file per
-// entry with its equation, parameters and ranges, derived values, bounds, camera and provenance.
+// scene/catalog: the named surfaces of surfaces/*.toml (docs/architecture.md §6) — one checked
+// file per entry with its equation, parameters and ranges, derived values, bounds, camera and
+// provenance.
 #pragma once
 
 #include <map>

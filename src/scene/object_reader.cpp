@@ -138,8 +138,8 @@ CameraDesc read_camera(const TomlDocument& doc, const toml::table& table) {
          fmt::format("camera eye and target are the same point {}", format_vec3(camera.eye)));
   }
   if (camera.up == glm::dvec3(0)) fail(camera.loc, "camera up is the zero vector");
-  // sin(angle between up and view) below 1e-9: no usable image plane (DESIGN.md §4 builds
-  // u = normalize(cross(up, w))). The normalizations keep the test independent of scale.
+  // sin(angle between up and view) below 1e-9: no usable image plane (docs/architecture.md §4
+  // builds u = normalize(cross(up, w))). The normalizations keep the test independent of scale.
   if (glm::length(glm::cross(glm::normalize(camera.up), glm::normalize(view))) < 1e-9) {
     fail(camera.loc, fmt::format("camera up {} is parallel to the view direction {} "
                                  "(target - eye)",

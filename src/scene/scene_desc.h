@@ -54,7 +54,7 @@ struct RenderDesc {
   SourceLoc loc;                       ///< the [render] table, for size errors
 };
 
-/// [camera] (DESIGN.md §4): perspective with `fov` or orthographic with `height`.
+/// [camera] (docs/architecture.md §4): perspective with `fov` or orthographic with `height`.
 struct CameraDesc {
   glm::dvec3 eye{0, 0, 6};
   glm::dvec3 target{0, 0, 0};

@@ -1,5 +1,6 @@
-// scene/scene_file: reads a TOML scene file (DESIGN.md §5) into a checked SceneDesc. Every value
-// is checked for type and range and keeps its file:line:col; unknown keys are errors with a hint.
+// scene/scene_file: reads a TOML scene file (docs/scene-format.md) into a checked SceneDesc.
+// Every value is checked for type and range and keeps its file:line:col; unknown keys are errors
+// with a hint.
 #pragma once
 
 #include <cstdint>

@@ -20,8 +20,8 @@ Scene scene_from(const std::string& text) {
   return build_scene(parse_scene_text(text, "test.toml"));
 }
 
-/// The primary ray through the centre of pixel (i, j), written out from DESIGN.md §4 rather
-/// than taken from render/camera.
+/// The primary ray through the centre of pixel (i, j), written out from docs/architecture.md §4
+/// rather than taken from render/camera.
 void camera_ray(glm::dvec3 eye, glm::dvec3 target, double fov_degrees, int i, int j,
                 glm::dvec3& d) {
   const glm::dvec3 w = glm::normalize(eye - target);

@@ -49,7 +49,7 @@ bounds = { sphere = 1.1 }
 strategy = { name = "march-bisect", step = 0.002, tolerance = 1e-10 }
 )toml";
 
-/// Pixel centre ray (DESIGN.md §4) for the camera above: eye (0,0,5) looking down −z.
+/// Pixel centre ray (docs/architecture.md §4) for the camera above: eye (0,0,5) looking down −z.
 glm::dvec3 ray_direction(int i, int j) {
   const double t = std::tan(M_PI / 9);
   return glm::normalize(glm::dvec3((2 * (i + 0.5) / kSize - 1) * t, (1 - 2 * (j + 0.5) / kSize) * t, -1));
@@ -135,7 +135,7 @@ float brightness(const RenderResult& r, int i, int j) {
 }
 
 /// The pixel a world point projects to, for a camera (eye, target, up) with a 50° field of view
-/// (DESIGN.md §4, inverted).
+/// (docs/architecture.md §4, inverted).
 void pixel_of(glm::dvec3 eye, glm::dvec3 target, glm::dvec3 up, glm::dvec3 point, int& i, int& j) {
   const glm::dvec3 w = glm::normalize(eye - target), u = glm::normalize(glm::cross(up, w));
   const glm::dvec3 v = glm::cross(w, u), d = point - eye;

@@ -1,6 +1,6 @@
 // image/oiio/oiio_io: films to files and files to pixels through OpenImageIO 2.4; see
 // image_io.h. Writes go to a temporary file beside the target and are renamed over it
-// (DESIGN.md §4).
+// (docs/architecture.md §4).
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>

@@ -5,7 +5,7 @@
 
 #include <fmt/format.h>
 #include <glm/common.hpp>
-// Imath before texture.h, or texture.h leaves Imath::V3f incomplete (DESIGN.md §6).
+// Imath before texture.h, or texture.h leaves Imath::V3f incomplete (docs/architecture.md §11).
 #include <OpenImageIO/Imath.h>
 #include <OpenImageIO/texture.h>
 

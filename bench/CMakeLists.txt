@@ -23,7 +23,7 @@ zs_bench(zs_bench_primary SOURCES primary_bench.cpp LINK zs_render MAIN)
 zs_bench(zs_bench_triangles SOURCES triangles_bench.cpp LINK zs_render embree MAIN)
 target_compile_definitions(zs_bench_triangles PRIVATE ZS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# The bare-Embree comparison of issue 8 (bench/README.md, "Overhead, start-up and scaling"): a
+# The bare-Embree comparison of issue 8 (bench/HISTORY.md, "Overhead, start-up and scaling"): a
 # plain program with its own timing loop, since it alternates two renderers in one process.
 add_executable(zs_bench_embree_bare embree_bare.cpp)
 target_link_libraries(zs_bench_embree_bare PRIVATE zs_render)

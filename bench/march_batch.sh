@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The batched march (bench/README.md, "SIMD tape"): renders each scene with an old and a new
+# The batched march (bench/HISTORY.md, "SIMD tape"): renders each scene with an old and a new
 # zeroset binary, interleaved (old, new, new, old, …), REPEAT times, and prints the median CPU
 # seconds of the pixel loop (--stats cpu_seconds) of each and their ratio. It also checks that
 # both binaries write the same pixels (idiff -fail 0 on the EXR: colour, depth and normal AOVs;

@@ -1,6 +1,6 @@
 // bench/surfaces: the fixed set of surfaces every benchmark program uses, and the deterministic
 // point and ray sets they are measured on. Changing anything here changes every figure in
-// bench/README.md: do it on purpose, and re-measure.
+// bench/README.md and bench/HISTORY.md: do it on purpose, and re-measure.
 #pragma once
 
 #include <cmath>

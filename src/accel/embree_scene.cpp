@@ -23,7 +23,7 @@ struct EmbreeScene::Impl {
   std::unordered_map<unsigned, int> mesh_of_instance;
   glm::dvec3 frame_origin{0};
   double device_seconds = 0;
-  /// Whether occluded_packet may flag its packets coherent (faster on triangles, bench/README):
+  /// Whether occluded_packet may flag its packets coherent (faster on triangles, bench/HISTORY.md):
   /// with no implicit object, whose work the coherent traversal would change.
   bool coherent_occlusion = false;
 };

@@ -7,7 +7,7 @@
 
 namespace zs::expr {
 
-/// The lane counts the strategies use (bench/README.md, "SIMD tape": 4, 8 and 16 measured).
+/// The lane counts the strategies use (bench/HISTORY.md, "SIMD tape": 4, 8 and 16 measured).
 inline constexpr int batch_width_narrow = 8;
 inline constexpr int batch_width_wide = 16;
 

@@ -390,7 +390,7 @@ void eval_batch_gradient(BatchIsa isa, const TapeProgram& program, const double*
   if (isa == BatchIsa::avx2 && best_batch_isa() == BatchIsa::avx2) {
     // AVX2 runs 8 lanes as two passes of 4: in one pass of two registers per row GCC 12 kept the
     // Duals in memory and ran at the scalar interpreter's speed, a quarter of the 4-lane pass
-    // (bench/README.md, "Gradients").
+    // (bench/HISTORY.md, "Gradients").
     for (int l = 0; l < N; l += 4) run_avx2<4>(program, x + l, y + l, z + l, out + l);
   } else {
     run_sse2<N>(program, x, y, z, out);

@@ -69,7 +69,7 @@ class BrickGrid {
 /// `requested` (a scene's choice; −1 = automatic), automatic being `automatic`.
 int brick_resolution(int requested, int automatic);
 
-/// What bench/README.md ("Interval culling of empty space") measured to pay, per strategy: 32
+/// What bench/HISTORY.md ("Interval culling of empty space") measured to pay, per strategy: 32
 /// for the uniform marchers (march-*: their cost is steps through the span, 1.8–5.5× less CPU);
 /// 0 (off) for the rest: the polynomial strategies already skip empty space more cheaply than a
 /// DDA (behind their coherent restriction and Bernstein certificates; 1.1–1.8× slower with

@@ -54,7 +54,7 @@ bool encode(std::FILE* out, const png_bytep* rows, int w, int h, PngError& error
   png_set_text(png, info, &text, 1);
   // No per-row filter (libpng's adaptive choice tries all five on every row) and zlib level 6,
   // pinned: renders (flat background, smooth shading) then write 3-4x faster at about the same
-  // size (bench/README.md, issue 8: PNG writing); the pixels are the same.
+  // size (bench/HISTORY.md, session 3: PNG size against time); the pixels are the same.
   png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
   png_set_compression_level(png, 6);
   png_set_rows(png, info, const_cast<png_bytepp>(rows));

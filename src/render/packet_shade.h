@@ -14,7 +14,7 @@ namespace zs {
 /// Whether camera packets' hits are shaded together (PacketShader) or lane by lane (shade()):
 /// the same image either way. `automatic`: together, which was measured to pay in every scene
 /// once a group's gradients share one vector pass (ImplicitObject::surfaces_at); shadow packets
-/// go coherent only without implicit objects (EmbreeScene::occluded_packet; bench/README.md
+/// go coherent only without implicit objects (EmbreeScene::occluded_packet; bench/HISTORY.md
 /// "Packet shading").
 enum class PacketShading { automatic, off, on };
 

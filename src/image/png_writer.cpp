@@ -36,9 +36,9 @@ void on_warning(png_structp, png_const_charp) {}
 /// one finished; between the zlib header and the Adler-32 of the whole, their concatenation is
 /// one valid stream. No filter and zlib level 6, pinned: renders (flat background, smooth
 /// shading) write 3-4x faster than with libpng's adaptive filters at about the same size
-/// (bench/HISTORY.md, issue 8: PNG writing). The rows are read in place, and nothing the size of
-/// the image is allocated or zeroed: in a one-shot process every fresh page is a fault.
-/// Empty on a zlib failure (out of memory).
+/// (bench/HISTORY.md, session 3: PNG size against time). The rows are read in place, and nothing
+/// the size of the image is allocated or zeroed: in a one-shot process every fresh page is a
+/// fault. Empty on a zlib failure (out of memory).
 std::vector<uint8_t> image_data(const uint8_t* rgb, int w, int h) {
   const size_t row = static_cast<size_t>(w) * 3, line = row + 1;
   // A band per core, and of at least 64 rows and 128 KiB, so that priming and flushes cost

@@ -22,8 +22,9 @@ include(cmake/dependencies.cmake)
 add_library(zs_options INTERFACE)
 target_compile_options(zs_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion -Wnon-virtual-dtor -fno-math-errno
-  # No fused multiply-adds behind our backs: the batched tape (expr/batch_eval) must round as
-  # the scalar interpreter does, also under ZS_NATIVE on a CPU with FMA.
+  # No fused multiply-adds behind our backs: the scalar interpreter rounds the same in every build
+  # (also under ZS_NATIVE on a CPU with FMA), and the batched tapes' exact ops as it does; where
+  # expr/batch_eval fuses (LENGTH2/3) it says so with hn::MulAdd.
   -ffp-contract=off)
 if(ZS_NATIVE)
   target_compile_options(zs_options INTERFACE -march=native)
@@ -57,12 +58,12 @@ zs_module(core   SOURCES src/core/error.cpp src/core/stats.cpp src/core/text.cpp
                  DEPS fmt::fmt)
 zs_module(math   SOURCES src/math/math.cpp src/math/transform.cpp DEPS zs_core glm::glm)
 zs_module(expr   SOURCES src/expr/opcodes.cpp src/expr/parser.cpp src/expr/graph.cpp src/expr/tape.cpp
-                         src/expr/eval.cpp src/expr/expand.cpp DEPS zs_math)
-target_sources(zs_expr PRIVATE src/expr/batch_eval.cpp)
-# Bit-identical lanes: no a*b + c → fma in the batched interpreter (src/expr/batch_eval.cpp).
-set_source_files_properties(src/expr/batch_eval.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-trapping-math;-Wno-psabi")
-target_sources(zs_expr PRIVATE src/expr/batch_gradient.cpp)
-set_source_files_properties(src/expr/batch_gradient.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-trapping-math;-Wno-psabi")
+                         src/expr/eval.cpp src/expr/expand.cpp DEPS zs_math hwy::hwy)
+# The batched interpreters on Google Highway: each file is compiled once per target (EMU128, SSE4,
+# AVX2, AVX3) by hwy/foreach_target.h and picks one at run time, so no -march here.
+target_sources(zs_expr PRIVATE src/expr/batch_eval.cpp src/expr/batch_gradient.cpp)
+set_source_files_properties(src/expr/batch_eval.cpp src/expr/batch_gradient.cpp PROPERTIES
+  COMPILE_OPTIONS "-fno-trapping-math;-Wno-psabi")
 # roots grows one file per strategy family; a glob keeps parallel work off one CMake line.
 file(GLOB zs_roots_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/roots/*.cpp)
 zs_module(roots  SOURCES ${zs_roots_sources} DEPS zs_expr Boost::headers)

@@ -179,8 +179,7 @@ void register_batched() {
       {"batch8", eval_batched<float, 8>},
       {"batch16", eval_batched<float, 16>},
   };
-  std::vector<expr::BatchIsa> isas = {expr::BatchIsa::sse2};
-  if (expr::best_batch_isa() == expr::BatchIsa::avx2) isas.push_back(expr::BatchIsa::avx2);
+  const std::vector<expr::BatchIsa> isas = expr::batch_isas();  // every Highway target this CPU runs
   for (const Surface* s : list) {
     for (expr::BatchIsa isa : isas) {
       for (const auto& [kind, run] : kinds)

@@ -105,8 +105,7 @@ void gradient_batched(benchmark::State& state, size_t surface, expr::BatchIsa is
 }
 
 void register_all() {
-  std::vector<expr::BatchIsa> isas = {expr::BatchIsa::sse2};
-  if (expr::best_batch_isa() == expr::BatchIsa::avx2) isas.push_back(expr::BatchIsa::avx2);
+  const std::vector<expr::BatchIsa> isas = expr::batch_isas();  // every Highway target this CPU runs
   for (size_t i = 0; i < surfaces().size(); ++i) {
     const std::string name = surfaces()[i].name;
     benchmark::RegisterBenchmark(("gradient/scalar/" + name).c_str(),

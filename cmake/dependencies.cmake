@@ -10,6 +10,7 @@ find_package(Boost 1.74 CONFIG REQUIRED)            # Boost::headers (Math root 
 find_package(nlohmann_json 3 CONFIG REQUIRED)      # nlohmann_json::nlohmann_json (batch results.json)
 find_package(assimp CONFIG REQUIRED)                # assimp::assimp (5.2.4; ask no version, DESIGN.md §6)
 find_package(PNG REQUIRED)                          # PNG::PNG (libpng: PNG output without OpenImageIO)
+find_package(hwy 1.0 CONFIG REQUIRED)               # hwy::hwy (Google Highway 1.0.3: the SIMD of expr/batch_*)
 if(ZS_BUILD_TESTS)
   find_package(GTest CONFIG REQUIRED)
 endif()

@@ -1,173 +1,270 @@
-// The batched interpreter: one pass over the tape, each instruction applied to N lanes by a
-// fixed-length loop that the compiler vectorises. Every lane computes the very op_<ID> of
-// opcodes.h that the scalar interpreter calls (POW_INT and SMIN are rewritten branch-free, in
-// the same operation order), so a lane equals the scalar result bit for bit; tests/expr/
-// batch_eval_test.cpp checks every op on random, NaN and ±inf lanes.
+// The batched interpreter on Google Highway: one pass over the tape, each instruction applied to
+// N lanes as N/L vectors of L lanes (L = 16 floats or 8 doubles on AVX-512, half that on AVX2, a
+// quarter on SSE4, one lane on HWY_SCALAR; hn::CappedTag keeps a vector within N). This file is compiled once
+// per target by hwy/foreach_target.h, and eval_batch calls the best one through
+// HWY_DYNAMIC_DISPATCH, so the binary stays plain x86-64 and still runs AVX-512 where it can.
 //
-// Why no SIMD library: the ops that vectorise (+ − × ÷, sqrt, abs, floor, min/max, selects) are
-// what GCC's vectoriser makes of these loops anyway, and the ones that do not (sin, exp, pow …)
-// must call libm lane by lane to stay bit-identical, which rules out xsimd's, Eigen's or SLEEF's
-// vector versions. What is left is run-time dispatch, two target attributes below.
-//
-// No FMA: the AVX2 body is compiled for "avx2" alone and this file with -ffp-contract=off
-// (CMakeLists.txt), so a*a + b*b in LENGTH2 rounds twice, as in the scalar build.
+// Accuracy against the scalar interpreter TapeProgram::eval<T> (tests/expr/batch_eval_test.cpp
+// states and checks these bounds on random, NaN, ±inf, ±0 and subnormal lanes):
+//   - exact (bit for bit, −0 included): CONST, NEG, ADD, SUB, MUL, DIV, POW_INT (the same
+//     squaring schedule as ipow), SQRT, ABS, SIGN, FLOOR, MIN, MAX, MOD, CLAMP, SMIN (the same
+//     operation order as op_SMIN, no FMA), and POW, ATAN2, which still call libm lane by lane
+//     (Highway 1.0.3 has no vector pow or atan2, and exp(b·log a) measured 35 ulp in double and
+//     73 in float on a^2.5, a in [1e-10, 1e10]).
+//   - LENGTH2, LENGTH3: the sum of squares by FMA, within 1 ulp of the scalar's (measured max
+//     1 ulp).
+//   - SIN, COS, TAN (|x| ≤ 39000; tan as sin/cos), ASIN, ACOS (|x| ≤ 1), ATAN, EXP (a normal
+//     result), LOG (a normal argument): Highway's hwy/contrib/math, within the ulp stated at each
+//     in math_fast against long double; outside those ranges, and for NaN, ±inf, ±0 and
+//     subnormal arguments, libm lane by lane, so special values come out exactly where the
+//     scalar interpreter has them.
 #include "expr/batch_eval.h"
 
-#include <algorithm>
+#include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <limits>
 #include <type_traits>
 #include <vector>
 
-namespace zs::expr {
+// SSSE3 would only add a fifth copy of the code between HWY_SCALAR and SSE4.
+#ifndef HWY_DISABLED_TARGETS
+#define HWY_DISABLED_TARGETS HWY_SSSE3
+#endif
 
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "expr/batch_eval.cpp"
+#include "hwy/foreach_target.h"  // IWYU pragma: keep
+
+#include "hwy/contrib/math/math-inl.h"
+#include "hwy/highway.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace zs::expr {
+namespace HWY_NAMESPACE {
 namespace {
+
+namespace hn = hwy::HWY_NAMESPACE;
 
 // Small tapes keep their slots on the stack: 16 KiB is 128 slots of 16 doubles, 256 of 8.
 constexpr size_t stack_bytes = 16384;
 
-#define ZS_ALWAYS_INLINE inline __attribute__((always_inline))
-
-// r, a, b, c point into one slot buffer; r is never an operand (operands precede it on the
-// tape), and operands are only read, so restrict holds even when a == b.
-template <int N, class T, class F>
-ZS_ALWAYS_INLINE void lanes(T* __restrict r, const T* __restrict a, F f) {
-  for (int l = 0; l < N; ++l) r[l] = f(a[l]);
-}
-template <int N, class T, class F>
-ZS_ALWAYS_INLINE void lanes(T* __restrict r, const T* __restrict a, const T* __restrict b, F f) {
-  for (int l = 0; l < N; ++l) r[l] = f(a[l], b[l]);
-}
-template <int N, class T, class F>
-ZS_ALWAYS_INLINE void lanes(T* __restrict r, const T* __restrict a, const T* __restrict b,
-                            const T* __restrict c, F f) {
-  for (int l = 0; l < N; ++l) r[l] = f(a[l], b[l], c[l]);
-}
-
-/// op_POW_INT on N lanes: the exponent is the same in every lane, so ipow's squaring schedule is
-/// too, and runs as whole-vector multiplications in the order ipow (math/dual.h) does them.
-template <int N, class T>
-ZS_ALWAYS_INLINE void pow_int(T* __restrict r, const T* __restrict a, double k) {
-  if (k == 2) {
-    for (int l = 0; l < N; ++l) r[l] = a[l] * a[l];
-    return;
-  }
-  const int n = static_cast<int>(k);
-  if (n == 0) {
-    for (int l = 0; l < N; ++l) r[l] = T(1);
-    return;
-  }
-  T x[N];
-  for (int l = 0; l < N; ++l) x[l] = a[l];
-  unsigned m = n < 0 ? 0u - static_cast<unsigned>(n) : static_cast<unsigned>(n);
-  while ((m & 1u) == 0u) {
-    for (int l = 0; l < N; ++l) x[l] *= x[l];
-    m >>= 1;
-  }
-  for (int l = 0; l < N; ++l) r[l] = x[l];
-  m >>= 1;
-  while (m != 0u) {
-    for (int l = 0; l < N; ++l) x[l] *= x[l];
-    if (m & 1u)
-      for (int l = 0; l < N; ++l) r[l] *= x[l];
-    m >>= 1;
-  }
-  if (n < 0)
-    for (int l = 0; l < N; ++l) r[l] = T(1) / r[l];
-}
-
-// The selecting ops (min, max, sign, clamp, smin) in GCC vector extensions: the vectoriser
-// left them scalar in the unrolled lane loops, while a vector ?: is always a compare and a blend.
-// Each mirrors its op_<ID> of opcodes.h / math/dual.h expression by expression.
-// Vectors are one register wide (B bytes: 16 for SSE2, 32 for AVX2); wider ones the compiler
-// splits, and it split a 64-byte min into scalar minsd.
-template <class T, int B>
-struct Vector {
-  typedef T type __attribute__((vector_size(B)));
+template <class T, int N>
+struct Lanes {
+  using D = hn::CappedTag<T, N>;
+  using V = hn::Vec<D>;
+  static constexpr int L = static_cast<int>(hn::MaxLanes(D()));
+  static_assert(N % L == 0);
 };
-template <class T, int B>
-using vec = typename Vector<T, B>::type;
 
+/// floor(x), the sign of zero kept: Highway 1.0.3's HWY_SCALAR Floor turns −0 into +0 (caught by
+/// the tests, which run every target), so that target copies the sign back (floor(x) always has
+/// the sign of x).
 template <class V>
-ZS_ALWAYS_INLINE V load(const void* p) {
-  V v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
+HWY_INLINE V vfloor(V x) {
+#if HWY_TARGET == HWY_SCALAR
+  return hn::CopySign(hn::Floor(x), x);
+#else
+  return hn::Floor(x);
+#endif
 }
-template <class V>
-ZS_ALWAYS_INLINE void store(void* p, V v) {
-  std::memcpy(p, &v, sizeof v);
-}
+
 /// zs::min: b < a ? b : a (a on ties and when either is NaN and b < a fails).
 template <class V>
-ZS_ALWAYS_INLINE V vmin(V a, V b) {
-  return b < a ? b : a;
+HWY_INLINE V vmin(V a, V b) {
+  return hn::IfThenElse(b < a, b, a);
 }
 /// zs::max: a < b ? b : a.
 template <class V>
-ZS_ALWAYS_INLINE V vmax(V a, V b) {
-  return a < b ? b : a;
-}
-/// std::abs on floats: the sign bit cleared (NaN payloads kept), as fabs does.
-template <class T, int B>
-ZS_ALWAYS_INLINE vec<T, B> vabs(vec<T, B> x) {
-  using Bits = std::conditional_t<sizeof(T) == 8, int64_t, int32_t>;
-  typedef Bits bits __attribute__((vector_size(B)));
-  const bits magnitude = ~(bits{} + std::numeric_limits<Bits>::min());  // all but the sign bit
-  return reinterpret_cast<vec<T, B>>(reinterpret_cast<bits>(x) & magnitude);
+HWY_INLINE V vmax(V a, V b) {
+  return hn::IfThenElse(a < b, b, a);
 }
 
-/// The ops select_op computes.
-constexpr bool selects(Op op) {
-  return op == Op::MIN || op == Op::MAX || op == Op::ABS || op == Op::SIGN || op == Op::CLAMP ||
-         op == Op::SMIN;
-}
-
-template <Op op, class T, int B>
-ZS_ALWAYS_INLINE vec<T, B> select_vec(vec<T, B> a, vec<T, B> b, vec<T, B> c) {
-  using V = vec<T, B>;
-  const V zero = V{} + T(0), one = V{} + T(1);
-  if constexpr (op == Op::MIN) {
+/// One op's vector body: the lanes of one register.
+template <Op op, class D, class V = hn::Vec<D>>
+HWY_INLINE V vector_op(D d, V a, V b, V c) {
+  using T = hn::TFromD<D>;
+  const V zero = hn::Zero(d);
+  if constexpr (op == Op::NEG) {
+    return hn::Neg(a);
+  } else if constexpr (op == Op::ADD) {
+    return a + b;
+  } else if constexpr (op == Op::SUB) {
+    return a - b;
+  } else if constexpr (op == Op::MUL) {
+    return a * b;
+  } else if constexpr (op == Op::DIV) {
+    return a / b;
+  } else if constexpr (op == Op::SQRT) {
+    return hn::Sqrt(a);
+  } else if constexpr (op == Op::ABS) {
+    return hn::Abs(a);  // the sign bit cleared, as fabs
+  } else if constexpr (op == Op::SIGN) {
+    // zs::sign: x > 0 ? 1 : (x < 0 ? −1 : x).
+    const V one = hn::Set(d, T(1));
+    return hn::IfThenElse(a > zero, one, hn::IfThenElse(a < zero, hn::Neg(one), a));
+  } else if constexpr (op == Op::FLOOR) {
+    return vfloor(a);
+  } else if constexpr (op == Op::MIN) {
     return vmin(a, b);
   } else if constexpr (op == Op::MAX) {
     return vmax(a, b);
-  } else if constexpr (op == Op::ABS) {
-    return vabs<T, B>(a);
-  } else if constexpr (op == Op::SIGN) {
-    // zs::sign: x > 0 ? 1 : (x < 0 ? −1 : x).
-    return a > zero ? one : (a < zero ? -one : a);
+  } else if constexpr (op == Op::MOD) {
+    // zs::mod: a − b·floor(a/b), rounded as the scalar (no FMA: the sign of a result near 0
+    // would change).
+    return a - b * vfloor(a / b);
+  } else if constexpr (op == Op::LENGTH2) {
+    return hn::Sqrt(hn::MulAdd(a, a, b * b));
+  } else if constexpr (op == Op::LENGTH3) {
+    return hn::Sqrt(hn::MulAdd(c, c, hn::MulAdd(b, b, a * a)));
   } else if constexpr (op == Op::CLAMP) {
-    // op_CLAMP: min(max(a, lo), hi).
     return vmin(vmax(a, b), c);
   } else {
     static_assert(op == Op::SMIN);
     // op_SMIN with k = c: both sides in every lane, k > 0 selects (the unused side may be NaN
     // or inf, which traps nothing).
     const V m = vmin(a, b);
-    const V h = vmax(c - vabs<T, B>(a - b), zero) / c;
-    const V blended = m - h * h * c * T(0.25);
-    return c > zero ? blended : m;
+    const V h = vmax(c - hn::Abs(a - b), zero) / c;
+    const V blended = m - h * h * c * hn::Set(d, T(0.25));
+    return hn::IfThenElse(c > zero, blended, m);
   }
 }
 
-template <Op op, int N, int B, class T>
-ZS_ALWAYS_INLINE void select_op(T* r, const T* a, const T* b, const T* c) {
-  constexpr int width = std::min(B, N * int{sizeof(T)});  // 4 floats fill half an AVX register
-  using V = vec<T, width>;
-  constexpr int per = width / int{sizeof(T)};
-  static_assert(N % per == 0);
-  for (int l = 0; l < N; l += per)
-    store(r + l, select_vec<op, T, width>(load<V>(a + l), load<V>(b + l), load<V>(c + l)));
+/// The ops vector_op has a body for.
+constexpr bool vectorised(Op op) {
+  switch (op) {
+    case Op::NEG:
+    case Op::ADD:
+    case Op::SUB:
+    case Op::MUL:
+    case Op::DIV:
+    case Op::SQRT:
+    case Op::ABS:
+    case Op::SIGN:
+    case Op::FLOOR:
+    case Op::MIN:
+    case Op::MAX:
+    case Op::MOD:
+    case Op::LENGTH2:
+    case Op::LENGTH3:
+    case Op::CLAMP:
+    case Op::SMIN:
+      return true;
+    default:
+      return false;
+  }
 }
 
-template <class T, int N, int B>
-ZS_ALWAYS_INLINE void run(const Instruction* code, size_t n, uint32_t result, T* s, const T* x,
-                          const T* y, const T* z, T* out) {
-  for (int l = 0; l < N; ++l) {
-    s[l] = x[l];
-    s[N + l] = y[l];
-    s[2 * N + l] = z[l];
+/// Highway's vector transcendental for `op` where it is accurate (`in_range`, a mask), libm's
+/// elsewhere. The ranges also send NaN, ±inf and ±0 to libm, so every special value (and the
+/// sign of a zero result) is the scalar's.
+constexpr bool vector_math(Op o) {
+  return o == Op::SIN || o == Op::COS || o == Op::TAN || o == Op::ASIN || o == Op::ACOS || o == Op::ATAN ||
+         o == Op::EXP || o == Op::LOG;
+}
+
+template <Op op, class D, class V = hn::Vec<D>>
+HWY_INLINE V math_fast(D d, V a) {
+  // The max error against long double (in ulp of T) measured on 10⁶ arguments per op over its
+  // range, uniform and log-uniform, on AVX3 and SSE4 (double / float); the bound after it is
+  // what tests/expr/batch_eval_test.cpp (VectorMathIsWithinItsStatedUlp) holds each target to.
+  if constexpr (op == Op::SIN) return hn::Sin(d, a);  // 2.57 / 2.32 → 3
+  else if constexpr (op == Op::COS) return hn::Cos(d, a);  // 2.87 / 2.29 → 3
+  else if constexpr (op == Op::TAN) return hn::Sin(d, a) / hn::Cos(d, a);  // 3.77 / 4.03 → 5
+  else if constexpr (op == Op::ASIN) return hn::Asin(d, a);  // 2.35 / 2.41 → 3
+  else if constexpr (op == Op::ACOS) return hn::Acos(d, a);  // 1.19 / 1.26 → 2
+  else if constexpr (op == Op::ATAN) return hn::Atan(d, a);  // 1.94 / 2.48 → 3
+  else if constexpr (op == Op::EXP) return hn::Exp(d, a);  // 1.01 / 0.98 → 2
+  else {
+    static_assert(op == Op::LOG);
+    return hn::Log(d, a);  // 0.94 / 0.92 → 2
+  }
+}
+
+/// The arguments math_fast takes: the rest (and NaN, ±inf, ±0) go to libm.
+template <Op op, class D, class V = hn::Vec<D>>
+HWY_INLINE auto math_in_range(D d, V a) {
+  using T = hn::TFromD<D>;
+  constexpr bool is_double = sizeof(T) == 8;
+  const V abs = hn::Abs(a);
+  const V tiny = hn::Set(d, std::numeric_limits<T>::min());
+  if constexpr (op == Op::SIN || op == Op::COS || op == Op::TAN) {
+    return hn::And(abs <= hn::Set(d, T(39000)), abs >= tiny);
+  } else if constexpr (op == Op::ASIN || op == Op::ACOS) {
+    return hn::And(abs <= hn::Set(d, T(1)), abs >= tiny);
+  } else if constexpr (op == Op::ATAN) {
+    return hn::And(abs <= hn::Set(d, std::numeric_limits<T>::max()), abs >= tiny);
+  } else if constexpr (op == Op::EXP) {
+    // e^x normal: x in [−708, 706] (double), [−87, 88] (float).
+    return hn::And(a >= hn::Set(d, is_double ? T(-708) : T(-87)),
+                   a <= hn::Set(d, is_double ? T(706) : T(88)));
+  } else {
+    static_assert(op == Op::LOG);
+    return hn::And(a >= tiny, a <= hn::Set(d, std::numeric_limits<T>::max()));
+  }
+}
+
+template <Op op, class T>
+HWY_INLINE bool math_in_range_lane(T a) {
+  constexpr bool is_double = sizeof(T) == 8;
+  const T abs = std::abs(a), tiny = std::numeric_limits<T>::min();
+  if constexpr (op == Op::SIN || op == Op::COS || op == Op::TAN) return abs <= T(39000) && abs >= tiny;
+  if constexpr (op == Op::ASIN || op == Op::ACOS) return abs <= T(1) && abs >= tiny;
+  if constexpr (op == Op::ATAN) return abs <= std::numeric_limits<T>::max() && abs >= tiny;
+  if constexpr (op == Op::EXP)
+    return a >= (is_double ? T(-708) : T(-87)) && a <= (is_double ? T(706) : T(88));
+  if constexpr (op == Op::LOG) return a >= tiny && a <= std::numeric_limits<T>::max();
+}
+
+template <Op op, class T, int N>
+HWY_INLINE void math_lanes(T* HWY_RESTRICT r, const T* HWY_RESTRICT a) {
+  using Ln = Lanes<T, N>;
+  const typename Ln::D d;
+  bool all = true;
+  for (int l = 0; l < N; l += Ln::L) {
+    const auto v = hn::LoadU(d, a + l);
+    hn::StoreU(math_fast<op>(d, v), d, r + l);
+    all = all && hn::AllTrue(d, math_in_range<op>(d, v));
+  }
+  if (HWY_LIKELY(all)) return;
+  for (int l = 0; l < N; ++l)
+    if (!math_in_range_lane<op>(a[l])) r[l] = apply<T>(op, a[l], a[l], a[l], 0.0);
+}
+
+/// op_POW_INT on N lanes: the exponent is the same in every lane, so ipow's squaring schedule is
+/// too, and runs as whole-vector multiplications in the order ipow (math/dual.h) does them.
+template <class D, class V = hn::Vec<D>>
+HWY_INLINE V pow_int(D d, V a, double k) {
+  using T = hn::TFromD<D>;
+  if (k == 2) return a * a;
+  const int n = static_cast<int>(k);
+  if (n == 0) return hn::Set(d, T(1));
+  V x = a;
+  unsigned m = n < 0 ? 0u - static_cast<unsigned>(n) : static_cast<unsigned>(n);
+  while ((m & 1u) == 0u) {
+    x = x * x;
+    m >>= 1;
+  }
+  V r = x;
+  m >>= 1;
+  while (m != 0u) {
+    x = x * x;
+    if (m & 1u) r = r * x;
+    m >>= 1;
+  }
+  if (n < 0) r = hn::Set(d, T(1)) / r;
+  return r;
+}
+
+template <class T, int N>
+HWY_INLINE void run(const Instruction* code, size_t n, uint32_t result, T* HWY_RESTRICT s,
+                    const T* x, const T* y, const T* z, T* out) {
+  using Ln = Lanes<T, N>;
+  const typename Ln::D d;
+  constexpr int L = Ln::L;
+  for (int l = 0; l < N; l += L) {
+    hn::StoreU(hn::LoadU(d, x + l), d, s + l);
+    hn::StoreU(hn::LoadU(d, y + l), d, s + N + l);
+    hn::StoreU(hn::LoadU(d, z + l), d, s + 2 * N + l);
   }
   for (size_t i = 3; i < n; ++i) {
     const Instruction& in = code[i];
@@ -179,107 +276,207 @@ ZS_ALWAYS_INLINE void run(const Instruction* code, size_t n, uint32_t result, T*
 #define ZS_BATCH_V(ID) \
   case Op::ID:         \
     break;  // only in slots 0..2, filled above
-#define ZS_BATCH_K(ID)                        \
-  case Op::ID: {                              \
-    const T value = op_##ID<T>(in.k);         \
-    for (int l = 0; l < N; ++l) r[l] = value; \
+#define ZS_BATCH_K(ID)                                                      \
+  case Op::ID: {                                                            \
+    const auto value = hn::Set(d, op_##ID<T>(in.k));                        \
+    for (int l = 0; l < N; l += L) hn::StoreU(value, d, r + l);             \
   } break;
-#define ZS_BATCH_A(ID)                                   \
-  case Op::ID:                                           \
-    if constexpr (selects(Op::ID))                       \
-      select_op<Op::ID, N, B>(r, a, b, c);               \
-    else                                                 \
-      lanes<N>(r, a, [](T u) { return op_##ID<T>(u); }); \
+#define ZS_BATCH_AK(ID)                                                     \
+  case Op::ID:                                                              \
+    for (int l = 0; l < N; l += L)                                          \
+      hn::StoreU(pow_int(d, hn::LoadU(d, a + l), in.k), d, r + l);          \
     break;
-#define ZS_BATCH_AK(ID)     \
-  case Op::ID:              \
-    pow_int<N>(r, a, in.k); \
+#define ZS_BATCH_ANY(ID)                                                                  \
+  case Op::ID:                                                                            \
+    if constexpr (vectorised(Op::ID)) {                                                   \
+      for (int l = 0; l < N; l += L)                                                      \
+        hn::StoreU(vector_op<Op::ID>(d, hn::LoadU(d, a + l), hn::LoadU(d, b + l),         \
+                                     hn::LoadU(d, c + l)),                                \
+                   d, r + l);                                                             \
+    } else if constexpr (vector_math(Op::ID)) {                                         \
+      math_lanes<Op::ID, T, N>(r, a);                                                     \
+    } else {                                                                              \
+      for (int l = 0; l < N; ++l) r[l] = apply<T>(Op::ID, a[l], b[l], c[l], in.k);        \
+    }                                                                                     \
     break;
-#define ZS_BATCH_AB(ID)                                             \
-  case Op::ID:                                                      \
-    if constexpr (selects(Op::ID))                                  \
-      select_op<Op::ID, N, B>(r, a, b, c);                          \
-    else                                                            \
-      lanes<N>(r, a, b, [](T u, T v) { return op_##ID<T>(u, v); }); \
-    break;
-#define ZS_BATCH_ABC(ID)                                                       \
-  case Op::ID:                                                                 \
-    if constexpr (selects(Op::ID))                                             \
-      select_op<Op::ID, N, B>(r, a, b, c);                                     \
-    else                                                                       \
-      lanes<N>(r, a, b, c, [](T u, T v, T w) { return op_##ID<T>(u, v, w); }); \
-    break;
+#define ZS_BATCH_A(ID) ZS_BATCH_ANY(ID)
+#define ZS_BATCH_AB(ID) ZS_BATCH_ANY(ID)
+#define ZS_BATCH_ABC(ID) ZS_BATCH_ANY(ID)
 #define ZS_BATCH(ID, OPERANDS, ...) ZS_BATCH_##OPERANDS(ID)
       ZS_OPCODES(ZS_BATCH)
 #undef ZS_BATCH
 #undef ZS_BATCH_V
 #undef ZS_BATCH_K
-#undef ZS_BATCH_A
 #undef ZS_BATCH_AK
+#undef ZS_BATCH_ANY
+#undef ZS_BATCH_A
 #undef ZS_BATCH_AB
 #undef ZS_BATCH_ABC
     }
   }
   const T* f = s + size_t{result} * N;
-  for (int l = 0; l < N; ++l) out[l] = f[l];
+  for (int l = 0; l < N; l += L) hn::StoreU(hn::LoadU(d, f + l), d, out + l);
 }
 
-// The only AK op is POW_INT; a second one would need its own case above.
-static_assert([] {
-  int ak = 0;
-  for (const OpInfo& row : op_table) ak += row.operands == Operands::AK;
-  return ak == 1 && info(Op::POW_INT).operands == Operands::AK;
-}());
-
-template <class T, int N, int B>
-ZS_ALWAYS_INLINE void run_buffered(const TapeProgram& program, const T* x, const T* y, const T* z,
-                                   T* out) {
+template <class T, int N>
+HWY_INLINE void run_buffered(const TapeProgram& program, const T* x, const T* y, const T* z,
+                             T* out) {
   const size_t n = program.code().size();
   constexpr size_t stack_slots = stack_bytes / (sizeof(T) * N);
   if (n <= stack_slots) {
     alignas(64) T slots[stack_slots * N];
-    run<T, N, B>(program.code().data(), n, program.result(), slots, x, y, z, out);
+    run<T, N>(program.code().data(), n, program.result(), slots, x, y, z, out);
     return;
   }
   // Large tapes: one growing buffer per thread, type and width, so steady state never allocates.
   thread_local std::vector<T> scratch;
   if (scratch.size() < n * N) scratch.resize(n * N);
-  run<T, N, B>(program.code().data(), n, program.result(), scratch.data(), x, y, z, out);
-}
-
-template <class T, int N>
-void run_sse2(const TapeProgram& program, const T* x, const T* y, const T* z, T* out) {
-  run_buffered<T, N, 16>(program, x, y, z, out);
-}
-
-template <class T, int N>
-__attribute__((target("avx2"))) void run_avx2(const TapeProgram& program, const T* x, const T* y,
-                                              const T* z, T* out) {
-  run_buffered<T, N, 32>(program, x, y, z, out);
+  run<T, N>(program.code().data(), n, program.result(), scratch.data(), x, y, z, out);
 }
 
 }  // namespace
 
-BatchIsa best_batch_isa() {
-  static const BatchIsa isa = __builtin_cpu_supports("avx2") ? BatchIsa::avx2 : BatchIsa::sse2;
+// The entry points of this target, one per (type, lanes): HWY_EXPORT takes plain function names.
+#define ZS_ENTRY(NAME, T, N)                                                                     \
+  void NAME(const TapeProgram& program, const T* x, const T* y, const T* z, T* out) {            \
+    run_buffered<T, N>(program, x, y, z, out);                                                   \
+  }
+ZS_ENTRY(EvalF4, float, 4)
+ZS_ENTRY(EvalF8, float, 8)
+ZS_ENTRY(EvalF16, float, 16)
+ZS_ENTRY(EvalD4, double, 4)
+ZS_ENTRY(EvalD8, double, 8)
+ZS_ENTRY(EvalD16, double, 16)
+#undef ZS_ENTRY
+
+}  // namespace HWY_NAMESPACE
+}  // namespace zs::expr
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace zs::expr {
+
+HWY_EXPORT(EvalF4);
+HWY_EXPORT(EvalF8);
+HWY_EXPORT(EvalF16);
+HWY_EXPORT(EvalD4);
+HWY_EXPORT(EvalD8);
+HWY_EXPORT(EvalD16);
+
+namespace {
+
+template <class T>
+using EvalFn = void (*)(const TapeProgram&, const T*, const T*, const T*, T*);
+
+struct Entries {
+  EvalFn<float> f4, f8, f16;
+  EvalFn<double> d4, d8, d16;
+  template <class T, int N>
+  EvalFn<T> get() const {
+    if constexpr (std::is_same_v<T, float>)
+      return N == 4 ? f4 : N == 8 ? f8 : f16;
+    else
+      return N == 4 ? d4 : N == 8 ? d8 : d16;
+  }
+};
+
+#define ZS_ENTRIES(NS) Entries{&NS::EvalF4, &NS::EvalF8, &NS::EvalF16, &NS::EvalD4, &NS::EvalD8, &NS::EvalD16}
+
+/// The compiled code of `isa`, or null where this build has none.
+const Entries* entries(BatchIsa isa) {
+  switch (isa) {
+#if HWY_TARGETS & HWY_AVX3
+    case BatchIsa::avx3: {
+      static const Entries e = ZS_ENTRIES(N_AVX3);
+      return &e;
+    }
+#endif
+#if HWY_TARGETS & HWY_AVX2
+    case BatchIsa::avx2: {
+      static const Entries e = ZS_ENTRIES(N_AVX2);
+      return &e;
+    }
+#endif
+#if HWY_TARGETS & HWY_SSE4
+    case BatchIsa::sse4: {
+      static const Entries e = ZS_ENTRIES(N_SSE4);
+      return &e;
+    }
+#endif
+#if HWY_TARGETS & HWY_SCALAR
+    case BatchIsa::scalar: {
+      static const Entries e = ZS_ENTRIES(N_SCALAR);
+      return &e;
+    }
+#endif
+    default:
+      return nullptr;
+  }
+}
+#undef ZS_ENTRIES
+
+int64_t target_bit(BatchIsa isa) {
+  switch (isa) {
+    case BatchIsa::avx3: return HWY_AVX3;
+    case BatchIsa::avx2: return HWY_AVX2;
+    case BatchIsa::sse4: return HWY_SSE4;
+    case BatchIsa::scalar: return HWY_SCALAR;
+  }
+  return 0;
+}
+
+bool runs(BatchIsa isa) {
+  if (entries(isa) == nullptr) return false;
+  return isa == BatchIsa::scalar || (hwy::SupportedTargets() & target_bit(isa)) != 0;
+}
+
+/// `isa` if this CPU runs it, else the best one below it that it does.
+BatchIsa usable(BatchIsa isa) {
+  while (isa != BatchIsa::scalar && !runs(isa)) isa = static_cast<BatchIsa>(static_cast<int>(isa) - 1);
   return isa;
 }
 
-const char* to_string(BatchIsa isa) { return isa == BatchIsa::avx2 ? "avx2" : "sse2"; }
+}  // namespace
+
+std::vector<BatchIsa> batch_isas() {
+  std::vector<BatchIsa> all;
+  for (BatchIsa isa : {BatchIsa::scalar, BatchIsa::sse4, BatchIsa::avx2, BatchIsa::avx3})
+    if (runs(isa)) all.push_back(isa);
+  return all;
+}
+
+BatchIsa best_batch_isa() {
+  static const BatchIsa best = batch_isas().back();
+  return best;
+}
+
+const char* to_string(BatchIsa isa) {
+  switch (isa) {
+    case BatchIsa::scalar: return "scalar";
+    case BatchIsa::sse4: return "sse4";
+    case BatchIsa::avx2: return "avx2";
+    case BatchIsa::avx3: return "avx3";
+  }
+  return "?";
+}
 
 template <class T, int N>
 void eval_batch(BatchIsa isa, const TapeProgram& program, const T* x, const T* y, const T* z,
                 T* out) {
-  // An AVX2 request on a CPU without it runs the SSE2 code rather than fault.
-  if (isa == BatchIsa::avx2 && best_batch_isa() == BatchIsa::avx2)
-    run_avx2<T, N>(program, x, y, z, out);
-  else
-    run_sse2<T, N>(program, x, y, z, out);
+  entries(usable(isa))->get<T, N>()(program, x, y, z, out);
 }
 
 template <class T, int N>
 void eval_batch(const TapeProgram& program, const T* x, const T* y, const T* z, T* out) {
-  eval_batch<T, N>(best_batch_isa(), program, x, y, z, out);
+  if constexpr (std::is_same_v<T, float>) {
+    if constexpr (N == 4) HWY_DYNAMIC_DISPATCH(EvalF4)(program, x, y, z, out);
+    if constexpr (N == 8) HWY_DYNAMIC_DISPATCH(EvalF8)(program, x, y, z, out);
+    if constexpr (N == 16) HWY_DYNAMIC_DISPATCH(EvalF16)(program, x, y, z, out);
+  } else {
+    if constexpr (N == 4) HWY_DYNAMIC_DISPATCH(EvalD4)(program, x, y, z, out);
+    if constexpr (N == 8) HWY_DYNAMIC_DISPATCH(EvalD8)(program, x, y, z, out);
+    if constexpr (N == 16) HWY_DYNAMIC_DISPATCH(EvalD16)(program, x, y, z, out);
+  }
 }
 
 template <class T, int N>
@@ -304,3 +501,4 @@ ZS_INSTANTIATE(double, 16)
 #undef ZS_INSTANTIATE
 
 }  // namespace zs::expr
+#endif  // HWY_ONCE

@@ -1,6 +1,10 @@
-// expr/batch_eval: the tape run once for N points at a time (float, double; N = 4, 8, 16 lanes),
-// each lane bit-identical to TapeProgram::eval<T> at the same point. Used by the uniform march.
+// expr/batch_eval: the tape run once for N points at a time (float, double; N = 4, 8, 16 lanes)
+// on Google Highway, dispatched at run time to the best instruction set of the CPU. Each lane is
+// TapeProgram::eval<T> at the same point to within the tolerances stated in batch_eval.cpp (the
+// arithmetic is exact, the vector transcendentals are a few ulp). Used by the uniform march.
 #pragma once
+
+#include <vector>
 
 #include "expr/expr.h"
 #include "expr/tape.h"
@@ -11,34 +15,41 @@ namespace zs::expr {
 inline constexpr int batch_width_narrow = 8;
 inline constexpr int batch_width_wide = 16;
 
-/// The lane count that paid in whole renders: 16 where the tape is mostly vector arithmetic, 8
-/// where libm calls (lane by lane) are at least an eighth of it, since a block's lanes past the
-/// first sign change are wasted and cost the most there.
+/// The lane count that paid in whole renders: 16 where the tape is mostly vector code, 8 where
+/// the ops still run lane by lane (pow, atan2: TapeProgram::libm_calls) are at least an
+/// eighth of it, since a block's lanes past the first sign change are wasted and cost the most
+/// there.
 inline int batch_width_for(const TapeProgram& program) {
   return program.libm_calls() * 8 >= program.code().size() ? batch_width_narrow : batch_width_wide;
 }
 
-/// The instruction sets eval_batch has code for.
+/// The Highway targets eval_batch and eval_batch_gradient are compiled for (one source,
+/// hwy/foreach_target.h), narrowest first.
 enum class BatchIsa {
-  sse2,  ///< the generic x86-64 build (two doubles or four floats per instruction)
-  avx2,  ///< AVX2 without FMA (four doubles or eight floats per instruction)
+  scalar,  ///< Highway's HWY_SCALAR, one lane a vector: any x86-64 (Highway 1.0.3's baseline there)
+  sse4,    ///< SSE4.2 (two doubles or four floats a register)
+  avx2,    ///< AVX2 + FMA (four doubles or eight floats)
+  avx3,    ///< AVX-512 F/VL/DQ/BW (eight doubles or sixteen floats)
 };
 
-/// The best instruction set this CPU runs (decided once, by __builtin_cpu_supports).
+/// The best target this CPU runs (Highway's own choice, hwy::SupportedTargets).
 BatchIsa best_batch_isa();
-/// "sse2" or "avx2".
+/// Every target compiled in that this CPU runs, narrowest first (what the tests loop over).
+std::vector<BatchIsa> batch_isas();
+/// "scalar", "sse4", "avx2" or "avx3".
 const char* to_string(BatchIsa isa);
 
-/// out[l] = f(x[l], y[l], z[l]) for l < N, each exactly as program.eval<T>(x[l], y[l], z[l])
-/// gives it (NaN and ±inf lanes included). Arithmetic, sqrt, abs, floor, min/max and the
-/// selects run as N-wide vector code in the best instruction set of the CPU; the transcendental
-/// ops call the same libm functions lane by lane, since a vector math library would round
-/// differently. No FMA contraction (it would change rounding). Defined for T in {float, double}
+/// out[l] = f(x[l], y[l], z[l]) for l < N: program.eval<T>(x[l], y[l], z[l]) to within the
+/// tolerances of batch_eval.cpp, with NaN and ±inf in the same lanes. Every op runs as N-wide
+/// vector code in the best target of the CPU (HWY_DYNAMIC_DISPATCH) except pow and atan2,
+/// which call libm lane by lane; sin, cos, tan, asin, acos, atan, exp and log are Highway's vector
+/// versions inside their accurate ranges and libm outside them. Defined for T in {float, double}
 /// and N in {4, 8, 16}; x, y, z and out need no alignment and may not overlap out.
 template <class T, int N>
 void eval_batch(const TapeProgram& program, const T* x, const T* y, const T* z, T* out);
 
-/// The same on a chosen instruction set (tests run both); AVX2 on a CPU without it runs SSE2.
+/// The same on a chosen target (tests and benchmarks run each); a target this CPU cannot run
+/// runs the best one below it.
 template <class T, int N>
 void eval_batch(BatchIsa isa, const TapeProgram& program, const T* x, const T* y, const T* z,
                 T* out);

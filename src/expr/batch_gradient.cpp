@@ -1,113 +1,114 @@
-// The batched gradient interpreter: one pass over the tape, each slot a Dual<double,3> for N
-// lanes stored as four rows (value, ∂x, ∂y, ∂z) of N doubles. The arithmetic ops are written in
-// GCC vector extensions one register wide, each the expression of math/dual.h term by term
-// (operator*= computes d·b.v + v·b.d, chain() keeps a zero derivative zero, …), so a lane rounds
-// as the scalar Dual does; the libm ops call the scalar op_<ID><Dual> on each lane, which is the
-// scalar interpreter's own code. tests/expr/batch_gradient_test.cpp compares every op bit for bit.
+// The batched gradient interpreter on Google Highway: one pass over the tape, each slot a
+// Dual<double,3> for N lanes stored as four rows (value, ∂x, ∂y, ∂z) of N doubles, each row
+// N/L vectors (L = 8 on AVX-512: one register a row at N = 8). Compiled once per target by
+// hwy/foreach_target.h and dispatched at run time, as expr/batch_eval.cpp.
 //
-// No FMA: this file is compiled with -ffp-contract=off (CMakeLists.txt) and the AVX2 body for
-// "avx2" alone, as expr/batch_eval.cpp.
+// Accuracy against the scalar TapeProgram::eval<Dual<double,3>> (tests/expr/
+// batch_gradient_test.cpp checks it on random, NaN, ±inf, ±0 and subnormal lanes):
+//   - exact (bit for bit in the value and all three partials): the arithmetic, POW_INT, SQRT,
+//     ABS, SIGN, FLOOR, MIN, MAX, MOD, LENGTH2/3, CLAMP, SMIN — each the expression of
+//     math/dual.h term by term (operator*= computes d·b.v + v·b.d, chain() keeps a zero
+//     derivative zero, …), without FMA: d·b.v + v·b.d and d − q·b.d cancel in the partials of
+//     real fields, where a fused product would move the result by more than an ulp of it; and
+//     POW, ATAN2, which run the scalar Dual code lane by lane (no vector pow or atan2 in Highway
+//     1.0.3).
+//   - SIN, COS, TAN, ASIN, ACOS, ATAN, EXP, LOG: the value and the slope from Highway's vector
+//     math (hwy/contrib/math) in the ranges of expr/batch_eval.cpp, each within the ulp stated
+//     there, and the partials a.d·slope; outside those ranges the scalar Dual code lane by lane,
+//     so NaN and ±inf lanes are exactly the scalar's.
 #include "expr/batch_gradient.h"
 
+#include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <limits>
-#include <utility>
 #include <vector>
 
-namespace zs::expr {
+#ifndef HWY_DISABLED_TARGETS
+#define HWY_DISABLED_TARGETS HWY_SSSE3  // as expr/batch_eval.cpp
+#endif
 
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "expr/batch_gradient.cpp"
+#include "hwy/foreach_target.h"  // IWYU pragma: keep
+
+#include "hwy/contrib/math/math-inl.h"
+#include "hwy/highway.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace zs::expr {
+namespace HWY_NAMESPACE {
 namespace {
 
+namespace hn = hwy::HWY_NAMESPACE;
 using D = Dual<double, 3>;
 
 // Small tapes keep their slots on the stack: 32 KiB is 128 slots of 8 lanes, 256 of 4.
 constexpr size_t stack_bytes = 32768;
 
-#define ZS_ALWAYS_INLINE inline __attribute__((always_inline))
-
-template <int B>
-struct Vector {
-  typedef double type __attribute__((vector_size(B)));
-};
-template <int B>
-using vec = typename Vector<B>::type;
-template <int B>
-struct Bits {
-  typedef int64_t type __attribute__((vector_size(B)));
-};
-template <int B>
-using bits = typename Bits<B>::type;
-
 /// One register's worth of lanes of a Dual<double,3>.
-template <int B>
+template <class V>
 struct DV {
-  vec<B> v, d[3];
+  V v, d[3];
 };
 
-template <int N, int B>
-ZS_ALWAYS_INLINE DV<B> load(const double* slot, int l) {
-  DV<B> r;
-  std::memcpy(&r.v, slot + l, sizeof r.v);
-  for (int j = 0; j < 3; ++j) std::memcpy(&r.d[j], slot + (j + 1) * N + l, sizeof r.v);
+template <int N, class Tag, class V = hn::Vec<Tag>>
+HWY_INLINE DV<V> load(Tag t, const double* slot, int l) {
+  DV<V> r;
+  r.v = hn::LoadU(t, slot + l);
+  for (int j = 0; j < 3; ++j) r.d[j] = hn::LoadU(t, slot + (j + 1) * N + l);
   return r;
 }
-template <int N, int B>
-ZS_ALWAYS_INLINE void store(double* slot, int l, const DV<B>& r) {
-  std::memcpy(slot + l, &r.v, sizeof r.v);
-  for (int j = 0; j < 3; ++j) std::memcpy(slot + (j + 1) * N + l, &r.d[j], sizeof r.v);
+template <int N, class Tag, class V>
+HWY_INLINE void store(Tag t, double* slot, int l, const DV<V>& r) {
+  hn::StoreU(r.v, t, slot + l);
+  for (int j = 0; j < 3; ++j) hn::StoreU(r.d[j], t, slot + (j + 1) * N + l);
 }
 
 template <int N>
-ZS_ALWAYS_INLINE D lane(const double* slot, int l) {
+HWY_INLINE D lane(const double* slot, int l) {
   D r;
   r.v = slot[l];
   for (int j = 0; j < 3; ++j) r.d[j] = slot[(j + 1) * N + l];
   return r;
 }
 template <int N>
-ZS_ALWAYS_INLINE void set_lane(double* slot, int l, const D& r) {
+HWY_INLINE void set_lane(double* slot, int l, const D& r) {
   slot[l] = r.v;
   for (int j = 0; j < 3; ++j) slot[(j + 1) * N + l] = r.d[j];
 }
 
-template <int B>
-ZS_ALWAYS_INLINE vec<B> splat(double c) {
-  return c - vec<B>{};  // c − (+0) is c for every c; (+0) + c would turn −0 into +0
+/// floor(x), the sign of zero kept: Highway 1.0.3's HWY_SCALAR Floor turns −0 into +0 (caught by
+/// the tests, which run every target), so that target copies the sign back (floor(x) always has
+/// the sign of x).
+template <class V>
+HWY_INLINE V vfloor(V x) {
+#if HWY_TARGET == HWY_SCALAR
+  return hn::CopySign(hn::Floor(x), x);
+#else
+  return hn::Floor(x);
+#endif
 }
 
-/// std::abs: the sign bit cleared.
-template <int B>
-ZS_ALWAYS_INLINE vec<B> vabs(vec<B> x) {
-  const bits<B> magnitude = bits<B>{} + std::numeric_limits<int64_t>::max();  // all but the sign
-  return reinterpret_cast<vec<B>>(reinterpret_cast<bits<B>>(x) & magnitude);
-}
 /// zs::sign: x > 0 ? 1 : (x < 0 ? −1 : x).
-template <int B>
-ZS_ALWAYS_INLINE vec<B> vsign(vec<B> x) {
-  const vec<B> zero{}, one = splat<B>(1);
-  return x > zero ? one : (x < zero ? -one : x);
-}
-template <int B>
-ZS_ALWAYS_INLINE vec<B> vsqrt(vec<B> x) {
-  vec<B> r;
-  for (int j = 0; j < B / 8; ++j) r[j] = __builtin_sqrt(x[j]);
-  return r;
+template <class Tag, class V>
+HWY_INLINE V vsign(Tag t, V x) {
+  const V zero = hn::Zero(t), one = hn::Set(t, 1.0);
+  return hn::IfThenElse(x > zero, one, hn::IfThenElse(x < zero, hn::Neg(one), x));
 }
 /// zs::ipow on a scalar (n ≥ 0): the same squaring schedule in every lane.
-template <int B>
-ZS_ALWAYS_INLINE vec<B> vipow(vec<B> x, int n) {
-  if (n == 0) return splat<B>(1);
+template <class Tag, class V>
+HWY_INLINE V vipow(Tag t, V x, int n) {
+  if (n == 0) return hn::Set(t, 1.0);
   unsigned m = static_cast<unsigned>(n);
   while ((m & 1u) == 0u) {
-    x *= x;
+    x = x * x;
     m >>= 1;
   }
-  vec<B> r = x;
+  V r = x;
   m >>= 1;
   while (m != 0u) {
-    x *= x;
-    if (m & 1u) r *= x;
+    x = x * x;
+    if (m & 1u) r = r * x;
     m >>= 1;
   }
   return r;
@@ -115,118 +116,188 @@ ZS_ALWAYS_INLINE vec<B> vipow(vec<B> x, int n) {
 
 // ---- the Dual operations of math/dual.h, expression for expression ----
 
-template <int B>
-ZS_ALWAYS_INLINE DV<B> constant(vec<B> c) {
-  return {c, {vec<B>{}, vec<B>{}, vec<B>{}}};
+template <class Tag, class V>
+HWY_INLINE DV<V> constant(Tag t, V c) {
+  return {c, {hn::Zero(t), hn::Zero(t), hn::Zero(t)}};
 }
-template <int B>
-ZS_ALWAYS_INLINE DV<B> add(const DV<B>& a, const DV<B>& b) {
-  DV<B> r;
+template <class V>
+HWY_INLINE DV<V> add(const DV<V>& a, const DV<V>& b) {
+  DV<V> r;
   r.v = a.v + b.v;
   for (int i = 0; i < 3; ++i) r.d[i] = a.d[i] + b.d[i];
   return r;
 }
-template <int B>
-ZS_ALWAYS_INLINE DV<B> sub(const DV<B>& a, const DV<B>& b) {
-  DV<B> r;
+template <class V>
+HWY_INLINE DV<V> sub(const DV<V>& a, const DV<V>& b) {
+  DV<V> r;
   r.v = a.v - b.v;
   for (int i = 0; i < 3; ++i) r.d[i] = a.d[i] - b.d[i];
   return r;
 }
 /// operator*=: d = d·b.v + v·b.d, then v·b.v.
-template <int B>
-ZS_ALWAYS_INLINE DV<B> mul(const DV<B>& a, const DV<B>& b) {
-  DV<B> r;
+template <class V>
+HWY_INLINE DV<V> mul(const DV<V>& a, const DV<V>& b) {
+  DV<V> r;
   for (int i = 0; i < 3; ++i) r.d[i] = a.d[i] * b.v + a.v * b.d[i];
   r.v = a.v * b.v;
   return r;
 }
 /// operator/=: q = v/b.v, inv = 1/b.v, d = (d − q·b.d)·inv.
-template <int B>
-ZS_ALWAYS_INLINE DV<B> div(const DV<B>& a, const DV<B>& b) {
-  DV<B> r;
-  const vec<B> q = a.v / b.v;
-  const vec<B> inv = splat<B>(1) / b.v;
+template <class Tag, class V>
+HWY_INLINE DV<V> div(Tag t, const DV<V>& a, const DV<V>& b) {
+  DV<V> r;
+  const V q = a.v / b.v;
+  const V inv = hn::Set(t, 1.0) / b.v;
   for (int i = 0; i < 3; ++i) r.d[i] = (a.d[i] - q * b.d[i]) * inv;
   r.v = q;
   return r;
 }
 /// dual_detail::chain: a zero derivative stays zero whatever the slope.
-template <int B>
-ZS_ALWAYS_INLINE DV<B> chain(const DV<B>& a, vec<B> value, vec<B> slope) {
-  DV<B> r;
+template <class Tag, class V>
+HWY_INLINE DV<V> chain(Tag t, const DV<V>& a, V value, V slope) {
+  DV<V> r;
   r.v = value;
-  const vec<B> zero{};
-  for (int i = 0; i < 3; ++i) r.d[i] = a.d[i] == zero ? zero : a.d[i] * slope;
+  const V zero = hn::Zero(t);
+  for (int i = 0; i < 3; ++i) r.d[i] = hn::IfThenElse(a.d[i] == zero, zero, a.d[i] * slope);
   return r;
 }
-template <int B>
-ZS_ALWAYS_INLINE DV<B> chain_finite(const DV<B>& a, vec<B> value, vec<B> slope) {
-  DV<B> r;
+template <class V>
+HWY_INLINE DV<V> chain_finite(const DV<V>& a, V value, V slope) {
+  DV<V> r;
   r.v = value;
   for (int i = 0; i < 3; ++i) r.d[i] = a.d[i] * slope;
   return r;
 }
-template <int B>
-ZS_ALWAYS_INLINE DV<B> pick(const DV<B>& yes, const DV<B>& no, vec<B> lhs, vec<B> rhs) {
-  // Whole Duals: `yes` in the lanes where lhs < rhs, `no` elsewhere (NaN compares false).
-  DV<B> r;
+/// Whole Duals: `yes` in the lanes where lhs < rhs, `no` elsewhere (NaN compares false).
+template <class V>
+HWY_INLINE DV<V> pick(const DV<V>& yes, const DV<V>& no, V lhs, V rhs) {
+  DV<V> r;
   const auto m = lhs < rhs;
-  r.v = m ? yes.v : no.v;
-  for (int i = 0; i < 3; ++i) r.d[i] = m ? yes.d[i] : no.d[i];
+  r.v = hn::IfThenElse(m, yes.v, no.v);
+  for (int i = 0; i < 3; ++i) r.d[i] = hn::IfThenElse(m, yes.d[i], no.d[i]);
   return r;
 }
 /// zs::min: b.v < a.v ? b : a.
-template <int B>
-ZS_ALWAYS_INLINE DV<B> dmin(const DV<B>& a, const DV<B>& b) {
+template <class V>
+HWY_INLINE DV<V> dmin(const DV<V>& a, const DV<V>& b) {
   return pick(b, a, b.v, a.v);
 }
 /// zs::max: a.v < b.v ? b : a.
-template <int B>
-ZS_ALWAYS_INLINE DV<B> dmax(const DV<B>& a, const DV<B>& b) {
+template <class V>
+HWY_INLINE DV<V> dmax(const DV<V>& a, const DV<V>& b) {
   return pick(b, a, a.v, b.v);
 }
-template <int B>
-ZS_ALWAYS_INLINE DV<B> dsqrt(const DV<B>& a) {
-  const vec<B> s = vsqrt<B>(a.v);
-  return chain(a, s, splat<B>(0.5) / s);
+template <class Tag, class V>
+HWY_INLINE DV<V> dsqrt(Tag t, const DV<V>& a) {
+  const V s = hn::Sqrt(a.v);
+  return chain(t, a, s, hn::Set(t, 0.5) / s);
 }
-template <int B>
-ZS_ALWAYS_INLINE DV<B> dabs(const DV<B>& a) {
-  return chain_finite(a, vabs<B>(a.v), vsign<B>(a.v));
+template <class Tag, class V>
+HWY_INLINE DV<V> dabs(Tag t, const DV<V>& a) {
+  return chain_finite(a, hn::Abs(a.v), vsign(t, a.v));
 }
 /// op_POW_INT: a·a for k = 2, else ipow(Dual, n) (1/ipow(a, −n) below zero).
-template <int B>
-ZS_ALWAYS_INLINE DV<B> dpow_int(const DV<B>& a, double k) {
+template <class Tag, class V>
+HWY_INLINE DV<V> dpow_int(Tag t, const DV<V>& a, double k) {
   if (k == 2) return mul(a, a);
   const int n = static_cast<int>(k);
-  if (n == 0) return constant<B>(splat<B>(1));
+  if (n == 0) return constant(t, hn::Set(t, 1.0));
   const int m = n < 0 ? -n : n;
-  const vec<B> below = vipow<B>(a.v, m - 1);
-  const DV<B> p = chain_finite(a, below * a.v, splat<B>(static_cast<double>(m)) * below);
+  const V below = vipow(t, a.v, m - 1);
+  const DV<V> p = chain_finite(a, below * a.v, hn::Set(t, static_cast<double>(m)) * below);
   if (n > 0) return p;
   // operator/(T, Dual): q = 1/b.v, k = −q/b.v, d = k·b.d.
-  DV<B> r;
-  const vec<B> q = splat<B>(1) / p.v;
-  const vec<B> slope = -q / p.v;
+  DV<V> r;
+  const V q = hn::Set(t, 1.0) / p.v;
+  const V slope = hn::Neg(q) / p.v;
   r.v = q;
   for (int i = 0; i < 3; ++i) r.d[i] = slope * p.d[i];
   return r;
 }
 /// op_SMIN for every lane both ways, selected on k.v > 0 (the scalar's branch).
-template <int B>
-ZS_ALWAYS_INLINE DV<B> dsmin(const DV<B>& a, const DV<B>& b, const DV<B>& k) {
-  const DV<B> m = dmin(a, b);
-  const DV<B> h = div(dmax(sub(k, dabs(sub(a, b))), constant<B>(vec<B>{})), k);
-  const DV<B> blended = sub(m, mul(mul(mul(h, h), k), constant<B>(splat<B>(0.25))));
-  const auto positive = k.v > vec<B>{};
-  DV<B> r;
-  r.v = positive ? blended.v : m.v;
-  for (int i = 0; i < 3; ++i) r.d[i] = positive ? blended.d[i] : m.d[i];
+template <class Tag, class V>
+HWY_INLINE DV<V> dsmin(Tag t, const DV<V>& a, const DV<V>& b, const DV<V>& k) {
+  const DV<V> m = dmin(a, b);
+  const DV<V> h = div(t, dmax(sub(k, dabs(t, sub(a, b))), constant(t, hn::Zero(t))), k);
+  const DV<V> blended = sub(m, mul(mul(mul(h, h), k), constant(t, hn::Set(t, 0.25))));
+  const auto positive = k.v > hn::Zero(t);
+  DV<V> r;
+  r.v = hn::IfThenElse(positive, blended.v, m.v);
+  for (int i = 0; i < 3; ++i) r.d[i] = hn::IfThenElse(positive, blended.d[i], m.d[i]);
+  return r;
+}
+/// zs::mod(Dual, Dual): q = floor(a/b), a − b·q in the value and a.d − b.d·q in the partials.
+template <class Tag, class V>
+HWY_INLINE DV<V> dmod(Tag, const DV<V>& a, const DV<V>& b) {
+  const V q = vfloor(a.v / b.v);
+  DV<V> r;
+  r.v = a.v - b.v * q;
+  for (int i = 0; i < 3; ++i) r.d[i] = a.d[i] - b.d[i] * q;
   return r;
 }
 
-/// Whether an op has a vector body above (the rest run lane by lane).
+/// The transcendental ops with a vector body (value and slope from hwy/contrib/math), and the
+/// arguments it is used for (the rest run the scalar Dual code): expr/batch_eval.cpp's ranges.
+constexpr bool vector_math(Op o) {
+  return o == Op::SIN || o == Op::COS || o == Op::TAN || o == Op::ASIN || o == Op::ACOS ||
+         o == Op::ATAN || o == Op::EXP || o == Op::LOG;
+}
+
+template <Op op, class Tag, class V>
+HWY_INLINE auto math_in_range(Tag t, V a) {
+  const V abs = hn::Abs(a);
+  const V tiny = hn::Set(t, std::numeric_limits<double>::min());
+  if constexpr (op == Op::SIN || op == Op::COS || op == Op::TAN) {
+    return hn::And(abs <= hn::Set(t, 39000.0), abs >= tiny);
+  } else if constexpr (op == Op::ASIN || op == Op::ACOS) {
+    // Also short of ±1, where the slope 1/√(1 − x²) is infinite (the scalar code keeps it).
+    return hn::And(abs < hn::Set(t, 1.0), abs >= tiny);
+  } else if constexpr (op == Op::ATAN) {
+    return hn::And(abs <= hn::Set(t, std::numeric_limits<double>::max()), abs >= tiny);
+  } else if constexpr (op == Op::EXP) {
+    return hn::And(a >= hn::Set(t, -708.0), a <= hn::Set(t, 706.0));
+  } else {
+    static_assert(op == Op::LOG);
+    return hn::And(a >= tiny, a <= hn::Set(t, std::numeric_limits<double>::max()));
+  }
+}
+
+template <Op op>
+HWY_INLINE bool math_in_range_lane(double a) {
+  const double abs = std::abs(a), tiny = std::numeric_limits<double>::min();
+  if constexpr (op == Op::SIN || op == Op::COS || op == Op::TAN) return abs <= 39000 && abs >= tiny;
+  if constexpr (op == Op::ASIN || op == Op::ACOS) return abs < 1 && abs >= tiny;
+  if constexpr (op == Op::ATAN) return abs <= std::numeric_limits<double>::max() && abs >= tiny;
+  if constexpr (op == Op::EXP) return a >= -708 && a <= 706;
+  if constexpr (op == Op::LOG) return a >= tiny && a <= std::numeric_limits<double>::max();
+}
+
+template <Op op, class Tag, class V>
+HWY_INLINE DV<V> math_op(Tag t, const DV<V>& a) {
+  const V one = hn::Set(t, 1.0);
+  if constexpr (op == Op::SIN) {
+    return chain_finite(a, hn::Sin(t, a.v), hn::Cos(t, a.v));
+  } else if constexpr (op == Op::COS) {
+    return chain_finite(a, hn::Cos(t, a.v), hn::Neg(hn::Sin(t, a.v)));
+  } else if constexpr (op == Op::TAN) {
+    const V tan = hn::Sin(t, a.v) / hn::Cos(t, a.v);
+    return chain_finite(a, tan, one + tan * tan);
+  } else if constexpr (op == Op::ASIN) {
+    return chain(t, a, hn::Asin(t, a.v), one / hn::Sqrt(one - a.v * a.v));
+  } else if constexpr (op == Op::ACOS) {
+    return chain(t, a, hn::Acos(t, a.v), hn::Neg(one) / hn::Sqrt(one - a.v * a.v));
+  } else if constexpr (op == Op::ATAN) {
+    return chain_finite(a, hn::Atan(t, a.v), one / (one + a.v * a.v));
+  } else if constexpr (op == Op::EXP) {
+    const V e = hn::Exp(t, a.v);
+    return chain_finite(a, e, e);
+  } else {
+    static_assert(op == Op::LOG);
+    return chain(t, a, hn::Log(t, a.v), one / a.v);
+  }
+}
+
+/// Whether an op has a vector body (vector_op or math_op); the rest run lane by lane.
 constexpr bool vectorised(Op op) {
   switch (op) {
     case Op::NEG:
@@ -238,8 +309,10 @@ constexpr bool vectorised(Op op) {
     case Op::SQRT:
     case Op::ABS:
     case Op::SIGN:
+    case Op::FLOOR:
     case Op::MIN:
     case Op::MAX:
+    case Op::MOD:
     case Op::LENGTH2:
     case Op::LENGTH3:
     case Op::CLAMP:
@@ -250,12 +323,12 @@ constexpr bool vectorised(Op op) {
   }
 }
 
-template <Op op, int B>
-ZS_ALWAYS_INLINE DV<B> vector_op(const DV<B>& a, const DV<B>& b, const DV<B>& c, double k) {
+template <Op op, class Tag, class V>
+HWY_INLINE DV<V> vector_op(Tag t, const DV<V>& a, const DV<V>& b, const DV<V>& c, double k) {
   if constexpr (op == Op::NEG) {
-    DV<B> r;
-    r.v = -a.v;
-    for (int i = 0; i < 3; ++i) r.d[i] = -a.d[i];
+    DV<V> r;
+    r.v = hn::Neg(a.v);
+    for (int i = 0; i < 3; ++i) r.d[i] = hn::Neg(a.d[i]);
     return r;
   } else if constexpr (op == Op::ADD) {
     return add(a, b);
@@ -264,42 +337,49 @@ ZS_ALWAYS_INLINE DV<B> vector_op(const DV<B>& a, const DV<B>& b, const DV<B>& c,
   } else if constexpr (op == Op::MUL) {
     return mul(a, b);
   } else if constexpr (op == Op::DIV) {
-    return div(a, b);
+    return div(t, a, b);
   } else if constexpr (op == Op::POW_INT) {
-    return dpow_int(a, k);
+    return dpow_int(t, a, k);
   } else if constexpr (op == Op::SQRT) {
-    return dsqrt(a);
+    return dsqrt(t, a);
   } else if constexpr (op == Op::ABS) {
-    return dabs(a);
+    return dabs(t, a);
   } else if constexpr (op == Op::SIGN) {
-    return constant<B>(vsign<B>(a.v));
+    return constant(t, vsign(t, a.v));
+  } else if constexpr (op == Op::FLOOR) {
+    return constant(t, vfloor(a.v));
   } else if constexpr (op == Op::MIN) {
     return dmin(a, b);
   } else if constexpr (op == Op::MAX) {
     return dmax(a, b);
+  } else if constexpr (op == Op::MOD) {
+    return dmod(t, a, b);
   } else if constexpr (op == Op::LENGTH2) {
-    return dsqrt(add(mul(a, a), mul(b, b)));
+    return dsqrt(t, add(mul(a, a), mul(b, b)));
   } else if constexpr (op == Op::LENGTH3) {
-    return dsqrt(add(add(mul(a, a), mul(b, b)), mul(c, c)));
+    return dsqrt(t, add(add(mul(a, a), mul(b, b)), mul(c, c)));
   } else if constexpr (op == Op::CLAMP) {
     return dmin(dmax(a, b), c);
   } else {
     static_assert(op == Op::SMIN);
-    return dsmin(a, b, c);
+    return dsmin(t, a, b, c);
   }
 }
 
-/// One op on all N lanes, a register's worth at a time.
-template <Op op, int N, int B>
-ZS_ALWAYS_INLINE void vector_lanes(double* r, const double* a, const double* b, const double* c,
-                                   double k) {
-  for (int l = 0; l < N; l += B / 8)
-    store<N, B>(r, l, vector_op<op, B>(load<N, B>(a, l), load<N, B>(b, l), load<N, B>(c, l), k));
+template <int N, Op op>
+HWY_INLINE void scalar_lanes(double* r, const double* a, const double* b, const double* c,
+                             double k) {
+  for (int l = 0; l < N; ++l)
+    set_lane<N>(r, l, apply<D>(op, lane<N>(a, l), lane<N>(b, l), lane<N>(c, l), k));
 }
 
-template <int N, int B>
-ZS_ALWAYS_INLINE void run(const Instruction* code, size_t n, uint32_t result, double* s,
-                          const double* x, const double* y, const double* z, D* out) {
+template <int N>
+HWY_INLINE void run(const Instruction* code, size_t n, uint32_t result, double* s,
+                    const double* x, const double* y, const double* z, D* out) {
+  using Tag = hn::CappedTag<double, N>;
+  const Tag t;
+  constexpr int L = static_cast<int>(hn::MaxLanes(Tag()));
+  static_assert(N % L == 0);
   constexpr int stride = 4 * N;  // doubles per slot
   const double* in[3] = {x, y, z};
   for (int var = 0; var < 3; ++var) {
@@ -319,20 +399,32 @@ ZS_ALWAYS_INLINE void run(const Instruction* code, size_t n, uint32_t result, do
 #define ZS_GRAD_V(ID) \
   case Op::ID:        \
     break;  // only in slots 0..2, filled above
-#define ZS_GRAD_K(ID)                                                                  \
-  case Op::ID: {                                                                       \
-    /* op_CONST<Dual>(k) is (k; 0, 0, 0): whole-register stores, so the loads of the   \
-       ops that read it soon after forward from them (scalar stores would stall those). */ \
-    static_assert(Op::ID == Op::CONST);                                                \
-    for (int l = 0; l < N; l += B / 8) store<N, B>(r, l, constant<B>(splat<B>(ins.k))); \
+#define ZS_GRAD_K(ID)                                                                 \
+  case Op::ID: {                                                                      \
+    static_assert(Op::ID == Op::CONST); /* op_CONST<Dual>(k) is (k; 0, 0, 0) */        \
+    for (int l = 0; l < N; l += L) store<N>(t, r, l, constant(t, hn::Set(t, ins.k))); \
   } break;
-#define ZS_GRAD_ANY(ID)                                                                     \
-  case Op::ID:                                                                            \
-    if constexpr (vectorised(Op::ID))                                                     \
-      vector_lanes<Op::ID, N, B>(r, a, b, c, ins.k);                                      \
-    else                                                                                  \
-      for (int l = 0; l < N; ++l)                                                         \
-        set_lane<N>(r, l, apply<D>(Op::ID, lane<N>(a, l), lane<N>(b, l), lane<N>(c, l), ins.k)); \
+#define ZS_GRAD_ANY(ID)                                                                    \
+  case Op::ID:                                                                             \
+    if constexpr (vectorised(Op::ID)) {                                                    \
+      for (int l = 0; l < N; l += L)                                                       \
+        store<N>(t, r, l,                                                                  \
+                 vector_op<Op::ID>(t, load<N>(t, a, l), load<N>(t, b, l), load<N>(t, c, l), \
+                                   ins.k));                                                \
+    } else if constexpr (vector_math(Op::ID)) {                                            \
+      bool all = true;                                                                     \
+      for (int l = 0; l < N; l += L) {                                                     \
+        const auto va = load<N>(t, a, l);                                                  \
+        store<N>(t, r, l, math_op<Op::ID>(t, va));                                         \
+        all = all && hn::AllTrue(t, math_in_range<Op::ID>(t, va.v));                       \
+      }                                                                                    \
+      if (HWY_UNLIKELY(!all))                                                              \
+        for (int l = 0; l < N; ++l)                                                        \
+          if (!math_in_range_lane<Op::ID>(a[l]))                                           \
+            set_lane<N>(r, l, apply<D>(Op::ID, lane<N>(a, l), lane<N>(a, l), lane<N>(a, l), 0.0)); \
+    } else {                                                                               \
+      scalar_lanes<N, Op::ID>(r, a, b, c, ins.k);                                          \
+    }                                                                                      \
     break;
 #define ZS_GRAD_A(ID) ZS_GRAD_ANY(ID)
 #define ZS_GRAD_AK(ID) ZS_GRAD_ANY(ID)
@@ -354,32 +446,63 @@ ZS_ALWAYS_INLINE void run(const Instruction* code, size_t n, uint32_t result, do
   for (int l = 0; l < N; ++l) out[l] = lane<N>(f, l);
 }
 
-template <int N, int B>
-ZS_ALWAYS_INLINE void run_buffered(const TapeProgram& program, const double* x, const double* y,
-                                   const double* z, D* out) {
+template <int N>
+HWY_INLINE void run_buffered(const TapeProgram& program, const double* x, const double* y,
+                             const double* z, D* out) {
   const size_t n = program.code().size();
   constexpr size_t stack_slots = stack_bytes / (sizeof(double) * 4 * N);
   if (n <= stack_slots) {
     alignas(64) double slots[stack_slots * 4 * N];
-    run<N, B>(program.code().data(), n, program.result(), slots, x, y, z, out);
+    run<N>(program.code().data(), n, program.result(), slots, x, y, z, out);
     return;
   }
   // Large tapes: one growing buffer per thread and width, so steady state never allocates.
   thread_local std::vector<double> scratch;
   if (scratch.size() < n * 4 * N) scratch.resize(n * 4 * N);
-  run<N, B>(program.code().data(), n, program.result(), scratch.data(), x, y, z, out);
+  run<N>(program.code().data(), n, program.result(), scratch.data(), x, y, z, out);
 }
 
-template <int N>
-void run_sse2(const TapeProgram& program, const double* x, const double* y, const double* z,
-              D* out) {
-  run_buffered<N, 16>(program, x, y, z, out);
+}  // namespace
+
+void Gradient4(const TapeProgram& program, const double* x, const double* y, const double* z,
+               D* out) {
+  run_buffered<4>(program, x, y, z, out);
+}
+void Gradient8(const TapeProgram& program, const double* x, const double* y, const double* z,
+               D* out) {
+  run_buffered<8>(program, x, y, z, out);
 }
 
-template <int N>
-__attribute__((target("avx2"))) void run_avx2(const TapeProgram& program, const double* x,
-                                              const double* y, const double* z, D* out) {
-  run_buffered<N, 32>(program, x, y, z, out);
+}  // namespace HWY_NAMESPACE
+}  // namespace zs::expr
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace zs::expr {
+
+HWY_EXPORT(Gradient4);
+HWY_EXPORT(Gradient8);
+
+namespace {
+
+using D = Dual<double, 3>;
+using GradientFn = void (*)(const TapeProgram&, const double*, const double*, const double*, D*);
+
+/// The compiled 4- and 8-lane code of `isa` (expr/batch_eval.cpp has already chosen an isa
+/// this CPU runs and this build has, so every case below exists when it is asked for).
+std::pair<GradientFn, GradientFn> entries(BatchIsa isa) {
+  switch (isa) {
+#if HWY_TARGETS & HWY_AVX3
+    case BatchIsa::avx3: return {&N_AVX3::Gradient4, &N_AVX3::Gradient8};
+#endif
+#if HWY_TARGETS & HWY_AVX2
+    case BatchIsa::avx2: return {&N_AVX2::Gradient4, &N_AVX2::Gradient8};
+#endif
+#if HWY_TARGETS & HWY_SSE4
+    case BatchIsa::sse4: return {&N_SSE4::Gradient4, &N_SSE4::Gradient8};
+#endif
+    default: return {&N_SCALAR::Gradient4, &N_SCALAR::Gradient8};
+  }
 }
 
 }  // namespace
@@ -387,20 +510,21 @@ __attribute__((target("avx2"))) void run_avx2(const TapeProgram& program, const 
 template <int N>
 void eval_batch_gradient(BatchIsa isa, const TapeProgram& program, const double* x,
                          const double* y, const double* z, D* out) {
-  if (isa == BatchIsa::avx2 && best_batch_isa() == BatchIsa::avx2) {
-    // AVX2 runs 8 lanes as two passes of 4: in one pass of two registers per row GCC 12 kept the
-    // Duals in memory and ran at the scalar interpreter's speed, a quarter of the 4-lane pass
-    // (bench/README.md, "Gradients").
-    for (int l = 0; l < N; l += 4) run_avx2<4>(program, x + l, y + l, z + l, out + l);
-  } else {
-    run_sse2<N>(program, x, y, z, out);
-  }
+  // The best compiled target this CPU runs at or below `isa`.
+  BatchIsa use = BatchIsa::scalar;
+  for (BatchIsa candidate : batch_isas())
+    if (static_cast<int>(candidate) <= static_cast<int>(isa)) use = candidate;
+  const auto [four, eight] = entries(use);
+  (N == 4 ? four : eight)(program, x, y, z, out);
 }
 
 template <int N>
 void eval_batch_gradient(const TapeProgram& program, const double* x, const double* y,
                          const double* z, D* out) {
-  eval_batch_gradient<N>(best_batch_isa(), program, x, y, z, out);
+  if constexpr (N == 4)
+    HWY_DYNAMIC_DISPATCH(Gradient4)(program, x, y, z, out);
+  else
+    HWY_DYNAMIC_DISPATCH(Gradient8)(program, x, y, z, out);
 }
 
 template <int N>
@@ -425,3 +549,4 @@ ZS_INSTANTIATE(8)
 #undef ZS_INSTANTIATE
 
 }  // namespace zs::expr
+#endif  // HWY_ONCE

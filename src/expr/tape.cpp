@@ -11,14 +11,6 @@ TapeProgram::TapeProgram(std::vector<Instruction> code, uint32_t result, int deg
     : code_(std::move(code)), result_(result), degree_(degree), text_(std::move(text)) {
   for (const Instruction& in : code_) {
     switch (in.op) {
-      case Op::SIN:
-      case Op::COS:
-      case Op::TAN:
-      case Op::ASIN:
-      case Op::ACOS:
-      case Op::ATAN:
-      case Op::EXP:
-      case Op::LOG:
       case Op::POW:
       case Op::ATAN2: ++libm_calls_; break;
       default: break;

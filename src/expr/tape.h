@@ -41,8 +41,8 @@ class TapeProgram {
   int degree() const { return degree_; }
   /// The printed equation.
   const std::string& text() const { return text_; }
-  /// Instructions that call libm (sin … log, pow, atan2): what a batched evaluation cannot
-  /// vectorise (expr/batch_eval).
+  /// Instructions that still call libm lane by lane in a batched evaluation (pow, atan2: no
+  /// vector version in Highway 1.0.3; expr/batch_eval runs sin … log on Highway's vector math).
   size_t libm_calls() const { return libm_calls_; }
 
  private:

@@ -1,7 +1,16 @@
 // The batched gradient interpreter against the scalar Dual<double,3> one, lane by lane: every
-// opcode on random points with NaN, ±inf, ±0 and subnormal lanes, the catalogue's equations, both
-// instruction sets, 4 and 8 lanes. Equal means the same bits in the value and all three partials,
-// except that two NaNs are equal whatever their payloads (as in batch_eval_test.cpp).
+// opcode on random points with NaN, ±inf, ±0 and subnormal lanes, the catalogue's equations, every
+// Highway target this CPU runs, 4 and 8 lanes. The tolerances (expr/batch_gradient.cpp says why):
+//   - NaN, ±inf and the sign of zeros in each of the value and the three partials exactly where
+//     the scalar has them;
+//   - every op but the vector transcendentals: the same bits (two NaNs equal whatever their
+//     payloads), and so every tape without those ops (all the catalogue's polynomials);
+//   - SIN … LOG: the value within math_ulp(op) ulp of long double (batch_eval_test.cpp), each
+//     partial within 2·math_ulp(op) + 2 ulp of the scalar's (a.d·slope, the slope itself a
+//     vector transcendental, or 1 + tan²);
+//   - catalogue tapes with those ops (gyroid, schwarz_p): each component within 64 ε·S of the
+//     scalar, S the largest |value| or |partial| of any finite slot of the scalar run (the terms
+//     whose rounding the tape sums).
 #include "expr/batch_gradient.h"
 
 #include <gtest/gtest.h>
@@ -33,6 +42,66 @@ bool same(double a, double b) {
 bool same(const D& a, const D& b) {
   return same(a.v, b.v) && same(a.d[0], b.d[0]) && same(a.d[1], b.d[1]) && same(a.d[2], b.d[2]);
 }
+bool same_specials(double got, double want) {
+  if (std::isnan(want) || std::isnan(got)) return std::isnan(want) && std::isnan(got);
+  if (std::isinf(want) || std::isinf(got)) return got == want;
+  if (want == 0 && got == 0) return std::signbit(want) == std::signbit(got);
+  return true;
+}
+long double ulp(long double v) {
+  const double a = static_cast<double>(std::fabs(v));
+  if (!(a >= std::numeric_limits<double>::min())) return std::numeric_limits<double>::denorm_min();
+  return std::nextafter(a, std::numeric_limits<double>::infinity()) - a;
+}
+/// batch_eval_test.cpp's stated ulp of the vector transcendentals (0: an exact op).
+int math_ulp(Op op) {
+  switch (op) {
+    case Op::SIN: case Op::COS: case Op::ASIN: case Op::ATAN: return 3;
+    case Op::TAN: return 5;
+    case Op::ACOS: case Op::EXP: case Op::LOG: return 2;
+    default: return 0;
+  }
+}
+bool has_vector_math(const TapeProgram& program) {
+  for (const Instruction& in : program.code())
+    if (math_ulp(in.op)) return true;
+  return false;
+}
+/// Every slot of the scalar Dual run at (x, y, z).
+std::vector<D> scalar_slots(const TapeProgram& program, double x, double y, double z) {
+  const std::vector<Instruction>& code = program.code();
+  std::vector<D> s(code.size());
+  s[0] = D::variable(x, 0), s[1] = D::variable(y, 1), s[2] = D::variable(z, 2);
+  for (size_t i = 3; i < code.size(); ++i)
+    s[i] = apply<D>(code[i].op, s[code[i].a], s[code[i].b], s[code[i].c], code[i].k);
+  return s;
+}
+/// One lane of a program whose result is one op on exact operand slots (single_op, composed_op).
+bool op_ok(const TapeProgram& program, const D& got, const D& want, double x, double y, double z) {
+  for (int j = 0; j < 4; ++j)
+    if (!same_specials(j ? got.d[j - 1] : got.v, j ? want.d[j - 1] : want.v)) return false;
+  const Instruction& in = program.code()[program.result()];
+  const int bound = math_ulp(in.op);
+  if (!bound) return same(got, want);
+  if (std::isfinite(want.v)) {
+    const long double a = scalar_slots(program, x, y, z)[in.a].v;
+    const long double ref = apply<long double>(in.op, a, a, a, 0.0);
+    if (!(std::fabs(got.v - ref) <= bound * ulp(ref))) return false;
+  }
+  for (int i = 0; i < 3; ++i)
+    if (std::isfinite(want.d[i]) &&
+        !(std::fabs(static_cast<long double>(got.d[i]) - want.d[i]) <= (2 * bound + 2) * ulp(want.d[i])))
+      return false;
+  return true;
+}
+/// The largest |value| or |partial| of a finite slot in the scalar run at (x, y, z).
+long double slot_scale(const TapeProgram& program, double x, double y, double z) {
+  long double m = 0;
+  for (const D& slot : scalar_slots(program, x, y, z))
+    for (double c : {slot.v, slot.d[0], slot.d[1], slot.d[2]})
+      if (std::isfinite(c)) m = std::max<long double>(m, std::fabs(c));
+  return m;
+}
 std::string show(const D& a) {
   // Appends, not "(" + …: GCC 12 warns falsely (-Wrestrict) on a literal + std::string chain.
   std::string s = "(";
@@ -56,14 +125,30 @@ int mismatches(const TapeProgram& program, const std::vector<double>& x,
                const std::vector<double>& y, const std::vector<double>& z,
                const std::string& what) {
   int bad = 0;
-  for (BatchIsa isa : {BatchIsa::sse2, BatchIsa::avx2}) {
-    if (isa == BatchIsa::avx2 && best_batch_isa() != BatchIsa::avx2) continue;
+  const bool single = program.result() == program.code().size() - 1 && program.code().size() <= 7;
+  const bool inexact = has_vector_math(program);
+  for (BatchIsa isa : batch_isas()) {
     for (size_t i = 0; i + N <= x.size(); i += N) {
       D out[N];
       eval_batch_gradient<N>(isa, program, &x[i], &y[i], &z[i], out);
       for (int l = 0; l < N; ++l) {
         const D want = scalar(program, x[i + l], y[i + l], z[i + l]);
-        if (!same(out[l], want) && ++bad <= 5)
+        bool ok;
+        if (single) {
+          ok = op_ok(program, out[l], want, x[i + l], y[i + l], z[i + l]);
+        } else if (!inexact) {
+          ok = same(out[l], want);
+        } else {
+          const long double tolerance =
+              64 * std::numeric_limits<double>::epsilon() * slot_scale(program, x[i + l], y[i + l], z[i + l]);
+          ok = true;
+          for (int j = 0; j < 4; ++j) {
+            const double g = j ? out[l].d[j - 1] : out[l].v, w = j ? want.d[j - 1] : want.v;
+            ok = ok && same_specials(g, w) &&
+                 (!std::isfinite(w) || std::fabs(static_cast<long double>(g) - w) <= tolerance);
+          }
+        }
+        if (!ok && ++bad <= 5)
           ADD_FAILURE() << what << " [" << to_string(isa) << ", " << N << " lanes] at ("
                         << x[i + l] << ", " << y[i + l] << ", " << z[i + l] << "): batched "
                         << show(out[l]) << ", scalar " << show(want);
@@ -119,7 +204,7 @@ TapeProgram composed_op(Op op, double k) {
   return TapeProgram(std::move(code), 6, -1, std::string(info(op).id) + " of composites");
 }
 
-TEST(BatchGradient, EveryOpcodeMatchesTheScalarDualInterpreterLaneForLane) {
+TEST(BatchGradient, EveryOpcodeIsWithinItsToleranceOfTheScalarDualInterpreter) {
   int covered = 0;
   for (const OpInfo& row : op_table) {
     if (row.operands == Operands::V) continue;  // slots 0..2 of every program
@@ -156,7 +241,7 @@ TEST(BatchGradient, SminSelectsPerLaneOnTheSignOfK) {
   EXPECT_EQ(out[1].d[1], 0.0);
 }
 
-TEST(BatchGradient, CatalogueEquationsMatchTheScalarDualInterpreter) {
+TEST(BatchGradient, CatalogueEquationsAreWithinTheirToleranceOfTheScalarDualInterpreter) {
   int compiled = 0;
   for (const CatalogueEquation& e : catalogue_equations()) {
     SCOPED_TRACE(e.name);

@@ -425,9 +425,11 @@ int64_t target_bit(BatchIsa isa) {
   return 0;
 }
 
+/// Asked once: hwy::SupportedTargets runs CPUID, which a virtual machine traps (microseconds).
 bool runs(BatchIsa isa) {
+  static const int64_t supported = hwy::SupportedTargets();
   if (entries(isa) == nullptr) return false;
-  return isa == BatchIsa::scalar || (hwy::SupportedTargets() & target_bit(isa)) != 0;
+  return isa == BatchIsa::scalar || (supported & target_bit(isa)) != 0;
 }
 
 /// `isa` if this CPU runs it, else the best one below it that it does.
@@ -439,9 +441,12 @@ BatchIsa usable(BatchIsa isa) {
 }  // namespace
 
 std::vector<BatchIsa> batch_isas() {
-  std::vector<BatchIsa> all;
-  for (BatchIsa isa : {BatchIsa::scalar, BatchIsa::sse4, BatchIsa::avx2, BatchIsa::avx3})
-    if (runs(isa)) all.push_back(isa);
+  static const std::vector<BatchIsa> all = [] {
+    std::vector<BatchIsa> list;
+    for (BatchIsa isa : {BatchIsa::scalar, BatchIsa::sse4, BatchIsa::avx2, BatchIsa::avx3})
+      if (runs(isa)) list.push_back(isa);
+    return list;
+  }();
   return all;
 }
 

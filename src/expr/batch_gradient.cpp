@@ -511,8 +511,9 @@ template <int N>
 void eval_batch_gradient(BatchIsa isa, const TapeProgram& program, const double* x,
                          const double* y, const double* z, D* out) {
   // The best compiled target this CPU runs at or below `isa`.
+  static const std::vector<BatchIsa> isas = batch_isas();
   BatchIsa use = BatchIsa::scalar;
-  for (BatchIsa candidate : batch_isas())
+  for (BatchIsa candidate : isas)
     if (static_cast<int>(candidate) <= static_cast<int>(isa)) use = candidate;
   const auto [four, eight] = entries(use);
   (N == 4 ? four : eight)(program, x, y, z, out);

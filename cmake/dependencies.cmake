@@ -12,6 +12,7 @@ find_package(nlohmann_json 3 CONFIG REQUIRED)      # nlohmann_json::nlohmann_jso
 find_package(assimp CONFIG REQUIRED)                # assimp::assimp (5.2.4; ask no version, docs/architecture.md §11)
 find_package(ZLIB REQUIRED)                         # ZLIB::ZLIB (PNG image data deflated in parallel)
 find_package(PNG REQUIRED)                          # PNG::PNG (libpng: PNG output without OpenImageIO)
+find_package(hwy 1.0 CONFIG REQUIRED)               # hwy::hwy (Google Highway 1.0.3: the SIMD of expr/batch_*)
 if(ZS_BUILD_TESTS)
   find_package(GTest CONFIG REQUIRED)
 endif()

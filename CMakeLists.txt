@@ -120,7 +120,7 @@ zs_module(app    SOURCES src/app/render_command.cpp src/app/info_command.cpp
                  src/app/batch_report.cpp src/app/junit.cpp src/app/batch_merge.cpp
                  src/app/stress_command.cpp src/app/stress_cases.cpp src/app/stress_reference.cpp
                  src/app/stress_run.cpp src/app/stress_report.cpp
-                 src/app/povray_command.cpp
+                 src/app/povray_command.cpp src/app/tuning.cpp
                  DEPS zs_render nlohmann_json::nlohmann_json)
 add_executable(zeroset src/app/main.cpp)
 target_link_libraries(zeroset PRIVATE zs_app CLI11::CLI11)

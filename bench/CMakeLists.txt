@@ -26,11 +26,11 @@ target_compile_definitions(zs_bench_triangles PRIVATE ZS_SOURCE_DIR="${PROJECT_S
 # The bare-Embree comparison of issue 8 (bench/README.md, "Overhead, start-up and scaling"): a
 # plain program with its own timing loop, since it alternates two renderers in one process.
 add_executable(zs_bench_embree_bare embree_bare.cpp)
-target_link_libraries(zs_bench_embree_bare PRIVATE zs_render)
+target_link_libraries(zs_bench_embree_bare PRIVATE zs_app)  # app/tuning: the ZS_* switches
 target_compile_definitions(zs_bench_embree_bare PRIVATE ZS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The per-ray floor of an implicit scene: its rays through Embree user geometry, no root finding.
 add_executable(zs_bench_floor floor.cpp)
-target_link_libraries(zs_bench_floor PRIVATE zs_render)
+target_link_libraries(zs_bench_floor PRIVATE zs_app)
 target_compile_definitions(zs_bench_floor PRIVATE ZS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The programs that reach the image module link its OpenImageIO side directly (CMakeLists.txt).
 foreach(name zs_bench_render zs_bench_volume zs_bench_primary zs_bench_triangles zs_bench_embree_bare zs_bench_floor)

@@ -28,6 +28,7 @@
 #include <glm/geometric.hpp>
 
 #include "accel/embree_scene.h"
+#include "app/tuning.h"
 #include "bare_loop.h"
 #include "render/camera.h"
 #include "render/integrator.h"
@@ -223,8 +224,11 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  // The renderer's switches from the ZS_* variables, as `zeroset render` reads them.
+  const zs::Tuning tuning = zs::read_tuning("");
   zs::SceneOverrides overrides;
   overrides.samples = 1;
+  zs::apply_tuning(tuning, overrides);
   if (size > 0) overrides.width = overrides.height = size;
   const zs::Scene scene = zs::build_scene(zs::read_scene_file(path), overrides);
   const zs::Camera camera(scene.desc.camera, scene.desc.render.width, scene.desc.render.height);
@@ -233,6 +237,7 @@ int main(int argc, char** argv) {
   options.threads = threads;
   // As `zeroset render -o x.png` renders: colour only, no depth/normal/work planes.
   options.planes = zs::FilmPlanes::colour_only();
+  zs::apply_tuning(tuning, options);
 
   std::vector<double> bare_s, ours_s, ours_loop_s, bare_cpu, ours_cpu;
   long bare_hits = 0;

@@ -29,6 +29,7 @@
 #include <glm/geometric.hpp>
 
 #include "accel/embree_scene.h"
+#include "app/tuning.h"
 #include "bare_loop.h"
 #include "geom/implicit.h"
 #include "render/camera.h"
@@ -253,8 +254,11 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  // The renderer's switches from the ZS_* variables, as `zeroset render` reads them.
+  const zs::Tuning tuning = zs::read_tuning("");
   zs::SceneOverrides overrides;
   overrides.samples = 1;
+  zs::apply_tuning(tuning, overrides);
   const zs::Scene scene = zs::build_scene(zs::read_scene_file(path), overrides);
   if (!scene.meshes.empty()) {
     std::fprintf(stderr, "zs_bench_floor: %s has meshes; the floor is for implicit-only scenes\n", path.c_str());
@@ -263,11 +267,13 @@ int main(int argc, char** argv) {
   const zs::Camera camera(scene.desc.camera, scene.desc.render.width, scene.desc.render.height);
   zs::RenderOptions answer_options;
   answer_options.threads = threads;
+  zs::apply_tuning(tuning, answer_options);
   const zs::RenderResult answers = zs::render(scene, answer_options);  // depth and normal planes
   const Floor floor = build_floor(scene);
   zs::RenderOptions options;
   options.threads = threads;
   options.planes = zs::FilmPlanes::colour_only();
+  zs::apply_tuning(tuning, options);
 
   std::vector<double> floor_cpu, ours_cpu;
   long floor_rays = 0;

@@ -77,6 +77,8 @@ void zeroset_render(benchmark::State& state) {
   const Scene scene = build_scene(parse_scene_text(text, "bench:bunny.toml"));
   RenderOptions options;
   options.threads = static_cast<int>(state.range(0));
+  // Embree's ISA as the bare loop's (the library reads no variable itself).
+  if (const char* config = std::getenv("ZS_EMBREE_CONFIG")) options.embree_config = config;
   double rays = 0, seconds = 0;
   for (auto _ : state) {
     RenderResult result = render(scene, options);

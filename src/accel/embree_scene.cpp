@@ -100,14 +100,13 @@ void set_embree_thread_state() {
 
 EmbreeScene::EmbreeScene(const std::vector<const ImplicitObject*>& objects,
                          const std::vector<MeshInstance>& meshes,
-                         const glm::dvec3& frame_origin)
+                         const glm::dvec3& frame_origin, const std::string& device_config)
     : impl_(std::make_unique<Impl>()) {
   impl_->frame_origin = frame_origin;
-  // ZS_EMBREE_CONFIG passes an Embree configuration, e.g. "isa=avx2" to pin the kernels for
-  // benchmark figures compared over time (Embree 3 reads no configuration of its own).
-  const char* config = std::getenv("ZS_EMBREE_CONFIG");
+  // An Embree configuration, e.g. "isa=avx2" to pin the kernels for benchmark figures compared
+  // over time (Embree 3 reads no configuration of its own).
   const auto device_start = std::chrono::steady_clock::now();
-  impl_->device = rtcNewDevice(config && *config ? config : nullptr);
+  impl_->device = rtcNewDevice(device_config.empty() ? nullptr : device_config.c_str());
   impl_->device_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - device_start).count();
   if (!impl_->device)

@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -62,11 +63,13 @@ inline constexpr int max_packet_width = 8;
 /// they must outlive it). Meshes go in as instances of one triangle scene per distinct mesh.
 /// Embree works in float, in a frame centred on `frame_origin` (the camera, for a render):
 /// float then keeps its digits where the rays are, however far the scene is from the origin.
+/// `device_config` goes to rtcNewDevice (empty: Embree's defaults).
 class EmbreeScene {
  public:
   EmbreeScene(const std::vector<const ImplicitObject*>& objects,
               const std::vector<MeshInstance>& meshes = {},
-              const glm::dvec3& frame_origin = glm::dvec3(0));
+              const glm::dvec3& frame_origin = glm::dvec3(0),
+              const std::string& device_config = {});
   ~EmbreeScene();
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;

@@ -65,7 +65,8 @@ std::string warning_message(const CompareResult& c, const CompareThresholds& t) 
 
 /// Renders one scene and compares it with its reference. Never throws for the scene's own
 /// faults: they become an error outcome with the message.
-BatchOutcome run_scene(const BatchScene& scene, const BatchPlaces& places, int threads) {
+BatchOutcome run_scene(const BatchScene& scene, const BatchPlaces& places, int threads,
+                       const Tuning& tuning) {
   BatchOutcome o;
   o.name = scene.name;
   o.file = scene.file;
@@ -76,10 +77,13 @@ BatchOutcome run_scene(const BatchScene& scene, const BatchPlaces& places, int t
   try {
     std::vector<std::string> warnings;  // a .jsurf's warnings do not fail a batch
     SceneDesc desc = read_any_scene_file(scene.file, warnings);
-    const Scene built = build_scene(std::move(desc), scene.overrides);
+    SceneOverrides overrides = scene.overrides;
+    apply_tuning(tuning, overrides);
+    const Scene built = build_scene(std::move(desc), overrides);
     // The result is a PNG: no depth, normal or work planes to fill.
-    const RenderResult rendered =
-        render(built, RenderOptions{.threads = threads, .planes = FilmPlanes::colour_only()});
+    RenderOptions options{.threads = threads, .planes = FilmPlanes::colour_only()};
+    apply_tuning(tuning, options);
+    const RenderResult rendered = render(built, options);
     o.render_seconds = seconds_since(start);
     o.width = rendered.film.width();
     o.height = rendered.film.height();
@@ -146,7 +150,8 @@ void print_outcome(const BatchOutcome& o, size_t done, size_t total) {
 /// BVH builds run in the same TBB). Outcomes come back in the scenes' order, and each image
 /// depends only on its scene (renders are deterministic for any thread count).
 std::vector<BatchOutcome> run_scenes(const std::vector<BatchScene>& scenes,
-                                     const BatchPlaces& places, int jobs, int threads) {
+                                     const BatchPlaces& places, int jobs, int threads,
+                                     const Tuning& tuning) {
   std::vector<BatchOutcome> outcomes(scenes.size());
   std::atomic<size_t> next{0};
   size_t done = 0;
@@ -156,7 +161,7 @@ std::vector<BatchOutcome> run_scenes(const std::vector<BatchScene>& scenes,
                                 static_cast<size_t>(std::max(1, jobs * per_scene - jobs + 1)));
   auto worker = [&] {
     for (size_t i; (i = next++) < scenes.size();) {
-      outcomes[i] = run_scene(scenes[i], places, per_scene);
+      outcomes[i] = run_scene(scenes[i], places, per_scene, tuning);
       const std::lock_guard lock(print);
       print_outcome(outcomes[i], ++done, scenes.size());
     }
@@ -234,7 +239,7 @@ int run_batch(const BatchArgs& args) {
   run.shards = {shard};
   run.jobs = jobs;
   run.update = args.update;
-  run.scenes = run_scenes(scenes, places, jobs, threads);
+  run.scenes = run_scenes(scenes, places, jobs, threads, args.tuning);
   if (args.update) {
     const std::vector<std::string> written = update_references(run.scenes, places);
     for (const std::string& path : written) std::printf("updated %s\n", path.c_str());

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "app/tuning.h"
+
 namespace zs {
 
 /// `zeroset render SCENE [-o OUT] [--width W] ...`
@@ -19,6 +21,7 @@ struct RenderArgs {
   std::optional<int> orbit;                ///< frames of a turntable around the target
   bool stats = false;     ///< print a JSON summary on stdout
   bool progress = true;   ///< progress bar on stderr when it is a terminal
+  Tuning tuning;          ///< ZS_* variables and --tune
 };
 
 /// `zeroset info SCENE`
@@ -36,6 +39,7 @@ struct CompareArgs {
   std::string output = "compare";
   std::optional<int> width, height, samples, threads;
   std::optional<std::string> precision;
+  Tuning tuning;
 };
 
 /// `zeroset gallery [ENTRIES…] [-o DIR] [--size N] [--strategy NAME]`
@@ -45,6 +49,7 @@ struct GalleryArgs {
   int size = 512;
   std::optional<std::string> strategy;
   std::optional<int> threads;
+  Tuning tuning;
 };
 
 /// `zeroset import FILE.jsurf -o scene.toml`
@@ -65,6 +70,7 @@ struct BatchArgs {
   std::optional<std::string> shard;
   std::optional<std::string> junit;  ///< default OUT/junit.xml
   std::optional<double> fail, fail_percent, hard_fail, warn, warn_percent, hard_warn;
+  Tuning tuning;
 };
 
 /// `zeroset batch merge OUT1 OUT2 … -o OUT [--junit FILE]`
@@ -81,6 +87,7 @@ struct StressArgs {
   std::vector<std::string> strategies;  ///< empty: every strategy
   int size = 49;                        ///< image edge in pixels (odd: a pixel centre on the axis)
   std::optional<int> threads;
+  Tuning tuning;
 };
 
 /// `zeroset povray SCENE -o out.pov`

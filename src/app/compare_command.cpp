@@ -93,10 +93,13 @@ struct Rendered {
   std::vector<double> seconds;
 };
 
-Rendered render_repeatedly(const Scene& scene, int repeat, int threads, bool coherent = true) {
+Rendered render_repeatedly(const Scene& scene, int repeat, int threads, const Tuning& tuning,
+                           bool coherent = true) {
+  RenderOptions options{.threads = threads, .progress = false, .coherent = coherent};
+  apply_tuning(tuning, options);
   Rendered r;
   for (int k = 0; k < repeat; ++k) {
-    r.result = render(scene, RenderOptions{.threads = threads, .progress = false, .coherent = coherent});
+    r.result = render(scene, options);
     r.seconds.push_back(r.result.stats.seconds);
   }
   return r;
@@ -125,6 +128,7 @@ int run_compare(const CompareArgs& args) {
   // One sample per pixel unless asked: the comparison is of root finders, pixel by pixel.
   base.samples = args.samples.value_or(1);
   base.precision = args.precision;
+  apply_tuning(args.tuning, base);
   const auto sweep = args.sweep.empty() ? std::pair<std::string, std::vector<double>>{}
                                         : parse_sweep(args.sweep);
 
@@ -160,7 +164,7 @@ int run_compare(const CompareArgs& args) {
     // The reference restricts every ray by its own Jet evaluation: camera rays' coherent
     // restriction is one of the things a comparison measures.
     Rendered reference =
-        render_repeatedly(reference_scene, 1, args.threads.value_or(0), /*coherent=*/false);
+        render_repeatedly(reference_scene, 1, args.threads.value_or(0), args.tuning, /*coherent=*/false);
     tangent = tangent_pixels(reference.result.film, view_cosines(reference_scene, reference.result.film));
     ref_film = std::move(reference.result.film);
     setup.threads = reference.result.stats.threads;
@@ -192,7 +196,7 @@ int run_compare(const CompareArgs& args) {
       try {
         const Scene scene = build_scene(desc, overrides);
         run.strategy = strategies_of(scene);
-        Rendered r = render_repeatedly(scene, args.repeat, args.threads.value_or(0));
+        Rendered r = render_repeatedly(scene, args.repeat, args.threads.value_or(0), args.tuning);
         run.seconds = r.seconds;
         std::vector<double> sorted = r.seconds;
         std::sort(sorted.begin(), sorted.end());

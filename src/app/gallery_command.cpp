@@ -173,9 +173,12 @@ int run_gallery(const GalleryArgs& args) {
       SceneOverrides overrides;
       overrides.strategy = args.strategy.value_or(default_strategy(field));
       item.strategy = *overrides.strategy;
+      apply_tuning(args.tuning, overrides);
       const Scene scene = build_scene(desc, overrides);
       item.strategy = scene.objects.at(0)->strategy_label();
-      RenderResult result = render(scene, RenderOptions{.threads = args.threads.value_or(0)});
+      RenderOptions options{.threads = args.threads.value_or(0)};
+      apply_tuning(args.tuning, options);
+      RenderResult result = render(scene, options);
       threads = result.stats.threads;
       item.seconds = seconds_since(start);
       write_image((dir / item.image).string(), result.film);

@@ -11,6 +11,16 @@
 
 namespace {
 
+constexpr const char* tune_help =
+    "speed switches, key=value[,key=value…] (over the ZS_* variables): packets=off|WxH, "
+    "packet_shadows=on|off, coherent=on|off, coherent_shadows=on|off, root_hints=on|off, "
+    "bricks=auto|0|1|2|…|128, embree_config=SETTING[:SETTING…], catalog_dir=DIR";
+
+/// The --tune text of whichever command runs; parsed once, after the command line.
+std::string tune_flag;
+
+void add_tune(CLI::App* command) { command->add_option("--tune", tune_flag, tune_help); }
+
 void add_render(CLI::App& app, zs::RenderArgs& args) {
   CLI::App* render = app.add_subcommand("render", "render a scene file to an image");
   render->add_option("scene", args.scene, "scene file (.toml)")->required();
@@ -28,6 +38,7 @@ void add_render(CLI::App& app, zs::RenderArgs& args) {
       ->check(CLI::Range(1, 100000));
   render->add_flag("--stats", args.stats, "print a JSON summary of time and work on stdout");
   render->add_flag("!--no-progress", args.progress, "never draw the progress bar");
+  add_tune(render);
 }
 
 void add_info(CLI::App& app, zs::InfoArgs& args) {
@@ -53,6 +64,7 @@ void add_compare(CLI::App& app, zs::CompareArgs& args) {
   compare->add_option("--threads", args.threads, "worker threads")->check(CLI::Range(1, 1024));
   compare->add_option("--precision", args.precision, "arithmetic of the root finders")
       ->check(CLI::IsMember({"float", "double"}));
+  add_tune(compare);
 }
 
 void add_gallery(CLI::App& app, zs::GalleryArgs& args) {
@@ -63,6 +75,7 @@ void add_gallery(CLI::App& app, zs::GalleryArgs& args) {
   gallery->add_option("--size", args.size, "image size in pixels")->check(CLI::Range(16, 4096));
   gallery->add_option("--strategy", args.strategy, "root finder for every surface");
   gallery->add_option("--threads", args.threads, "worker threads")->check(CLI::Range(1, 1024));
+  add_tune(gallery);
 }
 
 void add_import(CLI::App& app, zs::ImportArgs& args) {
@@ -97,6 +110,7 @@ CLI::App* add_batch(CLI::App& app, zs::BatchArgs& args, zs::BatchMergeArgs& merg
       ->check(CLI::Range(0.0, 100.0));
   batch->add_option("--hardwarn", args.hard_warn, "any difference above this warns (default: none)")
       ->check(CLI::NonNegativeNumber);
+  add_tune(batch);
   CLI::App* merge = batch->add_subcommand("merge", "combine the output directories of shard runs");
   merge->add_option("inputs", merge_args.inputs, "the shards' output directories")->required();
   merge->add_option("-o,--output", merge_args.output, "output directory of the merged report")->required();
@@ -112,6 +126,7 @@ void add_stress(CLI::App& app, zs::StressArgs& args) {
   stress->add_option("--strategies", args.strategies, "strategies (default: all)")->delimiter(',');
   stress->add_option("--size", args.size, "image edge in pixels")->check(CLI::Range(9, 1024));
   stress->add_option("--threads", args.threads, "worker threads")->check(CLI::Range(1, 1024));
+  add_tune(stress);
 }
 
 void add_povray(CLI::App& app, zs::PovrayArgs& args) {
@@ -154,6 +169,11 @@ int main(int argc, char** argv) {
     return 2;  // bad input on the command line, like a bad scene file
   }
   try {
+    // Every command reads scenes (the catalogue directory); those that render take the rest.
+    const zs::Tuning tuning = zs::read_tuning(tune_flag);
+    zs::apply_process_tuning(tuning);
+    render_args.tuning = compare_args.tuning = gallery_args.tuning = batch_args.tuning =
+        stress_args.tuning = tuning;
     if (app.got_subcommand("render")) return zs::run_render(render_args);
     if (app.got_subcommand("info")) return zs::run_info(info_args);
     if (app.got_subcommand("compare")) return zs::run_compare(compare_args);

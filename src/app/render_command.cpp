@@ -84,21 +84,24 @@ std::string volume_stats(const Scene& scene, const RenderStats& s) {
       v.rays ? v.doubling_sum / static_cast<double>(v.rays) : 0.0, v.doubling_max, steps);
 }
 
+/// `tuning`: tuning_json's object, the switches the render ran with.
 void print_stats(const RenderArgs& args, const std::string& output, const Scene& scene,
-                 const RenderStats& s, double load_seconds, const Phases& phases) {
+                 const RenderStats& s, double load_seconds, const Phases& phases,
+                 const std::string& tuning) {
   const uint64_t rays = s.primary_rays + s.shadow_rays + s.reflection_rays;
   const uint64_t evaluations = s.eval.evals + s.eval.gradient_evals;
   std::string objects;
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     const EvalStats& e = s.per_object[i];
+    const BrickGrid* bricks = scene.objects[i]->bricks();
     if (!objects.empty()) objects += ",";
     objects += fmt::format(
         "\n    {{\"name\": {}, \"strategy\": {}, \"evaluations\": {}, \"steps\": {}, "
         "\"refine_iterations\": {}, \"nonfinite_evaluations\": {}, \"unresolved_spans\": {}, "
-        "\"fallbacks\": {}, \"max_slope\": {}}}",
+        "\"fallbacks\": {}, \"max_slope\": {}, \"bricks\": {}}}",
         json_quote(scene.objects[i]->name()), json_quote(scene.objects[i]->strategy_label()),
         e.evals + e.gradient_evals, e.steps, e.refine_iterations, e.nonfinite, e.unresolved,
-        e.fallbacks, e.max_slope);
+        e.fallbacks, e.max_slope, bricks ? bricks->resolution() : 0);
   }
   fmt::print(
       "{{\n"
@@ -118,6 +121,7 @@ void print_stats(const RenderArgs& args, const std::string& output, const Scene&
       "  \"mesh_prototypes\": {}, \"texture_system\": {},\n"
       "  \"cpu_seconds\": {:.6f}, \"coherent_restrictions\": {},\n"
       "  \"shadow_pencils\": {}, \"shadow_restrictions\": {}, \"shadow_fallbacks\": {},\n"
+      "  \"tuning\": {},\n"
       "{}"
       "  \"objects\": [{}\n  ]\n"
       "}}\n",
@@ -130,7 +134,8 @@ void print_stats(const RenderArgs& args, const std::string& output, const Scene&
       s.eval.gradient_evals, s.hits, s.misses, s.eval.steps, s.eval.refine_iterations,
       s.eval.brackets, s.eval.nonfinite, s.eval.budget_exhausted, s.singular_normals,
       s.mesh_prototypes, s.texture_system, s.cpu_seconds, s.eval.coherent,
-      s.shadow_pencils, s.eval.shadow_restrictions, s.eval.shadow_fallbacks, volume_stats(scene, s),
+      s.shadow_pencils, s.eval.shadow_restrictions, s.eval.shadow_fallbacks, tuning,
+      volume_stats(scene, s),
       objects);
 }
 
@@ -193,6 +198,7 @@ int render_frames(const RenderArgs& args, const std::vector<SceneDesc>& frames,
   options.threads = args.threads.value_or(0);
   options.progress = args.progress;
   options.planes = planes_written(output);
+  apply_tuning(args.tuning, options);
   for (size_t k = 0; k < frames.size(); ++k) {
     const Scene scene = build_scene(frames[k], overrides);
     const RenderResult result = render_view(scene, options);
@@ -228,6 +234,7 @@ int run_render(const RenderArgs& args) {
   overrides.samples = args.samples;
   overrides.strategy = args.strategy;
   overrides.precision = args.precision;
+  apply_tuning(args.tuning, overrides);
   const auto parse_start = clock::now();
   SceneDesc desc = read_any_scene_file(args.scene);
   phases.parse = since(parse_start);
@@ -251,6 +258,7 @@ int run_render(const RenderArgs& args) {
   options.threads = args.threads.value_or(0);
   options.progress = args.progress;
   options.planes = planes_written(output);
+  apply_tuning(args.tuning, options);
   const RenderResult result = render_view(scene, options);
   const auto write_start = clock::now();
   write_image(output, result.film);
@@ -260,7 +268,9 @@ int run_render(const RenderArgs& args) {
 
   report_warnings(scene, result.stats);
   report_volume_warnings(result.stats);
-  if (args.stats) print_stats(args, output, scene, result.stats, load_seconds, phases);
+  if (args.stats)
+    print_stats(args, output, scene, result.stats, load_seconds, phases,
+                tuning_json(options, overrides));
   else fmt::print(stderr, "wrote {} ({}x{}, {:.2f} s)\n", output, scene.desc.render.width,
                   scene.desc.render.height, result.stats.seconds);
   return 0;

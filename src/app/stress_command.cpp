@@ -53,10 +53,10 @@ int run_stress(const StressArgs& args) {
     row.c = c;
     row.reference = make_stress_reference(*c, args.size);
     if (c->mesh_only) {
-      row.cells.push_back(run_stress_cell(*c, row.reference, args.size, "", "", threads));
+      row.cells.push_back(run_stress_cell(*c, row.reference, args.size, "", "", threads, args.tuning));
     } else {
       for (const auto& precision : setup.precisions)
-        for (const auto& s : strategies) row.cells.push_back(run_stress_cell(*c, row.reference, args.size, s, precision, threads));
+        for (const auto& s : strategies) row.cells.push_back(run_stress_cell(*c, row.reference, args.size, s, precision, threads, args.tuning));
     }
     long mismatches = 0, nonfinite = 0;
     double seconds = row.reference.seconds;

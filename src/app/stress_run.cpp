@@ -11,13 +11,14 @@
 namespace zs {
 
 Scene build_stress_scene(const StressCase& c, int size, const std::string& strategy,
-                         const std::string& precision, bool reference) {
+                         const std::string& precision, bool reference, const Tuning& tuning) {
   const std::string& toml = reference && !c.reference_toml.empty() ? c.reference_toml : c.toml;
   const std::string text =
       fmt::format("[render]\nwidth = {0}\nheight = {0}\nsamples = 1\n", size) + toml;
   SceneOverrides overrides;
   if (!strategy.empty()) overrides.strategy = strategy;
   if (!precision.empty()) overrides.precision = precision;
+  apply_tuning(tuning, overrides);
   Scene scene = build_scene(parse_scene_text(text, "stress:" + c.id), overrides);
   const auto& modify = reference ? (c.reference_toml.empty() ? c.modify : c.modify_reference) : c.modify;
   if (modify) modify(scene);
@@ -27,7 +28,7 @@ Scene build_stress_scene(const StressCase& c, int size, const std::string& strat
 StressReference make_stress_reference(const StressCase& c, int size) {
   const auto start = std::chrono::steady_clock::now();
   StressReference r;
-  const Scene scene = build_stress_scene(c, size, "", "", true);
+  const Scene scene = build_stress_scene(c, size, "", "", true);  // no bricks: the reference
   r.render = reference_render(scene);
   r.tangent = tangent_pixels(r.render.film, r.render.view_cosines);
   for (int y = 0; y < size; ++y)
@@ -50,18 +51,21 @@ long count_nonfinite_pixels(const Film& film) {
 }
 
 StressCell run_stress_cell(const StressCase& c, const StressReference& reference, int size,
-                           const std::string& strategy, const std::string& precision, int threads) {
+                           const std::string& strategy, const std::string& precision, int threads,
+                           const Tuning& tuning) {
   StressCell cell;
   cell.strategy = strategy.empty() ? "embree" : strategy;
   cell.precision = precision.empty() ? "double" : precision;
   Scene scene;
   try {
-    scene = build_stress_scene(c, size, strategy, precision);
+    scene = build_stress_scene(c, size, strategy, precision, false, tuning);
   } catch (const Error& e) {
     cell.error = e.message();
     return cell;
   }
-  cell.result = render(scene, RenderOptions{.threads = threads, .progress = false});
+  RenderOptions options{.threads = threads, .progress = false};
+  apply_tuning(tuning, options);
+  cell.result = render(scene, options);
   const RenderStats& s = cell.result.stats;
   const FilmComparison cmp = compare_films(reference.render.film, cell.result.film, reference.tangent);
   cell.pixels = cmp.pixels;

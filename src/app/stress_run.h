@@ -8,6 +8,7 @@
 
 #include "app/stress_cases.h"
 #include "app/stress_reference.h"
+#include "app/tuning.h"
 #include "render/integrator.h"
 
 namespace zs {
@@ -48,14 +49,16 @@ struct StressCell {
 /// The scene of `c` at `size`² pixels, one sample per pixel, with `strategy` and `precision`
 /// for every implicit object (empty: as the case says). `reference` selects the reference scene.
 Scene build_stress_scene(const StressCase& c, int size, const std::string& strategy,
-                         const std::string& precision, bool reference = false);
+                         const std::string& precision, bool reference = false,
+                         const Tuning& tuning = {});
 
 StressReference make_stress_reference(const StressCase& c, int size);
 
 /// Renders `c` with `strategy` in `precision` and compares it with `reference`. A strategy
 /// that cannot serve the case's fields gives a cell with `error` set.
 StressCell run_stress_cell(const StressCase& c, const StressReference& reference, int size,
-                           const std::string& strategy, const std::string& precision, int threads = 0);
+                           const std::string& strategy, const std::string& precision, int threads = 0,
+                           const Tuning& tuning = {});
 
 /// Pixels of `film` with a NaN or ±inf colour or normal, or a NaN depth.
 long count_nonfinite_pixels(const Film& film);

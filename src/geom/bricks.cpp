@@ -1,6 +1,5 @@
 #include "geom/bricks.h"
 
-#include <cstdlib>
 #include <string>
 
 #include "core/error.h"
@@ -51,11 +50,6 @@ void BrickGrid::classify(const expr::Tape& field, int i, int j, int k, int size)
   const int h = size / 2;
   for (int c = 0; c < 8; ++c)
     classify(field, i + (c & 1 ? h : 0), j + (c & 2 ? h : 0), k + (c & 4 ? h : 0), h);
-}
-
-int brick_resolution(int requested, int automatic) {
-  if (const char* e = std::getenv("ZS_BRICKS"); e && *e) return std::atoi(e);
-  return requested >= 0 ? requested : automatic;
 }
 
 }  // namespace zs

@@ -65,17 +65,13 @@ class BrickGrid {
   size_t evaluations_ = 0;
 };
 
-/// The brick resolution for an object: ZS_BRICKS=N (a power of two; 0 disables) overrides
-/// `requested` (a scene's choice; −1 = automatic), automatic being `automatic`.
-int brick_resolution(int requested, int automatic);
-
 /// What bench/README.md ("Interval culling of empty space") measured to pay, per strategy: 32
 /// for the uniform marchers (march-*: their cost is steps through the span, 1.8–5.5× less CPU);
 /// 0 (off) for the rest: the polynomial strategies already skip empty space more cheaply than a
 /// DDA (behind their coherent restriction and Bernstein certificates; 1.1–1.8× slower with
 /// bricks), sphere tracing (up to 1.3× slower), interval and lipschitz-bisect (within noise),
 /// and adaptive-march (2.8× faster, but one more tangent-contact mismatch against the
-/// long-double reference: ZS_BRICKS=16 turns it on).
+/// long-double reference: --tune bricks=16 turns it on).
 /// Off in float precision: the interval enclosure covers what a double evaluation computes,
 /// not float's coarser rounding of points and values.
 int automatic_brick_resolution(const std::string& strategy, Precision precision);

@@ -1,8 +1,6 @@
 #include "render/coherent_camera.h"
 
 #include <algorithm>
-#include <cstdlib>
-#include <cstring>
 
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
@@ -23,16 +21,10 @@ bool takes_coherent_restriction(const ImplicitObject& object) {
   return strategy && strategy->polynomial_only && degree >= 1 && degree <= RayPolynomial::max_degree;
 }
 
-bool coherent_switch_on(const char* variable) {
-  const char* e = std::getenv(variable);
-  return !(e && std::strcmp(e, "0") == 0);
-}
-
 CoherentCamera::CoherentCamera(const Scene& scene, const Camera& camera, ObjectStats& stats,
-                               bool enabled)
-    : objects_(scene.objects.size()), world_(camera.affine_rays()),
-      hints_(coherent_switch_on("ZS_ROOT_HINTS")) {
-  if (!enabled || !coherent_switch_on("ZS_COHERENT")) return;
+                               bool enabled, bool root_hints)
+    : objects_(scene.objects.size()), world_(camera.affine_rays()), hints_(root_hints) {
+  if (!enabled) return;
   const double width = scene.desc.render.width, height = scene.desc.render.height;
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     const ImplicitObject& object = *scene.objects[i];

@@ -19,18 +19,17 @@ namespace zs {
 /// objects the camera's and the lights' coherent restrictions (render/coherent_shadow) serve.
 bool takes_coherent_restriction(const ImplicitObject& object);
 
-/// False when the environment variable `variable` is "0" (ZS_COHERENT, ZS_COHERENT_SHADOWS:
-/// the levers' off switches, for measurements).
-bool coherent_switch_on(const char* variable);
-
 /// Per render: for each implicit object served by a polynomial strategy, the restriction of its
 /// field to every camera ray (object space, pixel coordinates (px, py) ∈ [0, W] × [0, H]).
-/// Objects of other strategies get none. Off when ZS_COHERENT=0 (for measurements).
+/// Objects of other strategies get none. Off with RenderOptions::coherent false (--tune
+/// coherent=off, for measurements).
 class CoherentCamera {
  public:
   /// The restrictions' Jet evaluations ((n+1)² per object) are counted in `stats`. With
-  /// `enabled` false (or ZS_COHERENT=0 in the environment) there are none.
-  CoherentCamera(const Scene& scene, const Camera& camera, ObjectStats& stats, bool enabled = true);
+  /// `enabled` false there are none. With `root_hints`, each restriction starts from the root
+  /// the previous ray of its tile found (which makes a root's last bits depend on ray order).
+  CoherentCamera(const Scene& scene, const Camera& camera, ObjectStats& stats, bool enabled = true,
+                 bool root_hints = true);
 
   bool empty() const { return active_ == 0; }
 

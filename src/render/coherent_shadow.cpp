@@ -10,8 +10,7 @@ CoherentShadows::CoherentShadows(const Scene& scene, ObjectStats& stats, bool en
       pencils_(scene.lights.size() * scene.objects.size()),
       pointers_(pencils_.size(), nullptr),
       lit_(scene.lights.size(), false) {
-  if (!enabled || !coherent_switch_on("ZS_COHERENT") || !coherent_switch_on("ZS_COHERENT_SHADOWS"))
-    return;
+  if (!enabled) return;
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     const ImplicitObject& object = *scene.objects[i];
     if (!takes_coherent_restriction(object)) continue;

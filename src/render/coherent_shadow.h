@@ -16,8 +16,8 @@ namespace zs {
 /// pencil of the light's shadow rays in the object's space — one fit, or for a point light close
 /// to the bounds a grid of tiles (LinePencil::tiles_per_side). Pairs the pencil cannot serve
 /// well (a point light inside the bounds, or nearer than max_tiles_per_side tiles can cover)
-/// get none, and their rays keep the Jet evaluation. Off when ZS_COHERENT=0 or
-/// ZS_COHERENT_SHADOWS=0.
+/// get none, and their rays keep the Jet evaluation. Off with `enabled` false
+/// (RenderOptions::coherent or coherent_shadows false).
 class CoherentShadows {
  public:
   /// The pencils' Jet evaluations ((n+1)² per tile) are counted in `stats`.

@@ -266,7 +266,7 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
   std::vector<MeshInstance> meshes;
   for (const auto& m : scene.meshes) meshes.push_back({m.mesh.get(), m.world_from_object});
   // Embree's float frame is centred on the camera: a scene far from the origin keeps its digits.
-  const EmbreeScene accel(objects, meshes, scene.desc.camera.eye);
+  const EmbreeScene accel(objects, meshes, scene.desc.camera.eye, options.embree_config);
   // Pay only for what the scene uses: no image anywhere, no texture system.
   const bool environment_images = scene.desc.environment.kind == EnvironmentDesc::Kind::latlong ||
                                   scene.desc.environment.kind == EnvironmentDesc::Kind::cubemap;
@@ -287,12 +287,12 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
         m.diffuse_texture ? textures->open(m.diffuse_texture->path.value, m.diffuse_texture->path.loc)
                           : -1);
   ObjectStats coherent_stats(objects.size());
-  const CoherentCamera coherent(scene, camera, coherent_stats, options.coherent);
+  const CoherentCamera coherent(scene, camera, coherent_stats, options.coherent, options.root_hints);
   const CoherentShadows shadows(scene, coherent_stats, options.coherent && options.coherent_shadows);
   if (shadows.count() > 0) shading.shadows = &shadows;
   const Context context{scene, accel, camera, environment.get(), shading,
                         coherent.empty() ? nullptr : &coherent,
-                        packet_shape_from_environment(options.packets),
+                        checked_packet_shape(options.packets),
                         packet_shading_on(options.packet_shadows)};
   const auto start = clock::now();
   const double cpu_start = process_cpu_seconds();

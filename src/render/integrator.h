@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "core/stats.h"
@@ -28,12 +29,15 @@ struct RenderOptions {
   /// The film planes to fill besides colour (Film): what the caller will read.
   FilmPlanes planes = FilmPlanes::all();
   /// Camera rays traced as Embree packets of this pixel block (render/packet), each lane
-  /// finding what a single ray finds; {0, 0}: one rtcIntersect1 per ray. ZS_PACKETS overrides.
+  /// finding what a single ray finds; {0, 0}: one rtcIntersect1 per ray.
   PacketShape packets{8, 1};
   /// A packet's hits shaded together, each light's shadow rays as one Embree packet
   /// (render/packet_shade), with the bits shading ray by ray gives; or each lane alone.
-  /// ZS_PACKET_SHADOWS overrides.
   PacketShading packet_shadows = PacketShading::automatic;
+  /// Coherent restrictions start from the previous ray's root (render/coherent_camera).
+  bool root_hints = true;
+  /// Embree's device configuration, e.g. "isa=avx2" (empty: Embree's defaults).
+  std::string embree_config{};
 };
 
 /// What a render cost and found.

@@ -1,7 +1,5 @@
 #include "render/packet.h"
 
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <string>
 
@@ -9,26 +7,14 @@
 
 namespace zs {
 
-PacketShape packet_shape_from_environment(PacketShape shape) {
+PacketShape checked_packet_shape(PacketShape shape) {
   const int given = shape.width * shape.height;
   if (!(shape.width == 0 && shape.height == 0) &&
       (shape.width < 1 || shape.height < 1 || !(given == 2 || given == 4 || given == 8)))
     throw Error({}, "packet shape " + std::to_string(shape.width) + "x" + std::to_string(shape.height) +
                         ": expected 0x0 (off) or W·H = 2, 4 or 8 pixels",
                 ErrorKind::runtime);
-  const char* e = std::getenv("ZS_PACKETS");
-  if (!e || !*e) return shape;
-  const std::string value = e;
-  if (value == "0") return {};
-  int w = 0, h = 0;
-  char x = 0, rest = 0;
-  const bool parsed = std::sscanf(value.c_str(), "%d%c%d%c", &w, &x, &h, &rest) == 3 && x == 'x';
-  const int lanes = w * h;
-  if (!parsed || w < 1 || h < 1 || !(lanes == 2 || lanes == 4 || lanes == 8))
-    throw Error({}, "ZS_PACKETS=" + value +
-                        ": expected 0 (off) or WxH with W·H = 2, 4 or 8 pixels (e.g. 8x1, 4x2)",
-                ErrorKind::input);
-  return {w, h};
+  return shape;
 }
 
 CameraPacket::CameraPacket(const EmbreeScene& accel, const Camera& camera,

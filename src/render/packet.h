@@ -23,10 +23,9 @@ struct PacketShape {
   int packet_width() const { return lanes() <= 4 ? 4 : 8; }
 };
 
-/// `shape`, unless the environment variable ZS_PACKETS overrides it: "0" (off: one
-/// rtcIntersect1 per camera ray, for measurements) or "WxH" with W·H ∈ {2, 4, 8} (e.g. "8x1",
-/// "4x2"). Anything else is an error naming the variable.
-PacketShape packet_shape_from_environment(PacketShape shape);
+/// `shape` if it is 0 × 0 (off: one rtcIntersect1 per camera ray, for measurements) or W × H
+/// with W·H ∈ {2, 4, 8}; anything else is a runtime error (the packet does not hold it).
+PacketShape checked_packet_shape(PacketShape shape);
 
 /// The camera rays of one pixel block at one sample offset, traced together. Per lane it keeps
 /// the pixel, the ray, its hit and (when asked) the work its intersection cost.

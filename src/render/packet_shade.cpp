@@ -1,21 +1,8 @@
 #include "render/packet_shade.h"
 
-#include <cstdlib>
-#include <string>
-
-#include "core/error.h"
-
 namespace zs {
 
-bool packet_shading_on(PacketShading mode) {
-  const bool on = mode != PacketShading::off;
-  const char* e = std::getenv("ZS_PACKET_SHADOWS");
-  if (!e || !*e) return on;
-  const std::string value = e;
-  if (value == "0") return false;
-  if (value == "1") return true;
-  throw Error({}, "ZS_PACKET_SHADOWS=" + value + ": expected 0 (off) or 1 (on)", ErrorKind::input);
-}
+bool packet_shading_on(PacketShading mode) { return mode != PacketShading::off; }
 
 PacketShader::PacketShader(const ShadeContext& context, bool count_work)
     : context_(context), count_work_(count_work) {

@@ -18,9 +18,8 @@ namespace zs {
 /// "Packet shading").
 enum class PacketShading { automatic, off, on };
 
-/// Whether camera packets are shaded together under `mode`, unless the environment variable
-/// ZS_PACKET_SHADOWS overrides it: "0" (lane by lane, one rtcOccluded1 per shadow ray) or "1"
-/// (by packets). Anything else is an error naming the variable.
+/// Whether camera packets are shaded together under `mode` (off: lane by lane, one
+/// rtcOccluded1 per shadow ray).
 bool packet_shading_on(PacketShading mode);
 
 /// Shades the hit lanes of camera packets, one packet at a time; made once per tile.

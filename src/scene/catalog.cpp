@@ -178,9 +178,19 @@ CatalogEntry parse_entry(std::string_view text, const std::string& path, const s
 
 }  // namespace
 
+namespace {
+/// Set once by the program (app/tuning) before any scene is read, or by a test.
+std::string& chosen_catalog_dir() {
+  static std::string dir;
+  return dir;
+}
+}  // namespace
+
+void set_catalog_dir(std::string dir) { chosen_catalog_dir() = std::move(dir); }
+
 std::string catalog_dir() {
-  if (const char* dir = std::getenv("ZS_CATALOG_DIR"); dir != nullptr && *dir != '\0') return dir;
-  return ZS_CATALOG_DIR;
+  const std::string& dir = chosen_catalog_dir();
+  return dir.empty() ? ZS_CATALOG_DIR : dir;
 }
 
 std::vector<std::string> catalog_ids() {
@@ -215,7 +225,7 @@ CatalogEntry load_catalog_entry(const std::string& id, const SourceLoc& where) {
   std::error_code error;
   if (!fs::is_directory(dir, error))
     fail(where, fmt::format("cannot read the surface catalog '{}': no such directory (set "
-                            "ZS_CATALOG_DIR to the surfaces/ folder)",
+                            "ZS_CATALOG_DIR or --tune catalog_dir= to the surfaces/ folder)",
                             dir));
   const fs::path path = fs::path(dir) / (id + ".toml");
   if (!plausible_id(id) || !fs::is_regular_file(path, error)) {

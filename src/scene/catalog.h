@@ -45,8 +45,11 @@ struct CatalogEntry {
   std::string path;    ///< the entry file
 };
 
-/// The catalog directory: $ZS_CATALOG_DIR if set, else the source tree's surfaces/.
+/// The catalog directory: the one set_catalog_dir chose, else the source tree's surfaces/.
 std::string catalog_dir();
+/// Makes `dir` the catalog directory for what follows ("" restores the source tree's); a
+/// process-wide choice (the --tune catalog_dir switch), not for concurrent renders.
+void set_catalog_dir(std::string dir);
 
 /// The ids of every entry (the stems of <catalog_dir>/*.toml), sorted.
 std::vector<std::string> catalog_ids();

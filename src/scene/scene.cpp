@@ -205,7 +205,9 @@ Scene build_scene(SceneDesc desc, const SceneOverrides& overrides) {
     object->strategy_options = std::move(options);
     object->precision = precision == "float" ? Precision::single : Precision::double_;
     materials_of(o, object->front_material, object->back_material);
-    object->set_bricks(brick_resolution(-1, automatic_brick_resolution(object->strategy_name, object->precision)));  // interval culling (geom/bricks)
+    // Interval culling (geom/bricks): what pays for the strategy unless the command says.
+    object->set_bricks(overrides.bricks.value_or(
+        automatic_brick_resolution(object->strategy_name, object->precision)));
     scene.objects.push_back(std::move(object));
   }
   scene.volumes = build_volumes(desc.volumes, scene.warnings);

@@ -59,6 +59,9 @@ struct SceneOverrides {
   std::optional<std::string> precision;  ///< "float" or "double" for every object
   /// Options for the overriding strategy, replacing what the file set (e.g. a sweep's step).
   std::map<std::string, double> strategy_options;
+  /// Every object's brick resolution (geom/bricks: a power of two, 0 for none) instead of
+  /// what pays for its strategy (automatic_brick_resolution).
+  std::optional<int> bricks;
 };
 
 /// A scene ready to render.

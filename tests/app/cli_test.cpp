@@ -27,6 +27,10 @@ CommandResult run(const std::string& arguments) {
   return test::run_shell(command);
 }
 
+CommandResult run_with_environment(const std::string& variables, const std::string& arguments) {
+  return test::run_shell(variables + " " + ZS_BINARY + " " + arguments + " 2>&1");
+}
+
 fs::path scratch_dir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("zeroset_cli_" + name + "_" + std::to_string(getpid()));
   fs::create_directories(dir);
@@ -73,6 +77,47 @@ TEST(Cli, TinySceneMatchesItsReference) {
   EXPECT_TRUE(c.passed) << "max error " << c.max_error << ", failing pixels " << c.failing_pixels;
   EXPECT_LT(c.mean_error, 0.5 / 255);
   fs::remove_all(dir);
+}
+
+/// The JSON text of `key`'s value in --stats output, up to the next ',' or '}' at its level.
+std::string stats_value(const std::string& output, const std::string& key) {
+  const size_t at = output.find("\"" + key + "\": ");
+  if (at == std::string::npos) return "";
+  const size_t start = at + key.size() + 4;
+  return output.substr(start, output.find_first_of(",}\n", start) - start);
+}
+
+TEST(Cli, TuneChangesWhatStatsReport) {
+  const fs::path dir = scratch_dir("tune");
+  const std::string render = "render " + std::string(ZS_TEST_DIR) + "/scenes/tiny.toml --width 32 --height 24 -o " +
+                             (dir / "tiny.png").string() + " --stats";
+  const CommandResult plain = run(render);
+  ASSERT_EQ(plain.exit_code, 0) << plain.output;
+  EXPECT_EQ(stats_value(plain.output, "packets"), "\"8x1\"") << plain.output;
+  EXPECT_EQ(stats_value(plain.output, "bricks"), "\"auto\"") << plain.output;
+  EXPECT_EQ(stats_value(plain.output, "coherent"), "\"on\"") << plain.output;
+  // The environment over the defaults, the flag over the environment.
+  const CommandResult tuned = run_with_environment(
+      "ZS_BRICKS=16 ZS_ROOT_HINTS=0", render + " --tune coherent=off,bricks=0,packets=4x2");
+  ASSERT_EQ(tuned.exit_code, 0) << tuned.output;
+  EXPECT_EQ(stats_value(tuned.output, "packets"), "\"4x2\"") << tuned.output;
+  EXPECT_EQ(stats_value(tuned.output, "bricks"), "0") << tuned.output;
+  EXPECT_EQ(stats_value(tuned.output, "coherent"), "\"off\"") << tuned.output;
+  EXPECT_EQ(stats_value(tuned.output, "root_hints"), "\"off\"") << tuned.output;
+  // And the render did what they say: march-bisect's automatic bricks cut its evaluations.
+  EXPECT_GT(std::stol(stats_value(tuned.output, "evaluations")),
+            std::stol(stats_value(plain.output, "evaluations")));
+  fs::remove_all(dir);
+}
+
+TEST(Cli, BadTuneIsAnInputError) {
+  const std::string scene = std::string(ZS_TEST_DIR) + "/scenes/tiny.toml -o /tmp/never.png";
+  const CommandResult key = run("render " + scene + " --tune brick=8");
+  EXPECT_EQ(key.exit_code, 2) << key.output;
+  EXPECT_NE(key.output.find("did you mean 'bricks'"), std::string::npos) << key.output;
+  const CommandResult env = run_with_environment("ZS_PACKETS=3x2", "render " + scene);
+  EXPECT_EQ(env.exit_code, 2) << env.output;
+  EXPECT_NE(env.output.find("ZS_PACKETS: error: packets=3x2"), std::string::npos) << env.output;
 }
 
 TEST(Cli, InfoPrintsDegreeBoundsAndStrategy) {

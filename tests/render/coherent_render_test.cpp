@@ -1,8 +1,7 @@
 // Camera rays through the coherent restriction (render/coherent_camera) against the same render
-// with one Jet restriction per ray (ZS_COHERENT=0): the same hits, depths within the strategy's
+// with one Jet restriction per ray (RenderOptions::coherent false): the same hits, depths within the strategy's
 // tolerance, and the restriction really taken (no Jet evaluation for primary rays).
 #include <cmath>
-#include <cstdlib>
 
 #include <gtest/gtest.h>
 
@@ -34,17 +33,14 @@ bounds = { box = [[-1.3, -0.3, -1.3], [1.3, 0.3, 1.3]] }
 transform = [{ rotate = { axis = [1, 0, 0], angle = 30 } }, { scale = [1.1, 0.9, 1] }, { translate = [0.4, -0.5, 0.2] }]
 )toml";
 
-RenderResult render_with(const char* coherent) {
-  setenv("ZS_COHERENT", coherent, 1);
+RenderResult render_with(bool coherent) {
   const Scene scene = build_scene(parse_scene_text(kScene, "coherent.toml"));
-  RenderResult r = render(scene, RenderOptions{.threads = 2});
-  unsetenv("ZS_COHERENT");
-  return r;
+  return render(scene, RenderOptions{.threads = 2, .coherent = coherent});
 }
 
 TEST(CoherentRender, SameHitsAsOneJetPerRay) {
-  const RenderResult coherent = render_with("1");
-  const RenderResult jets = render_with("0");
+  const RenderResult coherent = render_with(true);
+  const RenderResult jets = render_with(false);
   const Film& a = coherent.film;
   const Film& b = jets.film;
   int hit_mismatch = 0, hits = 0;

@@ -153,12 +153,17 @@ TEST(CoherentShadows, SameImageAndCountersOnAnyThreadCount) {
   EXPECT_EQ(one.stats.shadow_pencils, two.stats.shadow_pencils);
 }
 
+/// coherent = false turns the shadow pencils off with the camera's restriction, whatever
+/// coherent_shadows says (--tune coherent=off; coherent_shadows=off is render_with(false)).
 TEST(CoherentShadows, OffWithTheCoherentSwitch) {
-  setenv("ZS_COHERENT_SHADOWS", "0", 1);
-  const RenderResult off = render_with(true, 2);
-  unsetenv("ZS_COHERENT_SHADOWS");
+  const Scene scene = build_scene(parse_scene_text(kScene, "coherent_shadow.toml"));
+  const RenderResult on = render(scene, RenderOptions{.threads = 2});
+  const RenderResult off =
+      render(scene, RenderOptions{.threads = 2, .coherent = false, .coherent_shadows = true});
+  EXPECT_GT(on.stats.shadow_pencils, 0);
   EXPECT_EQ(off.stats.shadow_pencils, 0);
   EXPECT_EQ(off.stats.eval.shadow_restrictions, 0u);
+  EXPECT_EQ(off.stats.eval.coherent, 0u);
 }
 
 }  // namespace

@@ -222,23 +222,27 @@ struct Scratch {
   }
 };
 
-inline RenderResult render_with(const Scene& scene, PacketShape shape, int threads,
-                         bool packet_shadows = true, FilmPlanes planes = FilmPlanes::all()) {
+/// The Sturm strategy's root hint (the previous ray's root, render/coherent_camera) makes a
+/// root's last bits depend on the order rays are traced in, which a packet shape changes; the
+/// bit-for-bit comparisons run without it (Hints::off), RootHintsKeepTheHits with it.
+enum class Hints { on, off };
+
+inline RenderResult render_with(const Scene& scene, Hints hints, PacketShape shape, int threads,
+                                bool packet_shadows = true, FilmPlanes planes = FilmPlanes::all()) {
   RenderOptions options;
   options.threads = threads;
   options.packets = shape;
   options.packet_shadows = packet_shadows ? PacketShading::on : PacketShading::off;
   options.planes = planes;
+  options.root_hints = hints == Hints::on;
   return render(scene, options);
 }
 
-/// The Sturm strategy's root hint (the previous ray's root, render/coherent_camera) makes a
-/// root's last bits depend on the order rays are traced in, which a packet shape changes; the
-/// bit-for-bit comparisons run without it, RootHintsKeepTheHits with it.
-struct NoRootHints {
-  NoRootHints() { setenv("ZS_ROOT_HINTS", "0", 1); }
-  ~NoRootHints() { unsetenv("ZS_ROOT_HINTS"); }
-};
+/// With root hints, as a render runs unless told otherwise.
+inline RenderResult render_with(const Scene& scene, PacketShape shape, int threads,
+                                bool packet_shadows = true, FilmPlanes planes = FilmPlanes::all()) {
+  return render_with(scene, Hints::on, shape, threads, packet_shadows, planes);
+}
 
 inline bool same_bits(float a, float b) { return std::bit_cast<uint32_t>(a) == std::bit_cast<uint32_t>(b); }
 

@@ -18,23 +18,22 @@ namespace {
 using namespace packet_testing;
 
 /// Packets shaded together (render/packet_shade, shadow rays by rtcOccluded4/8) and lane by
-/// lane (ZS_PACKET_SHADOWS=0's path) against single rays: every film plane bit-identical, with
+/// lane (packet_shadows=off's path) against single rays: every film plane bit-identical, with
 /// and without the per-pixel work planes (without them, a packet's hits on one object find
 /// their surface points together), on any thread count.
 TEST(Packets, PacketShadowsMatchSingleRays) {
-  const NoRootHints no_hints;
   Scratch s;
   FilmPlanes no_work = FilmPlanes::all();
   no_work.evals = no_work.unresolved = false;
   for (const char* text : {kShadows, kMixed, kImplicit, kAlone, kMeshesAlone}) {
     const Scene scene = s.scene(text);
     for (const FilmPlanes& planes : {FilmPlanes::all(), no_work}) {
-      const RenderResult single = render_with(scene, {}, 2, true, planes);
+      const RenderResult single = render_with(scene, Hints::off, {}, 2, true, planes);
       EXPECT_GT(single.stats.shadow_rays, single.stats.hits / 2);
       for (bool packet_shadows : {true, false})
         for (const PacketShape& shape : kShapes)
           for (int threads : {1, 2})
-            expect_same_render(single, render_with(scene, shape, threads, packet_shadows, planes),
+            expect_same_render(single, render_with(scene, Hints::off, shape, threads, packet_shadows, planes),
                                std::to_string(shape.width) + "x" + std::to_string(shape.height) +
                                    (packet_shadows ? " packet shadows, " : " lane by lane, ") +
                                    std::to_string(threads) + " threads, work planes " +
@@ -52,13 +51,8 @@ TEST(Packets, PacketShadowsMatchSingleRays) {
 TEST(Packets, PacketShadowsSwitch) {
   Scratch s;
   const Scene scene = s.scene(kShadows);
-  setenv("ZS_PACKET_SHADOWS", "yes", 1);
-  EXPECT_THROW(render_with(scene, {8, 1}, 2), Error);
-  setenv("ZS_PACKET_SHADOWS", "0", 1);
-  const RenderResult off = render_with(scene, {8, 1}, 2, true);
-  setenv("ZS_PACKET_SHADOWS", "1", 1);
-  const RenderResult on = render_with(scene, {8, 1}, 2, false);
-  unsetenv("ZS_PACKET_SHADOWS");
+  const RenderResult off = render_with(scene, {8, 1}, 2, false);
+  const RenderResult on = render_with(scene, {8, 1}, 2, true);
   EXPECT_EQ(differing_pixels(off.film, on.film), 0);
   EXPECT_EQ(off.stats.shadow_rays, on.stats.shadow_rays);
   EXPECT_EQ(off.stats.shadow_packets, 0u);

@@ -14,10 +14,9 @@ namespace {
 using namespace packet_testing;
 
 TEST(Packets, ImplicitScenesMatchSingleRays) {
-  const NoRootHints no_hints;
   Scratch s;
   const Scene scene = s.scene(kImplicit);
-  const RenderResult single = render_with(scene, {}, 2);
+  const RenderResult single = render_with(scene, Hints::off, {}, 2);
   EXPECT_EQ(single.stats.camera_packets, 0u);
   // Not a trivial picture: many hits, coherent restrictions taken, mirror rays traced.
   EXPECT_GT(single.stats.hits, 37u * 23u);
@@ -25,36 +24,28 @@ TEST(Packets, ImplicitScenesMatchSingleRays) {
   EXPECT_GT(single.stats.reflection_rays, 50u);
   for (const PacketShape& shape : kShapes)
     for (int threads : {1, 2})
-      expect_same_render(single, render_with(scene, shape, threads),
+      expect_same_render(single, render_with(scene, Hints::off, shape, threads),
                          std::to_string(shape.width) + "x" + std::to_string(shape.height) + ", " +
                              std::to_string(threads) + " threads");
 }
 
 TEST(Packets, MeshBesideImplicitsMatchesSingleRays) {
-  const NoRootHints no_hints;
   Scratch s;
   const Scene scene = s.scene(kMixed);
-  const RenderResult single = render_with(scene, {}, 2);
+  const RenderResult single = render_with(scene, Hints::off, {}, 2);
   EXPECT_GT(single.stats.hits, 30u * 26u);
   for (const PacketShape& shape : kShapes)
-    expect_same_render(single, render_with(scene, shape, 2),
+    expect_same_render(single, render_with(scene, Hints::off, shape, 2),
                        std::to_string(shape.width) + "x" + std::to_string(shape.height));
 }
 
-TEST(Packets, EnvironmentSwitch) {
-  const NoRootHints no_hints;
+TEST(Packets, ShapeSwitch) {
   Scratch s;
   const Scene scene = s.scene(kImplicit);
-  setenv("ZS_PACKETS", "0", 1);
-  const RenderResult off = render_with(scene, {8, 1}, 2);
-  setenv("ZS_PACKETS", "4x2", 1);
-  const RenderResult on = render_with(scene, {}, 2);
-  setenv("ZS_PACKETS", "3x2", 1);
-  EXPECT_THROW(render_with(scene, {8, 1}, 2), Error);
-  setenv("ZS_PACKETS", "8", 1);
-  EXPECT_THROW(render_with(scene, {8, 1}, 2), Error);
-  unsetenv("ZS_PACKETS");
-  // A shape given in code is checked as strictly: more lanes than a packet holds, or none.
+  const RenderResult off = render_with(scene, Hints::off, {}, 2);
+  const RenderResult on = render_with(scene, Hints::off, {4, 2}, 2);
+  // A shape the packet cannot hold is refused (the spelling is app/tuning's: tests/app):
+  // more lanes than a packet holds, or none.
   for (PacketShape bad : {PacketShape{16, 1}, PacketShape{4, 4}, PacketShape{-1, -8}, PacketShape{3, 1}})
     EXPECT_THROW(render_with(scene, bad, 2), Error) << bad.width << "x" << bad.height;
   EXPECT_EQ(off.stats.camera_packets, 0u);

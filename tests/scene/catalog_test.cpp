@@ -354,7 +354,7 @@ TEST(CatalogScene, AnEquationErrorPointsIntoTheEntryFile) {
   std::ofstream(dir / "bad.toml") << "name = \"Bad\"\nequation = \"x^2 + y^2 + zz\"\n"
                                      "bounds = { sphere = 1 }\ndescription = \"a\\nb\"\n"
                                      "source = \"here\"\n";
-  ::setenv("ZS_CATALOG_DIR", dir.c_str(), 1);
+  set_catalog_dir(dir.string());
   try {
     build_scene(parse_scene_text("[[object]]\nsurface = \"bad\"\n", scene_path));
     ADD_FAILURE() << "no error";
@@ -365,19 +365,20 @@ TEST(CatalogScene, AnEquationErrorPointsIntoTheEntryFile) {
     EXPECT_EQ(e.loc().column, 25);  // at zz, inside the quotes of equation = "x^2 + y^2 + zz"
     EXPECT_EQ(e.excerpt(), "x^2 + y^2 + zz");
   }
-  ::unsetenv("ZS_CATALOG_DIR");
+  set_catalog_dir("");
   fs::remove_all(dir);
 }
 
-TEST(CatalogScene, CatalogDirectoryComesFromTheEnvironment) {
+TEST(CatalogScene, CatalogDirectoryCanBeChosen) {
   const fs::path dir = fs::temp_directory_path() / "zeroset_catalog_env_test";
   fs::create_directories(dir);
   std::ofstream(dir / "blob.toml") << minimal_entry;
-  ::setenv("ZS_CATALOG_DIR", dir.c_str(), 1);
+  set_catalog_dir(dir.string());
   const auto ids = catalog_ids();
   const SceneDesc scene = parse_scene_text("[[object]]\nsurface = \"blob\"\n", scene_path);
-  ::unsetenv("ZS_CATALOG_DIR");
+  set_catalog_dir("");
   fs::remove_all(dir);
+  EXPECT_NE(catalog_dir(), dir.string());  // "" restores the source tree's
   EXPECT_EQ(ids, std::vector<std::string>{"blob"});
   EXPECT_EQ(scene.objects.at(0).surface, "blob");
   EXPECT_FALSE(scene.objects.at(0).surface_camera.has_value());

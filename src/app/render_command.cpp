@@ -152,21 +152,10 @@ void report_warnings(const Scene& scene, const RenderStats& stats) {
       fmt::print(stderr,
                  "warning: object '{}': {} rays reached the strategy's iteration limit\n", name,
                  s.budget_exhausted);
-    // Lipschitz bisection is only as good as its bound (POV-Ray's isosurface advice).
-    const auto bound = scene.objects[i]->strategy_options.find("max_gradient");
-    if (scene.objects[i]->strategy_name == "lipschitz-bisect" &&
-        bound != scene.objects[i]->strategy_options.end()) {
-      if (s.max_slope > bound->second)
-        fmt::print(stderr,
-                   "warning: object '{}': the largest gradient found was {:.4g}, but max_gradient "
-                   "is {:.4g}: the surface may have holes; raise max_gradient\n",
-                   name, s.max_slope, bound->second);
-      else if (s.max_slope > 0 && s.max_slope < bound->second / 4)
-        fmt::print(stderr,
-                   "warning: object '{}': the largest gradient found was {:.4g}, far below "
-                   "max_gradient {:.4g}: a lower bound would render faster\n",
-                   name, s.max_slope, bound->second);
-    }
+    // What the strategy itself checks of its work (roots: StrategyInfo::check_render).
+    if (const StrategyInfo* strategy = scene.objects[i]->strategy; strategy && strategy->check_render)
+      for (const std::string& w : strategy->check_render(scene.objects[i]->strategy_options, s))
+        fmt::print(stderr, "warning: object '{}': {}\n", name, w);
     if (s.unresolved > 0)
       fmt::print(stderr, "warning: object '{}': {} spans could not be resolved (tangent contacts)\n",
                  name, s.unresolved);

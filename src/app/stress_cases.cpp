@@ -84,7 +84,7 @@ StressCase simple(std::string id, std::string group, std::string title, std::str
 /// Replaces the first object's bounds by `bounds` (no scene file may write a zero-volume box).
 void replace_bounds(Scene& scene, const Bounds& bounds) {
   const ImplicitObject& old = *scene.objects.at(0);
-  const StrategyInfo* info = find_strategy(old.strategy_name);
+  const StrategyInfo* info = old.strategy;
   StrategyContext context;
   context.bounds_diagonal = bounds.diagonal();
   context.box_lo = bounds.lo;
@@ -94,7 +94,7 @@ void replace_bounds(Scene& scene, const Bounds& bounds) {
   std::shared_ptr<const RootFinder> finder = info->create(old.strategy_options, context);
   auto object = std::make_unique<ImplicitObject>(old.name(), old.field(), bounds, finder,
                                                  old.strategy_label());
-  object->strategy_name = old.strategy_name;
+  object->strategy = old.strategy;
   object->strategy_options = old.strategy_options;
   object->precision = old.precision;
   scene.objects[0] = std::move(object);

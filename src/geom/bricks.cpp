@@ -56,10 +56,9 @@ void BrickGrid::classify(const expr::Tape& field, int i, int j, int k, int size)
 
 namespace zs {
 
-int automatic_brick_resolution(const std::string& strategy, Precision precision) {
-  if (precision == Precision::single) return 0;
-  if (strategy.rfind("march-", 0) == 0) return 32;
-  return 0;
+int automatic_brick_resolution(const StrategyInfo* strategy, Precision precision) {
+  if (precision == Precision::single || !strategy) return 0;
+  return strategy->automatic_bricks;
 }
 
 }  // namespace zs

@@ -65,7 +65,8 @@ class BrickGrid {
   size_t evaluations_ = 0;
 };
 
-/// What bench/README.md ("Interval culling of empty space") measured to pay, per strategy: 32
+/// What bench/README.md ("Interval culling of empty space") measured to pay, per strategy (its
+/// StrategyInfo::automatic_bricks; 0 without one): 32
 /// for the uniform marchers (march-*: their cost is steps through the span, 1.8–5.5× less CPU);
 /// 0 (off) for the rest: the polynomial strategies already skip empty space more cheaply than a
 /// DDA (behind their coherent restriction and Bernstein certificates; 1.1–1.8× slower with
@@ -74,7 +75,7 @@ class BrickGrid {
 /// long-double reference: --tune bricks=16 turns it on).
 /// Off in float precision: the interval enclosure covers what a double evaluation computes,
 /// not float's coarser rounding of points and values.
-int automatic_brick_resolution(const std::string& strategy, Precision precision);
+int automatic_brick_resolution(const StrategyInfo* strategy, Precision precision);
 
 template <class Visit>
 bool BrickGrid::for_each_run(const glm::dvec3& o, const glm::dvec3& d, double t0, double t1,

@@ -121,7 +121,6 @@ void ImplicitObject::set_bricks(int res) {
     return;
   }
   bricks_ = std::make_shared<const BrickGrid>(field_, bounds_.lo, bounds_.hi, res);
-  const StrategyInfo* strategy = find_strategy(strategy_name);
   derive_polynomial_ = strategy && strategy->polynomial_only &&
                        jet_size_for_degree(field_.degree()) > 0;
 }

@@ -70,13 +70,15 @@ class ImplicitObject {
 
   /// Interval culling of empty space (geom/bricks): splits the bounds box into res³ bricks and
   /// from then on searches only the runs of non-empty bricks along each ray, in order; 0 turns
-  /// it off. Call after strategy_name is set: a polynomial strategy's runs get their
+  /// it off. Call after `strategy` is set: a polynomial strategy's runs get their
   /// polynomial from the ray's whole-span restriction by a Taylor shift, not a new restriction.
   void set_bricks(int res);
   /// The brick grid, or null when culling is off.
   const BrickGrid* bricks() const { return bricks_.get(); }
 
-  std::string strategy_name;         ///< the registry name, e.g. "lipschitz-bisect"
+  /// The registry's entry (roots/root_finder): its name and the traits the renderer asks for;
+  /// null for an object made without the registry.
+  const StrategyInfo* strategy = nullptr;
   Precision precision = Precision::double_;  ///< the strategy's arithmetic (for error bounds)
   StrategyOptions strategy_options;  ///< every option's value, defaults included
   int front_material = 0;  ///< index into the scene's materials

@@ -16,7 +16,7 @@ constexpr size_t cached_rows = 8;
 }  // namespace
 
 bool takes_coherent_restriction(const ImplicitObject& object) {
-  const StrategyInfo* strategy = find_strategy(object.strategy_name);
+  const StrategyInfo* strategy = object.strategy;
   const int degree = object.field().degree();
   return strategy && strategy->polynomial_only && degree >= 1 && degree <= RayPolynomial::max_degree;
 }

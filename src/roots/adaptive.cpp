@@ -3,6 +3,8 @@
 #include <array>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "roots/families.h"
 #include "roots/sphere_trace.h"
 
@@ -256,6 +258,27 @@ StrategyInfo adaptive_march_strategy() {
   return info;
 }
 
+namespace {
+
+/// Lipschitz bisection is only as good as its bound (POV-Ray's isosurface advice): a slope seen
+/// above it may have left holes, and one far below it means a lower bound would be faster.
+std::vector<std::string> check_lipschitz_bound(const StrategyOptions& options,
+                                               const EvalStats& stats) {
+  const auto bound = options.find("max_gradient");
+  if (bound == options.end()) return {};
+  if (stats.max_slope > bound->second)
+    return {fmt::format("the largest gradient found was {:.4g}, but max_gradient is {:.4g}: the "
+                        "surface may have holes; raise max_gradient",
+                        stats.max_slope, bound->second)};
+  if (stats.max_slope > 0 && stats.max_slope < bound->second / 4)
+    return {fmt::format("the largest gradient found was {:.4g}, far below max_gradient {:.4g}: "
+                        "a lower bound would render faster",
+                        stats.max_slope, bound->second)};
+  return {};
+}
+
+}  // namespace
+
 StrategyInfo lipschitz_bisect_strategy() {
   StrategyInfo info;
   info.name = "lipschitz-bisect";
@@ -283,6 +306,7 @@ StrategyInfo lipschitz_bisect_strategy() {
     opt.precision = context.precision;
     return std::make_unique<LipschitzBisect>(opt);
   };
+  info.check_render = check_lipschitz_bound;
   return info;
 }
 

@@ -99,6 +99,12 @@ struct StrategyInfo {
   std::function<std::unique_ptr<RootFinder>(const StrategyOptions&, const StrategyContext&)> create;
   bool polynomial_only = false;  ///< serves only polynomial f (restriction to the ray by jets)
   int max_degree = 0;            ///< highest degree served; 0 = no limit
+  /// The brick resolution (geom/bricks) measured to pay for this strategy in double precision;
+  /// 0: interval culling stays off unless the command asks for it.
+  int automatic_bricks = 0;
+  /// Warnings about one object's finished render, from its options and the work the strategy
+  /// counted (e.g. a claimed bound that the slopes seen exceed); null: nothing to check.
+  std::function<std::vector<std::string>(const StrategyOptions&, const EvalStats&)> check_render;
 
   /// Why this strategy cannot serve `field`, or "" when it can.
   std::string cannot_serve(const expr::Tape& field) const;

@@ -70,12 +70,14 @@ std::shared_ptr<const RootFinder> make_finder(const StrategyDesc& desc, const st
                                               const expr::Tape& field, const Bounds& bounds,
                                               Precision precision, std::string& label,
                                               std::vector<std::string>& warnings,
-                                              StrategyOptions& resolved) {
+                                              StrategyOptions& resolved,
+                                              const StrategyInfo*& chosen) {
   const std::string& name = desc.name.value.empty() ? default_strategy : desc.name.value;
   const StrategyInfo* info = find_strategy(name);
   if (!info)
     fail(desc.name.loc,
          fmt::format("unknown strategy '{}'{}", name, did_you_mean(name, strategy_names())));
+  chosen = info;
   if (const std::string why = info->cannot_serve(field); !why.empty())
     fail(desc.name.loc, fmt::format("object '{}': {}", object, why));
   std::map<std::string, double> given;
@@ -195,19 +197,20 @@ Scene build_scene(SceneDesc desc, const SceneOverrides& overrides) {
     std::string label;
     std::vector<std::string> warnings;
     StrategyOptions options;
+    const StrategyInfo* info = nullptr;
     auto finder = make_finder(strategy, o.name, field, bounds,
                               precision == "float" ? Precision::single : Precision::double_, label,
-                              warnings, options);
+                              warnings, options, info);
     for (const auto& w : warnings) scene.warnings.push_back(fmt::format("object '{}': {}", o.name, w));
     auto object = std::make_unique<ImplicitObject>(o.name, std::move(field), bounds,
                                                    std::move(finder), label, o.world_from_object);
-    object->strategy_name = strategy.name.value.empty() ? default_strategy : strategy.name.value;
+    object->strategy = info;
     object->strategy_options = std::move(options);
     object->precision = precision == "float" ? Precision::single : Precision::double_;
     materials_of(o, object->front_material, object->back_material);
     // Interval culling (geom/bricks): what pays for the strategy unless the command says.
     object->set_bricks(overrides.bricks.value_or(
-        automatic_brick_resolution(object->strategy_name, object->precision)));
+        automatic_brick_resolution(object->strategy, object->precision)));
     scene.objects.push_back(std::move(object));
   }
   scene.volumes = build_volumes(desc.volumes, scene.warnings);

@@ -130,10 +130,10 @@ TEST(BrickGrid, AFlatBoxIsWalkedSafely) {
 }
 
 TEST(BrickGrid, OnByDefaultOnlyForUniformMarchersInDouble) {
-  EXPECT_EQ(automatic_brick_resolution("march-bisect", Precision::double_), 32);
-  EXPECT_EQ(automatic_brick_resolution("march-bisect", Precision::single), 0);
-  EXPECT_EQ(automatic_brick_resolution("sturm", Precision::double_), 0);
-  EXPECT_EQ(automatic_brick_resolution("sphere-trace", Precision::double_), 0);
+  EXPECT_EQ(automatic_brick_resolution(find_strategy("march-bisect"), Precision::double_), 32);
+  EXPECT_EQ(automatic_brick_resolution(find_strategy("march-bisect"), Precision::single), 0);
+  EXPECT_EQ(automatic_brick_resolution(find_strategy("sturm"), Precision::double_), 0);
+  EXPECT_EQ(automatic_brick_resolution(find_strategy("sphere-trace"), Precision::double_), 0);
 }
 
 /// The brick index of p, or false when p is within `margin` (in bricks) of a face or outside.
@@ -226,7 +226,7 @@ std::unique_ptr<ImplicitObject> make_object(const std::string& name, const std::
   context.warnings = &warnings;
   std::shared_ptr<const RootFinder> finder = info->create(info->resolve(given, context), context);
   auto object = std::make_unique<ImplicitObject>(name, field, bounds, std::move(finder), name);
-  object->strategy_name = name;
+  object->strategy = info;
   return object;
 }
 

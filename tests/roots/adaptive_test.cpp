@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "roots/adaptive.h"
+#include "roots/root_finder.h"
 #include "univariate.h"
 
 namespace zs {
@@ -267,6 +268,27 @@ TEST(AdaptiveFamily, RegisteredWithScaledDefaults) {
     ASSERT_TRUE(root) << info->name;
     EXPECT_NEAR(root->t, 0.3, 1e-4) << info->name;
   }
+}
+
+/// The registry entry checks its own bound after a render (StrategyInfo::check_render): a slope
+/// above max_gradient may have left holes, one far below it wastes time, in between is quiet.
+TEST(LipschitzBisect, RenderCheckWarnsAboutTheBound) {
+  const StrategyInfo* info = find_strategy("lipschitz-bisect");
+  ASSERT_TRUE(info && info->check_render);
+  const StrategyOptions options{{"max_gradient", 8.0}};
+  EvalStats stats;
+  stats.max_slope = 9;
+  auto warnings = info->check_render(options, stats);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("may have holes; raise max_gradient"), std::string::npos) << warnings[0];
+  stats.max_slope = 1.5;
+  warnings = info->check_render(options, stats);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("far below max_gradient 8"), std::string::npos) << warnings[0];
+  stats.max_slope = 5;
+  EXPECT_TRUE(info->check_render(options, stats).empty());
+  // Strategies without a claimed bound check nothing.
+  EXPECT_FALSE(find_strategy("adaptive-march")->check_render);
 }
 
 }  // namespace

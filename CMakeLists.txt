@@ -99,7 +99,7 @@ endif()
 add_library(zs_image_module OBJECT src/image/image_module.cpp)
 target_link_libraries(zs_image_module PUBLIC zs_image ${CMAKE_DL_LIBS})
 zs_module(scene  SOURCES src/scene/scene_file.cpp src/scene/toml_reader.cpp src/scene/scene.cpp
-                 src/scene/jsurf.cpp src/scene/scene_input.cpp
+                 src/scene/jsurf.cpp src/scene/jsurf_reader.cpp src/scene/scene_input.cpp
                  src/scene/transform_reader.cpp src/scene/object_reader.cpp src/scene/catalog.cpp
                  src/scene/volume_scene.cpp src/scene/stereo_reader.cpp
                  DEPS zs_geom tomlplusplus::tomlplusplus)

@@ -1,5 +1,6 @@
 // scene/jsurf: reads IMAGINARY SURFER's .jsurf files (Java properties) into a SceneDesc, and writes
-// a SceneDesc back out as a zeroset TOML scene (`zeroset import`). Owns the properties reader.
+// a SceneDesc back out as a zeroset TOML scene (`zeroset import`); the properties reader is
+// scene/jsurf_reader.
 #pragma once
 
 #include <map>
@@ -8,40 +9,16 @@
 #include <vector>
 
 #include "core/error.h"
+#include "scene/jsurf_reader.h"
 #include "scene/scene_desc.h"
 
 namespace zs {
-
-/// Something in a .jsurf file that was read but is not taken over exactly (an unknown key, a
-/// duplicate, an ignored extra number); printed by the caller as "file:line:col: warning: …".
-struct JsurfWarning {
-  SourceLoc loc;
-  std::string message;
-  /// "file:line:col: warning: message".
-  std::string to_string() const;
-};
 
 /// A scene read from a .jsurf file and what the reader had to say about it.
 struct JsurfScene {
   SceneDesc scene;
   std::vector<JsurfWarning> warnings;
 };
-
-/// One `key = value` of a Java properties text, after escapes and line continuations.
-struct Property {
-  std::string key;
-  std::string value;
-  SourceLoc key_loc;
-  SourceLoc value_loc;  ///< the value's first character (or where it would be when empty)
-  /// The source position of each byte of `value` (escapes and continuations move them apart).
-  std::vector<SourceLoc> value_char_locs;
-};
-
-/// Java `Properties.load` syntax (java.util.Properties#load(Reader)): `#`/`!` comment lines,
-/// `key=value`, `key: value` or `key value`, backslash escapes (\t \n \r \f \uXXXX, else the
-/// character itself) and lines continued by an odd number of trailing backslashes. Properties in
-/// file order; a malformed \u escape is an input error at its place.
-std::vector<Property> parse_properties(std::string_view text, const std::string& path);
 
 /// Reads a .jsurf file; throws zs::Error (input) with file:line:col on a malformed line or value.
 JsurfScene read_jsurf(const std::string& path);

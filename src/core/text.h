@@ -1,6 +1,7 @@
-// core/text: small string helpers shared by the parsers: "did you mean" suggestions.
+// core/text: small string helpers shared by the parsers: "did you mean" suggestions, lower case.
 #pragma once
 
+#include <cctype>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -16,6 +17,13 @@ std::string closest_match(std::string_view word, const std::vector<std::string>&
 
 /// " (did you mean 'x'?)" when a close candidate exists, else "".
 std::string did_you_mean(std::string_view word, const std::vector<std::string>& candidates);
+
+/// `text` with ASCII letters in lower case (file extensions, colour-space names); inline, so the
+/// image module's own copy of core needs no more of it.
+inline std::string lowercase(std::string text) {
+  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return text;
+}
 
 /// `text` with &, <, >, " escaped for HTML.
 std::string html_escape(std::string_view text);

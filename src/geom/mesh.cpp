@@ -12,6 +12,7 @@
 #include <glm/geometric.hpp>
 #include <system_error>
 
+#include "core/text.h"
 #include "geom/mesh_import.h"
 #include "geom/off_reader.h"
 
@@ -32,10 +33,7 @@ glm::dvec3 triangle_cross(const TriangleMesh& mesh, uint32_t a, uint32_t b, uint
 }
 
 std::string lower_extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
+  return lowercase(std::filesystem::path(path).extension().string());
 }
 
 }  // namespace

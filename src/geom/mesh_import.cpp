@@ -16,6 +16,8 @@
 #include <optional>
 #include <sstream>
 
+#include "core/text.h"
+
 namespace zs {
 namespace {
 
@@ -164,9 +166,7 @@ bool is_assimp_mesh_extension(std::string_view ext) {
 
 TriangleMesh import_mesh(const std::string& path) {
   const SourceLoc where{path};
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string ext = lowercase(std::filesystem::path(path).extension().string());
   PlyHeader ply;
   if (ext == ".ply") {
     ply = read_ply_header(path);

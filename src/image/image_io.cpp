@@ -11,6 +11,7 @@
 #include <system_error>
 
 #include "core/error.h"
+#include "core/text.h"
 #include "image/image_backend.h"
 #include "image/image_file.h"
 #include "image/png_writer.h"
@@ -19,12 +20,6 @@ namespace zs {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string lowercase(std::string text) {
-  std::transform(text.begin(), text.end(), text.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return text;
-}
 
 std::string quoted(const std::string& text) { return "'" + text + "'"; }
 

@@ -145,7 +145,7 @@ LitPoint lit_point(const ShadeContext& context, const SceneHit& hit, const glm::
     const glm::dvec3 texel = texture_color(*context.textures, context.material_texture[material],
                                            *m.diffuse_texture, surface);
     point.diffuse *= texel;
-    if (m.ambient_follows_texture) point.ambient = 0.15 * point.diffuse;
+    if (m.ambient_follows_texture) point.ambient = ambient_per_diffuse * point.diffuse;
   }
 
   const glm::dvec3 p = surface.position;

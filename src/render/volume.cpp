@@ -65,8 +65,9 @@ void VolumeSet::spans(const glm::dvec3& o, const glm::dvec3& d, double t_min, do
 glm::dvec3 VolumeSet::lit_color(const Volume& volume, const glm::dvec3& local,
                                 const glm::dvec3& world, const glm::dvec3& d,
                                 const glm::dvec3& albedo) const {
-  // As the scene's materials: ambient 0.15 × diffuse, specular 0.3 with shininess 40.
-  glm::dvec3 color = 0.15 * albedo;
+  // As the scene's materials: ambient ambient_per_diffuse × diffuse, specular 0.3 with
+  // shininess 40.
+  glm::dvec3 color = ambient_per_diffuse * albedo;
   glm::dvec3 n = volume.normal_to_world(volume.gradient(local));
   const double length = glm::length(n);
   if (!(length > 0)) return color;

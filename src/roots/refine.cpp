@@ -18,11 +18,7 @@ template <class T, class G>
 std::optional<Bracket<T>> toms748(const G& g, Bracket<T> br, const RefineOptions& options,
                                   EvalStats& stats) {
   using namespace refine_detail;
-  if (auto exact = exact_end(br)) return exact;
-  if (br.spans_nonfinite || !std::isfinite(br.ga) || !std::isfinite(br.gb)) {
-    ++stats.fallbacks;  // interpolation needs finite values at both ends
-    return bisect(g, br, options, stats);
-  }
+  if (auto settled = settle_before_interpolating(g, br, options, stats)) return *settled;
   if (options.max_iterations < 1) {
     ++stats.budget_exhausted;
     return br;

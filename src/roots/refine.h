@@ -244,6 +244,21 @@ std::optional<Bracket<T>> exact_end(const Bracket<T>& br) {
   return std::nullopt;
 }
 
+/// What the interpolating refiners (Illinois, TOMS 748, Newton) settle before interpolating: an
+/// end where g = 0 is the root, and a bracket with a non-finite end is bisected instead (counted
+/// as a fallback), since interpolation needs finite values at both ends. Empty: interpolate.
+template <class T, class G>
+std::optional<std::optional<Bracket<T>>> settle_before_interpolating(const G& g, const Bracket<T>& br,
+                                                                     const RefineOptions& options,
+                                                                     EvalStats& stats) {
+  if (auto exact = exact_end(br)) return std::optional<std::optional<Bracket<T>>>(std::in_place, exact);
+  if (br.spans_nonfinite || !std::isfinite(br.ga) || !std::isfinite(br.gb)) {
+    ++stats.fallbacks;
+    return std::optional<std::optional<Bracket<T>>>(std::in_place, bisect(g, br, options, stats));
+  }
+  return std::nullopt;
+}
+
 }  // namespace refine_detail
 
 template <class T, class G>
@@ -277,11 +292,7 @@ template <class T, class G>
 std::optional<Bracket<T>> illinois(const G& g, Bracket<T> br, const RefineOptions& options,
                                    EvalStats& stats) {
   using namespace refine_detail;
-  if (auto exact = exact_end(br)) return exact;
-  if (br.spans_nonfinite || !std::isfinite(br.ga) || !std::isfinite(br.gb)) {
-    ++stats.fallbacks;  // interpolation needs finite values at both ends
-    return bisect(g, br, options, stats);
-  }
+  if (auto settled = settle_before_interpolating(g, br, options, stats)) return *settled;
   const T tol = stop_width(br, options);
   T fa = br.ga, fb = br.gb;  // working values, halved by the Illinois rule
   int moved = 0;             // -1: a moved last, +1: b moved last
@@ -328,11 +339,7 @@ template <class T, class G>
 std::optional<Bracket<T>> newton(const G& g, Bracket<T> br, const RefineOptions& options,
                                  EvalStats& stats) {
   using namespace refine_detail;
-  if (auto exact = exact_end(br)) return exact;
-  if (br.spans_nonfinite || !std::isfinite(br.ga) || !std::isfinite(br.gb)) {
-    ++stats.fallbacks;
-    return bisect(g, br, options, stats);
-  }
+  if (auto settled = settle_before_interpolating(g, br, options, stats)) return *settled;
   const T tol = stop_width(br, options);
   // Start at the false-position point: as good as a Newton step, and free.
   T x = br.a + (br.b - br.a) * (br.ga / (br.ga - br.gb));

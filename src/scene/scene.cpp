@@ -21,7 +21,7 @@ Material resolve_material(const MaterialDesc& d) {
   m.name = d.name;
   m.diffuse = d.diffuse;
   // Ambient follows the diffuse colour unless given, so a scene sets one colour per material.
-  m.ambient = d.ambient ? *d.ambient : 0.15 * d.diffuse;
+  m.ambient = d.ambient ? *d.ambient : ambient_per_diffuse * d.diffuse;
   m.specular = d.specular;
   m.shininess = d.shininess;
   m.reflect = d.reflect;

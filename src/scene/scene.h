@@ -18,6 +18,10 @@
 
 namespace zs {
 
+/// A material's ambient coefficient per unit of its diffuse colour, unless the scene gives one:
+/// materials (scene), their textured points (render/phong) and lit volumes (render/volume).
+inline constexpr double ambient_per_diffuse = 0.15;
+
 /// Phong coefficients per colour channel, linear RGB.
 struct Material {
   std::string name;

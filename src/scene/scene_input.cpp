@@ -7,16 +7,14 @@
 
 #include <fmt/format.h>
 
+#include "core/text.h"
 #include "scene/jsurf.h"
 #include "scene/scene_file.h"
 
 namespace zs {
 
 bool is_jsurf_path(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext == ".jsurf";
+  return lowercase(std::filesystem::path(path).extension().string()) == ".jsurf";
 }
 
 SceneDesc read_any_scene_file(const std::string& path, std::vector<std::string>& warnings) {

@@ -12,6 +12,7 @@
 #include <system_error>
 
 #include "core/error.h"
+#include "core/text.h"
 #include "image/image_file.h"
 #include "image/oiio/oiio.h"
 
@@ -19,12 +20,6 @@ namespace zs::oiio {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string lowercase(std::string text) {
-  std::transform(text.begin(), text.end(), text.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return text;
-}
 
 [[noreturn]] void fail_write(const std::string& path, const std::string& why, ErrorKind kind) {
   fail_image_write(path, why, kind);

@@ -101,7 +101,7 @@ endif()
 add_library(zs_image_module OBJECT src/image/image_module.cpp)
 target_link_libraries(zs_image_module PUBLIC zs_image ${CMAKE_DL_LIBS})
 zs_module(scene  SOURCES src/scene/scene_file.cpp src/scene/toml_reader.cpp src/scene/scene.cpp
-                 src/scene/jsurf.cpp src/scene/scene_input.cpp
+                 src/scene/jsurf.cpp src/scene/jsurf_reader.cpp src/scene/scene_input.cpp
                  src/scene/transform_reader.cpp src/scene/object_reader.cpp src/scene/catalog.cpp
                  src/scene/volume_scene.cpp src/scene/stereo_reader.cpp
                  DEPS zs_geom tomlplusplus::tomlplusplus)
@@ -122,7 +122,7 @@ zs_module(app    SOURCES src/app/render_command.cpp src/app/info_command.cpp
                  src/app/batch_report.cpp src/app/junit.cpp src/app/batch_merge.cpp
                  src/app/stress_command.cpp src/app/stress_cases.cpp src/app/stress_reference.cpp
                  src/app/stress_run.cpp src/app/stress_report.cpp
-                 src/app/povray_command.cpp
+                 src/app/povray_command.cpp src/app/tuning.cpp
                  DEPS zs_render nlohmann_json::nlohmann_json)
 add_executable(zeroset src/app/main.cpp)
 target_link_libraries(zeroset PRIVATE zs_app CLI11::CLI11)

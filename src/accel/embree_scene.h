@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -71,12 +72,14 @@ enum class Traversal {
 /// float then keeps its digits where the rays are, however far the scene is from the origin.
 /// A scene with no meshes and a few implicit objects builds no Embree device or scene (see
 /// Traversal): the same queries then run over an ObjectList, with the same hits.
+/// `device_config` goes to rtcNewDevice (empty: Embree's defaults).
 class EmbreeScene {
  public:
   EmbreeScene(const std::vector<const ImplicitObject*>& objects,
               const std::vector<MeshInstance>& meshes = {},
               const glm::dvec3& frame_origin = glm::dvec3(0),
-              Traversal traversal = Traversal::automatic);
+              Traversal traversal = Traversal::automatic,
+              const std::string& device_config = {});
   ~EmbreeScene();
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;

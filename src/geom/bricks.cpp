@@ -1,6 +1,5 @@
 #include "geom/bricks.h"
 
-#include <cstdlib>
 #include <string>
 
 #include "core/error.h"
@@ -53,19 +52,13 @@ void BrickGrid::classify(const expr::Tape& field, int i, int j, int k, int size)
     classify(field, i + (c & 1 ? h : 0), j + (c & 2 ? h : 0), k + (c & 4 ? h : 0), h);
 }
 
-int brick_resolution(int requested, int automatic) {
-  if (const char* e = std::getenv("ZS_BRICKS"); e && *e) return std::atoi(e);
-  return requested >= 0 ? requested : automatic;
-}
-
 }  // namespace zs
 
 namespace zs {
 
-int automatic_brick_resolution(const std::string& strategy, Precision precision) {
-  if (precision == Precision::single) return 0;
-  if (strategy.rfind("march-", 0) == 0) return 32;
-  return 0;
+int automatic_brick_resolution(const StrategyInfo* strategy, Precision precision) {
+  if (precision == Precision::single || !strategy) return 0;
+  return strategy->automatic_bricks;
 }
 
 }  // namespace zs

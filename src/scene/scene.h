@@ -18,6 +18,10 @@
 
 namespace zs {
 
+/// A material's ambient coefficient per unit of its diffuse colour, unless the scene gives one:
+/// materials (scene), their textured points (render/phong) and lit volumes (render/volume).
+inline constexpr double ambient_per_diffuse = 0.15;
+
 /// Phong coefficients per colour channel, linear RGB.
 struct Material {
   std::string name;
@@ -59,6 +63,9 @@ struct SceneOverrides {
   std::optional<std::string> precision;  ///< "float" or "double" for every object
   /// Options for the overriding strategy, replacing what the file set (e.g. a sweep's step).
   std::map<std::string, double> strategy_options;
+  /// Every object's brick resolution (geom/bricks: a power of two, 0 for none) instead of
+  /// what pays for its strategy (automatic_brick_resolution).
+  std::optional<int> bricks;
 };
 
 /// A scene ready to render.

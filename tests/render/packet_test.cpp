@@ -16,12 +16,11 @@ using namespace packet_testing;
 /// Both ways of tracing an implicit scene: without Embree (accel/object_list, the default for a
 /// scene without meshes) and through Embree's user geometry.
 TEST(Packets, ImplicitScenesMatchSingleRays) {
-  const NoRootHints no_hints;
   Scratch s;
   const Scene scene = s.scene(kImplicit);
   for (Traversal traversal : {Traversal::automatic, Traversal::embree}) {
     SCOPED_TRACE(traversal == Traversal::embree ? "embree" : "direct");
-    const RenderResult single = render_with(scene, {}, 2, true, FilmPlanes::all(), traversal);
+    const RenderResult single = render_with(scene, Hints::off, {}, 2, true, FilmPlanes::all(), traversal);
     EXPECT_EQ(single.stats.camera_packets, 0u);
     EXPECT_EQ(single.stats.embree, traversal == Traversal::embree);
     // Not a trivial picture: many hits, coherent restrictions taken, mirror rays traced.
@@ -31,7 +30,7 @@ TEST(Packets, ImplicitScenesMatchSingleRays) {
     for (const PacketShape& shape : kShapes)
       for (int threads : {1, 2})
         expect_same_render(single,
-                           render_with(scene, shape, threads, true, FilmPlanes::all(), traversal),
+                           render_with(scene, Hints::off, shape, threads, true, FilmPlanes::all(), traversal),
                            std::to_string(shape.width) + "x" + std::to_string(shape.height) +
                                ", " + std::to_string(threads) + " threads");
   }
@@ -41,12 +40,11 @@ TEST(Packets, ImplicitScenesMatchSingleRays) {
 /// the strategies' tolerance (the objects are searched in another order, each on the t range
 /// left so far, so a root's last bits may differ where boxes overlap).
 TEST(Packets, DirectTraversalMatchesEmbree) {
-  const NoRootHints no_hints;
   Scratch s;
   const Scene scene = s.scene(kImplicit);
-  const RenderResult direct = render_with(scene, {8, 1}, 2);
+  const RenderResult direct = render_with(scene, Hints::off, {8, 1}, 2);
   const RenderResult embree =
-      render_with(scene, {8, 1}, 2, true, FilmPlanes::all(), Traversal::embree);
+      render_with(scene, Hints::off, {8, 1}, 2, true, FilmPlanes::all(), Traversal::embree);
   ASSERT_FALSE(direct.stats.embree);
   ASSERT_TRUE(embree.stats.embree);
   EXPECT_EQ(direct.stats.hits, embree.stats.hits);
@@ -70,30 +68,22 @@ TEST(Packets, DirectTraversalMatchesEmbree) {
 }
 
 TEST(Packets, MeshBesideImplicitsMatchesSingleRays) {
-  const NoRootHints no_hints;
   Scratch s;
   const Scene scene = s.scene(kMixed);
-  const RenderResult single = render_with(scene, {}, 2);
+  const RenderResult single = render_with(scene, Hints::off, {}, 2);
   EXPECT_GT(single.stats.hits, 30u * 26u);
   for (const PacketShape& shape : kShapes)
-    expect_same_render(single, render_with(scene, shape, 2),
+    expect_same_render(single, render_with(scene, Hints::off, shape, 2),
                        std::to_string(shape.width) + "x" + std::to_string(shape.height));
 }
 
-TEST(Packets, EnvironmentSwitch) {
-  const NoRootHints no_hints;
+TEST(Packets, ShapeSwitch) {
   Scratch s;
   const Scene scene = s.scene(kImplicit);
-  setenv("ZS_PACKETS", "0", 1);
-  const RenderResult off = render_with(scene, {8, 1}, 2);
-  setenv("ZS_PACKETS", "4x2", 1);
-  const RenderResult on = render_with(scene, {}, 2);
-  setenv("ZS_PACKETS", "3x2", 1);
-  EXPECT_THROW(render_with(scene, {8, 1}, 2), Error);
-  setenv("ZS_PACKETS", "8", 1);
-  EXPECT_THROW(render_with(scene, {8, 1}, 2), Error);
-  unsetenv("ZS_PACKETS");
-  // A shape given in code is checked as strictly: more lanes than a packet holds, or none.
+  const RenderResult off = render_with(scene, Hints::off, {}, 2);
+  const RenderResult on = render_with(scene, Hints::off, {4, 2}, 2);
+  // A shape the packet cannot hold is refused (the spelling is app/tuning's: tests/app):
+  // more lanes than a packet holds, or none.
   for (PacketShape bad : {PacketShape{16, 1}, PacketShape{4, 4}, PacketShape{-1, -8}, PacketShape{3, 1}})
     EXPECT_THROW(render_with(scene, bad, 2), Error) << bad.width << "x" << bad.height;
   EXPECT_EQ(off.stats.camera_packets, 0u);

@@ -1,5 +1,5 @@
-// app/tuning: the speed switches (packets, coherent restrictions, bricks, Embree's device
-// configuration, the catalogue directory) read once, from ZS_* variables and --tune, for the modules.
+// app/tuning: the speed switches (packets, coherent restrictions, bricks, traversal, Embree's
+// device configuration, the catalogue directory) read once, from ZS_* variables and --tune, for the modules.
 #pragma once
 
 #include <functional>
@@ -26,6 +26,8 @@ struct Tuning {
   std::optional<bool> root_hints;          ///< root_hints = on | off
   std::optional<int> bricks;               ///< bricks = auto | 0 (off) | 1, 2, 4 … 128
   std::optional<std::string> embree_config;  ///< embree_config = Embree's rtcNewDevice string
+  std::optional<bool> embree_implicits;      ///< traversal = auto | embree (implicit objects as
+                                             ///< Embree user geometry)
   std::optional<std::string> catalog_dir;    ///< catalog_dir = a directory of <id>.toml entries
 };
 
@@ -48,8 +50,8 @@ Tuning with_tune_flag(Tuning tuning, std::string_view flag);
 /// The process environment (std::getenv), then `flag`.
 Tuning read_tuning(std::string_view flag);
 
-/// The render switches laid over the command's options: packets, packet_shadows, root_hints
-/// and embree_config replace; coherent and coherent_shadows only switch off (compare's
+/// The render switches laid over the command's options: packets, packet_shadows, root_hints,
+/// embree_config and traversal replace; coherent and coherent_shadows only switch off (compare's
 /// reference keeps its one-Jet-per-ray render whatever they say).
 void apply_tuning(const Tuning& tuning, RenderOptions& options);
 /// bricks replaces every object's brick resolution (automatic unless set).

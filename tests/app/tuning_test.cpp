@@ -73,6 +73,8 @@ TEST(Tuning, MalformedValuesNameTheKeyAndWhatItTakes) {
   EXPECT_NE(flag_error("coherent=yes").find("coherent=yes: expected on or off"), std::string::npos);
   EXPECT_NE(flag_error("catalog_dir=").find("catalog_dir=: expected a directory"), std::string::npos);
   EXPECT_NE(flag_error("bricks").find("'bricks': expected key=value"), std::string::npos);
+  EXPECT_NE(flag_error("traversal=direct").find("traversal=direct: expected auto"),
+            std::string::npos);
 }
 
 TEST(Tuning, EnvironmentVariablesParseTheSameWay) {
@@ -115,6 +117,13 @@ TEST(Tuning, AppliedToTheOptions) {
   EXPECT_EQ(overrides.bricks, 4);
   EXPECT_NE(tuning_json(options, overrides).find("\"packets\": \"2x2\""), std::string::npos);
   EXPECT_NE(tuning_json(options, overrides).find("\"bricks\": 4"), std::string::npos);
+  EXPECT_EQ(options.traversal, Traversal::automatic);
+  EXPECT_NE(tuning_json(options, overrides).find("\"traversal\": \"auto\""), std::string::npos);
+  apply_tuning(with_tune_flag({}, "traversal=embree"), options);
+  EXPECT_EQ(options.traversal, Traversal::embree);
+  EXPECT_NE(tuning_json(options, overrides).find("\"traversal\": \"embree\""), std::string::npos);
+  apply_tuning(with_tune_flag({}, "traversal=auto"), options);
+  EXPECT_EQ(options.traversal, Traversal::automatic);
 }
 
 TEST(Tuning, CoherentOnlySwitchesOff) {

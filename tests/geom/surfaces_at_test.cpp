@@ -1,8 +1,9 @@
 // ImplicitObject::surfaces_at (the gradients of n hits in one vector evaluation) against
-// surface_at one hit at a time, bit for bit in every SurfacePoint field and in the counters: on a
-// polynomial, an SDF of min/max/abs, a transcendental field and a cone (whose apex takes the
-// central-difference fallback), placed by the identity and by a rotation·scale·translation, for
-// groups of 1 … 8 hits and for longer runs (split into eights). Plus the closed form of one case.
+// surface_at one hit at a time, in every SurfacePoint field and in the counters: bit for bit on a
+// polynomial, an SDF of min/max/abs and a cone (whose apex takes the central-difference
+// fallback); on a transcendental field within the vector math's few ulps (expr/batch_gradient),
+// placed by the identity and by a rotation·scale·translation, for groups of 1 … 8 hits and for
+// longer runs (split into eights). Plus the closed form of one case.
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -32,6 +33,20 @@ bool same(const SurfacePoint& a, const SurfacePoint& b) {
   return same(a.position, b.position) && same(a.normal, b.normal) &&
          same(a.position_error, b.position_error) && a.singular == b.singular &&
          same(a.object_position, b.object_position) && same(a.object_normal, b.object_normal);
+}
+/// Within `tolerance`: the hit's point exactly (it takes no gradient), the normals to
+/// `tolerance`; the error bound to 1e-3 of itself, as it grows with |f| at the hit, a value
+/// near 0 that carries the vector math's absolute error (seen: 2e-6 of the bound).
+bool close(const SurfacePoint& a, const SurfacePoint& b, double tolerance) {
+  if (tolerance == 0) return same(a, b);
+  auto near = [&](const glm::dvec3& p, const glm::dvec3& q) {
+    return same(p, q) || glm::length(p - q) <= tolerance;
+  };
+  return same(a.position, b.position) && same(a.object_position, b.object_position) &&
+         a.singular == b.singular && near(a.normal, b.normal) &&
+         near(a.object_normal, b.object_normal) &&
+         (same(a.position_error, b.position_error) ||
+          std::abs(a.position_error - b.position_error) <= 1e-3 * std::abs(b.position_error));
 }
 
 struct Hit {
@@ -64,7 +79,7 @@ std::vector<Hit> hits(const ImplicitObject& object, uint64_t seed, size_t want) 
 }
 
 void expect_batches_match(const ImplicitObject& object, std::vector<Hit> all,
-                          const std::string& what) {
+                          const std::string& what, double tolerance) {
   SCOPED_TRACE(what);
   ASSERT_GE(all.size(), 24u);
   // The object-space origin hit straight on (∇f = 0 at a cone's apex, a node …) and a NaN root.
@@ -87,7 +102,13 @@ void expect_batches_match(const ImplicitObject& object, std::vector<Hit> all,
       object.surfaces_at(n, &o[first], &d[first], &roots[first], batch, out.data());
       for (int i = 0; i < n; ++i) {
         object.surface_at(o[first + i], d[first + i], roots[first + i], reference);
-        EXPECT_TRUE(same(out[i], one[first + i])) << "n=" << n << " hit " << first + i;
+        const SurfacePoint& a = out[i];
+        const SurfacePoint& b = one[first + i];
+        EXPECT_TRUE(close(a, b, tolerance))
+            << "n=" << n << " hit " << first + i << ": |Δposition| "
+            << glm::length(a.position - b.position) << ", |Δnormal| "
+            << glm::length(a.normal - b.normal) << ", error bounds " << a.position_error << " "
+            << b.position_error << ", singular " << a.singular << " " << b.singular;
       }
       EXPECT_EQ(batch.gradient_evals, reference.gradient_evals) << "n=" << n;
       EXPECT_EQ(batch.evals, reference.evals) << "n=" << n;
@@ -103,22 +124,30 @@ glm::dmat4 placement() {
   return translation({0.5, -2, 3}) * rotation({1, 2, 0.5}, 37) * scaling({1.5, 0.75, 2});
 }
 
-const char* const fields[][2] = {
-    {"kummer-like quartic", "x^4 + y^4 + z^4 - 2*(x^2*y^2 + y^2*z^2 + z^2*x^2) + x*y*z - 0.2"},
-    {"sdf", "min(max(abs(x) - 0.8, max(abs(y) - 0.5, abs(z) - 0.6)), length(x - 0.5, y, z) - 0.5)"},
-    {"gyroid", "sin(3*x)*cos(3*y) + sin(3*y)*cos(3*z) + sin(3*z)*cos(3*x) + 0.2*exp(-x^2)"},
-    {"cone", "x^2 + y^2 - z^2"},
+/// Each field with how closely the batch must match: 0, bit for bit (arithmetic, min/max/abs,
+/// libm-free); the gyroid's sin, cos and exp are Highway's vector math in the batch (≤ 3 ulp,
+/// tests/expr), so its unit normals agree to a few ulps of their components: 1e-13 leaves a
+/// margin of ~50 and still catches any wrong partial (an error of order 1).
+const struct {
+  const char* name;
+  const char* equation;
+  double tolerance;
+} fields[] = {
+    {"kummer-like quartic", "x^4 + y^4 + z^4 - 2*(x^2*y^2 + y^2*z^2 + z^2*x^2) + x*y*z - 0.2", 0},
+    {"sdf", "min(max(abs(x) - 0.8, max(abs(y) - 0.5, abs(z) - 0.6)), length(x - 0.5, y, z) - 0.5)", 0},
+    {"gyroid", "sin(3*x)*cos(3*y) + sin(3*y)*cos(3*z) + sin(3*z)*cos(3*x) + 0.2*exp(-x^2)", 1e-13},
+    {"cone", "x^2 + y^2 - z^2", 0},
 };
 
-TEST(SurfacesAt, MatchesSurfaceAtBitForBitOnEveryFieldAndPlacement) {
+TEST(SurfacesAt, MatchesSurfaceAtOnEveryFieldAndPlacement) {
   uint64_t seed = 1;
-  for (const auto& [name, equation] : fields) {
+  for (const auto& [name, equation, tolerance] : fields) {
     for (bool placed : {false, true}) {
       const ImplicitObject object(name, expr::compile(equation, {}),
                                   Bounds::box({-1, -1, -1}, {1, 1, 1}), march(), "test",
                                   placed ? placement() : glm::dmat4(1.0));
       expect_batches_match(object, hits(object, seed++, 40),
-                           std::string(name) + (placed ? " placed" : " identity"));
+                           std::string(name) + (placed ? " placed" : " identity"), tolerance);
     }
   }
 }

@@ -110,13 +110,17 @@ TEST(MarchBatch, AnswersAreTheOneByOneMarchsBitForBit) {
 }
 
 TEST(MarchBatch, BlockValuesAreTheRayFunctionsValues) {
-  // Each lane of RayBatch is RayFunction at that t, NaN and ±inf included (log, 1/x), for a
-  // libm-bound field (8 lanes) and an arithmetic one (16 lanes).
+  // Each lane of RayBatch is RayFunction at that t, NaN and ±inf included (log, 1/x, pow of a
+  // negative base): bit for bit where the batch calls libm lane by lane (pow, atan2: 8 lanes) or
+  // runs arithmetic (16 lanes); within Highway's vector log's 2 ulp per call (tests/expr, "vector
+  // math"), carried through the sum, for log (16 lanes since it is a vector op).
   const struct {
     const char* equation;
     int lanes;
-  } fields[] = {{"log(x) + log(y + 1)*z", expr::batch_width_narrow},
-                {"1/x + 1/(y - 0.5) + z^3 - sqrt(x)", expr::batch_width_wide}};
+    bool exact;
+  } fields[] = {{"pow(x + 0.5, 1.5) + atan2(y, z)*z", expr::batch_width_narrow, true},
+                {"log(x) + log(y + 1)*z", expr::batch_width_wide, false},
+                {"1/x + 1/(y - 0.5) + z^3 - sqrt(x)", expr::batch_width_wide, true}};
   for (const auto& field : fields) {
     SCOPED_TRACE(field.equation);
     const expr::Tape tape = expr::compile(field.equation, SourceLoc{});
@@ -136,10 +140,17 @@ TEST(MarchBatch, BlockValuesAreTheRayFunctionsValues) {
     for (int l = 0; l < lanes; ++l) {
       const double want = g(t[l]);
       nonfinite += !std::isfinite(want);
-      if (std::isnan(want))
+      if (std::isnan(want)) {
         EXPECT_TRUE(std::isnan(out[l])) << l;
-      else
+      } else if (field.exact || !std::isfinite(want)) {
         EXPECT_EQ(out[l], want) << l;
+      } else {
+        // Two logs of ≤ 2 ulp each, one scaled by |z| = 0.3, and the sum's own rounding.
+        const double x = q.origin.x + t[l] * q.direction.x, y = q.origin.y + t[l] * q.direction.y;
+        const double bound =
+            (2 * std::abs(std::log(x)) + 0.6 * std::abs(std::log(y + 1)) + std::abs(want)) * 0x1p-52;
+        EXPECT_NEAR(out[l], want, bound) << l;
+      }
     }
     EXPECT_GE(nonfinite, 2);
   }

@@ -1,5 +1,6 @@
 #include "accel/embree_scene.h"
 
+#include <algorithm>
 #include <chrono>
 #include <limits>
 #include <string>
@@ -15,9 +16,9 @@
 namespace zs {
 
 struct EmbreeScene::Impl {
-  /// A scene without meshes and with few implicit objects: traced without Embree (no device,
-  /// no scene). Null when Embree traces the scene.
-  std::unique_ptr<ObjectList> direct;
+  /// A few implicit objects, traced outside Embree (accel/object_list); null when they are
+  /// Embree user geometry. Embree then holds only the meshes, and no scene at all without any.
+  std::unique_ptr<ObjectList> implicits;
   size_t object_count = 0;
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
@@ -28,7 +29,7 @@ struct EmbreeScene::Impl {
   glm::dvec3 frame_origin{0};
   double device_seconds = 0;
   /// Whether occluded_packet may flag its packets coherent (faster on triangles, bench/HISTORY.md):
-  /// with no implicit object, whose work the coherent traversal would change.
+  /// with no implicit object in the Embree scene, whose work the coherent traversal would change.
   bool coherent_occlusion = false;
 };
 
@@ -109,12 +110,13 @@ EmbreeScene::EmbreeScene(const std::vector<const ImplicitObject*>& objects,
     : impl_(std::make_unique<Impl>()) {
   impl_->frame_origin = frame_origin;
   impl_->object_count = objects.size();
-  // Pay only for what the scene uses: without meshes, a few implicit objects need no BVH, and
-  // Embree's device start, build and per-ray callback are pure cost (bench/README.md).
-  if (traversal == Traversal::automatic && meshes.empty() &&
+  // Pay only for what the scene uses: a few implicit objects need no BVH, and a user-geometry
+  // callback per ray and box is pure cost (bench/README.md); without meshes, so are Embree's
+  // device start and build.
+  if (traversal == Traversal::automatic && !objects.empty() &&
       objects.size() <= ObjectList::max_objects) {
-    impl_->direct = std::make_unique<ObjectList>(objects);
-    return;
+    impl_->implicits = std::make_unique<ObjectList>(objects);
+    if (meshes.empty()) return;
   }
   // An Embree configuration, e.g. "isa=avx2" to pin the kernels for benchmark figures compared
   // over time (Embree 3 reads no configuration of its own).
@@ -132,7 +134,7 @@ EmbreeScene::EmbreeScene(const std::vector<const ImplicitObject*>& objects,
   // callbacks; ROBUST keeps Embree's traversal from culling boxes we graze.
   rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
   impl_->geometries.reserve(objects.size());
-  for (size_t i = 0; i < objects.size(); ++i) {
+  for (size_t i = 0; !impl_->implicits && i < objects.size(); ++i) {
     impl_->geometries.push_back({objects[i], static_cast<int>(i), frame_origin});
     const unsigned id = attach_implicit(impl_->device, impl_->scene, impl_->geometries.back());
     impl_->object_of_geometry[id] = static_cast<int>(i);
@@ -160,7 +162,7 @@ EmbreeScene::EmbreeScene(const std::vector<const ImplicitObject*>& objects,
     impl_->mesh_of_instance[id] = static_cast<int>(i);
   }
   rtcCommitScene(impl_->scene);
-  impl_->coherent_occlusion = objects.empty();
+  impl_->coherent_occlusion = impl_->geometries.empty();
   const RTCError error = rtcGetDeviceError(impl_->device);
   if (error != RTC_ERROR_NONE)
     throw Error({}, "Embree failed to build the scene (error " +
@@ -169,7 +171,8 @@ EmbreeScene::EmbreeScene(const std::vector<const ImplicitObject*>& objects,
 }
 
 size_t EmbreeScene::object_count() const { return impl_->object_count; }
-bool EmbreeScene::uses_embree() const { return impl_->direct == nullptr; }
+bool EmbreeScene::uses_embree() const { return impl_->scene != nullptr; }
+bool EmbreeScene::implicits_in_embree() const { return !impl_->implicits && impl_->object_count > 0; }
 size_t EmbreeScene::mesh_prototype_count() const { return impl_->mesh_scenes.size(); }
 double EmbreeScene::device_seconds() const { return impl_->device_seconds; }
 const glm::dvec3& EmbreeScene::frame_origin() const { return impl_->frame_origin; }
@@ -185,19 +188,30 @@ std::optional<SceneHit> EmbreeScene::intersect(const glm::dvec3& o, const glm::d
                                                ObjectStats& object_stats,
                                                double spread,
                                                const PolynomialSource* const* sources) const {
-  if (impl_->direct) {
-    std::optional<SceneHit> result;
+  // One named result on every path, so it is built in the caller's slot, not copied there (the
+  // copy stalled like the ray did).
+  std::optional<SceneHit> result;
+  if (impl_->scene) intersect_embree(o, d, t_min, t_max, object_stats, spread, sources, result);
+  // The implicit objects outside Embree, over what the meshes left of the ray: the nearer wins.
+  if (impl_->implicits) {
     int object = -1;
-    auto root = impl_->direct->intersect(o, d, t_min, t_max, object_stats.data(), spread, sources,
-                                         object);
-    if (!root) return result;
-    SceneHit& hit = result.emplace();
-    hit.object = object;
-    hit.root = *root;
-    hit.origin = o;
-    hit.direction = d;
-    return result;
+    auto root = impl_->implicits->intersect(o, d, t_min, result ? result->root.t : t_max,
+                                            object_stats.data(), spread, sources, object);
+    if (root) {
+      SceneHit& hit = result.emplace();
+      hit.object = object;
+      hit.root = *root;
+      hit.origin = o;
+      hit.direction = d;
+    }
   }
+  return result;
+}
+
+void EmbreeScene::intersect_embree(const glm::dvec3& o, const glm::dvec3& d, double t_min,
+                                   double t_max, ObjectStats& object_stats, double spread,
+                                   const PolynomialSource* const* sources,
+                                   std::optional<SceneHit>& result) const {
   RayContext context;
   rtcInitIntersectContext(&context.embree);
   context.object_stats = object_stats.data();
@@ -210,10 +224,7 @@ std::optional<SceneHit> EmbreeScene::intersect(const glm::dvec3& o, const glm::d
   rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rayhit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(impl_->scene, &context.embree, &rayhit);
-  // One named result on every path, so it is built in the caller's slot, not copied there (the
-  // copy stalled like the ray did).
-  std::optional<SceneHit> result;
-  if (rayhit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return result;
+  if (rayhit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return;
   SceneHit& hit = result.emplace();
   if (rayhit.hit.instID[0] != RTC_INVALID_GEOMETRY_ID) {
     hit.kind = SceneHit::Kind::mesh;
@@ -228,11 +239,10 @@ std::optional<SceneHit> EmbreeScene::intersect(const glm::dvec3& o, const glm::d
     hit.root = context.root;
     hit.origin = o;  // the callbacks intersected the double ray
     hit.direction = d;
-    return result;
+    return;
   }
   hit.origin = glm::dvec3(rayhit.ray.org_x, rayhit.ray.org_y, rayhit.ray.org_z) + impl_->frame_origin;
   hit.direction = {rayhit.ray.dir_x, rayhit.ray.dir_y, rayhit.ray.dir_z};
-  return result;
 }
 
 namespace {
@@ -349,16 +359,24 @@ void check_packet(const char* what, int count, int width) {
 void EmbreeScene::occluded_packet(const OcclusionRay* rays, int count, int width,
                                   ObjectStats& object_stats, bool* blocked) const {
   check_packet("occluded_packet", count, width);
-  if (impl_->direct) {
-    // Lane by lane: what a packet lane finds is what its single ray finds.
-    for (int i = 0; i < count; ++i) {
-      const OcclusionRay& r = rays[i];
-      blocked[i] = impl_->direct->occluded(r.origin, r.direction, r.t_min, r.t_max,
-                                           r.object_stats ? r.object_stats : object_stats.data(),
-                                           r.sources);
-    }
-    return;
+  if (impl_->scene)
+    occluded_packet_embree(rays, count, width, object_stats, blocked);
+  else
+    std::fill(blocked, blocked + count, false);
+  // The implicit objects outside Embree, lane by lane, where no mesh blocks the ray already:
+  // each lane does what occluded() does for its ray.
+  if (!impl_->implicits) return;
+  for (int i = 0; i < count; ++i) {
+    const OcclusionRay& r = rays[i];
+    if (!blocked[i])
+      blocked[i] = impl_->implicits->occluded(r.origin, r.direction, r.t_min, r.t_max,
+                                              r.object_stats ? r.object_stats : object_stats.data(),
+                                              r.sources);
   }
+}
+
+void EmbreeScene::occluded_packet_embree(const OcclusionRay* rays, int count, int width,
+                                         ObjectStats& object_stats, bool* blocked) const {
   PacketLane lanes[max_packet_width];
   packet_lanes(rays, count, lanes);
   for (int i = 0; i < count; ++i) lanes[i].object_stats = rays[i].object_stats;
@@ -381,12 +399,31 @@ void EmbreeScene::intersect_packet(const PacketRay* rays, int count, int width, 
                                    double t_max, ObjectStats& object_stats, double spread,
                                    std::optional<SceneHit>* hits, ObjectStats* lane_stats) const {
   check_packet("intersect_packet", count, width);
-  if (impl_->direct) {
-    for (int i = 0; i < count; ++i)
-      hits[i] = intersect(rays[i].origin, rays[i].direction, t_min, t_max,
-                          lane_stats ? lane_stats[i] : object_stats, spread, rays[i].sources);
-    return;
+  if (impl_->scene)
+    intersect_packet_embree(rays, count, width, t_min, t_max, object_stats, spread, hits,
+                            lane_stats);
+  else
+    for (int i = 0; i < count; ++i) hits[i].reset();
+  // The implicit objects outside Embree, lane by lane, over what the meshes left of each ray.
+  if (!impl_->implicits) return;
+  for (int i = 0; i < count; ++i) {
+    int object = -1;
+    auto root = impl_->implicits->intersect(
+        rays[i].origin, rays[i].direction, t_min, hits[i] ? hits[i]->root.t : t_max,
+        (lane_stats ? lane_stats[i] : object_stats).data(), spread, rays[i].sources, object);
+    if (!root) continue;
+    SceneHit& hit = hits[i].emplace();
+    hit.object = object;
+    hit.root = *root;
+    hit.origin = rays[i].origin;
+    hit.direction = rays[i].direction;
   }
+}
+
+void EmbreeScene::intersect_packet_embree(const PacketRay* rays, int count, int width,
+                                          double t_min, double t_max, ObjectStats& object_stats,
+                                          double spread, std::optional<SceneHit>* hits,
+                                          ObjectStats* lane_stats) const {
   PacketLane lanes[max_packet_width];
   packet_lanes(rays, count, lanes);
   for (int i = 0; i < count; ++i) lanes[i].object_stats = lane_stats ? lane_stats[i].data() : nullptr;
@@ -404,7 +441,7 @@ void EmbreeScene::intersect_packet(const PacketRay* rays, int count, int width, 
 }
 
 bool EmbreeScene::native_packets(int width) const {
-  if (impl_->direct) return false;
+  if (!impl_->device) return false;
   const RTCDeviceProperty property = width == 4   ? RTC_DEVICE_PROPERTY_NATIVE_RAY4_SUPPORTED
                                      : width == 8 ? RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED
                                                   : RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED;
@@ -414,8 +451,15 @@ bool EmbreeScene::native_packets(int width) const {
 bool EmbreeScene::occluded(const glm::dvec3& o, const glm::dvec3& d, double t_min,
                            double t_max, ObjectStats& object_stats,
                            const PolynomialSource* const* sources) const {
-  if (impl_->direct)
-    return impl_->direct->occluded(o, d, t_min, t_max, object_stats.data(), sources);
+  // Meshes first (cheap), then the implicit objects outside Embree.
+  if (impl_->scene && occluded_embree(o, d, t_min, t_max, object_stats, sources)) return true;
+  return impl_->implicits &&
+         impl_->implicits->occluded(o, d, t_min, t_max, object_stats.data(), sources);
+}
+
+bool EmbreeScene::occluded_embree(const glm::dvec3& o, const glm::dvec3& d, double t_min,
+                                  double t_max, ObjectStats& object_stats,
+                                  const PolynomialSource* const* sources) const {
   RayContext context;
   rtcInitIntersectContext(&context.embree);
   context.object_stats = object_stats.data();

@@ -61,17 +61,19 @@ inline constexpr int max_packet_width = 8;
 
 /// How a scene's rays find their objects.
 enum class Traversal {
-  automatic,  ///< Embree only where it pays: meshes, or more implicit objects than
-              ///< ObjectList::max_objects; otherwise accel/object_list, no Embree at all
-  embree,     ///< always an Embree scene (measurements, tests of the Embree path)
+  automatic,  ///< up to ObjectList::max_objects implicit objects outside Embree (accel/
+              ///< object_list), Embree for the meshes alone, and none without meshes
+  embree,     ///< implicit objects as Embree user geometry beside the meshes (measurements,
+              ///< tests of that path; what `automatic` does past max_objects)
 };
 
 /// Embree device + scene over fixed lists of implicit objects and mesh instances (not owned;
 /// they must outlive it). Meshes go in as instances of one triangle scene per distinct mesh.
 /// Embree works in float, in a frame centred on `frame_origin` (the camera, for a render):
 /// float then keeps its digits where the rays are, however far the scene is from the origin.
-/// A scene with no meshes and a few implicit objects builds no Embree device or scene (see
-/// Traversal): the same queries then run over an ObjectList, with the same hits.
+/// A few implicit objects stay out of Embree (see Traversal): each query asks Embree for the
+/// meshes, then an ObjectList for the implicit objects over what is left of the ray, and the
+/// nearer hit wins; without meshes there is no Embree device or scene at all.
 /// `device_config` goes to rtcNewDevice (empty: Embree's defaults).
 class EmbreeScene {
  public:
@@ -120,8 +122,10 @@ class EmbreeScene {
                        bool* blocked) const;
 
   size_t object_count() const;
-  /// Whether an Embree scene traces the rays (false: accel/object_list, no device).
+  /// Whether an Embree scene traces the rays (false: accel/object_list alone, no device).
   bool uses_embree() const;
+  /// Whether the implicit objects are Embree user geometry (Traversal::embree, or many).
+  bool implicits_in_embree() const;
   /// The world point Embree's float coordinates are relative to.
   const glm::dvec3& frame_origin() const;
   /// Triangle scenes built: one per distinct mesh, however many instances use it.
@@ -132,6 +136,19 @@ class EmbreeScene {
   struct Impl;
 
  private:
+  /// The Embree halves of intersect, intersect_packet, occluded and occluded_packet.
+  void intersect_embree(const glm::dvec3& o, const glm::dvec3& d, double t_min, double t_max,
+                        ObjectStats& object_stats, double spread,
+                        const PolynomialSource* const* sources,
+                        std::optional<SceneHit>& result) const;
+  void intersect_packet_embree(const PacketRay* rays, int count, int width, double t_min,
+                               double t_max, ObjectStats& object_stats, double spread,
+                               std::optional<SceneHit>* hits, ObjectStats* lane_stats) const;
+  bool occluded_embree(const glm::dvec3& o, const glm::dvec3& d, double t_min, double t_max,
+                       ObjectStats& object_stats, const PolynomialSource* const* sources) const;
+  void occluded_packet_embree(const OcclusionRay* rays, int count, int width,
+                              ObjectStats& object_stats, bool* blocked) const;
+
   std::unique_ptr<Impl> impl_;
 };
 

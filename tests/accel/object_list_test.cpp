@@ -61,6 +61,7 @@ TEST(ObjectList, ASceneWithoutMeshesBuildsNoEmbreeScene) {
   const Scene scene = scene_from(kThree);
   EXPECT_FALSE(EmbreeScene(objects_of(scene)).uses_embree());
   EXPECT_TRUE(EmbreeScene(objects_of(scene), {}, {}, Traversal::embree).uses_embree());
+  EXPECT_TRUE(EmbreeScene(objects_of(scene), {}, {}, Traversal::embree).implicits_in_embree());
 }
 
 TEST(ObjectList, ManyObjectsGoToEmbree) {
@@ -124,6 +125,51 @@ TEST(ObjectList, OcclusionMatchesTheClosedForm) {
   EXPECT_TRUE(accel.occluded({0, 0.8, 5}, {0, 0, -1}, 0, INFINITY, stats));
   EXPECT_TRUE(accel.occluded({0, 0.8, 5}, {0, 0, -1}, 0, 4.8, stats));
   EXPECT_FALSE(accel.occluded({0, 0.8, 5}, {0, 0, -1}, 0, 4.6, stats));
+}
+
+/// A unit square of two triangles in the plane z = z0 (x, y in [−s, s]), facing +z.
+TriangleMesh square(float z0, float size) {
+  TriangleMesh m;
+  m.positions = {{-size, -size, z0}, {size, -size, z0}, {size, size, z0}, {-size, size, z0}};
+  m.indices = {0, 1, 2, 0, 2, 3};
+  return m;
+}
+
+/// Meshes beside implicit objects: Embree holds the square alone, the spheres and torus stay
+/// outside it, and the nearer hit wins either way round; occlusion by either.
+TEST(ObjectList, MeshesAndImplicitObjectsTheNearerWins) {
+  const Scene scene = scene_from(kThree);
+  const TriangleMesh front = square(2.0f, 3.0f), back = square(-2.0f, 3.0f);
+  const std::vector<MeshInstance> meshes = {{&front, glm::dmat4(1.0)}, {&back, glm::dmat4(1.0)}};
+  const EmbreeScene accel(objects_of(scene), meshes);
+  ASSERT_TRUE(accel.uses_embree());
+  ASSERT_FALSE(accel.implicits_in_embree());
+  ObjectStats stats(3);
+  // Down −z through the right sphere's centre from z = 5: the front square at z = 2 (t = 3)
+  // before the sphere at z = 1.
+  auto hit = accel.intersect({1.5, 0, 5}, {0, 0, -1}, 0, INFINITY, stats);
+  ASSERT_TRUE(hit);
+  EXPECT_EQ(hit->kind, SceneHit::Kind::mesh);
+  EXPECT_EQ(hit->object, 0);
+  EXPECT_NEAR(hit->root.t, 3.0, 1e-6);
+  // From z = 1.5, under the front square: the sphere's top at z = 1 (t = 0.5).
+  hit = accel.intersect({1.5, 0, 1.5}, {0, 0, -1}, 0, INFINITY, stats);
+  ASSERT_TRUE(hit);
+  EXPECT_EQ(hit->kind, SceneHit::Kind::implicit);
+  EXPECT_EQ(hit->object, 0);
+  expect_brackets(hit, 0.5);
+  // Between the objects (x = 0, y = 0.2: the torus's hole): the back square at z = −2.
+  hit = accel.intersect({0, 0.2, 1.5}, {0, 0, -1}, 0, INFINITY, stats);
+  ASSERT_TRUE(hit);
+  EXPECT_EQ(hit->kind, SceneHit::Kind::mesh);
+  EXPECT_EQ(hit->object, 1);
+  EXPECT_NEAR(hit->root.t, 3.5, 1e-6);
+  // Occlusion: by the sphere alone (from under the front square), by the square alone (up
+  // from inside the hole), by nothing (t_max short of both).
+  EXPECT_TRUE(accel.occluded({1.5, 0, 1.5}, {0, 0, -1}, 0, 1, stats));
+  EXPECT_TRUE(accel.occluded({0, 0.2, 0}, {0, 0, 1}, 0, INFINITY, stats));
+  EXPECT_FALSE(accel.occluded({0, 0.2, 0}, {0, 0, 1}, 0, 1.9, stats));
+  EXPECT_FALSE(accel.occluded({1.5, 0, 1.5}, {0, 0, -1}, 0, 0.4, stats));
 }
 
 TEST(ObjectList, SameRootsAndObjectsAsEmbree) {

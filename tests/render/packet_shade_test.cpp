@@ -210,9 +210,12 @@ TEST(Packets, OccludedPacketMatchesOccluded) {
     SCOPED_TRACE("occluders " + std::to_string(static_cast<int>(which)));
     check_occluded_packet(which, Traversal::automatic);
   }
-  // The ball alone has no mesh: traced without Embree above; through Embree's packet here.
-  SCOPED_TRACE("ball through Embree");
-  check_occluded_packet(Occluders::ball, Traversal::embree);
+  // Above, the implicit objects stay outside Embree (Embree holds the meshes alone, and no
+  // scene at all for the ball); here they are its user geometry.
+  for (Occluders which : {Occluders::all, Occluders::ball}) {
+    SCOPED_TRACE("through Embree, occluders " + std::to_string(static_cast<int>(which)));
+    check_occluded_packet(which, Traversal::embree);
+  }
 }
 
 }  // namespace

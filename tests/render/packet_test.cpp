@@ -38,14 +38,15 @@ TEST(Packets, ImplicitScenesMatchSingleRays) {
 
 /// The two traversals find the same surfaces: every pixel's coverage and colour agree, depth to
 /// the strategies' tolerance (the objects are searched in another order, each on the t range
-/// left so far, so a root's last bits may differ where boxes overlap).
-TEST(Packets, DirectTraversalMatchesEmbree) {
+/// left so far, so a root's last bits may differ where boxes overlap). Implicit surfaces alone
+/// (no Embree at all on the direct side) and beside meshes (Embree for the meshes alone).
+void expect_same_surfaces(const char* scene_text, int min_hit_pixels) {
   Scratch s;
-  const Scene scene = s.scene(kImplicit);
+  const Scene scene = s.scene(scene_text);
   const RenderResult direct = render_with(scene, Hints::off, {8, 1}, 2);
   const RenderResult embree =
       render_with(scene, Hints::off, {8, 1}, 2, true, FilmPlanes::all(), Traversal::embree);
-  ASSERT_FALSE(direct.stats.embree);
+  ASSERT_EQ(direct.stats.embree, !scene.meshes.empty());
   ASSERT_TRUE(embree.stats.embree);
   EXPECT_EQ(direct.stats.hits, embree.stats.hits);
   EXPECT_EQ(direct.stats.shadow_rays, embree.stats.shadow_rays);
@@ -64,17 +65,30 @@ TEST(Packets, DirectTraversalMatchesEmbree) {
       EXPECT_NEAR(da, db, 1e-6 * da) << x << "," << y;
       ++compared;
     }
-  EXPECT_GT(compared, 300);  // of 851 pixels: all three objects in view
+  EXPECT_GT(compared, min_hit_pixels);
+}
+
+TEST(Packets, DirectTraversalMatchesEmbree) {
+  expect_same_surfaces(kImplicit, 300);  // of 851 pixels: all three objects in view
+}
+
+TEST(Packets, DirectTraversalBesideMeshesMatchesEmbree) {
+  expect_same_surfaces(kMixed, 450);  // of 780 pixels: 486 hit the floor, quad or surfaces
 }
 
 TEST(Packets, MeshBesideImplicitsMatchesSingleRays) {
   Scratch s;
   const Scene scene = s.scene(kMixed);
-  const RenderResult single = render_with(scene, Hints::off, {}, 2);
-  EXPECT_GT(single.stats.hits, 30u * 26u);
-  for (const PacketShape& shape : kShapes)
-    expect_same_render(single, render_with(scene, Hints::off, shape, 2),
-                       std::to_string(shape.width) + "x" + std::to_string(shape.height));
+  for (Traversal traversal : {Traversal::automatic, Traversal::embree}) {
+    SCOPED_TRACE(traversal == Traversal::embree ? "embree" : "direct");
+    const RenderResult single =
+        render_with(scene, Hints::off, {}, 2, true, FilmPlanes::all(), traversal);
+    EXPECT_GT(single.stats.hits, 30u * 26u);
+    for (const PacketShape& shape : kShapes)
+      expect_same_render(single,
+                         render_with(scene, Hints::off, shape, 2, true, FilmPlanes::all(), traversal),
+                         std::to_string(shape.width) + "x" + std::to_string(shape.height));
+  }
 }
 
 TEST(Packets, ShapeSwitch) {
@@ -171,14 +185,14 @@ TEST(Packets, CoherentTileLanesKeepTheirOwnRows) {
 
 /// EmbreeScene::intersect_packet against intersect ray by ray, for rays from anywhere (not a
 /// camera's): every field of every lane's hit, for each packet width and lane count.
-TEST(Packets, IntersectPacketMatchesIntersect) {
+void check_intersect_packet(Traversal traversal) {
   Scratch s;
   const Scene scene = s.scene(kMixed);
   std::vector<const ImplicitObject*> objects;
   for (const auto& o : scene.objects) objects.push_back(o.get());
   std::vector<MeshInstance> meshes;
   for (const auto& m : scene.meshes) meshes.push_back({m.mesh.get(), m.world_from_object});
-  const EmbreeScene accel(objects, meshes, scene.desc.camera.eye);
+  const EmbreeScene accel(objects, meshes, scene.desc.camera.eye, traversal);
   set_embree_thread_state();
   std::mt19937 random(7);
   std::uniform_real_distribution<double> unit(-1, 1);
@@ -226,6 +240,13 @@ TEST(Packets, IntersectPacketMatchesIntersect) {
         accel.intersect_packet(packet, 5, 4, 0, 1, stats, 0, got);
       },
       Error);
+}
+
+TEST(Packets, IntersectPacketMatchesIntersect) {
+  for (Traversal traversal : {Traversal::automatic, Traversal::embree}) {
+    SCOPED_TRACE(traversal == Traversal::embree ? "embree" : "direct");
+    check_intersect_packet(traversal);
+  }
 }
 
 }  // namespace

@@ -37,6 +37,7 @@
 
 #include "hwy/contrib/math/math-inl.h"
 #include "hwy/highway.h"
+#include "expr/batch_simd-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace zs::expr {
@@ -55,18 +56,6 @@ struct Lanes {
   static constexpr int L = static_cast<int>(hn::MaxLanes(D()));
   static_assert(N % L == 0);
 };
-
-/// floor(x), the sign of zero kept: Highway 1.0.3's HWY_SCALAR Floor turns −0 into +0 (caught by
-/// the tests, which run every target), so that target copies the sign back (floor(x) always has
-/// the sign of x).
-template <class V>
-HWY_INLINE V vfloor(V x) {
-#if HWY_TARGET == HWY_SCALAR
-  return hn::CopySign(hn::Floor(x), x);
-#else
-  return hn::Floor(x);
-#endif
-}
 
 /// zs::min: b < a ? b : a (a on ties and when either is NaN and b < a fails).
 template <class V>
@@ -130,29 +119,7 @@ HWY_INLINE V vector_op(D d, V a, V b, V c) {
 }
 
 /// The ops vector_op has a body for.
-constexpr bool vectorised(Op op) {
-  switch (op) {
-    case Op::NEG:
-    case Op::ADD:
-    case Op::SUB:
-    case Op::MUL:
-    case Op::DIV:
-    case Op::SQRT:
-    case Op::ABS:
-    case Op::SIGN:
-    case Op::FLOOR:
-    case Op::MIN:
-    case Op::MAX:
-    case Op::MOD:
-    case Op::LENGTH2:
-    case Op::LENGTH3:
-    case Op::CLAMP:
-    case Op::SMIN:
-      return true;
-    default:
-      return false;
-  }
-}
+constexpr bool vectorised(Op op) { return exact_vector_op(op); }
 
 /// Highway's vector transcendental for `op` where it is accurate (`in_range`, a mask), libm's
 /// elsewhere. The ranges also send NaN, ±inf and ±0 to libm, so every special value (and the

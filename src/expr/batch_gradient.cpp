@@ -33,6 +33,7 @@
 
 #include "hwy/contrib/math/math-inl.h"
 #include "hwy/highway.h"
+#include "expr/batch_simd-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace zs::expr {
@@ -75,18 +76,6 @@ template <int N>
 HWY_INLINE void set_lane(double* slot, int l, const D& r) {
   slot[l] = r.v;
   for (int j = 0; j < 3; ++j) slot[(j + 1) * N + l] = r.d[j];
-}
-
-/// floor(x), the sign of zero kept: Highway 1.0.3's HWY_SCALAR Floor turns −0 into +0 (caught by
-/// the tests, which run every target), so that target copies the sign back (floor(x) always has
-/// the sign of x).
-template <class V>
-HWY_INLINE V vfloor(V x) {
-#if HWY_TARGET == HWY_SCALAR
-  return hn::CopySign(hn::Floor(x), x);
-#else
-  return hn::Floor(x);
-#endif
 }
 
 /// zs::sign: x > 0 ? 1 : (x < 0 ? −1 : x).
@@ -298,30 +287,7 @@ HWY_INLINE DV<V> math_op(Tag t, const DV<V>& a) {
 }
 
 /// Whether an op has a vector body (vector_op or math_op); the rest run lane by lane.
-constexpr bool vectorised(Op op) {
-  switch (op) {
-    case Op::NEG:
-    case Op::ADD:
-    case Op::SUB:
-    case Op::MUL:
-    case Op::DIV:
-    case Op::POW_INT:
-    case Op::SQRT:
-    case Op::ABS:
-    case Op::SIGN:
-    case Op::FLOOR:
-    case Op::MIN:
-    case Op::MAX:
-    case Op::MOD:
-    case Op::LENGTH2:
-    case Op::LENGTH3:
-    case Op::CLAMP:
-    case Op::SMIN:
-      return true;
-    default:
-      return false;
-  }
-}
+constexpr bool vectorised(Op op) { return op == Op::POW_INT || exact_vector_op(op); }
 
 template <Op op, class Tag, class V>
 HWY_INLINE DV<V> vector_op(Tag t, const DV<V>& a, const DV<V>& b, const DV<V>& c, double k) {

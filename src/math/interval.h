@@ -19,7 +19,7 @@ namespace zs {
 
 // ---- outward rounding without touching the rounding mode ----
 //
-// Every bound is computed in round-to-nearest and then moved outward (algorithms.md §3.4): + − × ÷
+// Every bound is computed in round-to-nearest and then moved outward (docs/architecture.md §1, the interval type): + − × ÷
 // and sqrt are correctly rounded (error ≤ ½ ulp), so one ulp outward encloses the exact result.
 // Because round-to-nearest is monotone, the widened bounds also enclose what a point evaluation
 // (float/double, same operations) computes anywhere inside the box — the property the tests check.

@@ -1,6 +1,6 @@
 // Closed-form roots of polynomials of degree ≤ 4 — the stable quadratic, the trigonometric /
 // Cardano cubic and Ferrari's quartic — polished by Newton steps on the polynomial itself, which
-// is what makes them usable in double (POV-Ray polishes the same way; algorithms.md §4.2).
+// is what makes them usable in double (POV-Ray polishes the same way, in its polysolve).
 #include <algorithm>
 #include <cmath>
 #include <numbers>

@@ -1,5 +1,5 @@
-// roots/coherent: SURFER's ray-coherent restriction (mission-anchors §1.2,
-// TransformedPolynomialRowSubstitutor) for a family of rays that depend affinely on two image
+// roots/coherent: SURFER's ray-coherent restriction (jsurf's
+// TransformedPolynomialRowSubstitutor; docs/architecture.md §7) for a family of rays that depend affinely on two image
 // coordinates — a camera's primary rays. Once per image the field is restricted to (n+1)² rays
 // of the family and each coefficient is interpolated as a polynomial in (u, v); once per image
 // row the v-dependence is summed out; once per pixel a ray's univariate polynomial costs

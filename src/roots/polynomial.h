@@ -1,6 +1,6 @@
 // roots/polynomial: the exact polynomial family — sturm, descartes and closed-form. Each restricts
 // a polynomial field to the ray with one Jet evaluation (roots/restrict) and isolates the first
-// root of the univariate polynomial on [t0, t1] (algorithms.md §4).
+// root of the univariate polynomial on [t0, t1] (docs/architecture.md §1).
 #pragma once
 
 #include <array>
@@ -14,8 +14,8 @@ namespace zs {
 
 // Precision: these strategies compute the restriction, the Sturm sequence / Bernstein
 // coefficients and the closed forms in double even when the object asks for float. Float
-// coefficient pipelines lose and invent roots near tangency (algorithms.md §6.2: 38 hit/miss
-// flips and wrong roots for a float Ferrari torus, none in double), and double costs no
+// coefficient pipelines lose and invent roots near tangency (measured before this project began:
+// 38 hit/miss flips and wrong roots for a float Ferrari torus, none in double), and double costs no
 // throughput there. The strategy says so in a creation warning.
 
 /// Options shared by sturm and descartes.

@@ -1,6 +1,6 @@
 // roots/restrict: the polynomial strategies' common ground — the restriction of a polynomial field
 // to a ray as a univariate polynomial (by jets), its evaluation with an error bound, and the
-// adapter to the shared bracket refiner of roots/refine (algorithms.md §4.1, §1.2).
+// adapter to the shared bracket refiner of roots/refine (docs/architecture.md §1, §5).
 #pragma once
 
 #include <array>

@@ -11,11 +11,14 @@
 //           so the same pixels hit. Each hit then sends one rtcOccluded1 per light in front of
 //           its normal, whose callback clips the same way and answers "not occluded".
 //           Nothing else: no root finding, no normals, no shading, no film.
+//           With --direct, the floor of today's default design instead (accel/object_list): no
+//           Embree, each camera ray and shadow ray made in double and clipped against every
+//           object's bounds.
 //   zeroset zs::render() of the same scene, colour only, as `zeroset render -o x.png`.
 //
 // It prints both CPU times (medians of --repeat), the rays each traced, and the throughput the
 // floor alone would allow on T threads: the ceiling of any design that asks a user-geometry
-// callback for every ray.
+// callback for every ray (or, with --direct, that makes and clips every ray one by one).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -227,10 +230,42 @@ long tile_packets(const Floor& f, const zs::Scene& scene, const zs::Camera& came
   return n;
 }
 
+/// A tile's rays without Embree, as the renderer's direct traversal (accel/object_list) sends
+/// them: each camera ray in double clipped against every object's bounds, then per light a
+/// shadow ray from the pixel's answer clipped the same way. Returns the rays traced plus the
+/// clips that met a box (so nothing is optimised away).
+long tile_direct(const zs::Scene& scene, const zs::Camera& camera, const zs::Film& answers, int x0,
+                 int y0, int x1, int y1) {
+  long n = 0, met = 0;
+  auto clip_all = [&](const glm::dvec3& o, const glm::dvec3& d, double t1) {
+    for (const auto& object : scene.objects) met += object->bounds().clip(o, d, 0, t1).has_value();
+  };
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) {
+      const zs::CameraRay cr = camera.ray(x + 0.5, y + 0.5);
+      ++n;
+      clip_all(cr.origin, cr.direction, std::numeric_limits<double>::infinity());
+      const double t = answers.depth(x, y);
+      if (!std::isfinite(t)) continue;
+      const std::array<float, 3>& normal = answers.normal(x, y);
+      glm::dvec3 ng(normal[0], normal[1], normal[2]);
+      if (glm::dot(ng, cr.direction) > 0) ng = -ng;
+      const glm::dvec3 p = cr.origin + t * cr.direction + 1e-6 * ng;
+      for (const zs::Light& light : scene.lights) {
+        const glm::dvec3 l = light.directional ? -light.direction : light.position - p;
+        if (glm::dot(ng, l) <= 0) continue;
+        ++n;
+        clip_all(p, glm::normalize(l), light.directional ? INFINITY : glm::length(l));
+      }
+    }
+  return n + (met < 0);
+}
+
 /// One frame of the floor loop over the renderer's tiles; returns the rays traced.
 long trace_floor(const Floor& f, const zs::Scene& scene, const zs::Camera& camera, const zs::Film& answers,
-                 int threads, bool packets) {
+                 int threads, bool packets, bool direct) {
   return zs_bench::over_tiles<FloorContext>(scene, threads, [&](int x0, int y0, int x1, int y1, FloorContext& fc) {
+    if (direct) return tile_direct(scene, camera, answers, x0, y0, x1, y1);
     return packets ? tile_packets(f, scene, camera, answers, x0, y0, x1, y1, fc)
                    : tile_single(f, scene, camera, answers, x0, y0, x1, y1, fc);
   });
@@ -241,16 +276,17 @@ long trace_floor(const Floor& f, const zs::Scene& scene, const zs::Camera& camer
 int main(int argc, char** argv) {
   std::string path = ZS_SOURCE_DIR "/bench/scenes/kummer.toml";
   int threads = 2, repeat = 7;
-  bool packets = false;
+  bool packets = false, direct = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
     if (a == "--threads") threads = std::stoi(next());
     else if (a == "--repeat") repeat = std::stoi(next());
     else if (a == "--packets") packets = true;
+    else if (a == "--direct") direct = true;
     else if (a[0] != '-') path = a;
     else {
-      std::fprintf(stderr, "usage: zs_bench_floor [SCENE.toml] [--threads T] [--repeat N] [--packets]\n");
+      std::fprintf(stderr, "usage: zs_bench_floor [SCENE.toml] [--threads T] [--repeat N] [--packets | --direct]\n");
       return 2;
     }
   }
@@ -280,7 +316,7 @@ int main(int argc, char** argv) {
   uint64_t ours_rays = 0;
   for (int k = 0; k < repeat; ++k) {
     const double cpu0 = zs_bench::process_cpu_seconds();
-    floor_rays = trace_floor(floor, scene, camera, answers.film, threads, packets);
+    floor_rays = trace_floor(floor, scene, camera, answers.film, threads, packets, direct);
     floor_cpu.push_back(zs_bench::process_cpu_seconds() - cpu0);
     const zs::RenderResult r = zs::render(scene, options);
     ours_cpu.push_back(r.stats.cpu_seconds);
@@ -289,7 +325,9 @@ int main(int argc, char** argv) {
   const double fc = zs_bench::median(floor_cpu), oc = zs_bench::median(ours_cpu);
   fmt::print("scene {} ({}x{}, 1 spp, {} threads, {} repetitions, floor by {})\n", path,
              scene.desc.render.width, scene.desc.render.height, threads, repeat,
-             packets ? "rtcIntersect8 + rtcOccluded8" : "rtcIntersect1 + rtcOccluded1");
+             direct    ? "double clips against every object's bounds, no Embree (the direct traversal)"
+             : packets ? "rtcIntersect8 + rtcOccluded8"
+                       : "rtcIntersect1 + rtcOccluded1");
   fmt::print("floor   median {:7.1f} CPU-ms  rays {}  {:5.1f} ns/ray  ceiling {:5.1f} Mrays/s on {} threads\n",
              1e3 * fc, floor_rays, 1e9 * fc / static_cast<double>(floor_rays),
              threads * static_cast<double>(floor_rays) / fc / 1e6, threads);

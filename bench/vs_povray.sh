@@ -21,9 +21,10 @@
 # restriction per ray), CHECK_SIZE (256 for long-double, else SIZE), SURFACES (the list below),
 # OUT (a temporary directory).
 # FLOOR=path/to/zs_bench_floor (cmake --preset bench) adds two columns: the 10× bar (POV-Ray's
-# CPU s / 10) and the floor, the CPU s of the same rays through Embree user geometry with no
-# root finding, normals or shading (zs_bench_floor --packets, median of $REPEAT): no design that
-# sends every ray through a user-geometry callback can go below it.
+# CPU s / 10) and the floor, the CPU s of the same rays with no root finding, normals or shading
+# (median of $REPEAT): FLOOR_MODE=--direct (the default) makes and clips every ray in double as
+# the direct traversal does, today's design; FLOOR_MODE=--packets sends them through Embree user
+# geometry by packets of 8, the design before it.
 # Installs POV-Ray (Debian package povray) when it is missing.
 set -euo pipefail
 
@@ -99,7 +100,7 @@ TOML
   row=$(printf '| %s | %s | %.3f | %.3f | %s | %.3f | %.3f | %s | %s |' "$s" "$degree" "$pov" "$zs" \
     "$ratio" "$pov_cpu" "$zs_cpu" "$cpu_ratio" "$mismatch")
   if [ -n "${FLOOR:-}" ]; then
-    floor=$("$FLOOR" "$scene" --packets --repeat "$REPEAT" --threads "$THREADS" |
+    floor=$("$FLOOR" "$scene" "${FLOOR_MODE:---direct}" --repeat "$REPEAT" --threads "$THREADS" |
             sed -n 's/^floor *median *\([0-9.]*\) CPU-ms.*/\1/p')
     row+=$(awk -v p="$pov_cpu" -v f="$floor" 'BEGIN { printf " %.3f | %.3f |", p / 10, f / 1000 }')
   fi

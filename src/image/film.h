@@ -5,6 +5,8 @@
 #include <array>
 #include <cstddef>
 #include <limits>
+#include <memory>
+#include <utility>
 #include <vector>
 
 namespace zs {
@@ -28,8 +30,13 @@ struct FilmPlanes {
 /// normal 0, no work); only the planes it holds may be written.
 class Film {
  public:
+  /// What a new film's pixels hold: what a miss everywhere leaves, or nothing yet (for a
+  /// writer that sets every pixel of every plane it holds, as render() does: the pages are then
+  /// first touched, and faulted in, by the render's threads instead of serially here).
+  enum class Fill { missed, unset };
+
   Film() = default;
-  Film(int width, int height, FilmPlanes planes = FilmPlanes::all());
+  Film(int width, int height, FilmPlanes planes = FilmPlanes::all(), Fill fill = Fill::missed);
 
   int width() const { return width_; }
   int height() const { return height_; }
@@ -62,11 +69,33 @@ class Film {
   int width_ = 0;
   int height_ = 0;
   FilmPlanes planes_;
-  std::vector<std::array<float, 4>> rgba_;
-  std::vector<float> depth_;
-  std::vector<std::array<float, 3>> normal_;
-  std::vector<float> evals_;
-  std::vector<float> unresolved_;
+  /// std::allocator that default-initialises: resize(n) leaves trivial elements unset.
+  template <class T>
+  struct Unset : std::allocator<T> {
+    template <class U>
+    struct rebind {
+      using other = Unset<U>;
+    };
+    Unset() = default;
+    template <class U>
+    Unset(const Unset<U>&) noexcept {}
+    template <class U>
+    void construct(U* p) noexcept {
+      ::new (static_cast<void*>(p)) U;
+    }
+    template <class U, class... A>
+    void construct(U* p, A&&... a) {
+      ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
+    }
+  };
+  template <class T>
+  using Plane = std::vector<T, Unset<T>>;
+
+  Plane<std::array<float, 4>> rgba_;
+  Plane<float> depth_;
+  Plane<std::array<float, 3>> normal_;
+  Plane<float> evals_;
+  Plane<float> unresolved_;
 };
 
 }  // namespace zs

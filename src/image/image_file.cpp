@@ -11,6 +11,8 @@
 #include <filesystem>
 #include <system_error>
 
+#include <tbb/parallel_for.h>
+
 #include "image/image_io.h"
 #include "image/srgb8.h"
 
@@ -53,16 +55,17 @@ void fail_image_write(const std::string& path, const std::string& why, ErrorKind
 }
 
 std::vector<uint8_t> srgb8_rgb(const Film& film) {
-  std::vector<uint8_t> bytes;
-  bytes.reserve(film.pixel_count() * 3);
-  for (int y = 0; y < film.height(); ++y) {
+  std::vector<uint8_t> bytes(film.pixel_count() * 3);
+  // Rows in parallel: on the way out of a render, with every core idle again.
+  tbb::parallel_for(0, film.height(), [&](int y) {
+    uint8_t* row = bytes.data() + static_cast<size_t>(y) * film.width() * 3;
     for (int x = 0; x < film.width(); ++x) {
       const auto& c = film.rgba(x, y);
       // OETF after clamping: sRGB is defined on [0, 1], and 8 bits can hold nothing outside it
       // (image/srgb8: the exact code by table, not a pow per channel).
-      for (int k = 0; k < 3; ++k) bytes.push_back(srgb8(c[k]));
+      for (int k = 0; k < 3; ++k) row[3 * x + k] = srgb8(c[k]);
     }
-  }
+  });
   return bytes;
 }
 

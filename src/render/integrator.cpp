@@ -258,7 +258,8 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
   using clock = std::chrono::steady_clock;
   const RenderDesc& settings = scene.desc.render;
   RenderResult result;
-  result.film = Film(settings.width, settings.height, options.planes);
+  // render_tile writes every pixel of every plane the film holds (write_pixel).
+  result.film = Film(settings.width, settings.height, options.planes, Film::Fill::unset);
 
   const auto setup_start = clock::now();
   std::vector<const ImplicitObject*> objects;

@@ -42,6 +42,45 @@ bounds = { box = [[0.4, 0, -0.6], [1.6, 1.2, 0.6]] }
 
 bool same_bits(float a, float b) { return std::bit_cast<uint32_t>(a) == std::bit_cast<uint32_t>(b); }
 
+/// render() makes its film without filling it (Film::Fill::unset) and relies on writing every
+/// pixel of every plane it holds: each pixel here is either a miss, exactly the background with
+/// alpha 0, depth +inf and no normal, or a hit, alpha 1, finite depth and a unit normal. An
+/// unwritten pixel would read as zeros or as the heap's leftovers, neither of which fits.
+/// Several sizes, so tiles and packets end inside the image as well as on its edge.
+TEST(FilmPlanes, RenderWritesEveryPixelOfEveryPlane) {
+  for (int size : {31, 64, 97}) {
+    SCOPED_TRACE(size);
+    std::string text = kScene;
+    text.replace(text.find("width = 48"), 10, "width = " + std::to_string(size));
+    text.replace(text.find("height = 32"), 11, "height = " + std::to_string(size));
+    text.replace(text.find("samples = 2"), 11, "samples = 1\nbackground = [0.2, 0.3, 0.4]");
+    const Scene scene = build_scene(parse_scene_text(text, "film.toml"));
+    const RenderResult r = render(scene, RenderOptions{.threads = 2});
+    int hits = 0, misses = 0;
+    for (int y = 0; y < r.film.height(); ++y)
+      for (int x = 0; x < r.film.width(); ++x) {
+        const auto c = r.film.rgba(x, y);
+        const auto n = r.film.normal(x, y);
+        if (c[3] == 0) {
+          ++misses;
+          EXPECT_EQ(c[0], 0.2f) << x << "," << y;
+          EXPECT_EQ(c[1], 0.3f) << x << "," << y;
+          EXPECT_EQ(c[2], 0.4f) << x << "," << y;
+          EXPECT_TRUE(std::isinf(r.film.depth(x, y))) << x << "," << y;
+          EXPECT_EQ(n[0] * n[0] + n[1] * n[1] + n[2] * n[2], 0) << x << "," << y;
+        } else {
+          ++hits;
+          EXPECT_EQ(c[3], 1) << x << "," << y;
+          EXPECT_TRUE(std::isfinite(r.film.depth(x, y))) << x << "," << y;
+          EXPECT_NEAR(n[0] * n[0] + n[1] * n[1] + n[2] * n[2], 1, 1e-5) << x << "," << y;
+        }
+        EXPECT_GE(r.film.evals(x, y), 0) << x << "," << y;
+      }
+    EXPECT_GT(hits, size * size / 10);
+    EXPECT_GT(misses, size * size / 10);
+  }
+}
+
 TEST(FilmPlanes, ColourOnlyKeepsEveryColourBitAndReadsAsMisses) {
   const Scene scene = build_scene(parse_scene_text(kScene, "planes.toml"));
   const RenderResult all = render(scene, RenderOptions{.threads = 2});

@@ -205,21 +205,8 @@ HWY_INLINE V pow_int(D d, V a, double k) {
   if (k == 2) return a * a;
   const int n = static_cast<int>(k);
   if (n == 0) return hn::Set(d, T(1));
-  V x = a;
-  unsigned m = n < 0 ? 0u - static_cast<unsigned>(n) : static_cast<unsigned>(n);
-  while ((m & 1u) == 0u) {
-    x = x * x;
-    m >>= 1;
-  }
-  V r = x;
-  m >>= 1;
-  while (m != 0u) {
-    x = x * x;
-    if (m & 1u) r = r * x;
-    m >>= 1;
-  }
-  if (n < 0) r = hn::Set(d, T(1)) / r;
-  return r;
+  const V r = ipow_schedule(a, n < 0 ? 0u - static_cast<unsigned>(n) : static_cast<unsigned>(n));
+  return n < 0 ? hn::Set(d, T(1)) / r : r;
 }
 
 template <class T, int N>

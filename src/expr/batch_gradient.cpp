@@ -87,20 +87,7 @@ HWY_INLINE V vsign(Tag t, V x) {
 /// zs::ipow on a scalar (n ≥ 0): the same squaring schedule in every lane.
 template <class Tag, class V>
 HWY_INLINE V vipow(Tag t, V x, int n) {
-  if (n == 0) return hn::Set(t, 1.0);
-  unsigned m = static_cast<unsigned>(n);
-  while ((m & 1u) == 0u) {
-    x = x * x;
-    m >>= 1;
-  }
-  V r = x;
-  m >>= 1;
-  while (m != 0u) {
-    x = x * x;
-    if (m & 1u) r = r * x;
-    m >>= 1;
-  }
-  return r;
+  return n == 0 ? hn::Set(t, 1.0) : ipow_schedule(x, static_cast<unsigned>(n));
 }
 
 // ---- the Dual operations of math/dual.h, expression for expression ----

@@ -1,6 +1,6 @@
 // expr/batch_simd-inl.h: what the two Highway interpreters (expr/batch_eval.cpp, the values;
-// expr/batch_gradient.cpp, f and ∇f) share, per target: which ops have an exact vector body, and
-// floor with the sign of zero kept. Included once per target by each file's foreach_target pass,
+// expr/batch_gradient.cpp, f and ∇f) share, per target: which ops have an exact vector body,
+// floor with the sign of zero kept, and ipow's squaring schedule. Included once per target by each file's foreach_target pass,
 // hence Highway's toggled include guard instead of #pragma once.
 #if defined(ZS_EXPR_BATCH_SIMD_INL_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef ZS_EXPR_BATCH_SIMD_INL_H_
@@ -54,6 +54,25 @@ HWY_INLINE V vfloor(V x) {
 #else
   return hwy::HWY_NAMESPACE::Floor(x);
 #endif
+}
+
+/// x^m for m ≥ 1 by zs::ipow's squaring schedule (math/dual.h), the same in every lane: the
+/// lowest set bit's square first, then a square per bit and a product per set bit, so each lane
+/// rounds as the scalar ipow does.
+template <class V>
+HWY_INLINE V ipow_schedule(V x, unsigned m) {
+  while ((m & 1u) == 0u) {
+    x = x * x;
+    m >>= 1;
+  }
+  V r = x;
+  m >>= 1;
+  while (m != 0u) {
+    x = x * x;
+    if (m & 1u) r = r * x;
+    m >>= 1;
+  }
+  return r;
 }
 
 }  // namespace HWY_NAMESPACE

@@ -8,6 +8,7 @@
 
 #include "app/commands.h"
 #include "core/error.h"
+#include "image/image_backend.h"
 
 namespace {
 
@@ -138,6 +139,10 @@ void add_povray(CLI::App& app, zs::PovrayArgs& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // On every way out, before static destructors run: no image module half loaded at exit.
+  struct Settle {
+    ~Settle() { zs::settle_image_backend(); }
+  } settle;
   CLI::App app{"zeroset: a ray tracer for implicit surfaces f(x, y, z) = 0"};
   app.require_subcommand(1);
   zs::RenderArgs render_args;

@@ -88,6 +88,12 @@ const ImageBackend& image_backend();
 /// rendering; image_backend() joins it. Does nothing where the backend is linked directly.
 void preload_image_backend();
 
+/// Waits for a load preload_image_backend started, if one is still running. main() calls it
+/// before returning: a command that finishes before the ~0.4 s load would otherwise exit while
+/// the loading thread runs OpenImageIO's plugins' static constructors (gdcm asserts and
+/// aborts when its globals are destroyed and built at once). A load never started stays so.
+void settle_image_backend();
+
 /// Wall seconds the calling program has spent blocked in image_backend() waiting for the
 /// module, and seconds the load itself took (0 for a linked backend or before the first load).
 double image_backend_wait_seconds();

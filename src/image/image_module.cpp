@@ -92,6 +92,14 @@ void start(std::launch policy) {
 
 void preload_image_backend() { start(std::launch::async); }
 
+void settle_image_backend() {
+  State& s = state();
+  using namespace std::chrono_literals;
+  // s.loaded is set by start() on the thread that called it, main's here; a deferred load
+  // (no preload, never used) is left unrun.
+  if (s.loaded.valid() && s.loaded.wait_for(0s) != std::future_status::deferred) s.loaded.wait();
+}
+
 const ImageBackend& image_backend() {
   // Without a preload, load on this thread (deferred: run by the first get()).
   start(std::launch::deferred);

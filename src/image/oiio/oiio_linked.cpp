@@ -7,6 +7,7 @@ namespace zs {
 const ImageBackend& image_backend() { return oiio::backend(); }
 
 void preload_image_backend() {}
+void settle_image_backend() {}
 
 double image_backend_wait_seconds() { return 0; }
 

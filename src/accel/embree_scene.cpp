@@ -42,12 +42,6 @@ void report_embree_error(void*, RTCError code, const char* message) {
   (void)message;
 }
 
-float to_embree_t(double t) {
-  if (t >= static_cast<double>(std::numeric_limits<float>::max()))
-    return std::numeric_limits<float>::infinity();
-  return static_cast<float>(t);
-}
-
 /// Fills `ray` in place. Building an RTCRay on the stack and assigning it into an RTCRayHit
 /// costs a store-forwarding stall per ray (16-byte loads over the 4-byte stores just made):
 /// that was 3 % of a bunny render's samples.
@@ -59,7 +53,7 @@ void fill_ray(RTCRay& ray, const glm::dvec3& o, const glm::dvec3& d, double t_mi
   ray.dir_y = static_cast<float>(d.y);
   ray.dir_z = static_cast<float>(d.z);
   ray.tnear = static_cast<float>(t_min);
-  ray.tfar = to_embree_t(t_max);
+  ray.tfar = float_range_end(t_max);
   ray.mask = 0xFFFFFFFFu;
   ray.flags = 0;
   ray.time = 0;
@@ -192,20 +186,25 @@ std::optional<SceneHit> EmbreeScene::intersect(const glm::dvec3& o, const glm::d
   // copy stalled like the ray did).
   std::optional<SceneHit> result;
   if (impl_->scene) intersect_embree(o, d, t_min, t_max, object_stats, spread, sources, result);
-  // The implicit objects outside Embree, over what the meshes left of the ray: the nearer wins.
-  if (impl_->implicits) {
-    int object = -1;
-    auto root = impl_->implicits->intersect(o, d, t_min, result ? result->root.t : t_max,
-                                            object_stats.data(), spread, sources, object);
-    if (root) {
-      SceneHit& hit = result.emplace();
-      hit.object = object;
-      hit.root = *root;
-      hit.origin = o;
-      hit.direction = d;
-    }
-  }
+  if (impl_->implicits)
+    intersect_implicits(o, d, t_min, t_max, object_stats.data(), spread, sources, result);
   return result;
+}
+
+void EmbreeScene::intersect_implicits(const glm::dvec3& o, const glm::dvec3& d, double t_min,
+                                      double t_max, EvalStats* object_stats, double spread,
+                                      const PolynomialSource* const* sources,
+                                      std::optional<SceneHit>& result) const {
+  // Over what the meshes left of the ray: the nearer hit wins.
+  int object = -1;
+  const auto root = impl_->implicits->intersect(o, d, t_min, result ? result->root.t : t_max,
+                                                object_stats, spread, sources, object);
+  if (!root) return;
+  SceneHit& hit = result.emplace();
+  hit.object = object;
+  hit.root = *root;
+  hit.origin = o;  // the objects were searched on the double ray
+  hit.direction = d;
 }
 
 void EmbreeScene::intersect_embree(const glm::dvec3& o, const glm::dvec3& d, double t_min,
@@ -273,7 +272,7 @@ void fill_lane(RayK& ray, int i, const glm::dvec3& o, const glm::dvec3& d, doubl
   ray.dir_y[i] = static_cast<float>(d.y);
   ray.dir_z[i] = static_cast<float>(d.z);
   ray.tnear[i] = static_cast<float>(t_min);
-  ray.tfar[i] = to_embree_t(t_max);
+  ray.tfar[i] = float_range_end(t_max);
   ray.mask[i] = 0xFFFFFFFFu;
   ray.id[i] = static_cast<unsigned>(i);
   ray.flags[i] = 0;
@@ -406,18 +405,10 @@ void EmbreeScene::intersect_packet(const PacketRay* rays, int count, int width, 
     for (int i = 0; i < count; ++i) hits[i].reset();
   // The implicit objects outside Embree, lane by lane, over what the meshes left of each ray.
   if (!impl_->implicits) return;
-  for (int i = 0; i < count; ++i) {
-    int object = -1;
-    auto root = impl_->implicits->intersect(
-        rays[i].origin, rays[i].direction, t_min, hits[i] ? hits[i]->root.t : t_max,
-        (lane_stats ? lane_stats[i] : object_stats).data(), spread, rays[i].sources, object);
-    if (!root) continue;
-    SceneHit& hit = hits[i].emplace();
-    hit.object = object;
-    hit.root = *root;
-    hit.origin = rays[i].origin;
-    hit.direction = rays[i].direction;
-  }
+  for (int i = 0; i < count; ++i)
+    intersect_implicits(rays[i].origin, rays[i].direction, t_min, t_max,
+                        (lane_stats ? lane_stats[i] : object_stats).data(), spread,
+                        rays[i].sources, hits[i]);
 }
 
 void EmbreeScene::intersect_packet_embree(const PacketRay* rays, int count, int width,

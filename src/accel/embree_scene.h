@@ -136,6 +136,12 @@ class EmbreeScene {
   struct Impl;
 
  private:
+  /// The implicit objects outside Embree (ObjectList) for one ray, after the meshes: replaces
+  /// `result` when a root lies before it (or t_max when there is none).
+  void intersect_implicits(const glm::dvec3& o, const glm::dvec3& d, double t_min, double t_max,
+                           EvalStats* object_stats, double spread,
+                           const PolynomialSource* const* sources,
+                           std::optional<SceneHit>& result) const;
   /// The Embree halves of intersect, intersect_packet, occluded and occluded_packet.
   void intersect_embree(const glm::dvec3& o, const glm::dvec3& d, double t_min, double t_max,
                         ObjectStats& object_stats, double spread,

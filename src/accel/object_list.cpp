@@ -11,13 +11,6 @@
 namespace zs {
 namespace {
 
-/// The ray range as Embree holds it: float, t_max past float's range → +inf.
-float float_t(double t) {
-  if (t >= static_cast<double>(std::numeric_limits<float>::max()))
-    return std::numeric_limits<float>::infinity();
-  return static_cast<float>(t);
-}
-
 /// [t_enter, t_exit] of o + t·d in the box [lo, hi] within [t_min, t_max]; false when empty.
 bool slab(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& lo, const glm::dvec3& hi,
           double t_min, double t_max, double& t_enter) {
@@ -79,7 +72,7 @@ std::optional<Root> ObjectList::intersect(const glm::dvec3& o, const glm::dvec3&
                                           const PolynomialSource* const* sources,
                                           int& object) const {
   const float tnear = static_cast<float>(t_min);
-  float tfar = float_t(t_max);
+  float tfar = float_range_end(t_max);
   std::optional<Root> closest;
   auto try_object = [&](int i) {
     const ImplicitObject& obj = *objects_[static_cast<size_t>(i)];
@@ -107,7 +100,7 @@ std::optional<Root> ObjectList::intersect(const glm::dvec3& o, const glm::dvec3&
 bool ObjectList::occluded(const glm::dvec3& o, const glm::dvec3& d, double t_min, double t_max,
                           EvalStats* object_stats, const PolynomialSource* const* sources) const {
   const float tnear = static_cast<float>(t_min);
-  const float tfar = float_t(t_max);
+  const float tfar = float_range_end(t_max);
   auto blocks = [&](int i) {
     return objects_[static_cast<size_t>(i)]->occluded(o, d, tnear, tfar, object_stats[i],
                                                       sources ? sources[i] : nullptr);

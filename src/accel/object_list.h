@@ -3,6 +3,7 @@
 // meshes is traced with: no device, no build, no callback per ray and box.
 #pragma once
 
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -12,6 +13,14 @@
 #include "geom/implicit.h"
 
 namespace zs {
+
+/// A ray's t range end as Embree holds it: float, and +inf past float's range. Both traversals
+/// accept roots against it, so they agree on what lies inside a ray.
+inline float float_range_end(double t) {
+  return t >= static_cast<double>(std::numeric_limits<float>::max())
+             ? std::numeric_limits<float>::infinity()
+             : static_cast<float>(t);
+}
 
 /// The implicit objects of a scene (not owned) and their world boxes. Its queries accept a
 /// root as Embree's traversal of the same objects does (accel/user_geometry): the ray range in

@@ -110,7 +110,8 @@ zs_module(accel  SOURCES src/accel/embree_scene.cpp src/accel/object_list.cpp sr
 zs_module(render SOURCES src/render/camera.cpp src/render/phong.cpp src/render/integrator.cpp
                  src/render/environment.cpp src/render/texture.cpp
                  src/render/progress.cpp src/render/volume.cpp src/render/stereo.cpp
-                 src/render/coherent_camera.cpp src/render/coherent_shadow.cpp DEPS zs_scene zs_accel zs_image TBB::tbb)
+                 src/render/coherent_camera.cpp src/render/coherent_shadow.cpp
+                 src/render/brick_spans.cpp DEPS zs_scene zs_accel zs_image TBB::tbb)
 target_sources(zs_render PRIVATE src/render/packet.cpp)  # camera rays by Embree packets
 target_sources(zs_render PRIVATE src/render/packet_shade.cpp)  # packets shaded together, packet shadow rays
 

@@ -25,6 +25,7 @@ struct Tuning {
   std::optional<bool> coherent_shadows;    ///< coherent_shadows = on | off
   std::optional<bool> root_hints;          ///< root_hints = on | off
   std::optional<int> bricks;               ///< bricks = auto | 0 (off) | 1, 2, 4 … 128
+  std::optional<bool> brick_spans;         ///< brick_spans = on | off (off: camera rays walk the grid)
   std::optional<std::string> embree_config;  ///< embree_config = Embree's rtcNewDevice string
   std::optional<bool> embree_implicits;      ///< traversal = auto | embree (implicit objects as
                                              ///< Embree user geometry)
@@ -51,7 +52,7 @@ Tuning with_tune_flag(Tuning tuning, std::string_view flag);
 Tuning read_tuning(std::string_view flag);
 
 /// The render switches laid over the command's options: packets, packet_shadows, root_hints,
-/// embree_config and traversal replace; coherent and coherent_shadows only switch off (compare's
+/// brick_spans, embree_config and traversal replace; coherent and coherent_shadows only switch off (compare's
 /// reference keeps its one-Jet-per-ray render whatever they say).
 void apply_tuning(const Tuning& tuning, RenderOptions& options);
 /// bricks replaces every object's brick resolution (automatic unless set).

@@ -1,5 +1,7 @@
 #include "geom/bricks.h"
 
+#include <algorithm>
+#include <bit>
 #include <string>
 
 #include "core/error.h"
@@ -12,7 +14,7 @@ BrickGrid::BrickGrid(const expr::Tape& field, const glm::dvec3& lo, const glm::d
   if (res < 1 || res > max_resolution || (res & (res - 1)) != 0)
     throw Error({}, "brick resolution must be a power of two in 1 … " +
                         std::to_string(max_resolution) + ", not " + std::to_string(res));
-  occupied_.assign(static_cast<size_t>(res) * res * res, 0);
+  skip_.assign(static_cast<size_t>(res) * res * res, 0);
   classify(field, 0, 0, 0, res);
 }
 
@@ -41,9 +43,14 @@ void BrickGrid::classify(const expr::Tape& field, int i, int j, int k, int size)
   // Empty only with a sign proven everywhere: an undefined point (maybe_nan) or a wholly
   // undefined box claims nothing, so the strategies keep seeing what they saw without bricks.
   const bool empty = !f.is_empty() && !f.maybe_nan && (f.lo > 0 || f.hi < 0);
-  if (empty) return;
+  if (empty) {
+    const auto level = static_cast<uint8_t>(1 + std::countr_zero(static_cast<unsigned>(size)));
+    for (int kk = k; kk < k + size; ++kk)
+      for (int jj = j; jj < j + size; ++jj)
+        std::fill_n(skip_.begin() + static_cast<std::ptrdiff_t>(index(i, jj, kk)), size, level);
+    return;
+  }
   if (size == 1) {
-    occupied_[(static_cast<size_t>(k) * res_ + j) * res_ + i] = 1;
     ++occupied_count_;
     return;
   }

@@ -1,6 +1,8 @@
 // geom/bricks: interval culling of empty space — an object's bounds box split into a grid of
 // bricks, those where interval arithmetic proves f ≠ 0 marked empty, and a 3D-DDA that hands a
-// ray the runs of non-empty bricks it crosses, front to back (issue 8, "Interval culling").
+// ray the runs of non-empty bricks it crosses, front to back (issue 8, "Interval culling"). The
+// walk crosses an empty octree node of the classification in one step, so a fine grid costs
+// steps only where the surface is.
 #pragma once
 
 #include <algorithm>
@@ -31,8 +33,13 @@ class BrickGrid {
 
   int resolution() const { return res_; }
   /// Whether brick (i, j, k) may hold a root (i along x, from lo).
-  bool occupied(int i, int j, int k) const {
-    return occupied_[(static_cast<size_t>(k) * res_ + j) * res_ + i] != 0;
+  bool occupied(int i, int j, int k) const { return skip_[index(i, j, k)] == 0; }
+  /// The edge, in bricks, of the largest empty node of the classification's octree that holds
+  /// brick (i, j, k): 0 for an occupied brick, else a power of two. The walk crosses such a
+  /// node in one step.
+  int empty_node_size(int i, int j, int k) const {
+    const int level = skip_[index(i, j, k)];
+    return level == 0 ? 0 : 1 << (level - 1);
   }
   /// Bricks that may hold a root, of res³.
   size_t occupied_count() const { return occupied_count_; }
@@ -57,10 +64,13 @@ class BrickGrid {
 
  private:
   void classify(const expr::Tape& field, int i, int j, int k, int size);
+  size_t index(int i, int j, int k) const { return (static_cast<size_t>(k) * res_ + j) * res_ + i; }
 
   int res_ = 1;
   glm::dvec3 lo_{0}, hi_{0}, width_{0};
-  std::vector<uint8_t> occupied_;
+  /// Per brick: 0 when it may hold a root, else 1 + log2 of the edge of the largest empty
+  /// octree node holding it (empty_node_size).
+  std::vector<uint8_t> skip_;
   size_t occupied_count_ = 0;
   size_t evaluations_ = 0;
 };
@@ -84,36 +94,40 @@ bool BrickGrid::for_each_run(const glm::dvec3& o, const glm::dvec3& d, double t0
   const double pad = pad_for(d);
   // Amanatides & Woo (1987): the brick holding the start, then the next face crossed per step.
   // The crossing t of a face is computed afresh from the face's coordinate (no accumulated
-  // increments), so its error stays a few ulps: one rounding more for the reciprocal of d,
-  // far below `pad`. A multiplication, not a division, per step: the division's latency was
-  // most of the walk (bench/README.md, "Brick walk").
-  const glm::dvec3 start = o + t0 * d;
+  // increments), so its error stays a few ulps of the brick coordinates (≤ res): far below
+  // `pad`. A multiplication, not a division, per step: the division's latency was most of the
+  // walk (bench/README.md, "Brick walk"). An empty octree node is crossed in one step, to the
+  // face where the ray leaves it. The walk is in brick coordinates (a brick is a unit cube,
+  // its faces at integers), so a crossing is one subtraction and one multiplication.
+  double og[3], dg[3], inv[3], next[3];
   int cell[3], step[3], stop[3];
-  double next[3], inv[3];
   for (int a = 0; a < 3; ++a) {
-    const double x = (start[a] - lo_[a]) / width_[a];
-    // Clamped in double first: a finite x beyond int's range (a flat box) must not be cast.
+    // A flat axis (no width) has one brick, which the ray never leaves along it.
+    const bool flat = !(width_[a] > 0);
+    og[a] = flat ? 0 : (o[a] - lo_[a]) / width_[a];
+    dg[a] = flat ? 0 : d[a] / width_[a];
+    const double x = og[a] + t0 * dg[a];
+    // Clamped in double first: a finite x beyond int's range must not be cast.
     int c = std::isfinite(x) ? static_cast<int>(std::floor(std::clamp(x, -1.0, double(res_)))) : 0;
     c = c < 0 ? 0 : (c >= res_ ? res_ - 1 : c);
     cell[a] = c;
-    inv[a] = 1.0 / d[a];
+    inv[a] = 1.0 / dg[a];
     // A component of 0, or so small that its reciprocal overflows (a subnormal, which render
     // threads read as 0 anyway), keeps the ray in its column along that axis.
     if (!std::isfinite(inv[a])) {
       step[a] = 0, stop[a] = -2;
-    } else if (d[a] > 0) {
+    } else if (dg[a] > 0) {
       step[a] = 1, stop[a] = res_;
     } else {
       step[a] = -1, stop[a] = -1;
     }
   }
-  auto face_t = [&](int a) {
+  // The t where the ray leaves the node [first, first + size) along axis a.
+  auto leave = [&](int a, int first, int size) {
     if (step[a] == 0) return std::numeric_limits<double>::infinity();
-    const int face = step[a] > 0 ? cell[a] + 1 : cell[a];
-    const double x = face == res_ ? hi_[a] : lo_[a] + face * width_[a];
-    return (x - o[a]) * inv[a];
+    return (static_cast<double>(step[a] > 0 ? first + size : first) - og[a]) * inv[a];
   };
-  for (int a = 0; a < 3; ++a) next[a] = face_t(a);
+  for (int a = 0; a < 3; ++a) next[a] = leave(a, cell[a], 1);
   double t = t0, t_exit = t0;
   bool in_run = false;
   double run_start = 0;
@@ -121,19 +135,47 @@ bool BrickGrid::for_each_run(const glm::dvec3& o, const glm::dvec3& d, double t0
     return visit(std::max(t0, a - pad), std::min(t1, b + pad));
   };
   for (;;) {
-    const int a = next[0] <= next[1] ? (next[0] <= next[2] ? 0 : 2) : (next[1] <= next[2] ? 1 : 2);
-    t_exit = std::min(next[a], t1);
-    if (occupied(cell[0], cell[1], cell[2])) {
+    const int level = skip_[index(cell[0], cell[1], cell[2])];
+    if (level == 0) {
       if (!in_run) in_run = true, run_start = t;
     } else if (in_run) {
       in_run = false;
       if (emit(run_start, t)) return true;
     }
+    if (level > 1) {
+      // Across the whole empty node: to its exit face, then the brick beyond it. Along the
+      // other axes the brick is found from the exit point, kept inside the node's extent so
+      // that rounding cannot step the walk backwards.
+      const int size = 1 << (level - 1);
+      int first[3];
+      double exit[3];
+      for (int b = 0; b < 3; ++b) {
+        first[b] = cell[b] & ~(size - 1);
+        exit[b] = leave(b, first[b], size);
+      }
+      const int a = exit[0] <= exit[1] ? (exit[0] <= exit[2] ? 0 : 2) : (exit[1] <= exit[2] ? 1 : 2);
+      t_exit = std::min(exit[a], t1);
+      if (!(exit[a] < t1)) break;
+      t = std::max(t, t_exit);
+      cell[a] = step[a] > 0 ? first[a] + size : first[a] - 1;
+      if (cell[a] == stop[a]) break;  // left the box before t1
+      for (int b = 0; b < 3; ++b) {
+        if (b != a) {
+          const double x = std::floor(og[b] + t * dg[b]);
+          const int last = first[b] + size - 1;
+          cell[b] = !(x > first[b]) ? first[b] : x >= last ? last : static_cast<int>(x);  // NaN: first
+        }
+        next[b] = leave(b, cell[b], 1);
+      }
+      continue;
+    }
+    const int a = next[0] <= next[1] ? (next[0] <= next[2] ? 0 : 2) : (next[1] <= next[2] ? 1 : 2);
+    t_exit = std::min(next[a], t1);
     if (!(next[a] < t1)) break;
     t = std::max(t, t_exit);
     cell[a] += step[a];
     if (cell[a] == stop[a]) break;  // left the box before t1
-    next[a] = face_t(a);
+    next[a] = leave(a, cell[a], 1);
   }
   if (in_run) return emit(run_start, t_exit);
   return false;

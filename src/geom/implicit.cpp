@@ -174,6 +174,16 @@ std::optional<Root> ImplicitObject::search_bricks(const RayQuery& q, EvalStats& 
     }
     return found.has_value();
   };
+  // A camera ray's source knows the spans of its tile where the occupied bricks can be
+  // (render/brick_spans), in world t: the runs are their parts within the query, with no walk
+  // of the grid.
+  if (const auto spans = source ? source->candidate_spans() : std::nullopt) {
+    for (const DistanceSpan& s : *spans) {
+      const double a = std::max(q.t0, s.near - q.t_offset), b = std::min(q.t1, s.far - q.t_offset);
+      if (a <= b && solve_run(a, b)) break;
+    }
+    return found;
+  }
   bricks_->for_each_run(q.origin, q.direction, q.t0, q.t1, solve_run);
   return found;
 }

@@ -33,6 +33,20 @@ CameraRay Camera::ray(double px, double py) const {
   return {eye_, glm::normalize(fx * u_ + fy * v_ - w_)};
 }
 
+bool Camera::project(const glm::dvec3& p, double& px, double& py) const {
+  const glm::dvec3 v = p - eye_;
+  double fx = glm::dot(v, u_), fy = glm::dot(v, v_);
+  if (!orthographic_) {
+    // ray() looks along fx·u + fy·v − w: scale v to depth 1 along −w.
+    const double depth = -glm::dot(v, w_);
+    if (!(depth > 0)) return false;
+    fx /= depth, fy /= depth;
+  }
+  px = ((fx - shift_) / (half_height_ * aspect_) + 1) * 0.5 * width_;
+  py = (1 - fy / half_height_) * 0.5 * height_;
+  return std::isfinite(px) && std::isfinite(py);
+}
+
 AffineRays Camera::affine_rays() const {
   // fx = px·(2·h·aspect/W) − h·aspect and fy = h − py·(2·h/H), as in ray().
   const double sx = 2 * half_height_ * aspect_ / width_, sy = -2 * half_height_ / height_;

@@ -34,6 +34,13 @@ class Camera {
   /// The same rays as affine functions of (px, py), direction not normalised (roots/coherent).
   AffineRays affine_rays() const;
 
+  bool orthographic() const { return orthographic_; }
+  /// The pinhole: the origin of every ray of a perspective camera.
+  const glm::dvec3& eye() const { return eye_; }
+  /// The image position (px, py) whose ray passes through p: the inverse of ray(). False for a
+  /// perspective camera when p is not in front of the eye (no ray of the camera passes there).
+  bool project(const glm::dvec3& p, double& px, double& py) const;
+
  private:
   glm::dvec3 eye_, u_, v_, w_;
   bool orthographic_;

@@ -22,10 +22,20 @@ bool takes_coherent_restriction(const ImplicitObject& object) {
 }
 
 CoherentCamera::CoherentCamera(const Scene& scene, const Camera& camera, ObjectStats& stats,
-                               bool enabled, bool root_hints)
-    : objects_(scene.objects.size()), world_(camera.affine_rays()), hints_(root_hints) {
-  if (!enabled) return;
+                               bool enabled, bool root_hints, bool brick_spans)
+    : objects_(scene.objects.size()),
+      spans_(scene.objects.size()),
+      world_(camera.affine_rays()),
+      hints_(root_hints) {
   const double width = scene.desc.render.width, height = scene.desc.render.height;
+  if (brick_spans) {
+    for (size_t i = 0; i < scene.objects.size(); ++i) {
+      spans_[i] = CameraBrickSpans::build(*scene.objects[i], camera, scene.desc.render.width,
+                                          scene.desc.render.height);
+      active_ += spans_[i] != nullptr;
+    }
+  }
+  if (!enabled) return;
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     const ImplicitObject& object = *scene.objects[i];
     if (!takes_coherent_restriction(object)) continue;
@@ -49,7 +59,7 @@ CoherentCamera::CoherentCamera(const Scene& scene, const Camera& camera, ObjectS
                                                    tau_c, stats[i]);
     if (!r->valid()) continue;
     objects_[i] = std::move(r);
-    ++active_;
+    active_ += spans_[i] == nullptr;
   }
 }
 
@@ -63,13 +73,16 @@ CoherentCamera::Tile::Tile(const CoherentCamera& camera, int lanes)
   // Each lane's row must survive the other lanes' misses (below): more rows than lanes.
   const size_t capacity = std::max(cached_rows, static_cast<size_t>(lanes) + 1);
   for (size_t i = 0; i < objects_; ++i) {
-    if (!camera.objects_[i]) continue;
-    rows_[i].capacity = capacity;
-    rows_[i].rows.reserve(capacity);  // never reallocated: the pixels point into it
+    if (!camera.objects_[i] && !camera.spans_[i]) continue;
+    if (camera.objects_[i]) {
+      rows_[i].capacity = capacity;
+      rows_[i].rows.reserve(capacity);  // never reallocated: the pixels point into it
+    }
     for (int lane = 0; lane < lanes; ++lane) {
       Pixel& pixel = pixels_[lane * objects_ + i];
       pixel.restriction = camera.objects_[i].get();
-      pixel.last_root = camera.hints_ ? &last_roots_[i] : nullptr;
+      pixel.spans = camera.spans_[i].get();
+      pixel.last_root = camera.hints_ && pixel.restriction ? &last_roots_[i] : nullptr;
       pointers_[lane * objects_ + i] = &pixel;
     }
   }
@@ -81,6 +94,7 @@ const PolynomialSource* const* CoherentCamera::Tile::sources(double px, double p
   const size_t lanes = pixels_.size() / std::max<size_t>(objects_, 1);
   for (size_t i = 0; i < objects_; ++i) {
     Pixel& pixel = pixels_[lane * objects_ + i];
+    if (pixel.spans) pixel.candidates = pixel.spans->at(px, py);
     if (!pixel.restriction) continue;
     Rows& cache = rows_[i];
     CoherentRestriction::Row* row = nullptr;
@@ -111,6 +125,7 @@ const PolynomialSource* const* CoherentCamera::Tile::sources(double px, double p
 }
 
 bool CoherentCamera::Tile::Pixel::restrict(const RayQuery& q, RayPolynomial& p) const {
+  if (!restriction) return false;
   const double span = q.t1 - q.t0;
   if (!(span > 0)) return false;
   // The query's t is world t minus t_offset (unit world direction); τ = world t / length.
@@ -123,6 +138,7 @@ bool CoherentCamera::Tile::Pixel::restrict(const RayQuery& q, RayPolynomial& p) 
 }
 
 void CoherentCamera::Tile::Pixel::found(const RayQuery& q, const std::optional<Root>& root) const {
+  // Only a restriction is hinted: the spans need no memory of the ray before.
   if (last_root) *last_root = root ? q.t_offset + root->t : std::numeric_limits<double>::quiet_NaN();
 }
 

@@ -1,6 +1,7 @@
 // render/coherent_camera: the camera's primary rays handed to each implicit object's polynomial
 // strategy as one coherent restriction (roots/coherent) per object and image, evaluated per row
-// and per pixel — SURFER's scheme — instead of one Jet evaluation of the tape per ray.
+// and per pixel — SURFER's scheme — instead of one Jet evaluation of the tape per ray; and to
+// each object with bricks the spans of its tile where the ray can meet them (render/brick_spans).
 #pragma once
 
 #include <limits>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "accel/embree_scene.h"
+#include "render/brick_spans.h"
 #include "render/camera.h"
 #include "roots/coherent.h"
 #include "scene/scene.h"
@@ -28,8 +30,9 @@ class CoherentCamera {
   /// The restrictions' Jet evaluations ((n+1)² per object) are counted in `stats`. With
   /// `enabled` false there are none. With `root_hints`, each restriction starts from the root
   /// the previous ray of its tile found (which makes a root's last bits depend on ray order).
+  /// With `brick_spans`, objects with bricks (geom/bricks) get their tiles' spans.
   CoherentCamera(const Scene& scene, const Camera& camera, ObjectStats& stats, bool enabled = true,
-                 bool root_hints = true);
+                 bool root_hints = true, bool brick_spans = true);
 
   bool empty() const { return active_ == 0; }
 
@@ -45,7 +48,9 @@ class CoherentCamera {
 
    private:
     struct Pixel final : PolynomialSource {
-      const CoherentRestriction* restriction = nullptr;
+      const CoherentRestriction* restriction = nullptr;  ///< null: brick spans only
+      const CameraBrickSpans* spans = nullptr;          ///< null: a restriction only
+      std::span<const DistanceSpan> candidates;        ///< the spans of this pixel's tile
       const CoherentRestriction::Row* row = nullptr;
       double u = 0;
       double length = 1;  ///< world |direction(px, py)|: world t = τ·length
@@ -55,6 +60,10 @@ class CoherentCamera {
       /// when hints are off.
       double* last_root = nullptr;
       bool restrict(const RayQuery& query, RayPolynomial& p) const override;
+      std::optional<std::span<const DistanceSpan>> candidate_spans() const override {
+        if (!spans) return std::nullopt;
+        return candidates;
+      }
       void found(const RayQuery& query, const std::optional<Root>& root) const override;
     };
     struct Rows {
@@ -72,6 +81,7 @@ class CoherentCamera {
 
  private:
   std::vector<std::unique_ptr<CoherentRestriction>> objects_;  ///< null where none
+  std::vector<std::unique_ptr<CameraBrickSpans>> spans_;       ///< null where none
   AffineRays world_;  ///< the camera's rays in world space
   int active_ = 0;
   /// Whether a pixel's source hints the strategy with the root of the ray traced before it

@@ -289,7 +289,8 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
         m.diffuse_texture ? textures->open(m.diffuse_texture->path.value, m.diffuse_texture->path.loc)
                           : -1);
   ObjectStats coherent_stats(objects.size());
-  const CoherentCamera coherent(scene, camera, coherent_stats, options.coherent, options.root_hints);
+  const CoherentCamera coherent(scene, camera, coherent_stats, options.coherent, options.root_hints,
+                                options.brick_spans);
   const CoherentShadows shadows(scene, coherent_stats, options.coherent && options.coherent_shadows);
   if (shadows.count() > 0) shading.shadows = &shadows;
   const Context context{scene, accel, camera, environment.get(), shading,

@@ -36,6 +36,9 @@ struct RenderOptions {
   PacketShading packet_shadows = PacketShading::automatic;
   /// Coherent restrictions start from the previous ray's root (render/coherent_camera).
   bool root_hints = true;
+  /// Camera rays of objects with bricks march their tile's spans (render/brick_spans), not
+  /// runs of their own walk of the grid.
+  bool brick_spans = true;
   /// Embree's device configuration, e.g. "isa=avx2" (empty: Embree's defaults).
   std::string embree_config{};
   /// Implicit objects outside Embree where they are few (accel/object_list; no Embree at all

@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -105,11 +106,21 @@ inline bool shift_and_scale(double* c, int n, double shift, double span) {
   return finite;
 }
 
+/// A part [near, far] of a ray in world t (a query's t + t_offset).
+struct DistanceSpan {
+  double near = 0, far = 0;
+};
+
 /// Something that can hand a polynomial strategy its restriction without a Jet evaluation —
-/// for the ray a query describes, in the query's own frame (t measured from query.origin).
+/// for the ray a query describes, in the query's own frame (t measured from query.origin) —
+/// or tell any strategy where on the ray its roots can be.
 class PolynomialSource {
  public:
   virtual ~PolynomialSource() = default;
+  /// The spans of world t, nearest first and disjoint, outside which the ray has no root of
+  /// the object (render/brick_spans: the occupied bricks a camera ray can meet); nullopt when
+  /// the source does not know.
+  virtual std::optional<std::span<const DistanceSpan>> candidate_spans() const { return std::nullopt; }
   /// The restriction of the query's field to [query.t0, query.t1], or false to fall back to
   /// the Jet evaluation.
   virtual bool restrict(const RayQuery& query, RayPolynomial& p) const = 0;

@@ -148,11 +148,23 @@ bool brick_of(const BrickGrid& grid, const glm::dvec3& lo, const glm::dvec3& hi,
   return true;
 }
 
-TEST(BrickGrid, RunsCoverTheOccupiedBricksAlongARayInOrder) {
-  // A torus: its hole leaves runs with gaps between them along most rays.
+class BrickWalk : public ::testing::TestWithParam<int> {};
+
+TEST_P(BrickWalk, RunsCoverTheOccupiedBricksAlongARayInOrder) {
+  // A torus: its hole leaves runs with gaps between them along most rays. At 64³ the walk
+  // crosses empty octree nodes of up to 8³ bricks in one step.
   const expr::Tape field = expr::compile("(x^2 + y^2 + z^2 + 0.8^2 - 0.3^2)^2 - 4*0.8^2*(x^2 + y^2)", {});
   const glm::dvec3 lo(-1.2, -1.2, -0.5), hi(1.2, 1.2, 0.5);
-  const BrickGrid grid(field, lo, hi, 16);
+  const BrickGrid grid(field, lo, hi, GetParam());
+  int largest_node = 0;
+  for (int k = 0; k < grid.resolution(); ++k)
+    for (int j = 0; j < grid.resolution(); ++j)
+      for (int i = 0; i < grid.resolution(); ++i) {
+        const int size = grid.empty_node_size(i, j, k);
+        EXPECT_EQ(size == 0, grid.occupied(i, j, k));
+        largest_node = std::max(largest_node, size);
+      }
+  EXPECT_GE(largest_node, GetParam() / 8);
   Random random(7);
   const Bounds box = Bounds::box(lo, hi);
   int multi_run_rays = 0, rays = 0;
@@ -191,6 +203,8 @@ TEST(BrickGrid, RunsCoverTheOccupiedBricksAlongARayInOrder) {
   EXPECT_GT(rays, 300);
   EXPECT_GT(multi_run_rays, 20);
 }
+
+INSTANTIATE_TEST_SUITE_P(Resolutions, BrickWalk, ::testing::Values(16, 64));
 
 TEST(BrickGrid, StopsAtTheFirstRunThatAsksTo) {
   const expr::Tape field = expr::compile("(x^2 + y^2 + z^2 + 0.8^2 - 0.3^2)^2 - 4*0.8^2*(x^2 + y^2)", {});

@@ -1,0 +1,181 @@
+#include "render/brick_spans.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+namespace zs {
+namespace {
+
+/// One occupied brick as the camera sees it: its image's bounding box in pixels, its distances.
+struct Footprint {
+  double x0 = 0, y0 = 0, x1 = -1, y1 = -1;  ///< empty when x1 < x0: not in the image
+  DistanceSpan span;
+};
+
+}  // namespace
+
+std::unique_ptr<CameraBrickSpans> CameraBrickSpans::build(const ImplicitObject& object,
+                                                          const Camera& camera, int width,
+                                                          int height) {
+  const BrickGrid* grid = object.bricks();
+  if (!grid || camera.orthographic() || width <= 0 || height <= 0) return nullptr;
+  auto spans = std::make_unique<CameraBrickSpans>();
+  const int res = grid->resolution();
+  const glm::dmat4& m = object.world_from_object();
+  const glm::dvec3 eye = camera.eye();
+  // The bricks' own rounding allowance (BrickGrid::pad_for), in world units: a millionth of
+  // the smallest edge of the box, as the DDA widens its runs.
+  const glm::dvec3 box = object.bounds().hi - object.bounds().lo;
+  double edge = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a)
+    if (box[a] > 0) edge = std::min(edge, box[a] / res);
+  const double stretch = std::max({glm::length(glm::dvec3(m[0])), glm::length(glm::dvec3(m[1])),
+                                   glm::length(glm::dvec3(m[2]))});
+  const double pad = std::isfinite(edge) ? 1e-6 * edge * stretch : 0;
+  // Where the placement is a similarity (rotation, uniform scale s, translation: most are),
+  // the nearest point of a brick is s times its object-space distance from the eye there,
+  // tighter than the circumscribed sphere.
+  const glm::dmat3 linear(m);
+  const glm::dmat3 gram = glm::transpose(linear) * linear;
+  const double s2 = (gram[0][0] + gram[1][1] + gram[2][2]) / 3;
+  bool similarity = s2 > 0;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      similarity = similarity && std::abs(gram[c][r] - (r == c ? s2 : 0)) <= 1e-12 * s2;
+  const double scale = std::sqrt(s2) * (1 - 1e-12);
+  const glm::dvec3 eye_object(glm::inverse(m) * glm::dvec4(eye, 1.0));
+
+  // The occupied bricks in the grid's order, then per brick (in parallel, each on its own)
+  // the tiles its image covers and its distances.
+  std::vector<uint32_t> occupied;
+  occupied.reserve(grid->occupied_count());
+  for (int k = 0; k < res; ++k)
+    for (int j = 0; j < res; ++j)
+      for (int i = 0; i < res; ++i)
+        if (grid->occupied(i, j, k)) occupied.push_back(static_cast<uint32_t>((k * res + j) * res + i));
+  std::vector<Footprint> footprints(occupied.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, occupied.size(), 256),
+                    [&](const tbb::blocked_range<size_t>& bricks) {
+    for (size_t b = bricks.begin(); b != bricks.end(); ++b) {
+      const int i = static_cast<int>(occupied[b] % res), j = static_cast<int>(occupied[b] / res % res),
+                k = static_cast<int>(occupied[b] / res / res);
+      Footprint& f = footprints[b];
+      const glm::dvec3 lo = grid->corner(i, j, k), hi = grid->corner(i + 1, j + 1, k + 1);
+      glm::dvec3 corners[8];
+      glm::dvec3 centre(0);
+      for (int c = 0; c < 8; ++c) {
+        const glm::dvec3 p(c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y, c & 4 ? hi.z : lo.z);
+        corners[c] = glm::dvec3(m * glm::dvec4(p, 1.0));
+        centre += corners[c] / 8.0;
+      }
+      // The image of a convex brick in front of the eye is the hull of its corners' images; a
+      // brick reaching behind the eye may be seen anywhere.
+      constexpr double inf = std::numeric_limits<double>::infinity();
+      double px0 = inf, py0 = inf, px1 = -inf, py1 = -inf;
+      bool in_front = true;
+      double radius = 0, far = 0;
+      for (const glm::dvec3& corner : corners) {
+        radius = std::max(radius, glm::length(corner - centre));
+        far = std::max(far, glm::length(corner - eye));  // convex: largest at a corner
+        double px, py;
+        if (!camera.project(corner, px, py)) {
+          in_front = false;
+          continue;
+        }
+        px0 = std::min(px0, px), px1 = std::max(px1, px);
+        py0 = std::min(py0, py), py1 = std::max(py1, py);
+      }
+      if (!in_front) px0 = 0, py0 = 0, px1 = width, py1 = height;
+      if (px1 < -0.5 || py1 < -0.5 || px0 > width + 0.5 || py0 > height + 0.5) continue;  // unseen
+      // Half a pixel more each way against the rounding of projection and ray.
+      f.x0 = px0 - 0.5, f.x1 = px1 + 0.5, f.y0 = py0 - 0.5, f.y1 = py1 + 0.5;
+      // The nearest point of the brick is no nearer than its circumscribed sphere's.
+      double near = glm::length(centre - eye) - radius;
+      if (similarity) near = std::max(near, scale * glm::length(glm::clamp(eye_object, lo, hi) - eye_object));
+      f.span = {std::max(0.0, near) - pad, far + pad};
+    }
+  });
+  // The finest tiles whose binned spans stay within a budget: a tile's rays see little more
+  // than their own bricks, and each brick lands in a few tiles.
+  constexpr double budget = 1 << 21;
+  int tile = 1;
+  for (; tile < max_tile; tile *= 2) {
+    double entries = 0;
+    for (const Footprint& f : footprints)
+      if (f.x1 >= f.x0) entries += (std::floor(f.x1 / tile) - std::floor(f.x0 / tile) + 1) *
+                                   (std::floor(f.y1 / tile) - std::floor(f.y0 / tile) + 1);
+    if (entries <= budget) break;
+  }
+  spans->tile_ = tile;
+  spans->columns_ = (width + tile - 1) / tile;
+  spans->rows_ = (height + tile - 1) / tile;
+  struct Range {
+    int x0 = 0, y0 = 0, x1 = -1, y1 = -1;  ///< tiles, inclusive
+  };
+  const auto tile_of = [tile](double p, int count) {
+    const double t = std::floor(p / tile);
+    return t < 0 ? 0 : t >= count ? count - 1 : static_cast<int>(t);
+  };
+  std::vector<Range> ranges(footprints.size());
+  for (size_t b = 0; b < footprints.size(); ++b) {
+    const Footprint& f = footprints[b];
+    if (f.x1 < f.x0) continue;
+    ranges[b] = {tile_of(f.x0, spans->columns_), tile_of(f.y0, spans->rows_),
+                 tile_of(f.x1, spans->columns_), tile_of(f.y1, spans->rows_)};
+  }
+  // Binned per tile in the grid's order, then sorted and merged per tile: the same spans for
+  // any thread count.
+  const size_t tiles = static_cast<size_t>(spans->columns_) * spans->rows_;
+  std::vector<uint32_t> count(tiles + 1, 0);
+  for (const Range& r : ranges)
+    for (int y = r.y0; y <= r.y1; ++y)
+      for (int x = r.x0; x <= r.x1; ++x) ++count[static_cast<size_t>(y) * spans->columns_ + x];
+  std::vector<uint32_t> start(tiles + 1, 0);
+  for (size_t t = 0; t < tiles; ++t) start[t + 1] = start[t] + count[t];
+  std::vector<DistanceSpan> binned(start[tiles]);
+  std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+  for (size_t b = 0; b < footprints.size(); ++b)
+    for (int y = ranges[b].y0; y <= ranges[b].y1; ++y)
+      for (int x = ranges[b].x0; x <= ranges[b].x1; ++x)
+        binned[fill[static_cast<size_t>(y) * spans->columns_ + x]++] = footprints[b].span;
+  std::vector<uint32_t> merged(tiles, 0);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, tiles), [&](const tbb::blocked_range<size_t>& ts) {
+    for (size_t t = ts.begin(); t != ts.end(); ++t) {
+      auto first = binned.begin() + start[t], last = binned.begin() + start[t + 1];
+      std::sort(first, last, [](const DistanceSpan& a, const DistanceSpan& b) {
+        return a.near < b.near || (a.near == b.near && a.far < b.far);
+      });
+      auto out = first;
+      for (auto s = first; s != last; ++s) {
+        if (out != first && s->near <= (out - 1)->far)
+          (out - 1)->far = std::max((out - 1)->far, s->far);
+        else
+          *out++ = *s;
+      }
+      merged[t] = static_cast<uint32_t>(out - first);
+    }
+  });
+  spans->first_.assign(tiles + 1, 0);
+  for (size_t t = 0; t < tiles; ++t) spans->first_[t + 1] = spans->first_[t] + merged[t];
+  spans->spans_.resize(spans->first_[tiles]);
+  for (size_t t = 0; t < tiles; ++t)
+    std::copy_n(binned.begin() + start[t], merged[t], spans->spans_.begin() + spans->first_[t]);
+  return spans;
+}
+
+std::span<const DistanceSpan> CameraBrickSpans::at(double px, double py) const {
+  const double tx = std::floor(px / tile_), ty = std::floor(py / tile_);
+  const int x = tx < 0 ? 0 : tx >= columns_ ? columns_ - 1 : static_cast<int>(tx);
+  const int y = ty < 0 ? 0 : ty >= rows_ ? rows_ - 1 : static_cast<int>(ty);
+  const size_t t = static_cast<size_t>(y) * columns_ + x;
+  return {spans_.data() + first_[t], first_[t + 1] - first_[t]};
+}
+
+}  // namespace zs

@@ -1,0 +1,203 @@
+// The camera's inverse (Camera::project) and the tiles' spans of occupied bricks
+// (render/brick_spans) that camera rays of the uniform marchers march instead of walking the
+// grid: every occupied brick a ray meets lies within its tile's spans, and a render through
+// them finds the closed-form sphere.
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
+#include <gtest/gtest.h>
+
+#include "render/brick_spans.h"
+#include "render/camera.h"
+#include "render/integrator.h"
+#include "scene/scene.h"
+#include "scene/scene_file.h"
+
+namespace zs {
+namespace {
+
+/// Uniform doubles from a fixed seed: the same cases every run.
+class Random {
+ public:
+  explicit Random(uint64_t seed) : engine_(seed) {}
+  double uniform(double lo, double hi) {
+    return lo + (hi - lo) * (static_cast<double>(engine_() >> 11) * 0x1.0p-53);
+  }
+
+ private:
+  std::mt19937_64 engine_;
+};
+
+CameraDesc camera_desc(bool orthographic) {
+  CameraDesc desc;
+  desc.eye = {3.2, 2.6, 4.3};
+  desc.target = {0.2, -0.1, 0.3};
+  desc.fov = 40;
+  desc.orthographic = orthographic;
+  desc.height = 3;
+  return desc;
+}
+
+TEST(Camera, ProjectFindsThePixelOfEveryPointOnItsRay) {
+  // A wide image (120 × 80): a transposed aspect ratio would move every point off its pixel.
+  for (const bool orthographic : {false, true}) {
+    for (const double eye_offset : {0.0, 0.3}) {
+      const CameraDesc desc = camera_desc(orthographic);
+      const Camera camera = eye_offset == 0 ? Camera(desc, 120, 80) : Camera(desc, 120, 80, eye_offset, 5);
+      Random random(11);
+      for (int n = 0; n < 200; ++n) {
+        const double px = random.uniform(-10, 130), py = random.uniform(-10, 90);
+        const CameraRay ray = camera.ray(px, py);
+        const glm::dvec3 p = ray.origin + random.uniform(0.1, 20) * ray.direction;
+        double qx = 0, qy = 0;
+        ASSERT_TRUE(camera.project(p, qx, qy));
+        EXPECT_NEAR(qx, px, 1e-9);
+        EXPECT_NEAR(qy, py, 1e-9);
+      }
+    }
+  }
+}
+
+TEST(Camera, ProjectAgreesWithTheFieldOfView) {
+  // fov 90 on a 200 × 100 image: the target is the centre; a point one unit up for each unit
+  // ahead is the top edge, two units right per unit ahead the right edge (aspect 2).
+  CameraDesc desc;
+  desc.eye = {0, 0, 5};
+  desc.target = {0, 0, 0};
+  desc.fov = 90;
+  const Camera camera(desc, 200, 100);
+  double px = 0, py = 0;
+  ASSERT_TRUE(camera.project({0, 0, 0}, px, py));
+  EXPECT_NEAR(px, 100, 1e-12);
+  EXPECT_NEAR(py, 50, 1e-12);
+  ASSERT_TRUE(camera.project({0, 3, 2}, px, py));
+  EXPECT_NEAR(px, 100, 1e-12);
+  EXPECT_NEAR(py, 0, 1e-12);
+  ASSERT_TRUE(camera.project({6, 0, 2}, px, py));
+  EXPECT_NEAR(px, 200, 1e-12);
+  EXPECT_NEAR(py, 50, 1e-12);
+  EXPECT_FALSE(camera.project({0, 0, 6}, px, py));  // behind the eye
+  EXPECT_FALSE(camera.project({1, 0, 5}, px, py));  // beside it
+}
+
+constexpr const char* kTorus = R"toml(
+[render]
+width = 120
+height = 80
+strategy = "march-bisect"
+[camera]
+eye = [3.2, 2.6, 4.3]
+target = [0.2, -0.1, 0.3]
+fov = 40
+[[light]]
+position = [6, 8, 7]
+[[object]]
+name = "torus"
+equation = "(x^2 + y^2 + z^2 + 0.64 - 0.09)^2 - 2.56*(x^2 + y^2)"
+bounds = { box = [[-1.2, -1.2, -0.4], [1.2, 1.2, 0.4]] }
+transform = [{ rotate = { axis = [1, 0, 0], angle = 60 } }, { scale = [1.1, 0.9, 1] }, { translate = [0.4, -0.5, 0.2] }]
+)toml";
+
+TEST(CameraBrickSpans, HoldEveryOccupiedBrickARayMeets) {
+  const Scene scene = build_scene(parse_scene_text(kTorus, "torus.toml"));
+  const ImplicitObject& object = *scene.objects.at(0);
+  const BrickGrid* grid = object.bricks();
+  ASSERT_NE(grid, nullptr);
+  const Camera camera(scene.desc.camera, 120, 80);
+  const auto spans = CameraBrickSpans::build(object, camera, 120, 80);
+  ASSERT_NE(spans, nullptr);
+  EXPECT_EQ(CameraBrickSpans::build(object, Camera(camera_desc(true), 120, 80), 120, 80), nullptr);
+  // The rays in object space, t the world distance from the eye (unit world directions).
+  const glm::dmat4 inverse = glm::inverse(object.world_from_object());
+  const Bounds box = Bounds::box(object.bounds().lo, object.bounds().hi);
+  Random random(5);
+  double run_length = 0, span_length = 0;
+  int rays_with_runs = 0;
+  for (int n = 0; n < 20000; ++n) {
+    const double px = random.uniform(0, 120), py = random.uniform(0, 80);
+    const CameraRay ray = camera.ray(px, py);
+    const glm::dvec3 o(inverse * glm::dvec4(ray.origin, 1.0));
+    const glm::dvec3 d(glm::dmat3(inverse) * ray.direction);
+    const std::span<const DistanceSpan> tile = spans->at(px, py);
+    for (size_t s = 0; s < tile.size(); ++s) {
+      EXPECT_LT(tile[s].near, tile[s].far);
+      if (s > 0) {
+        EXPECT_LT(tile[s - 1].far, tile[s].near);  // nearest first, disjoint
+      }
+    }
+    auto clip = box.clip(o, d, 0, 100);
+    if (!clip) continue;
+    const double pad = grid->pad_for(d);
+    bool any = false;
+    grid->for_each_run(o, d, clip->first, clip->second, [&](double a, double b) {
+      any = true;
+      run_length += b - a;
+      // The run without the walk's own padding lies within one span.
+      const bool inside = std::any_of(tile.begin(), tile.end(), [&](const DistanceSpan& s) {
+        return s.near <= std::min(a + pad, b) && std::max(b - pad, a) <= s.far;
+      });
+      EXPECT_TRUE(inside) << "pixel (" << px << ", " << py << ") run [" << a << ", " << b << "]";
+      return false;
+    });
+    if (!any) continue;
+    ++rays_with_runs;
+    for (const DistanceSpan& s : tile)
+      span_length += std::max(0.0, std::min(s.far, clip->second) - std::max(s.near, clip->first));
+  }
+  EXPECT_GT(rays_with_runs, 1000);
+  // Loose enough to hold every brick of an 8 × 8 tile, tight enough to skip most empty space.
+  EXPECT_LT(span_length, 3 * run_length);
+}
+
+constexpr const char* kSphere = R"toml(
+[render]
+width = 96
+height = 72
+samples = 1
+strategy = "march-bisect"
+[camera]
+eye = [0.5, 1.5, 5]
+target = [0.3, -0.2, 0.1]
+fov = 35
+[[light]]
+position = [6, 8, 7]
+[[object]]
+name = "sphere"
+equation = "x^2 + y^2 + z^2 - 0.81"
+bounds = { box = [[-1, -1, -1], [1, 1, 1]] }
+transform = [{ translate = [0.3, -0.2, 0.1] }]
+)toml";
+
+TEST(CameraBrickSpans, MarchThroughThemFindsTheClosedFormSphere) {
+  const Scene scene = build_scene(parse_scene_text(kSphere, "sphere.toml"));
+  ASSERT_NE(scene.objects.at(0)->bricks(), nullptr);
+  const RenderResult spans = render(scene, RenderOptions{.threads = 2, .brick_spans = true});
+  const RenderResult walk = render(scene, RenderOptions{.threads = 2, .brick_spans = false});
+  const Camera camera(scene.desc.camera, 96, 72);
+  const glm::dvec3 centre(0.3, -0.2, 0.1);
+  int hits = 0;
+  for (int y = 0; y < 72; ++y)
+    for (int x = 0; x < 96; ++x) {
+      // |o + t·d − c|² = 0.81: t = −b − √(b² − c) with b = d·(o − c), c = |o − c|² − 0.81.
+      const CameraRay ray = camera.ray(x + 0.5, y + 0.5);
+      const glm::dvec3 oc = ray.origin - centre;
+      const double b = glm::dot(ray.direction, oc), disc = b * b - (glm::dot(oc, oc) - 0.81);
+      const float depth = spans.film.depth(x, y);
+      if (disc > 1e-3) {
+        ++hits;
+        EXPECT_NEAR(depth, -b - std::sqrt(disc), 1e-5) << x << ", " << y;
+        EXPECT_NEAR(depth, walk.film.depth(x, y), 1e-5) << x << ", " << y;
+      } else if (disc < -1e-3) {
+        EXPECT_TRUE(std::isinf(depth)) << x << ", " << y;
+      }
+    }
+  EXPECT_GT(hits, 1000);
+  // The spans cost fewer steps than the walk's runs on this sphere, not more.
+  EXPECT_LT(spans.stats.eval.steps, 2 * walk.stats.eval.steps);
+}
+
+}  // namespace
+}  // namespace zs

@@ -100,10 +100,13 @@ if(NOT ZS_FUZZ)  # clang's ASan leaves its runtime's symbols to the executable
 endif()
 add_library(zs_image_module OBJECT src/image/image_module.cpp)
 target_link_libraries(zs_image_module PUBLIC zs_image ${CMAKE_DL_LIBS})
+# One file per shading model (docs/architecture.md §9), as one file per strategy family.
+file(GLOB zs_shading_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/scene/shading/*.cpp)
 zs_module(scene  SOURCES src/scene/scene_file.cpp src/scene/toml_reader.cpp src/scene/scene.cpp
                  src/scene/jsurf.cpp src/scene/jsurf_reader.cpp src/scene/scene_input.cpp
                  src/scene/transform_reader.cpp src/scene/object_reader.cpp src/scene/catalog.cpp
                  src/scene/volume_scene.cpp src/scene/stereo_reader.cpp
+                 src/scene/material_reader.cpp src/scene/shading_model.cpp ${zs_shading_sources}
                  DEPS zs_geom tomlplusplus::tomlplusplus)
 target_compile_definitions(zs_scene PRIVATE ZS_CATALOG_DIR="${PROJECT_SOURCE_DIR}/surfaces")
 zs_module(accel  SOURCES src/accel/embree_scene.cpp src/accel/object_list.cpp src/accel/user_geometry.cpp DEPS zs_geom embree)

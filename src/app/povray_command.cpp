@@ -41,6 +41,13 @@ std::string finish(const Material& m) {
   auto mean = [](const glm::dvec3& c) { return (c.r + c.g + c.b) / 3; };
   // POV-Ray's ambient is a fraction of the pigment; zeroset's is a colour of its own.
   const double ambient = mean(m.diffuse) > 0 ? mean(m.ambient) / mean(m.diffuse) : 0;
+  // POV-Ray's two highlights are the two models: `phong` (r·v)^phong_size and `specular`
+  // (n·h)^(1/roughness).
+  if (m.model == &blinn_phong_model())
+    return fmt::format("pigment {{ color {} }} finish {{ ambient {:.6g} diffuse 1 "
+                       "specular {:.6g} roughness {:.6g} }}",
+                       rgb(m.diffuse), ambient, mean(m.specular),
+                       m.shininess > 0 ? 1 / m.shininess : 1.0);
   return fmt::format("pigment {{ color {} }} finish {{ ambient {:.6g} diffuse 1 "
                      "phong {:.6g} phong_size {:.6g} }}",
                      rgb(m.diffuse), ambient, mean(m.specular), m.shininess);

@@ -21,6 +21,7 @@ CoherentShadows::CoherentShadows(const Scene& scene, ObjectStats& stats, bool en
     const double sphere = bounds.kind == Bounds::Kind::sphere ? bounds.radius : 0;
     for (size_t l = 0; l < scene.lights.size(); ++l) {
       const Light& light = scene.lights[l];
+      if (!light.shadows) continue;  // casts no shadow rays to serve
       // Shadow rays run toward the light: against a directional light's direction.
       const LinePencil::Kind kind = light.directional ? LinePencil::Kind::direction : LinePencil::Kind::point;
       const glm::dvec3 at = light.directional ? glm::dvec3(inverse * glm::dvec4(-light.direction, 0.0))

@@ -14,6 +14,7 @@
 #include <tbb/task_arena.h>
 
 #include "accel/embree_scene.h"
+#include "image/image_io.h"
 #include "render/camera.h"
 #include "render/coherent_camera.h"
 #include "render/coherent_shadow.h"
@@ -66,6 +67,7 @@ struct Context {
   const CoherentCamera* coherent = nullptr;  ///< primary rays' polynomial restrictions
   PacketShape packets{};  ///< camera rays by packets of this pixel block, or one by one
   bool packet_shading = false;  ///< packets' hits shaded together (render/packet_shade)
+  bool display = false;  ///< [render] shading_space = "display" (write_pixel)
 };
 
 glm::dvec3 escaped(const Context& c, const glm::dvec3& direction) {
@@ -139,12 +141,15 @@ void add_sample(const Context& c, const CameraRay& ray, const std::optional<Scen
   pixel.depth = std::min(pixel.depth, s.depth);
 }
 
-/// The film's pixel (x, y) from the sum of its `samples`.
-void write_pixel(Film& film, int x, int y, const PixelSum& p, int samples) {
+/// The film's pixel (x, y) from the sum of its `samples`. In display values ([render]
+/// shading_space) the average is a display value: the film, linear, gets its decoded equivalent.
+void write_pixel(Film& film, int x, int y, const PixelSum& p, int samples, bool display) {
   const FilmPlanes planes = film.planes();
   const double inv = 1.0 / samples;
-  film.rgba(x, y) = {static_cast<float>(p.color.r * inv), static_cast<float>(p.color.g * inv),
-                     static_cast<float>(p.color.b * inv), static_cast<float>(p.hits * inv)};
+  glm::vec3 rgb(p.color * inv);
+  if (display)
+    for (int i = 0; i < 3; ++i) rgb[i] = srgb_decode(std::clamp(rgb[i], 0.0f, 1.0f));
+  film.rgba(x, y) = {rgb.r, rgb.g, rgb.b, static_cast<float>(p.hits * inv)};
   if (planes.depth) film.depth(x, y) = static_cast<float>(p.depth);
   if (planes.normal) {
     const double length = glm::length(p.normal);
@@ -212,7 +217,7 @@ void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, T
           }
         }
         for (int lane = 0; lane < packet.count(); ++lane)
-          write_pixel(film, packet.pixel_x(lane), packet.pixel_y(lane), sums[lane], samples);
+          write_pixel(film, packet.pixel_x(lane), packet.pixel_y(lane), sums[lane], samples, c.display);
       }
     return;
   }
@@ -236,7 +241,7 @@ void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, T
         pixel.evals = evals() - evals_before;
         pixel.unresolved = unresolved() - unresolved_before;
       }
-      write_pixel(film, x, y, pixel, samples);
+      write_pixel(film, x, y, pixel, samples, c.display);
     }
   }
 }
@@ -295,7 +300,8 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
   const Context context{scene, accel, camera, environment.get(), shading,
                         coherent.empty() ? nullptr : &coherent,
                         checked_packet_shape(options.packets),
-                        packet_shading_on(options.packet_shadows)};
+                        packet_shading_on(options.packet_shadows),
+                        settings.shading_space == RenderDesc::ShadingSpace::display};
   const auto start = clock::now();
   const double cpu_start = process_cpu_seconds();
 

@@ -68,6 +68,10 @@ void PacketShader::shade(const CameraPacket& packet, ObjectStats& eval, ShadeSta
     int n = 0;
     for (int lane = 0; lane < count; ++lane) {
       if (!packet.hit(lane) || !light_ray(light, points_[lane], light_rays[n])) continue;
+      if (!light.shadows) {  // nothing can block it: lit as it is, as shade() does
+        add_light(context_, light, light_rays[n], points_[lane], stats);
+        continue;
+      }
       ++stats.shadow_rays;
       OcclusionRay& r = rays[n];
       r.origin = points_[lane].spawn;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
 
@@ -160,6 +161,7 @@ LitPoint lit_point(const ShadeContext& context, const SceneHit& hit, const glm::
   point.ng = ng;
   point.depth = hit.root.t;
   point.color = point.ambient;
+  point.display = scene.desc.render.shading_space == RenderDesc::ShadingSpace::display;
   return point;
 }
 
@@ -184,24 +186,20 @@ const PolynomialSource* const* light_sources(const ShadeContext& context, size_t
 void add_light(const ShadeContext& context, const Light& light, const LightRay& ray,
                LitPoint& point, ShadeStats& stats) {
   const Material& m = *point.material;
-  // Lambert–Beer: volumes on the way to the light let e^(−∫μ ds) of it through.
+  // Lambert–Beer: volumes on the way to the light let e^(−∫μ ds) of it through (a shadow too:
+  // not for a light that casts none).
   glm::dvec3 radiance = light.radiance;
-  if (context.volumes)
+  if (context.volumes && light.shadows)
     radiance *= context.volumes->transmittance(point.spawn, ray.to_light, 0, ray.distance, stats.volume);
-  const glm::dvec3 reflected = 2 * ray.n_dot_l * point.n - ray.to_light;
-  const double r_dot_v = std::max(0.0, glm::dot(reflected, point.view));
-  glm::dvec3 lit = point.diffuse * ray.n_dot_l;
-  // No pow for a material without specular: its term is exactly +0 (pow of r·v ∈ [0, 1] is
-  // finite), so the sum keeps its bits.
-  if (m.specular != glm::dvec3(0)) {
-    const double specular = m.shininess > 0 ? std::pow(r_dot_v, m.shininess) : 1.0;
-    lit += m.specular * specular;
-  }
-  point.color += radiance * lit;
+  point.color += radiance * light_term(*m.model, point.diffuse, m.specular, m.shininess, point.n,
+                                       ray.to_light, point.view, ray.n_dot_l);
 }
 
 ShadedSample shaded_sample(const LitPoint& point) {
-  return {point.color, point.n, point.depth, point.material->reflect, point.spawn};
+  // In display values a sample is clamped to 1 before the pixel averages it, as SURFER's
+  // Shader.shade does (Color3f.clampMax(1)).
+  const glm::dvec3 color = point.display ? glm::min(point.color, glm::dvec3(1)) : point.color;
+  return {color, point.n, point.depth, point.material->reflect, point.spawn};
 }
 
 // Flattened: the stages inline into one function, as shade() was before it was staged (out of
@@ -223,10 +221,12 @@ ShadedSample shaded_sample(const LitPoint& point) {
     const Light& light = scene.lights[i];
     LightRay ray;
     if (!light_ray(light, point, ray)) continue;
-    ++stats.shadow_rays;
-    if (context.accel.occluded(point.spawn, ray.to_light, 0, ray.distance, eval,
-                               light_sources(context, i)))
-      continue;
+    if (light.shadows) {
+      ++stats.shadow_rays;
+      if (context.accel.occluded(point.spawn, ray.to_light, 0, ray.distance, eval,
+                                 light_sources(context, i)))
+        continue;
+    }
     add_light(context, light, ray, point, stats);
   }
   return shaded_sample(point);

@@ -1,5 +1,6 @@
-// render/phong: the colour of one camera-ray hit — Phong per colour channel (ambient, diffuse,
-// specular, shininess), two-sided with a back material, hard shadows through the scene.
+// render/phong: the colour of one camera-ray hit — ambient plus each light's term by the
+// material's shading model (scene/shading_model), two-sided with a back material, hard shadows
+// through the scene for the lights that cast them.
 #pragma once
 
 #include <vector>
@@ -81,6 +82,7 @@ struct LitPoint {
   const Material* material = nullptr;
   double depth = 0;        ///< the hit's ray t
   glm::dvec3 color{0};     ///< ambient, plus each light added so far
+  bool display = false;    ///< [render] shading_space = "display": the sample is clamped to 1
 };
 
 /// (b) `surface` (of `hit`, seen along `direction`) ready for lighting; counts a singular normal.
@@ -97,10 +99,11 @@ struct LightRay {
 bool light_ray(const Light& light, const LitPoint& point, LightRay& ray);
 /// (c) The shadow sources (ShadeContext::shadows) for rays toward scene light `light`, or null.
 const PolynomialSource* const* light_sources(const ShadeContext& context, size_t light);
-/// (d) Adds the Phong term of `light` along the unblocked `ray` (through volumes) to point.color.
+/// (d) Adds the light term (scene/shading_model's light_term, by the material's model) of
+/// `light` along the unblocked `ray` (through volumes, if the light casts shadows) to point.color.
 void add_light(const ShadeContext& context, const Light& light, const LightRay& ray,
                LitPoint& point, ShadeStats& stats);
-/// (e) The shaded sample of a lit point.
+/// (e) The shaded sample of a lit point (clamped to 1 in display values).
 ShadedSample shaded_sample(const LitPoint& point);
 
 /// Texture coordinates (s, t) of an object-space point for spherical mapping: s from the

@@ -65,8 +65,15 @@ void VolumeSet::spans(const glm::dvec3& o, const glm::dvec3& d, double t_min, do
 glm::dvec3 VolumeSet::lit_color(const Volume& volume, const glm::dvec3& local,
                                 const glm::dvec3& world, const glm::dvec3& d,
                                 const glm::dvec3& albedo) const {
-  // As the scene's materials: ambient ambient_per_diffuse × diffuse, specular 0.3 with
-  // shininess 40.
+  // As a scene material of diffuse colour `albedo`: ambient ambient_per_diffuse × albedo, and
+  // the same light term (scene/shading_model) with Phong's specular 0.3, shininess 40.
+  static const Material material = [] {
+    Material m;
+    m.model = &phong_model();
+    m.specular = glm::dvec3(0.3);
+    m.shininess = 40;
+    return m;
+  }();
   glm::dvec3 color = ambient_per_diffuse * albedo;
   glm::dvec3 n = volume.normal_to_world(volume.gradient(local));
   const double length = glm::length(n);
@@ -78,9 +85,8 @@ glm::dvec3 VolumeSet::lit_color(const Volume& volume, const glm::dvec3& local,
         light.directional ? -light.direction : glm::normalize(light.position - world);
     const double n_dot_l = glm::dot(n, l);
     if (n_dot_l <= 0) continue;
-    const glm::dvec3 r = 2 * n_dot_l * n - l;
-    const double r_dot_v = std::max(0.0, -glm::dot(r, d));
-    color += light.radiance * (albedo * n_dot_l + 0.3 * std::pow(r_dot_v, 40.0));
+    color += light.radiance * light_term(*material.model, albedo, material.specular,
+                                         material.shininess, n, l, -d, n_dot_l);
   }
   return color;
 }

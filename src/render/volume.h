@@ -67,7 +67,7 @@ class VolumeSet {
   VolumeSegment integrate(const glm::dvec3& o, const glm::dvec3& d, double t_min, double t_max,
                           VolumeStats& stats) const;
 
-  /// A lit sample's colour: Phong with −∇density as the normal, turned to face the viewer;
+  /// A lit sample's colour: the light term with −∇density as the normal, turned to face the viewer;
   /// no shadows inside volumes (a shadow ray per sample would multiply the cost by the steps).
   glm::dvec3 lit_color(const Volume& volume, const glm::dvec3& local, const glm::dvec3& world,
                        const glm::dvec3& d, const glm::dvec3& albedo) const;

@@ -12,6 +12,7 @@
 #include "core/text.h"
 #include "expr/tape.h"
 #include "scene/object_reader.h"
+#include "scene/material_reader.h"
 #include "scene/toml_reader.h"
 
 #ifndef ZS_CATALOG_DIR
@@ -76,26 +77,21 @@ CatalogParam read_param(const TomlDocument& doc, const std::string& name, const 
   return CatalogParam{value->value, lo->value, hi->value, value->loc};
 }
 
-/// [material]: diffuse, specular, shininess, and `back` — the diffuse colour seen from inside
-/// (same specular and shininess).
+/// [material]: the keys of every material (scene/material_reader), and `back` — the diffuse
+/// colour seen from inside (the rest as outside).
 void read_entry_material(const TomlDocument& doc, const toml::table& table, CatalogEntry& entry) {
   TableReader reader(doc, table, "[material]");
   MaterialDesc front;
   front.name = "surface:" + entry.id;
   front.loc = reader.loc();
-  if (auto diffuse = reader.vec3("diffuse")) front.diffuse = colour(*diffuse, "diffuse");
-  if (auto specular = reader.vec3("specular")) front.specular = colour(*specular, "specular");
-  if (auto shininess = reader.number("shininess")) {
-    if (shininess->value < 0)
-      fail(shininess->loc, fmt::format("shininess must not be negative, got {}", shininess->value));
-    front.shininess = shininess->value;
-  }
+  read_material_keys(reader, front);
   const auto back = reader.vec3("back");
   reader.reject_unknown();
   if (back) {
     MaterialDesc inside = front;
     inside.name = front.name + ":back";
     inside.diffuse = colour(*back, "back");
+    inside.diffuse_texture.reset();
     inside.loc = back->loc;
     front.back = Located<std::string>{inside.name, back->loc};
     entry.back_material = inside;

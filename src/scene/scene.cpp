@@ -19,6 +19,9 @@ constexpr const char* default_strategy = "march-bisect";
 Material resolve_material(const MaterialDesc& d) {
   Material m;
   m.name = d.name;
+  // read_material_keys refused unknown names; a SceneDesc built in code gets the same check.
+  m.model = find_shading_model(d.model.value);
+  if (!m.model) fail(d.model.loc, fmt::format("unknown shading model '{}'", d.model.value));
   m.diffuse = d.diffuse;
   // Ambient follows the diffuse colour unless given, so a scene sets one colour per material.
   m.ambient = d.ambient ? *d.ambient : ambient_per_diffuse * d.diffuse;
@@ -58,6 +61,7 @@ Light resolve_light(const LightDesc& d) {
   l.position = d.position;
   l.direction = glm::normalize(d.direction);
   l.radiance = d.color * d.intensity;
+  l.shadows = d.shadows;
   return l;
 }
 
@@ -151,6 +155,8 @@ Scene build_scene(SceneDesc desc, const SceneOverrides& overrides) {
   } else {
     for (const auto& l : desc.lights) scene.lights.push_back(resolve_light(l));
   }
+  if (!desc.render.shadows)
+    for (Light& l : scene.lights) l.shadows = false;
 
   // Each mesh file is read once however many objects use it (they share it, and the
   // acceleration structure instances it).

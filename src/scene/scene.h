@@ -15,6 +15,7 @@
 #include "geom/mesh.h"
 #include "geom/volume.h"
 #include "scene/scene_desc.h"
+#include "scene/shading_model.h"
 
 namespace zs {
 
@@ -22,9 +23,10 @@ namespace zs {
 /// materials (scene), their textured points (render/phong) and lit volumes (render/volume).
 inline constexpr double ambient_per_diffuse = 0.15;
 
-/// Phong coefficients per colour channel, linear RGB.
+/// A material: coefficients per colour channel and the shading model that uses them.
 struct Material {
   std::string name;
+  const ShadingModel* model = &phong_model();
   glm::dvec3 ambient{0.12};
   glm::dvec3 diffuse{0.8};
   glm::dvec3 specular{0.4};
@@ -41,6 +43,7 @@ struct Light {
   glm::dvec3 position{0};
   glm::dvec3 direction{0, -1, 0};
   glm::dvec3 radiance{1};  ///< colour × intensity
+  bool shadows = true;     ///< casts shadow rays ([render] shadows and the light's own switch)
 };
 
 /// A triangle mesh placed in the scene. The mesh itself is shared by every object that names

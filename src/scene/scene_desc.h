@@ -51,6 +51,11 @@ struct RenderDesc {
   glm::dvec3 background{0.05, 0.05, 0.07};  ///< linear RGB seen where rays miss
   int tile_size = 16;                  ///< pixels per tile edge for the parallel loop
   int max_depth = 4;                   ///< mirror reflections followed per camera ray
+  bool shadows = true;                 ///< `shadows = false`: no light casts shadow rays
+  /// Where colours are added up (docs/scene-format.md, Colour): `linear` light, or `display`
+  /// values as SURFER does — a pixel's shaded samples clamped to 1, averaged and written as the
+  /// sRGB-encoded value (the film holds their decoded, linear equivalent).
+  enum class ShadingSpace { linear, display } shading_space = ShadingSpace::linear;
   SourceLoc loc;                       ///< the [render] table, for size errors
 };
 
@@ -80,6 +85,7 @@ struct LightDesc {
   glm::dvec3 direction{0, -1, 0};  ///< direction light travels, for directional lights
   glm::dvec3 color{1, 1, 1};
   double intensity = 1;
+  bool shadows = true;  ///< `shadows = false`: this light casts no shadow rays
   SourceLoc loc;
 };
 
@@ -96,9 +102,11 @@ struct TextureDesc {
   SourceLoc loc;
 };
 
-/// [material.NAME]: Phong coefficients per colour channel (linear RGB).
+/// [material.NAME]: coefficients per colour channel (linear RGB, or display values under
+/// `shading_space = "display"`) and the shading model that uses them.
 struct MaterialDesc {
   std::string name;
+  Located<std::string> model{"phong", {}};  ///< a scene/shading_model name, checked when read
   glm::dvec3 diffuse{0.8, 0.8, 0.8};
   std::optional<glm::dvec3> ambient;   ///< unset: 0.15 × diffuse
   glm::dvec3 specular{0.4, 0.4, 0.4};

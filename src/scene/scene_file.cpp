@@ -11,6 +11,7 @@
 #include <glm/vec3.hpp>
 
 #include "core/text.h"
+#include "scene/material_reader.h"
 #include "scene/object_reader.h"
 #include "scene/toml_reader.h"
 #include "scene/volume_scene.h"
@@ -76,6 +77,16 @@ std::optional<glm::dvec3> nonnegative_vec3(TableReader& reader, std::string_view
   return nonnegative(*value, key);
 }
 
+/// A boolean under `key`; `fallback` when absent.
+bool boolean(TableReader& reader, std::string_view key, bool fallback) {
+  const toml::node* node = reader.get(key);
+  if (!node) return fallback;
+  if (!node->is_boolean())
+    fail(reader.doc().loc(*node),
+         fmt::format("expected true or false for '{}', got {}", key, type_name(*node)));
+  return node->as_boolean()->get();
+}
+
 RenderDesc read_render(const TomlDocument& doc, const toml::table& table) {
   TableReader reader(doc, table, "[render]");
   RenderDesc render;
@@ -92,6 +103,17 @@ RenderDesc read_render(const TomlDocument& doc, const toml::table& table) {
   render.tile_size = ranged_integer(reader, "tile_size", 1, max_tile_size, render.tile_size);
   render.max_depth = ranged_integer(reader, "max_depth", 0, 64, render.max_depth);
   if (auto precision = reader.string("precision")) render.precision = checked_precision(*precision);
+  render.shadows = boolean(reader, "shadows", render.shadows);
+  if (auto space = reader.string("shading_space")) {
+    if (space->value == "linear") {
+      render.shading_space = RenderDesc::ShadingSpace::linear;
+    } else if (space->value == "display") {
+      render.shading_space = RenderDesc::ShadingSpace::display;
+    } else {
+      fail(space->loc, fmt::format("unknown shading_space '{}'{}: use linear or display",
+                                   space->value, did_you_mean(space->value, {"linear", "display"})));
+    }
+  }
   reader.reject_unknown();
   return render;
 }
@@ -104,6 +126,7 @@ LightDesc read_light(const TomlDocument& doc, const toml::table& table) {
   const auto direction = reader.vec3("direction");
   if (auto color = nonnegative_vec3(reader, "color")) light.color = *color;
   light.intensity = nonnegative_number(reader, "intensity", light.intensity);
+  light.shadows = boolean(reader, "shadows", light.shadows);
   reader.reject_unknown();
 
   if (position && direction) {
@@ -124,64 +147,17 @@ LightDesc read_light(const TomlDocument& doc, const toml::table& table) {
   return light;
 }
 
-/// `{ texture = "file", mapping = "uv" | "spherical" | "triplanar", scale = s }`.
-TextureDesc read_texture(const TomlDocument& doc, const toml::table& table) {
-  TableReader reader(doc, table, "texture");
-  TextureDesc texture;
-  texture.loc = reader.loc();
-  auto file = reader.string("texture");
-  if (!file) fail(texture.loc, "a texture table needs texture = \"file.png\"");
-  file->value = scene_relative_file(*file, doc.path());
-  texture.path = *file;
-  if (auto mapping = reader.string("mapping")) {
-    const std::vector<std::string> names = {"uv", "spherical", "triplanar"};
-    if (mapping->value == "uv") texture.mapping = TextureDesc::Mapping::uv;
-    else if (mapping->value == "spherical") texture.mapping = TextureDesc::Mapping::spherical;
-    else if (mapping->value == "triplanar") texture.mapping = TextureDesc::Mapping::triplanar;
-    else
-      fail(mapping->loc, fmt::format("unknown mapping '{}'{}: use uv, spherical or triplanar",
-                                     mapping->value, did_you_mean(mapping->value, names)));
-  }
-  if (auto scale = reader.number("scale")) {
-    if (!(scale->value > 0)) fail(scale->loc, "a texture scale must be positive");
-    texture.scale = scale->value;
-  }
-  reader.reject_unknown();
-  return texture;
-}
-
 MaterialDesc read_material(const TomlDocument& doc, const std::string& name,
                            const toml::table& table) {
   TableReader reader(doc, table, fmt::format("[material.{}]", name));
   MaterialDesc material;
   material.name = name;
   material.loc = reader.loc();
-  if (const toml::node* diffuse = reader.get("diffuse")) {
-    if (diffuse->is_table()) {
-      material.diffuse_texture = read_texture(doc, *diffuse->as_table());
-      material.diffuse = glm::dvec3(1);  // the texture gives the colour
-    } else {
-      material.diffuse = nonnegative(read_vec3(doc, *diffuse, "'diffuse'"), "diffuse");
-    }
-  }
-  material.ambient = nonnegative_vec3(reader, "ambient");
-  if (auto specular = nonnegative_vec3(reader, "specular")) material.specular = *specular;
-  material.shininess = nonnegative_number(reader, "shininess", material.shininess);
+  read_material_keys(reader, material);
   material.back = reader.string("back");
-  if (const toml::node* reflect = reader.get("reflect")) {
-    const Vec3Value value = reflect->is_array()
-                                ? read_vec3(doc, *reflect, "'reflect'")
-                                : Vec3Value{glm::dvec3(read_number(doc, *reflect, "'reflect'").value),
-                                            doc.loc(*reflect), {}};
-    for (int i = 0; i < 3; ++i)
-      if (!(value.value[i] >= 0 && value.value[i] <= 1))
-        fail(value.loc, fmt::format("reflect must be between 0 and 1, got {}", value.value[i]));
-    material.reflect = value.value;
-  }
   reader.reject_unknown();
   return material;
 }
-
 
 std::map<std::string, MaterialDesc> read_materials(const TomlDocument& doc,
                                                    const toml::node& node) {

@@ -216,6 +216,28 @@ TEST(CatalogEntryFile, UnknownKeysAndBadValuesArePlaced) {
                      6, 1);
 }
 
+// One material reader (scene/material_reader) for catalogue entries and scenes: the same keys
+// with the same checks, and the entry's `back` a colour.
+TEST(CatalogEntryFile, MaterialIsReadAsASceneMaterialIs) {
+  const CatalogEntry entry = parse_catalog_entry(
+      minimal_entry + "[material]\ndiffuse = [0.5, 0.25, 0]\nmodel = \"blinn-phong\"\n"
+                      "ambient = [0.1, 0.1, 0.1]\nshininess = 7\nback = [0, 0, 1]\n",
+      "surfaces/test.toml", "test");
+  ASSERT_TRUE(entry.material && entry.back_material);
+  EXPECT_EQ(entry.material->model.value, "blinn-phong");
+  EXPECT_EQ(entry.back_material->model.value, "blinn-phong");
+  EXPECT_EQ(entry.material->diffuse, glm::dvec3(0.5, 0.25, 0));
+  EXPECT_EQ(entry.back_material->diffuse, glm::dvec3(0, 0, 1));
+  EXPECT_EQ(*entry.material->ambient, glm::dvec3(0.1));
+  EXPECT_EQ(entry.back_material->shininess, 7);
+  expect_entry_error(minimal_entry + "[material]\nmodel = \"blin-phong\"\n",
+                     "unknown shading model 'blin-phong' (did you mean 'blinn-phong'?)", 7, 9);
+  const SceneDesc scene = parse_scene_text(
+      "[material.m]\nmodel = \"blinn-phong\"\nshininess = 7\n", "scene.toml");
+  EXPECT_EQ(scene.materials.at("m").model.value, "blinn-phong");
+  EXPECT_EQ(scene.materials.at("m").model.loc.line, 2);
+}
+
 TEST(CatalogEntryFile, DerivedValuesUseParametersAndEarlierDerivedValues) {
   const CatalogEntry entry =
       parse_catalog_entry(minimal_entry +

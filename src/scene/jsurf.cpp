@@ -19,33 +19,46 @@
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 #include <glm/matrix.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "core/file.h"
 #include "core/text.h"
 #include "expr/expr.h"
 #include "roots/restrict.h"
+#include "scene/shading_model.h"
 #include "scene/toml_reader.h"
 
-// What the keys mean is taken from the jsurf sources (IMAGINARY/jsurf, Apache-2.0):
-// - util/FileFormat.java `load`: surface_equation, surface_parameter_<name>, camera_*, front_/
-//   back_material_*, light_*_0..7 (all lights OFF unless the file turns them on),
-//   background_color; transform = transform_matrix · rotation_matrix; surface transform =
-//   surface_transform_matrix · scale(10^scale_factor).
-// - util/BasicIO.java: colours and points are three numbers, matrices sixteen, row by row
+// What the keys mean is what SURFER (IMAGINARY/SURFER, Apache-2.0) does with them when it opens a
+// file, read from its sources and jsurf's (IMAGINARY/jsurf, the renderer SURFER runs):
+// - SURFER control/RenderArea.java `load`: surface_equation, surface_parameter_<name>, camera_*
+//   (Camera.loadProperties), front_/back_material_* (Material.loadProperties), light_*_0..7 (all
+//   lights OFF unless the file turns them on), background_color, scale_factor and
+//   rotation_matrix. Nothing else: transform_matrix and surface_transform_matrix, which
+//   RenderArea.store writes (FileFormat.save) beside `transform` and `surface_transform`, are not
+//   read back, and the camera's transform is replaced before every frame
+//   (`setOptimalCameraDistance`: lookAt from (0, 0, d) toward −z, up +y, with d = 1 for the
+//   orthographic camera and 1/sin(fov/2) for the perspective one, so that the clip sphere just
+//   fills the view). The view transform is the rotation, the surface transform 10^scale_factor.
+// - jsurf util/BasicIO.java: colours and points are three numbers, matrices sixteen, row by row
 //   (m00 m01 m02 m03 m10 …), read with a US-locale Scanner.
 // - rendering/Camera.java: camera_type ORTHOGRAPHIC_CAMERA | PERSPECTIVE_CAMERA, camera_fov_y
-//   (vertical, degrees), camera_height (orthographic view height), camera_transform; defaults
-//   orthographic, 60°, 2, identity. The camera looks down −z with +y up in camera space.
-// - rendering/cpu/RayCreator.java: camera space → clipping space is transform · camera⁻¹, and
+//   (vertical, degrees), camera_height (orthographic view height); defaults orthographic, 60°, 2.
+//   The camera looks down −z with +y up in camera space.
+// - rendering/cpu/RayCreator.java: camera space → clipping space is rotation · camera⁻¹, and
 //   clipping space → surface space is the surface transform; rendering/cpu/clipping/
 //   ClipToSphere.java clips to the unit sphere of clipping space — radius 10^scale_factor in
 //   surface (equation) coordinates.
-// - rendering/cpu/RenderingTask.java `shade` ("calculates the shading in camera space"): light
-//   positions are camera-space points; front material where n·v > 0, else back.
-// - rendering/Material.java, LightProducts.java, Shader.java: ambient = colour · ambient_intensity,
-//   diffuse = colour · diffuse_intensity, specular = white · specular_intensity, each times the
-//   light's colour · intensity; Material defaults 0.5 grey, 0.1, 0.23232, 0.9, shininess 1.
+// - rendering/cpu/PixelRenderStrategy.java `shade` ("calculates the shading in camera space"):
+//   light positions are camera-space points; front material where n·v > 0, else back.
+// - rendering/cpu/Shader.java, LightProducts.java, Material.java: per light with n·l > 0,
+//   colour · diffuse_intensity · light colour · intensity · (n·l) plus white · specular_intensity
+//   · light colour · intensity · (n·h)^shininess (Blinn–Phong, h = normalize(l + v)), on top of
+//   colour · ambient_intensity; no shadow test; the sum clamped to 1 and written as the 8-bit
+//   display value (java.awt.Color). Material defaults 0.5 grey, 0.1, 0.23232, 0.9, shininess 1.
+//   CPUAlgebraicSurfaceRenderer.java scales the back ambient colour by the front's intensity.
 // - rendering/LightSource.java: status ON | OFF, position, color, intensity (default 1).
+// So a SURFER scene is shaded in display values ([render] shading_space = "display"), with the
+// blinn-phong model, and without shadows; the colours are taken as they are written.
 // The equation language (parser/AlgebraicExpression.g): + - * / ^, numbers, identifiers, calls;
 // no implicit multiplication. Every identifier other than x, y, z is a parameter
 // (AlgebraicExpressionWalker.g `createVariable`) — so `pi` or `e` there are parameters, not
@@ -56,15 +69,6 @@
 namespace zs {
 
 namespace {
-
-/// SURFER works on display (sRGB-encoded) values; zeroset materials are linear RGB, so colours
-/// are decoded once here (IEC 61966-2-1 transfer function) and look the same on screen.
-double srgb_decode(double c) {
-  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
-}
-glm::dvec3 srgb_decode(const glm::dvec3& c) {
-  return {srgb_decode(c.x), srgb_decode(c.y), srgb_decode(c.z)};
-}
 
 /// A SURFER material: Material.java's fields and defaults.
 struct SurferMaterial {
@@ -83,28 +87,22 @@ SurferMaterial read_surfer_material(JsurfReader& reader, const std::string& pref
   };
   intensity("ambient_intensity", m.ambient);
   intensity("diffuse_intensity", m.diffuse);
-  // SURFER's own files spell it `specular_iIntensity` (23 of the 28 gallery files); jsurf's
-  // Material.loadProperties reads only `specular_intensity`. Both are taken; the correct
-  // spelling wins when a file has both.
-  const Property* misspelt = reader.get(prefix + "specular_iIntensity");
-  const Property* correct = reader.get(prefix + "specular_intensity");
-  if (misspelt && correct) {
-    reader.warn(misspelt->key_loc, fmt::format("both {0}specular_intensity and "
-                                               "{0}specular_iIntensity are given; using "
-                                               "{0}specular_intensity",
-                                               prefix));
-  }
-  intensity(correct ? "specular_intensity" : "specular_iIntensity", m.specular);
+  // SURFER's own gallery files spell it `specular_iIntensity` (23 of the 28), a key no SURFER
+  // or jsurf Material.loadProperties reads: SURFER shows those files with the default 0.9. So
+  // does zeroset; the key is accepted (checked as a number) and ignored.
+  reader.number(prefix + "specular_iIntensity");
+  intensity("specular_intensity", m.specular);
   intensity("shininess", m.shininess);
   return m;
 }
 
+/// A SURFER material in zeroset's terms: display values, Blinn–Phong (Shader.java).
 MaterialDesc to_material(const std::string& name, const SurferMaterial& m, double ambient) {
   MaterialDesc d;
   d.name = name;
-  const glm::dvec3 color = srgb_decode(m.color);
-  d.diffuse = color * m.diffuse;
-  d.ambient = color * ambient;
+  d.model = {std::string(blinn_phong_model().name), {}};
+  d.diffuse = m.color * m.diffuse;
+  d.ambient = m.color * ambient;
   d.specular = glm::dvec3(m.specular);
   d.shininess = m.shininess;
   return d;
@@ -176,11 +174,12 @@ std::set<std::string> value_identifiers(const std::string& text) {
   return names;
 }
 
-bool is_identity(const glm::dmat4& m) {
-  for (int c = 0; c < 4; ++c)
-    for (int r = 0; r < 4; ++r)
-      if (m[c][r] != (c == r ? 1.0 : 0.0)) return false;
-  return true;
+/// SURFER's camera distance from the clip sphere's centre, in clipping-space units
+/// (RenderArea.setOptimalCameraDistance, which computes it in float): 1 for the orthographic
+/// camera, 1/sin(fov/2) for the perspective one, whose view the unit sphere then just fills.
+double surfer_camera_distance(bool orthographic, double fov_degrees) {
+  if (orthographic) return 1.0;
+  return static_cast<float>(1.0 / std::sin(M_PI / 180.0 * (fov_degrees / 2.0)));
 }
 
 /// True when the 3×3 part of `m` is a rotation (or reflection) times a uniform scale, to a
@@ -198,10 +197,11 @@ bool is_similarity(const glm::dmat4& m) {
 
 const std::vector<std::string>& known_keys() {
   static const std::vector<std::string> keys = [] {
+    // Every key SURFER writes (RenderArea.store), whether or not its loader reads it.
     std::vector<std::string> k = {"surface_equation", "camera_type", "camera_fov_y",
                                   "camera_height", "camera_transform", "rotation_matrix",
-                                  "transform_matrix", "surface_transform_matrix", "scale_factor",
-                                  "background_color"};
+                                  "transform_matrix", "surface_transform_matrix", "transform",
+                                  "surface_transform", "scale_factor", "background_color"};
     for (const char* side : {"front_material_", "back_material_"})
       for (const char* f : {"color", "ambient_intensity", "diffuse_intensity",
                             "specular_intensity", "specular_iIntensity", "shininess"})
@@ -274,10 +274,10 @@ JsurfScene parse_jsurf(std::string_view text, const std::string& path) {
       fail(reader.get("scale_factor")->value_loc,
            fmt::format("scale_factor {} gives no usable clip radius 10^{}", *s, *s));
   }
-  if (auto u = reader.matrix("surface_transform_matrix"); u && !is_identity(*u)) {
-    fail(reader.get("surface_transform_matrix")->value_loc,
-         "a surface_transform_matrix other than the identity is not supported yet");
-  }
+  // Read (so that a malformed one is reported) but, as in SURFER, not used.
+  for (const char* ignored : {"surface_transform_matrix", "transform_matrix", "camera_transform",
+                              "transform", "surface_transform"})
+    reader.matrix(ignored);
   object.bounds.kind = BoundsDesc::Kind::sphere;
   object.bounds.radius = scale;
   if (const Property* s = reader.get("scale_factor")) object.bounds.loc = s->value_loc;
@@ -291,22 +291,8 @@ JsurfScene parse_jsurf(std::string_view text, const std::string& path) {
   if (tape.is_polynomial() && tape.degree() >= 1 && tape.degree() <= RayPolynomial::max_degree)
     object.strategy = StrategyDesc{{"descartes", equation->key_loc}, {}, {}};
 
-  // --- camera: world = surface space; world_from_camera = scale · transform · camera⁻¹
-  glm::dmat4 transform = reader.matrix("transform_matrix").value_or(glm::dmat4(1.0));
-  if (auto r = reader.matrix("rotation_matrix")) transform = transform * *r;
-  const glm::dmat4 camera_transform = reader.matrix("camera_transform").value_or(glm::dmat4(1.0));
-  if (glm::determinant(glm::dmat3(camera_transform)) == 0 || glm::determinant(glm::dmat3(transform)) == 0) {
-    const Property* p = reader.get("camera_transform");
-    fail(p ? p->value_loc : file_loc, "the camera transform is singular");
-  }
-  const glm::dmat4 world_from_camera =
-      glm::dmat4(glm::dmat3(scale)) * transform * glm::inverse(camera_transform);
-  if (!is_similarity(world_from_camera)) {
-    const Property* p = reader.get("rotation_matrix");
-    reader.warn(p ? p->key_loc : file_loc,
-                "the view transform is not a rotation and uniform scale; zeroset's camera keeps "
-                "only its view direction, up vector and scale");
-  }
+  // --- camera: world = surface space; world_from_camera = scale · rotation · camera⁻¹, the
+  // camera placed by SURFER's setOptimalCameraDistance (see the top of this file).
   CameraDesc& camera = scene.camera;
   camera.loc = file_loc;
   if (auto type = reader.word("camera_type", {"ORTHOGRAPHIC_CAMERA", "PERSPECTIVE_CAMERA"}))
@@ -326,6 +312,18 @@ JsurfScene parse_jsurf(std::string_view text, const std::string& path) {
       fail(reader.get("camera_height")->value_loc,
            fmt::format("camera_height must be positive, got {}", *h));
     height = *h;
+  }
+  const glm::dmat4 rotation = reader.matrix("rotation_matrix").value_or(glm::dmat4(1.0));
+  if (glm::determinant(glm::dmat3(rotation)) == 0)
+    fail(reader.get("rotation_matrix")->value_loc, "the rotation_matrix is singular");
+  const glm::dmat4 world_from_camera =
+      glm::dmat4(glm::dmat3(scale)) * rotation *
+      glm::translate(glm::dmat4(1.0), {0, 0, surfer_camera_distance(camera.orthographic, camera.fov)});
+  if (!is_similarity(world_from_camera)) {
+    const Property* p = reader.get("rotation_matrix");
+    reader.warn(p ? p->key_loc : file_loc,
+                "the view transform is not a rotation and uniform scale; zeroset's camera keeps "
+                "only its view direction, up vector and scale");
   }
   const glm::dvec3 eye(world_from_camera * glm::dvec4(0, 0, 0, 1));
   const glm::dvec3 forward = glm::normalize(glm::dvec3(world_from_camera * glm::dvec4(0, 0, -1, 0)));
@@ -354,7 +352,7 @@ JsurfScene parse_jsurf(std::string_view text, const std::string& path) {
   scene.materials.emplace("back", back_desc);
   object.material = Located<std::string>{"front", {}};
 
-  // --- lights: FileFormat.load turns all eight off, then reads each; positions in camera space
+  // --- lights: RenderArea.load turns all eight off, then reads each; positions in camera space
   for (int i = 0; i < 8; ++i) {
     const std::string n = std::to_string(i);
     const auto status = reader.word("light_status_" + n, {"ON", "OFF"});
@@ -368,7 +366,7 @@ JsurfScene parse_jsurf(std::string_view text, const std::string& path) {
     LightDesc light;
     light.loc = reader.get("light_status_" + n)->key_loc;
     light.position = glm::dvec3(world_from_camera * glm::dvec4(position.value_or(glm::dvec3(0)), 1));
-    light.color = srgb_decode(color.value_or(glm::dvec3(1)));
+    light.color = color.value_or(glm::dvec3(1));
     light.intensity = intensity.value_or(1.0);
     scene.lights.push_back(light);
   }
@@ -381,8 +379,11 @@ JsurfScene parse_jsurf(std::string_view text, const std::string& path) {
     scene.lights.push_back(dark);
   }
 
-  // --- background (FileFormat.load requires it; white when absent)
-  scene.render.background = srgb_decode(reader.color("background_color").value_or(glm::dvec3(1)));
+  // --- background (RenderArea.load requires it; white when absent)
+  scene.render.background = reader.color("background_color").value_or(glm::dvec3(1));
+  // --- how SURFER shades (the top of this file)
+  scene.render.shading_space = RenderDesc::ShadingSpace::display;
+  scene.render.shadows = false;
 
   scene.objects.push_back(std::move(object));
   reader.warn_unknown(known_keys(), properties);
@@ -465,6 +466,9 @@ std::string scene_to_toml(const SceneDesc& scene, const std::string& source) {
   out += fmt::format("background = {}\n", toml_vec3(scene.render.background));
   if (scene.render.strategy.name.value != defaults.strategy.name.value)
     out += fmt::format("strategy = {}\n", toml_string(scene.render.strategy.name.value));
+  if (!scene.render.shadows) out += "shadows = false\n";
+  if (scene.render.shading_space == RenderDesc::ShadingSpace::display)
+    out += "shading_space = \"display\"\n";
 
   const CameraDesc& c = scene.camera;
   out += "\n[camera]\n";
@@ -480,10 +484,13 @@ std::string scene_to_toml(const SceneDesc& scene, const std::string& source) {
     else
       out += fmt::format("position = {}\n", toml_vec3(l.position));
     out += fmt::format("color = {}\nintensity = {}\n", toml_vec3(l.color), toml_number(l.intensity));
+    if (!l.shadows) out += "shadows = false\n";
   }
 
   for (const auto& [name, m] : scene.materials) {
     out += fmt::format("\n[material.{}]\n", toml_key(name));
+    if (m.model.value != MaterialDesc{}.model.value)
+      out += fmt::format("model = {}\n", toml_string(m.model.value));
     out += fmt::format("diffuse = {}\n", toml_vec3(m.diffuse));
     if (m.ambient) out += fmt::format("ambient = {}\n", toml_vec3(*m.ambient));
     out += fmt::format("specular = {}\nshininess = {}\n", toml_vec3(m.specular),

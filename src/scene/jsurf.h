@@ -27,8 +27,9 @@ JsurfScene read_jsurf(const std::string& path);
 JsurfScene parse_jsurf_text(std::string_view text, const std::string& path);
 
 /// The scene as a zeroset TOML scene file that parse_scene_text reads back to the same values.
-/// Covers what read_jsurf produces: [render] background, [camera], [[light]]s, materials with a
-/// back material, and implicit objects with params, sphere or box bounds and a strategy name.
+/// Covers what read_jsurf produces: [render] background, shadows and shading_space, [camera],
+/// [[light]]s, materials with their shading model and a back material, and implicit objects
+/// with params, sphere or box bounds and a strategy name.
 /// `source` (may be empty) is named in the header comment.
 std::string scene_to_toml(const SceneDesc& scene, const std::string& source);
 

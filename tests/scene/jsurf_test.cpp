@@ -1,7 +1,8 @@
-// Tests for scene/jsurf: .jsurf texts written here from the format's description (jsurf's
-// util/FileFormat.java and the Java properties syntax) parse into the expected SceneDesc; unknown
-// keys warn; malformed lines and values are located errors; the TOML written by scene_to_toml
-// reads back to the same values; and, when present, the 28 SURFER gallery files all import.
+// Tests for scene/jsurf: .jsurf texts written here from the format's description (SURFER's
+// RenderArea.load and store, jsurf's Camera/Material/LightSource and the Java properties syntax)
+// parse into the expected SceneDesc; unknown keys warn; malformed lines and values are located
+// errors; the TOML written by scene_to_toml reads back to the same values; and, when present,
+// the 28 SURFER gallery files all import. What the scenes render is tests/render/jsurf_render_test.
 #include "scene/jsurf.h"
 
 #include <cmath>
@@ -41,8 +42,10 @@ void expect_near(const glm::dvec3& v, const glm::dvec3& w, double tol = 1e-9) {
   EXPECT_NEAR(v.z, w.z, tol);
 }
 
-double srgb_decode(double c) {
-  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+/// SURFER's perspective camera distance in clip-sphere radii (RenderArea.setOptimalCameraDistance,
+/// in float).
+double surfer_distance(double fov_degrees) {
+  return static_cast<float>(1.0 / std::sin(fov_degrees / 2 * M_PI / 180));
 }
 
 TEST(Properties, SeparatorsCommentsEscapesAndContinuations) {
@@ -155,26 +158,34 @@ TEST(Jsurf, FullFileMapsEveryKey) {
   ASSERT_TRUE(o.material);
   EXPECT_EQ(o.material->value, "front");
 
-  // Camera: camera space is translated by (0, 0, -1) and scaled by R = 10^0.30103 ≈ 2, so the
-  // eye sits at (0, 0, R) looking at the origin, up +y.
+  // Camera: SURFER ignores camera_transform and puts the perspective eye at d = 1/sin(fov/2)
+  // clip radii from the centre; scaled by R = 10^0.30103 ≈ 2, the eye sits at (0, 0, d·R)
+  // looking at the origin, up +y.
   const double r = o.bounds.radius;
+  const double d = surfer_distance(45);
+  EXPECT_NEAR(d, 2.6131259, 1e-6);
   EXPECT_FALSE(s.camera.orthographic);
   EXPECT_DOUBLE_EQ(s.camera.fov, 45);
-  expect_near(s.camera.eye, {0, 0, r});
+  expect_near(s.camera.eye, {0, 0, d * r});
   expect_near(glm::normalize(s.camera.target - s.camera.eye), {0, 0, -1});
   expect_near(s.camera.up, {0, 1, 0});
   EXPECT_NEAR(s.camera.height, 3 * r, 1e-9);
 
-  // Materials, both spellings of the specular intensity; colours decoded from sRGB.
+  // Materials: colours as written (display values),
+  // Blinn–Phong as SURFER's Shader.
   const MaterialDesc& front = s.materials.at("front");
   const MaterialDesc& back = s.materials.at("back");
   ASSERT_TRUE(front.back);
   EXPECT_EQ(front.back->value, "back");
-  expect_near(front.diffuse, glm::dvec3(1, srgb_decode(0.5), 0) * 0.8);
+  expect_near(front.diffuse, glm::dvec3(1, 0.5, 0) * 0.8);
   ASSERT_TRUE(front.ambient);
-  expect_near(*front.ambient, glm::dvec3(1, srgb_decode(0.5), 0) * 0.4);
-  expect_near(front.specular, glm::dvec3(0.5));
+  expect_near(*front.ambient, glm::dvec3(1, 0.5, 0) * 0.4);
+  // specular_iIntensity, as SURFER's gallery files spell it, is a key SURFER's loader never
+  // reads: the default 0.9 stays (Material.java).
+  expect_near(front.specular, glm::dvec3(0.9));
   EXPECT_DOUBLE_EQ(front.shininess, 30);
+  EXPECT_EQ(front.model.value, "blinn-phong");
+  EXPECT_EQ(back.model.value, "blinn-phong");
   expect_near(back.diffuse, {0, 0, 0.6});
   expect_near(*back.ambient, {0, 0, 0.4});  // SURFER scales it by the front's ambient intensity
   expect_near(back.specular, glm::dvec3(0.25));
@@ -182,12 +193,15 @@ TEST(Jsurf, FullFileMapsEveryKey) {
 
   // Lights: the ON ones, positions carried from camera space into the world.
   ASSERT_EQ(s.lights.size(), 2u);
-  expect_near(s.lights[0].position, glm::dvec3(-100, 100, 101) * r, 1e-6);
+  expect_near(s.lights[0].position, glm::dvec3(-100, 100, 100 + d) * r, 1e-6);
   EXPECT_DOUBLE_EQ(s.lights[0].intensity, 0.5);
   expect_near(s.lights[0].color, {1, 1, 1});
-  expect_near(s.lights[1].position, {0, 0, r});
+  expect_near(s.lights[1].position, {0, 0, d * r});
   EXPECT_DOUBLE_EQ(s.lights[1].intensity, 0.25);
   expect_near(s.render.background, {0, 0, 0});
+  // SURFER's shading: display values, no shadows.
+  EXPECT_EQ(s.render.shading_space, RenderDesc::ShadingSpace::display);
+  EXPECT_FALSE(s.render.shadows);
 }
 
 TEST(Jsurf, DefaultsFollowJsurf) {
@@ -213,6 +227,42 @@ TEST(Jsurf, RotationMatrixTurnsTheView) {
   expect_near(glm::normalize(c.target - c.eye), {-1, 0, 0});
   expect_near(c.up, {0, 1, 0});
   EXPECT_GT(c.eye.x, 1.0);  // orthographic: moved back, clear of the unit clip sphere
+}
+
+// SURFER's RenderArea.store writes FileFormat.save's keys — surface_transform_matrix =
+// 10^scale_factor · I, transform_matrix = the rotation, the camera's transform — and `transform`
+// and `surface_transform`; RenderArea.load reads rotation_matrix and scale_factor only. So the
+// saved file is the same scene as the one it was saved from, whatever those keys hold.
+void expect_same(const SceneDesc& a, const SceneDesc& b);
+
+constexpr std::string_view gallery_like = R"(surface_equation=x^2+y^2+z^2-a^2
+surface_parameter_a=1.0
+scale_factor=0.30103
+camera_type=ORTHOGRAPHIC_CAMERA
+camera_height=2.0
+camera_transform=1.0 0.0 0.0 -0.0 0.0 1.0 0.0 -0.0 0.0 0.0 1.0 -1.0 0.0 0.0 0.0 1.0
+rotation_matrix=1 0 0 0  0 0.8 -0.6 0  0 0.6 0.8 0  0 0 0 1
+light_status_0=ON
+light_position_0=-100.0 100.0 100.0
+background_color=1.0 1.0 1.0
+)";
+
+TEST(Jsurf, FilesSurferSavesAreTheSceneTheyWereSavedFrom) {
+  const std::string saved = std::string(gallery_like) +
+                            "surface_transform_matrix=2.0 0 0 0  0 2.0 0 0  0 0 2.0 0  0 0 0 1\n"
+                            "transform_matrix=1 0 0 0  0 0.8 -0.6 0  0 0.6 0.8 0  0 0 0 1\n"
+                            "transform=1 0 0 0  0 1 0 0  0 0 1 0  0 0 0 1\n"
+                            "surface_transform=1 0 0 0  0 1 0 0  0 0 1 0  0 0 0 1\n";
+  const JsurfScene original = parse(gallery_like);
+  const JsurfScene reopened = parse(saved);
+  for (const JsurfWarning& w : reopened.warnings) ADD_FAILURE() << w.to_string();
+  expect_same(original.scene, reopened.scene);
+  // Once, not twice: the eye is the rotation's image of +z (times the clip radius 2).
+  const glm::dvec3 view = glm::normalize(original.scene.camera.target - original.scene.camera.eye);
+  expect_near(view, -glm::dvec3(0, -0.6, 0.8));
+  expect_near(original.scene.camera.up, {0, 0.8, 0.6});
+  // A malformed ignored matrix is still an error at its value.
+  expect_error(std::string(gallery_like) + "transform=1 0 0\n", "expected 16 numbers", 11, 15);
 }
 
 TEST(Jsurf, UnknownKeyIsAWarningNotAFailure) {
@@ -272,6 +322,8 @@ TEST(Jsurf, EquationErrorsPointIntoTheJsurfFile) {
 /// Everything jsurf fills, compared after a trip through TOML.
 void expect_same(const SceneDesc& a, const SceneDesc& b) {
   expect_near(a.render.background, b.render.background, 0);
+  EXPECT_EQ(a.render.shadows, b.render.shadows);
+  EXPECT_EQ(a.render.shading_space, b.render.shading_space);
   EXPECT_EQ(a.camera.orthographic, b.camera.orthographic);
   expect_near(a.camera.eye, b.camera.eye, 0);
   expect_near(a.camera.target, b.camera.target, 0);
@@ -283,6 +335,7 @@ void expect_same(const SceneDesc& a, const SceneDesc& b) {
     expect_near(a.lights[i].position, b.lights[i].position, 0);
     expect_near(a.lights[i].color, b.lights[i].color, 0);
     EXPECT_EQ(a.lights[i].intensity, b.lights[i].intensity);
+    EXPECT_EQ(a.lights[i].shadows, b.lights[i].shadows);
   }
   ASSERT_EQ(a.materials.size(), b.materials.size());
   for (const auto& [name, m] : a.materials) {
@@ -293,6 +346,7 @@ void expect_same(const SceneDesc& a, const SceneDesc& b) {
     if (m.ambient) expect_near(*m.ambient, *n.ambient, 0);
     expect_near(m.specular, n.specular, 0);
     EXPECT_EQ(m.shininess, n.shininess);
+    EXPECT_EQ(m.model.value, n.model.value);
     ASSERT_EQ(m.back.has_value(), n.back.has_value());
     if (m.back) {
       EXPECT_EQ(m.back->value, n.back->value);

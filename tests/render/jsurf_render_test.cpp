@@ -2,7 +2,8 @@
 // from SURFER's formula (jsurf's Shader.java, in camera space, written out again here), the
 // perspective camera SURFER places, no shadows, a file as SURFER saves it rendering the view of
 // the file it came from, and — when the shared data directory has them — the 28 gallery files
-// rendering without a warning, the same as their `zeroset import` TOML.
+// rendering without a warning, the same as their `zeroset import` TOML, and shaded at every hit
+// as SURFER's formula says.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -14,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "core/file.h"
+#include "expr/expr.h"
 #include "image/srgb8.h"
 #include "render/integrator.h"
 #include "scene/jsurf.h"
@@ -220,6 +222,76 @@ TEST(JsurfGallery, EveryRealFileRendersAsItsImportedToml) {
     } catch (const Error& e) {
       ADD_FAILURE() << e.report();
     }
+  }
+  EXPECT_EQ(files, 28);
+}
+
+// SURFER's shading (Shader.java, as surfer_sphere above) recomputed at each of zeroset's hits in
+// every gallery file — the hit from the depth plane, the normal from the normal plane, the side
+// from the sign of f across the surface — gives the 8-bit colours zeroset wrote: the lit colours
+// of any gallery surface are SURFER's, given the same geometry.
+TEST(JsurfGallery, EveryRealFileIsShadedWithSurfersFormula) {
+  const std::filesystem::path dir = "/work/shared/data/jsurf";
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) GTEST_SKIP() << dir << " is absent";
+  constexpr int n = 48;
+  SceneOverrides small;
+  small.width = small.height = n;
+  small.samples = 1;
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".jsurf") continue;
+    ++files;
+    SCOPED_TRACE(entry.path().string());
+    const JsurfScene j = read_jsurf(entry.path().string());
+    const Scene scene = build_scene(j.scene, small);
+    const RenderResult r = render(scene);
+    const CameraDesc& c = j.scene.camera;
+    ASSERT_TRUE(c.orthographic);
+    const ObjectDesc& o = j.scene.objects[0];
+    expr::Params params;
+    for (const auto& [k, v] : o.params) params[k] = v.value;
+    const expr::Tape f = expr::compile(o.equation.value, o.equation.loc, params);
+    const MaterialDesc& front = j.scene.materials.at("front");
+    const MaterialDesc& back = j.scene.materials.at("back");
+    // The camera of docs/architecture.md §4.
+    const glm::dvec3 w = glm::normalize(c.eye - c.target);
+    const glm::dvec3 u = glm::normalize(glm::cross(c.up, w));
+    const glm::dvec3 v = glm::cross(w, u);
+    const double delta = 1e-6 * o.bounds.radius;
+    int lit = 0, off_by_one = 0;
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) {
+        if (r.film.rgba(x, y)[3] != 1.0f) continue;
+        const double fx = (2 * (x + 0.5) / n - 1) * c.height / 2;
+        const double fy = (1 - 2 * (y + 0.5) / n) * c.height / 2;
+        const glm::dvec3 p = c.eye + fx * u + fy * v - static_cast<double>(r.film.depth(x, y)) * w;
+        const auto& nf = r.film.normal(x, y);
+        const glm::dvec3 normal = glm::normalize(glm::dvec3(nf[0], nf[1], nf[2]));
+        const glm::dvec3 a = p + delta * normal, b = p - delta * normal;
+        const double across = f.eval(a.x, a.y, a.z) - f.eval(b.x, b.y, b.z);
+        if (!(std::abs(across) > 1e-9 * delta)) continue;  // a node: no side to tell
+        const MaterialDesc& m = across > 0 ? front : back;  // ∇f toward the viewer: front
+        glm::dvec3 sum = *m.ambient;
+        for (const LightDesc& l : j.scene.lights) {
+          const glm::dvec3 to_light = glm::normalize(l.position - p);
+          const double lambert = glm::dot(normal, to_light);
+          if (!(lambert > 0)) continue;
+          const glm::dvec3 h = glm::normalize(to_light + w);
+          sum += l.intensity * l.color *
+                 (lambert * m.diffuse +
+                  m.specular * std::pow(std::max(0.0, glm::dot(normal, h)), m.shininess));
+        }
+        const glm::ivec3 got = codes(r, x, y);
+        for (int k = 0; k < 3; ++k) {
+          const int expect = static_cast<int>(std::min(sum[k], 1.0) * 255 + 0.5);
+          EXPECT_NEAR(got[k], expect, 1) << x << "," << y;
+          off_by_one += got[k] != expect;
+        }
+        ++lit;
+      }
+    EXPECT_GT(lit, 20);  // the thinnest (tutorial_kreis, a thin tube) shows 44
+    EXPECT_LT(off_by_one, lit / 50 + 1) << "one level off, of " << lit << " pixels";
   }
   EXPECT_EQ(files, 28);
 }

@@ -56,6 +56,8 @@
 //   colour · ambient_intensity; no shadow test; the sum clamped to 1 and written as the 8-bit
 //   display value (java.awt.Color). Material defaults 0.5 grey, 0.1, 0.23232, 0.9, shininess 1.
 //   CPUAlgebraicSurfaceRenderer.java scales the back ambient colour by the front's intensity.
+//   (A key a file omits keeps, in SURFER, the value of the file opened before — session state a
+//   file reader cannot know; the defaults above are jsurf's. The gallery files omit none.)
 // - rendering/LightSource.java: status ON | OFF, position, color, intensity (default 1).
 // So a SURFER scene is shaded in display values ([render] shading_space = "display"), with the
 // blinn-phong model, and without shadows; the colours are taken as they are written.
@@ -87,11 +89,20 @@ SurferMaterial read_surfer_material(JsurfReader& reader, const std::string& pref
   };
   intensity("ambient_intensity", m.ambient);
   intensity("diffuse_intensity", m.diffuse);
-  // SURFER's own gallery files spell it `specular_iIntensity` (23 of the 28), a key no SURFER
-  // or jsurf Material.loadProperties reads: SURFER shows those files with the default 0.9. So
-  // does zeroset; the key is accepted (checked as a number) and ignored.
-  reader.number(prefix + "specular_iIntensity");
-  intensity("specular_intensity", m.specular);
+  // SURFER's own gallery files spell it `specular_iIntensity` (23 of the 28), a key no
+  // Material.loadProperties reads: SURFER keeps the material's previous value, and since it
+  // opens gallery/default.jsurf at start (specular_intensity 0.5, front and back) and the
+  // gallery files all say 0.5 either way, SURFER shows them with the value the misspelt key
+  // gives. So both spellings are taken; the correct one wins when a file has both.
+  const Property* misspelt = reader.get(prefix + "specular_iIntensity");
+  const Property* correct = reader.get(prefix + "specular_intensity");
+  if (misspelt && correct) {
+    reader.warn(misspelt->key_loc, fmt::format("both {0}specular_intensity and "
+                                               "{0}specular_iIntensity are given; using "
+                                               "{0}specular_intensity",
+                                               prefix));
+  }
+  intensity(correct ? "specular_intensity" : "specular_iIntensity", m.specular);
   intensity("shininess", m.shininess);
   return m;
 }
@@ -466,9 +477,10 @@ std::string scene_to_toml(const SceneDesc& scene, const std::string& source) {
   out += fmt::format("background = {}\n", toml_vec3(scene.render.background));
   if (scene.render.strategy.name.value != defaults.strategy.name.value)
     out += fmt::format("strategy = {}\n", toml_string(scene.render.strategy.name.value));
-  if (!scene.render.shadows) out += "shadows = false\n";
   if (scene.render.shading_space == RenderDesc::ShadingSpace::display)
-    out += "shading_space = \"display\"\n";
+    out += "# As SURFER shades (docs/scene-format.md): colours added as display values, no "
+           "shadows.\nshading_space = \"display\"\n";
+  if (!scene.render.shadows) out += "shadows = false\n";
 
   const CameraDesc& c = scene.camera;
   out += "\n[camera]\n";

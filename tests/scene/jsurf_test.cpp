@@ -171,7 +171,7 @@ TEST(Jsurf, FullFileMapsEveryKey) {
   expect_near(s.camera.up, {0, 1, 0});
   EXPECT_NEAR(s.camera.height, 3 * r, 1e-9);
 
-  // Materials: colours as written (display values),
+  // Materials, both spellings of the specular intensity; colours as written (display values),
   // Blinn–Phong as SURFER's Shader.
   const MaterialDesc& front = s.materials.at("front");
   const MaterialDesc& back = s.materials.at("back");
@@ -180,9 +180,9 @@ TEST(Jsurf, FullFileMapsEveryKey) {
   expect_near(front.diffuse, glm::dvec3(1, 0.5, 0) * 0.8);
   ASSERT_TRUE(front.ambient);
   expect_near(*front.ambient, glm::dvec3(1, 0.5, 0) * 0.4);
-  // specular_iIntensity, as SURFER's gallery files spell it, is a key SURFER's loader never
-  // reads: the default 0.9 stays (Material.java).
-  expect_near(front.specular, glm::dvec3(0.9));
+  // specular_iIntensity, as SURFER's gallery files spell it, is taken (scene/jsurf.cpp: SURFER
+  // shows these files with that value).
+  expect_near(front.specular, glm::dvec3(0.5));
   EXPECT_DOUBLE_EQ(front.shininess, 30);
   EXPECT_EQ(front.model.value, "blinn-phong");
   EXPECT_EQ(back.model.value, "blinn-phong");

@@ -142,6 +142,10 @@ TEST(ShadingModel, ShadowsSwitchForTheSceneAndPerLight) {
   EXPECT_GT(shadowed.stats.shadow_rays, 0u);
   EXPECT_EQ(no_shadows.stats.shadow_rays, 0u);
   EXPECT_EQ(light_off.stats.shadow_rays, 0u);
+  // No shadow pencils (render/coherent_shadow) are built for a light that casts no shadows.
+  EXPECT_GT(shadowed.stats.shadow_pencils, 0u);
+  EXPECT_EQ(no_shadows.stats.shadow_pencils, 0u);
+  EXPECT_EQ(light_off.stats.shadow_pencils, 0u);
 }
 
 // In display values the sum is clamped to 1 and is the value the image shows: the film (linear)

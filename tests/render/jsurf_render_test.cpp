@@ -154,8 +154,12 @@ TEST(JsurfRender, ThePerspectiveCameraIsWhereSurferPutsIt) {
   for (int j = 0; j < size; ++j) {
     const double fy = 1 - 2 * (j + 0.5) / size;
     const float alpha = r.film.rgba(size / 2, j)[3];
-    if (std::abs(fy) < outline - 1.0 / size) EXPECT_EQ(alpha, 1.0f) << j;
-    if (std::abs(fy) > outline + 1.0 / size) EXPECT_EQ(alpha, 0.0f) << j;
+    if (std::abs(fy) < outline - 1.0 / size) {
+      EXPECT_EQ(alpha, 1.0f) << j;
+    }
+    if (std::abs(fy) > outline + 1.0 / size) {
+      EXPECT_EQ(alpha, 0.0f) << j;
+    }
     hits += alpha == 1.0f;
   }
   EXPECT_GE(hits, 17);

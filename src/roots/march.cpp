@@ -130,7 +130,9 @@ std::optional<Root> UniformMarch::first(const RayQuery& q, EvalStats& stats) con
       return run([&](const Bracket<T>& br) { return newton(g, br, refine_options, stats); });
     case BracketRefiner::bisection: break;
   }
-  return run([&](const Bracket<T>& br) { return bisect(g, br, refine_options, stats); });
+  // Bisection eight points a pass, in the lanes (roots/ray_batch.h).
+  const RayBatch<T> batch(q);
+  return run([&](const Bracket<T>& br) { return multisect(batch, g, br, refine_options, stats); });
 }
 
 template <class T>

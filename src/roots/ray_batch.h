@@ -37,6 +37,10 @@ class RayBatch {
       block<expr::batch_width_narrow>(t, g);
   }
 
+  /// g[l] = g(t[l]) for l < expr::batch_width_narrow (8), whatever lanes() is: the block
+  /// multisection refines with.
+  void narrow(const T* t, T* g) const { block<expr::batch_width_narrow>(t, g); }
+
   /// What RayFunction counts for one evaluation that gave g.
   static void count(EvalStats& stats, T g) { count_evaluation(stats, g); }
 
@@ -57,5 +61,46 @@ class RayBatch {
   int lanes_;
   RayIn<T> ray_;
 };
+
+/// Bisection with the lanes: each pass evaluates the 8 points that cut the bracket into 9
+/// equal parts in one block (RayBatch::narrow) and keeps the first part that holds a sign
+/// change, or reaches a NaN point, as bisect keeps its half (roots/refine.h): g(a) stays a
+/// proven sign, and a bracket that converges onto a NaN boundary is no root. 3.2 bits a pass
+/// for one block instead of one bit an evaluation; the final bracket is at most `tolerance`
+/// wide, as bisection's. When the parts are no longer representable the last bits are bisected.
+template <class T>
+std::optional<Bracket<T>> multisect(const RayBatch<T>& batch, const RayFunction<T>& g,
+                                    Bracket<T> br, const RefineOptions& options, EvalStats& stats) {
+  using namespace refine_detail;
+  if (auto exact = exact_end(br)) return exact;
+  constexpr int n = expr::batch_width_narrow;
+  const T tol = stop_width(br, options);
+  while (br.b - br.a > tol) {
+    const T h = (br.b - br.a) / (n + 1);
+    T t[n], v[n];
+    for (int l = 0; l < n; ++l) t[l] = br.a + static_cast<T>(l + 1) * h;
+    // Points that round onto each other or onto an end: bisection takes the last bits.
+    bool distinct = t[0] > br.a && t[n - 1] < br.b;
+    for (int l = 1; l < n && distinct; ++l) distinct = t[l] > t[l - 1];
+    if (!distinct) return bisect(g, br, options, stats);
+    batch.narrow(t, v);
+    int l = 0;
+    for (; l < n; ++l) {
+      RayBatch<T>::count(stats, v[l]);
+      ++stats.refine_iterations;
+      if (v[l] == 0) return Bracket<T>{t[l], t[l], v[l], v[l]};
+      if (std::isnan(v[l]) || !same_sign(v[l], br.ga)) break;
+    }
+    if (l < n) {
+      br.b = t[l], br.gb = v[l];
+      if (l > 0) br.a = t[l - 1], br.ga = v[l - 1];
+    } else {
+      br.a = t[n - 1], br.ga = v[n - 1];
+    }
+  }
+  if (std::isnan(br.gb)) return std::nullopt;  // converged onto a NaN boundary, not a root
+  br.spans_nonfinite = false;
+  return br;
+}
 
 }  // namespace zs

@@ -1,10 +1,11 @@
 // The uniform march samples g a block of lanes at a time (roots/ray_batch.h); its answers must be
 // those of the march written one sample at a time: the same first sign change among the same
-// sample points, refined by the same bisection, to the same bits — and the same work counted.
+// sample points, refined by the same multisection, to the same bits — and the same work counted.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <glm/geometric.hpp>
+#include <limits>
 #include <optional>
 #include <random>
 #include <string>
@@ -18,7 +19,8 @@ namespace zs {
 namespace {
 
 /// march-bisect one sample at a time, from its definition (MarchOptions, roots/march.h): n =
-/// ⌈span/step⌉ steps, t_i = t0 + i·h (t_n = t1), the first sign change bisected. For fields
+/// ⌈span/step⌉ steps, t_i = t0 + i·h (t_n = t1), the first sign change refined by its
+/// bisection in the lanes (multisect, tested on its own in march_refiners_test). For fields
 /// finite along the ray (the cases below), where no NaN rule applies.
 template <class T>
 std::optional<Root> one_by_one(const RayQuery& q, const MarchOptions& opt, EvalStats& stats) {
@@ -33,7 +35,8 @@ std::optional<Root> one_by_one(const RayQuery& q, const MarchOptions& opt, EvalS
     const T tb = i == n ? t1 : t0 + static_cast<T>(i) * h;
     const T gb = g(tb);
     if (changes_sign(ga, gb))
-      if (auto br = bisect(g, Bracket<T>{ta, tb, ga, gb}, RefineOptions{opt.tolerance, 100}, stats))
+      if (auto br = multisect(RayBatch<T>(q), g, Bracket<T>{ta, tb, ga, gb},
+                              RefineOptions{opt.tolerance, 100}, stats))
         return to_root(*br);
     ta = tb;
     ga = gb;
@@ -153,6 +156,64 @@ TEST(MarchBatch, BlockValuesAreTheRayFunctionsValues) {
       }
     }
     EXPECT_GE(nonfinite, 2);
+  }
+}
+
+/// A ray along +x from (x0, 0.3, 0.1) through `equation`.
+RayQuery along_x(const expr::Tape& tape, double x0) {
+  RayQuery q;
+  q.field = &tape;
+  q.origin = {x0, 0.3, 0.1};
+  q.direction = {1, 0, 0};
+  q.t0 = 0;
+  q.t1 = 4;
+  return q;
+}
+
+TEST(Multisect, NarrowsToTheToleranceAroundTheClosedFormRoot) {
+  // The unit sphere from x = −2: (t − 2)² = 1 − 0.09 − 0.01, the first root t = 2 − √0.9.
+  const expr::Tape tape = expr::compile("x^2 + y^2 + z^2 - 1", SourceLoc{});
+  const RayQuery q = along_x(tape, -2);
+  const double root = 2 - std::sqrt(0.9);
+  for (const double tolerance : {1e-3, 1e-9, 1e-15}) {
+    SCOPED_TRACE(tolerance);
+    EvalStats stats;
+    const RayFunction<double> g(q, stats);
+    const auto br = multisect(RayBatch<double>(q), g, Bracket<double>{0.5, 1.5, g(0.5), g(1.5)},
+                              RefineOptions{tolerance, 100}, stats);
+    ASSERT_TRUE(br);
+    EXPECT_LE(br->a, root + 1e-15);
+    EXPECT_GE(br->b, root - 1e-15);
+    EXPECT_LE(br->b - br->a, std::max(tolerance, 4 * std::numeric_limits<double>::epsilon()));
+    EXPECT_GT(br->ga, 0);
+    EXPECT_LT(br->gb, 0);
+    // At most 8 points a pass, each pass a ninth of the bracket, bisection for the last ulps.
+    const double passes = std::ceil(std::log(1 / std::max(tolerance, 1e-14)) / std::log(9.0));
+    EXPECT_LE(stats.refine_iterations, 8 * passes + 8);
+  }
+}
+
+TEST(Multisect, AFarEndOnlyUndefinedIsNoRootAndASignChangeBeforeItIs) {
+  // sqrt(x) + 1 > 0 wherever it is defined (x ≥ 0): from x = 1 into x < 0 there is an edge of
+  // the domain, not a root. sqrt(x) − 0.5 changes sign at x = 0.25 before the edge.
+  const expr::Tape positive = expr::compile("sqrt(x) + 1", SourceLoc{});
+  const expr::Tape crossing = expr::compile("sqrt(x) - 0.5", SourceLoc{});
+  for (const expr::Tape* tape : {&positive, &crossing}) {
+    const RayQuery q = along_x(*tape, 1);
+    RayQuery back = q;
+    back.direction = {-1, 0, 0};
+    EvalStats stats;
+    const RayFunction<double> g(back, stats);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    ASSERT_TRUE(std::isnan(g(2)));
+    const auto br = multisect(RayBatch<double>(back), g, Bracket<double>{0, 2, g(0), nan, true},
+                              RefineOptions{1e-12, 100}, stats);
+    if (tape == &positive) {
+      EXPECT_FALSE(br);
+    } else {
+      ASSERT_TRUE(br);
+      EXPECT_NEAR(br->a, 0.75, 1e-11);  // x = 1 − t = 0.25
+    }
   }
 }
 

@@ -16,9 +16,10 @@ MarchBisect finder(double step, double tolerance, long max_steps = 100000) {
   return MarchBisect(MarchBisectOptions{step, tolerance, max_steps});
 }
 
-/// Bisection halves a bracket of width h until it is at most tol wide.
-uint64_t bisections(double h, double tol) {
-  return static_cast<uint64_t>(std::ceil(std::log2(h / tol)));
+/// march-bisect's bisection cuts a bracket of width h into 9 parts a pass (8 points in the
+/// lanes, roots/ray_batch.h) until it is at most tol wide.
+uint64_t passes(double h, double tol) {
+  return static_cast<uint64_t>(std::ceil(std::log(h / tol) / std::log(9.0)));
 }
 
 TEST(MarchBisect, FindsSqrtTwoWithCountsFromStep) {
@@ -29,10 +30,12 @@ TEST(MarchBisect, FindsSqrtTwoWithCountsFromStep) {
   EXPECT_NEAR(root->t, std::sqrt(2.0), 1e-10);
   EXPECT_LE(root->t, std::sqrt(2.0));  // the near end of the bracket
   EXPECT_LE(root->t_err, 1e-10);
-  // √2 ≈ 1.414 lies in the 6th step [1.25, 1.5]: 1 + 6 samples, then the bisections.
+  // √2 ≈ 1.414 lies in the 6th step [1.25, 1.5]: 1 + 6 samples, then the passes, each
+  // counting the points up to the first sign change (1 … 8).
   EXPECT_EQ(stats.steps, 6u);
-  EXPECT_EQ(stats.refine_iterations, bisections(0.25, 1e-10));
-  EXPECT_EQ(stats.evals, 1 + 6 + bisections(0.25, 1e-10));
+  EXPECT_GE(stats.refine_iterations, passes(0.25, 1e-10));
+  EXPECT_LE(stats.refine_iterations, 8 * passes(0.25, 1e-10));
+  EXPECT_EQ(stats.evals, 1 + 6 + stats.refine_iterations);
   EXPECT_EQ(stats.brackets, 1u);
 }
 

@@ -50,8 +50,9 @@ TEST_P(MarchRefiners, SqrtTwoToTheToleranceFromTheNearSide) {
 }
 
 TEST_P(MarchRefiners, RefinementWorkMatchesTheMethod) {
-  // Same bracket [1.25, 1.5], tolerance 1e-10: bisection needs ceil(log2(0.25e10)) = 32 halvings
-  // (in float it stops at 2 ulp ≈ 2.4e-7: ceil(log2(0.25/2.4e-7)) = 21 at most). The others
+  // Same bracket [1.25, 1.5], tolerance 1e-10: bisection cuts it into 9 parts a pass (8 points
+  // in the lanes), ceil(log9(0.25e10)) = 10 passes of 1 … 8 counted points (in float it stops
+  // at 2 ulp ≈ 3.6e-7 after ceil(log9(0.25/3.6e-7)) = 7 passes). The others
   // converge superlinearly (Newton ≈ 2, TOMS 748 ≈ 1.65, Illinois ≈ 1.44 digits-doubling order)
   // from a start already ~2 digits good: bounds well below bisection's count.
   Univariate g("x^2 - 2", 0, 3);
@@ -59,11 +60,8 @@ TEST_P(MarchRefiners, RefinementWorkMatchesTheMethod) {
   ASSERT_TRUE(finder(0.25, 1e-10).first_root(g.query, stats));
   switch (refiner()) {
     case BracketRefiner::bisection:
-      if (single()) {
-        EXPECT_LE(stats.refine_iterations, 21u);
-      } else {
-        EXPECT_EQ(stats.refine_iterations, 32u);
-      }
+      EXPECT_GE(stats.refine_iterations, single() ? 7u : 10u);
+      EXPECT_LE(stats.refine_iterations, single() ? 56u : 80u);
       break;
     case BracketRefiner::newton: EXPECT_LE(stats.refine_iterations, 6u); break;
     case BracketRefiner::toms748: EXPECT_LE(stats.refine_iterations, 10u); break;

@@ -70,7 +70,7 @@ file(GLOB zs_roots_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/roots/*.c
 zs_module(roots  SOURCES ${zs_roots_sources} DEPS zs_expr Boost::headers)
 zs_module(geom   SOURCES src/geom/bounds.cpp src/geom/bricks.cpp src/geom/implicit.cpp src/geom/mesh.cpp src/geom/off_reader.cpp
                  src/geom/mesh_import.cpp
-                 src/geom/inr_reader.cpp src/geom/volume.cpp DEPS zs_roots assimp::assimp)
+                 src/geom/inr_reader.cpp src/geom/volume.cpp DEPS zs_roots assimp::assimp TBB::tbb)
 zs_module(image  SOURCES src/image/film.cpp src/image/image_io.cpp src/image/compare.cpp
                  src/image/film_metrics.cpp src/image/heatmap.cpp src/image/image_check.cpp
                  src/image/srgb8.cpp src/image/image_file.cpp src/image/png_writer.cpp

@@ -7,6 +7,8 @@
 #include "core/error.h"
 #include "math/interval.h"
 
+#include <tbb/parallel_for.h>
+
 namespace zs {
 
 BrickGrid::BrickGrid(const expr::Tape& field, const glm::dvec3& lo, const glm::dvec3& hi, int res)
@@ -15,7 +17,31 @@ BrickGrid::BrickGrid(const expr::Tape& field, const glm::dvec3& lo, const glm::d
     throw Error({}, "brick resolution must be a power of two in 1 … " +
                         std::to_string(max_resolution) + ", not " + std::to_string(res));
   skip_.assign(static_cast<size_t>(res) * res * res, 0);
-  classify(field, 0, 0, 0, res);
+  // The octree's top levels one by one, down to nodes of 1/8 of the box's edge; below them each
+  // subtree in parallel (each writes only its own bricks, so the grid is the same for any
+  // thread count).
+  struct Node {
+    int i, j, k, size;
+  };
+  std::vector<Node> nodes{{0, 0, 0, res}};
+  const int parallel_size = std::max(1, res / 8);
+  Counts top;
+  while (!nodes.empty() && nodes.front().size > parallel_size) {
+    std::vector<Node> children;
+    for (const Node& n : nodes) {
+      if (!split(field, n.i, n.j, n.k, n.size, top)) continue;
+      const int h = n.size / 2;
+      for (int c = 0; c < 8; ++c)
+        children.push_back({n.i + (c & 1 ? h : 0), n.j + (c & 2 ? h : 0), n.k + (c & 4 ? h : 0), h});
+    }
+    nodes.swap(children);
+  }
+  occupied_count_ = top.occupied, evaluations_ = top.evaluations;
+  std::vector<Counts> counts(nodes.size());
+  tbb::parallel_for(size_t(0), nodes.size(), [&](size_t n) {
+    classify(field, nodes[n].i, nodes[n].j, nodes[n].k, nodes[n].size, counts[n]);
+  });
+  for (const Counts& c : counts) occupied_count_ += c.occupied, evaluations_ += c.evaluations;
 }
 
 glm::dvec3 BrickGrid::corner(int i, int j, int k) const {
@@ -35,11 +61,11 @@ double BrickGrid::pad_for(const glm::dvec3& d) const {
   return speed > 0 ? 1e-6 * edge / speed : 0;
 }
 
-void BrickGrid::classify(const expr::Tape& field, int i, int j, int k, int size) {
+bool BrickGrid::split(const expr::Tape& field, int i, int j, int k, int size, Counts& counts) {
   using I = Interval<double>;
   const glm::dvec3 a = corner(i, j, k), b = corner(i + size, j + size, k + size);
   const I f = field.eval<I>(I(a.x, b.x), I(a.y, b.y), I(a.z, b.z));
-  ++evaluations_;
+  ++counts.evaluations;
   // Empty only with a sign proven everywhere: an undefined point (maybe_nan) or a wholly
   // undefined box claims nothing, so the strategies keep seeing what they saw without bricks.
   const bool empty = !f.is_empty() && !f.maybe_nan && (f.lo > 0 || f.hi < 0);
@@ -48,15 +74,20 @@ void BrickGrid::classify(const expr::Tape& field, int i, int j, int k, int size)
     for (int kk = k; kk < k + size; ++kk)
       for (int jj = j; jj < j + size; ++jj)
         std::fill_n(skip_.begin() + static_cast<std::ptrdiff_t>(index(i, jj, kk)), size, level);
-    return;
+    return false;
   }
   if (size == 1) {
-    ++occupied_count_;
-    return;
+    ++counts.occupied;
+    return false;
   }
+  return true;
+}
+
+void BrickGrid::classify(const expr::Tape& field, int i, int j, int k, int size, Counts& counts) {
+  if (!split(field, i, j, k, size, counts)) return;
   const int h = size / 2;
   for (int c = 0; c < 8; ++c)
-    classify(field, i + (c & 1 ? h : 0), j + (c & 2 ? h : 0), k + (c & 4 ? h : 0), h);
+    classify(field, i + (c & 1 ? h : 0), j + (c & 2 ? h : 0), k + (c & 4 ? h : 0), h, counts);
 }
 
 }  // namespace zs

@@ -28,7 +28,8 @@ class BrickGrid {
  public:
   static constexpr int max_resolution = 128;
 
-  /// Classifies the bricks of [lo, hi] for `field` (res a power of two, 1 … max_resolution).
+  /// Classifies the bricks of [lo, hi] for `field` (res a power of two, 1 … max_resolution),
+  /// the octree's subtrees in parallel.
   BrickGrid(const expr::Tape& field, const glm::dvec3& lo, const glm::dvec3& hi, int res);
 
   int resolution() const { return res_; }
@@ -63,7 +64,13 @@ class BrickGrid {
   double pad_for(const glm::dvec3& d) const;
 
  private:
-  void classify(const expr::Tape& field, int i, int j, int k, int size);
+  struct Counts {
+    size_t occupied = 0, evaluations = 0;
+  };
+  /// Classifies the node of `size` bricks at (i, j, k): marks it empty, or counts an occupied
+  /// brick; true when its children need classifying.
+  bool split(const expr::Tape& field, int i, int j, int k, int size, Counts& counts);
+  void classify(const expr::Tape& field, int i, int j, int k, int size, Counts& counts);
   size_t index(int i, int j, int k) const { return (static_cast<size_t>(k) * res_ + j) * res_ + i; }
 
   int res_ = 1;

@@ -82,9 +82,11 @@ class BrickGrid {
   size_t evaluations_ = 0;
 };
 
-/// What bench/HISTORY.md ("Interval culling of empty space") measured to pay, per strategy (its
-/// StrategyInfo::automatic_bricks; 0 without one): 32
-/// for the uniform marchers (march-*: their cost is steps through the span, 1.8–5.5× less CPU);
+/// What bench/HISTORY.md ("Interval culling of empty space", "Brick spans") measured to pay,
+/// per strategy (its StrategyInfo::automatic_bricks; 0 without one): 64 for the uniform
+/// marchers (march-*: their cost is steps through the span, 1.8–5.5× less CPU at 32³; with
+/// camera rays on brick spans 64³ takes 0.75–1.0× the CPU of 32³, and 128³ no less than 64³
+/// once its classification is counted);
 /// 0 (off) for the rest: the polynomial strategies already skip empty space more cheaply than a
 /// DDA (behind their coherent restriction and Bernstein certificates; 1.1–1.8× slower with
 /// bricks), sphere tracing (up to 1.3× slower), interval and lipschitz-bisect (within noise),

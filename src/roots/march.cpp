@@ -164,8 +164,8 @@ StrategyInfo march_bisect_strategy() { return march_strategy(BracketRefiner::bis
 
 StrategyInfo march_strategy(BracketRefiner refiner) {
   StrategyInfo info;
-  // Their cost is steps through the span: skipping empty bricks pays 1.8–5.5× (geom/bricks).
-  info.automatic_bricks = 32;
+  // Their cost is steps through the span: skipping empty bricks pays (geom/bricks).
+  info.automatic_bricks = 64;
   info.options = {
       {"step", 1.0 / 512, 1e-12, 1e12, OptionScale::bounds,
        "marching step in object units (default: bounds diagonal / 512)", false},

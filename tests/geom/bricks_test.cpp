@@ -130,7 +130,7 @@ TEST(BrickGrid, AFlatBoxIsWalkedSafely) {
 }
 
 TEST(BrickGrid, OnByDefaultOnlyForUniformMarchersInDouble) {
-  EXPECT_EQ(automatic_brick_resolution(find_strategy("march-bisect"), Precision::double_), 32);
+  EXPECT_EQ(automatic_brick_resolution(find_strategy("march-bisect"), Precision::double_), 64);
   EXPECT_EQ(automatic_brick_resolution(find_strategy("march-bisect"), Precision::single), 0);
   EXPECT_EQ(automatic_brick_resolution(find_strategy("sturm"), Precision::double_), 0);
   EXPECT_EQ(automatic_brick_resolution(find_strategy("sphere-trace"), Precision::double_), 0);

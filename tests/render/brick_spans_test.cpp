@@ -195,8 +195,10 @@ TEST(CameraBrickSpans, MarchThroughThemFindsTheClosedFormSphere) {
       }
     }
   EXPECT_GT(hits, 1000);
-  // The spans cost fewer steps than the walk's runs on this sphere, not more.
-  EXPECT_LT(spans.stats.eval.steps, 2 * walk.stats.eval.steps);
+  // A ray's spans hold the bricks seen within half a pixel of its tile (≥ 1 pixel), so where a
+  // brick is about a pixel across (64³ here) they are longer than its own runs: a bound against
+  // spans gone loose, not a speed claim (bench/README.md has those).
+  EXPECT_LT(spans.stats.eval.steps, 3 * walk.stats.eval.steps);
 }
 
 }  // namespace

@@ -106,7 +106,8 @@ BatchPlan read_directory(const fs::path& dir, const BatchScene& defaults) {
 }
 
 BatchPlan read_manifest(const fs::path& path, const BatchScene& defaults) {
-  const TomlDocument doc(read_file(path.string()), path.string());
+  const TomlDocument doc(read_file(path.string(), kMaxTextFileBytes, "the manifest"),
+                         path.string());
   const fs::path base = path.parent_path();
   TableReader root(doc, doc.root(), "the manifest");
   BatchPlan plan;

@@ -23,7 +23,7 @@ void copy_image(const fs::path& from_dir, const fs::path& to_dir, const std::str
   if (image.empty()) return;
   const fs::path target = to_dir / image;
   fs::create_directories(target.parent_path());
-  write_file_atomically(target.string(), read_file((from_dir / image).string()));
+  write_file_atomically(target.string(), read_file((from_dir / image).string(), kMaxImageFileBytes));
 }
 
 }  // namespace

@@ -126,7 +126,7 @@ std::string results_json(const BatchRun& run) {
 }
 
 BatchRun read_results_json(const std::string& path) {
-  const std::string text = read_file(path);
+  const std::string text = read_file(path, std::size_t{256} << 20, "the results file");
   try {
     const ordered_json j = ordered_json::parse(text);
     if (j.value("format", "") != "zeroset-batch-results")

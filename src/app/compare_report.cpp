@@ -228,7 +228,7 @@ std::string pareto_svg(const std::vector<CompareRun>& runs) {
 
 std::string embedded_png(const std::string& dir, const std::string& file) {
   if (file.empty()) return {};
-  return "data:image/png;base64," + base64(read_file((fs::path(dir) / file).string()));
+  return "data:image/png;base64," + base64(read_file((fs::path(dir) / file).string(), kMaxImageFileBytes));
 }
 
 std::string html(const std::string& dir, const CompareSetup& setup,

@@ -94,7 +94,7 @@ std::string default_strategy(const expr::Tape& field) {
 std::string thumbnail_png(const Film& film, int n, const fs::path& dir, const std::string& id) {
   const fs::path path = dir / fmt::format(".thumbnail-{}.png", id);
   write_image(path.string(), image_backend().resized(film, n));
-  std::string bytes = read_file(path.string());
+  std::string bytes = read_file(path.string(), kMaxImageFileBytes);
   std::error_code ignored;
   fs::remove(path, ignored);
   return bytes;

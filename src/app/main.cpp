@@ -8,6 +8,7 @@
 
 #include "app/commands.h"
 #include "core/error.h"
+#include "core/temp_files.h"
 #include "image/image_backend.h"
 
 namespace {
@@ -143,6 +144,7 @@ int main(int argc, char** argv) {
   struct Settle {
     ~Settle() { zs::settle_image_backend(); }
   } settle;
+  zs::remove_temp_files_on_signals();  // no .NAME.tmp.PID file left by Ctrl-C or kill
   CLI::App app{"zeroset: a ray tracer for implicit surfaces f(x, y, z) = 0"};
   app.require_subcommand(1);
   zs::RenderArgs render_args;

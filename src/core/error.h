@@ -2,6 +2,7 @@
 // Every bad input is reported as "file:line:col: error: message" (docs/architecture.md §4).
 #pragma once
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 
@@ -23,6 +24,9 @@ enum class ErrorKind {
   runtime,  ///< a failure while running (I/O, out of memory, ...): exit code 1
 };
 
+/// How many characters of an excerpt report() shows, around the column.
+constexpr size_t kMaxExcerptWidth = 120;
+
 /// A located error. `excerpt` is an optional line of text (an equation, a source line) to print
 /// under the message with a caret at `excerpt_column` (1-based; 0 prints no caret).
 class Error : public std::runtime_error {
@@ -39,7 +43,8 @@ class Error : public std::runtime_error {
   const std::string& excerpt() const { return excerpt_; }
   int excerpt_column() const { return excerpt_column_; }
 
-  /// The full report: "file:line:col: error: message", then the excerpt and caret if any.
+  /// The full report: "file:line:col: error: message", then the excerpt and caret if any (at
+  /// most kMaxExcerptWidth characters of it around the column, "…" marking what is cut).
   std::string report() const;
 
  private:

@@ -1,8 +1,13 @@
 #include "core/file.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +16,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/temp_files.h"
 
 namespace zs {
 
@@ -21,6 +27,7 @@ void write_file_atomically(const std::string& path, std::string_view contents) {
   const fs::path target(path);
   const fs::path temp = target.parent_path() /
                         fmt::format(".{}.tmp.{}.{}", target.filename().string(), getpid(), counter++);
+  const TempFileGuard guard(temp.string());  // removed if a signal ends the process meanwhile
   {
     std::ofstream out(temp, std::ios::binary | std::ios::trunc);
     out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
@@ -39,12 +46,40 @@ void write_file_atomically(const std::string& path, std::string_view contents) {
   }
 }
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(SourceLoc{path}, "cannot read the file");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+std::string read_file(const std::string& path, std::size_t max_bytes, std::string_view what) {
+  const SourceLoc where{path};
+  // O_NONBLOCK: opening a FIFO with no writer must not wait; it is refused below anyway.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) fail(where, fmt::format("cannot open {}: {}", what, std::strerror(errno)));
+  struct FdCloser {
+    int fd;
+    ~FdCloser() { ::close(fd); }
+  } closer{fd};
+  struct stat info {};
+  if (::fstat(fd, &info) != 0) fail(where, fmt::format("cannot read {}: {}", what, std::strerror(errno)));
+  if (S_ISDIR(info.st_mode)) fail(where, fmt::format("cannot read {}: it is a directory", what));
+  if (!S_ISREG(info.st_mode))
+    fail(where, fmt::format("cannot read {}: not a regular file (a FIFO, socket or device)", what));
+  const auto too_large = [&] {
+    fail(where, fmt::format("{} is larger than the limit of {} MiB", what, max_bytes >> 20));
+  };
+  if (static_cast<std::size_t>(info.st_size) > max_bytes) too_large();
+  std::string bytes(static_cast<std::size_t>(info.st_size), '\0');
+  std::size_t have = 0;
+  for (;;) {
+    if (have == bytes.size()) {
+      if (bytes.size() > max_bytes) too_large();
+      bytes.resize(std::min(max_bytes + 1, std::max<std::size_t>(4096, bytes.size() * 2)));
+    }
+    const ssize_t got = ::read(fd, bytes.data() + have, bytes.size() - have);
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) fail(where, fmt::format("cannot read {}: {}", what, std::strerror(errno)));
+    if (got == 0) break;
+    have += static_cast<std::size_t>(got);
+  }
+  if (have > max_bytes) too_large();
+  bytes.resize(have);
+  return bytes;
 }
 
 std::string base64(std::string_view bytes) {

@@ -182,7 +182,10 @@ VoxelGrid parse_inr(std::string_view bytes, const std::string& path) {
   return grid;
 }
 
-VoxelGrid read_inr(const std::string& path) { return parse_inr(read_file(path), path); }
+VoxelGrid read_inr(const std::string& path) {
+  // 2 GiB: 512³ voxels of double; a grid is held as float, so a larger file would not fit.
+  return parse_inr(read_file(path, std::size_t{2} << 30, "the INR volume"), path);
+}
 
 std::string format_inr(const VoxelGrid& grid) {
   std::string header = fmt::format(

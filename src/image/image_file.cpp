@@ -13,6 +13,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include "core/temp_files.h"
 #include "image/image_io.h"
 #include "image/srgb8.h"
 
@@ -72,6 +73,7 @@ std::vector<uint8_t> srgb8_rgb(const Film& film) {
 void write_through_temp(const std::string& path,
                         const std::function<void(const std::string& temp)>& write) {
   const std::string temp = temp_path_for(fs::path(path));
+  const TempFileGuard guard(temp);  // removed if a signal ends the process meanwhile
   try {
     write(temp);
     sync_file(temp, path);

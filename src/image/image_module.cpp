@@ -13,6 +13,7 @@
 #include <system_error>
 
 #include "core/error.h"
+#include "core/temp_files.h"
 #include "image/image_backend.h"
 
 namespace zs {
@@ -64,6 +65,9 @@ Loaded load() {
       out.error = "built for image backend version " + std::to_string(version()) +
                   ", this zeroset needs " + std::to_string(kImageBackendVersion);
     } else {
+      using Share = void (*)(void*);
+      if (const auto share = reinterpret_cast<Share>(dlsym(handle, "zeroset_use_temp_files")))
+        share(temp_file_registry());  // one signal handler removes its temporaries too
       out.backend = get();
     }
   }

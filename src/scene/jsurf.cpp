@@ -448,10 +448,7 @@ JsurfScene parse_jsurf_text(std::string_view text, const std::string& path) {
 }
 
 JsurfScene read_jsurf(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    fail(SourceLoc{path, 0, 0}, "cannot read the .jsurf file: it is a directory");
-  return parse_jsurf_text(read_file(path), path);
+  return parse_jsurf_text(read_file(path, kMaxTextFileBytes, "the .jsurf file"), path);
 }
 
 std::string scene_to_toml(const SceneDesc& scene, const std::string& source) {

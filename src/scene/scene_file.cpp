@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <glm/vec3.hpp>
 
+#include "core/file.h"
 #include "core/text.h"
 #include "scene/object_reader.h"
 #include "scene/toml_reader.h"
@@ -339,19 +340,7 @@ SceneDesc parse_scene_text(std::string_view text, const std::string& path) {
 }
 
 SceneDesc read_scene_file(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    fail(SourceLoc{path, 0, 0}, "cannot read the scene file: it is a directory");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    fail(SourceLoc{path, 0, 0},
-         fmt::format("cannot open the scene file: {}", std::generic_category().message(errno)));
-  }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) fail(SourceLoc{path, 0, 0}, "cannot read the scene file");
-  return parse_scene_text(buffer.str(), path);
+  return parse_scene_text(read_file(path, kMaxTextFileBytes, "the scene file"), path);
 }
 
 }  // namespace zs

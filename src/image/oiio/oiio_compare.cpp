@@ -10,6 +10,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/temp_files.h"
 #include "image/oiio/oiio.h"
 
 namespace zs::oiio {
@@ -84,6 +85,7 @@ bool write_difference_image(const std::string& result_path, const std::string& r
   const std::filesystem::path target(out_path);
   const std::filesystem::path temp =
       target.parent_path() / (".tmp." + std::to_string(getpid()) + "." + target.filename().string());
+  const TempFileGuard guard(temp.string());  // removed if a signal ends the process meanwhile
   OIIO::ImageBuf out(OIIO::ImageSpec(result.width, result.height, channels, OIIO::TypeDesc::UINT8));
   OIIO::ImageBufAlgo::copy(out, difference, OIIO::TypeUnknown, {}, threads);
   if (!out.write(temp.string(), OIIO::TypeDesc::UINT8, "png")) {

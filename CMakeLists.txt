@@ -105,7 +105,7 @@ target_link_libraries(zs_image_module PUBLIC zs_image ${CMAKE_DL_LIBS})
 zs_module(scene  SOURCES src/scene/scene_file.cpp src/scene/toml_reader.cpp src/scene/scene.cpp
                  src/scene/jsurf.cpp src/scene/jsurf_reader.cpp src/scene/scene_input.cpp
                  src/scene/transform_reader.cpp src/scene/object_reader.cpp src/scene/catalog.cpp
-                 src/scene/volume_scene.cpp src/scene/stereo_reader.cpp
+                 src/scene/volume_scene.cpp src/scene/stereo_reader.cpp src/scene/toml_limits.cpp
                  DEPS zs_geom tomlplusplus::tomlplusplus)
 target_compile_definitions(zs_scene PRIVATE ZS_CATALOG_DIR="${PROJECT_SOURCE_DIR}/surfaces")
 zs_module(accel  SOURCES src/accel/embree_scene.cpp src/accel/object_list.cpp src/accel/user_geometry.cpp DEPS zs_geom embree)
@@ -120,7 +120,7 @@ zs_module(app    SOURCES src/app/render_command.cpp src/app/info_command.cpp
                  src/app/compare_command.cpp src/app/compare_report.cpp
                  src/app/gallery_command.cpp src/app/gallery_page.cpp
                  src/app/import_command.cpp src/app/frames.cpp
-                 src/app/batch_command.cpp src/app/batch_manifest.cpp src/app/batch_results.cpp
+                 src/app/batch_command.cpp src/app/batch_worker.cpp src/app/batch_manifest.cpp src/app/batch_results.cpp
                  src/app/batch_report.cpp src/app/junit.cpp src/app/batch_merge.cpp
                  src/app/stress_command.cpp src/app/stress_cases.cpp src/app/stress_reference.cpp
                  src/app/stress_run.cpp src/app/stress_report.cpp

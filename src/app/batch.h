@@ -116,6 +116,15 @@ void write_batch_outputs(const BatchRun& run, const std::string& dir, const std:
 /// Prints the counts and where the report is; returns batch_exit_code(run).
 int report_batch_summary(const BatchRun& run, const std::string& dir);
 
+// batch_worker.cpp
+
+/// Runs `command` (the batch's own command line, argv[0] first) again as this executable with
+/// `--worker-scene INDEX --worker-result FILE --worker-threads N`, waits for it, and returns the
+/// outcome it wrote; a worker that crashes, is killed or exits without one gives an error
+/// outcome saying how it ended. Throws a runtime zs::Error only when no process can be started.
+BatchOutcome run_scene_in_worker(const BatchScene& scene, const std::vector<std::string>& command,
+                                 const std::string& output_dir, int threads);
+
 // batch_merge.cpp
 
 /// The shard runs `runs` (read from the directories `names`, for messages) as one run: the same

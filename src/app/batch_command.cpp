@@ -2,6 +2,8 @@
 // each with its reference image, optionally update the references, and write results.json,
 // report.html and JUnit XML (issue 7).
 #include <algorithm>
+#include <csignal>
+#include <cstdlib>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -99,7 +101,7 @@ BatchOutcome run_scene(const BatchScene& scene, const BatchPlaces& places, int t
     }
     o.reference_image = "images/reference/" + png;
     write_file_atomically((places.output / o.reference_image).string(),
-                          read_file(reference.string()));
+                          read_file(reference.string(), kMaxImageFileBytes));
     o.compare = compare_images(result.string(), reference.string(), scene.thresholds, threads);
     if (!o.compare.size_matches) {
       const LoadedImage ref = read_image_values(reference.string());
@@ -144,24 +146,21 @@ void print_outcome(const BatchOutcome& o, size_t done, size_t total) {
     std::fprintf(stderr, "       %s\n", o.message.c_str());
 }
 
-/// Runs the scenes `jobs` at a time, each render (and comparison) on threads/jobs threads, so
-/// that the batch never runs more than `threads` threads: `jobs` threads of our own, each the
-/// master of its render's TBB arena, and TBB capped to the workers those arenas need (Embree's
-/// BVH builds run in the same TBB). Outcomes come back in the scenes' order, and each image
-/// depends only on its scene (renders are deterministic for any thread count).
+/// Runs the scenes `jobs` at a time, each in a worker process of its own (app/batch_worker) on
+/// threads/jobs threads, so that the batch never runs more than `threads` threads and a scene
+/// that crashes fails alone. Outcomes come back in the scenes' order, and each image depends
+/// only on its scene (renders are deterministic for any thread count).
 std::vector<BatchOutcome> run_scenes(const std::vector<BatchScene>& scenes,
                                      const BatchPlaces& places, int jobs, int threads,
-                                     const Tuning& tuning) {
+                                     const std::vector<std::string>& command) {
   std::vector<BatchOutcome> outcomes(scenes.size());
   std::atomic<size_t> next{0};
   size_t done = 0;
   std::mutex print;
   const int per_scene = std::max(1, threads / jobs);
-  const tbb::global_control cap(tbb::global_control::max_allowed_parallelism,
-                                static_cast<size_t>(std::max(1, jobs * per_scene - jobs + 1)));
   auto worker = [&] {
     for (size_t i; (i = next++) < scenes.size();) {
-      outcomes[i] = run_scene(scenes[i], places, per_scene, tuning);
+      outcomes[i] = run_scene_in_worker(scenes[i], command, places.output.string(), per_scene);
       const std::lock_guard lock(print);
       print_outcome(outcomes[i], ++done, scenes.size());
     }
@@ -173,6 +172,26 @@ std::vector<BatchOutcome> run_scenes(const std::vector<BatchScene>& scenes,
   return outcomes;
 }
 
+/// The worker's side: render the scene of index `index` alone and write its outcome.
+int run_worker(const BatchPlan& plan, const BatchPlaces& places, const BatchArgs& args) {
+  const auto scene = std::find_if(plan.scenes.begin(), plan.scenes.end(),
+                                  [&](const BatchScene& s) { return s.index == *args.worker_scene; });
+  if (scene == plan.scenes.end())
+    fail(SourceLoc{"--worker-scene"}, fmt::format("the batch has no scene {}", *args.worker_scene));
+  // Fault injection for the tests (tests/app/batch_test.cpp): the worker of this scene dies as a
+  // stack overflow would, which is what a batch must survive.
+  if (const char* crash = std::getenv("ZS_BATCH_CRASH_SCENE"); crash && scene->name == crash)
+    std::raise(SIGSEGV);
+  const int threads = std::max(1, args.worker_threads);
+  // Embree's BVH builds run in the same TBB: capped to the render's share too.
+  const tbb::global_control cap(tbb::global_control::max_allowed_parallelism,
+                                static_cast<size_t>(threads));
+  BatchRun run;
+  run.scenes = {run_scene(*scene, places, threads, args.tuning)};
+  write_file_atomically(args.worker_result, results_json(run));
+  return 0;
+}
+
 /// --update: the result becomes the reference for each scene that failed or had none, written
 /// atomically; other references are not touched. Returns the paths written.
 std::vector<std::string> update_references(std::vector<BatchOutcome>& outcomes,
@@ -181,7 +200,7 @@ std::vector<std::string> update_references(std::vector<BatchOutcome>& outcomes,
   for (BatchOutcome& o : outcomes) {
     if (o.status != BatchStatus::fail && o.status != BatchStatus::missing_reference) continue;
     const fs::path reference = places.references / (o.name + ".png");
-    write_file_atomically(reference.string(), read_file((places.output / o.result_image).string()));
+    write_file_atomically(reference.string(), read_file((places.output / o.result_image).string(), kMaxImageFileBytes));
     o.updated = true;
     written.push_back(reference.string());
   }
@@ -191,7 +210,8 @@ std::vector<std::string> update_references(std::vector<BatchOutcome>& outcomes,
 }  // namespace
 
 int run_batch(const BatchArgs& args) {
-  preload_image_backend();  // OpenImageIO loads in the background (image/image_backend.h)
+  // The worker compares images: OpenImageIO loads in the background (image/image_backend.h).
+  if (args.worker_scene) preload_image_backend();
   const auto start = clock::now();
   BatchScene defaults;
   defaults.thresholds = default_batch_thresholds();
@@ -214,6 +234,7 @@ int run_batch(const BatchArgs& args) {
   places.references = references;
   if (!args.update && fs::exists(places.references) && !fs::is_directory(places.references))
     fail(SourceLoc{references}, "the references path is not a directory");
+  if (args.worker_scene) return run_worker(plan, places, args);
   for (const char* sub : {"images/result", "images/reference", "images/difference"})
     fs::create_directories(places.output / sub);
   if (args.update) fs::create_directories(places.references);
@@ -239,7 +260,7 @@ int run_batch(const BatchArgs& args) {
   run.shards = {shard};
   run.jobs = jobs;
   run.update = args.update;
-  run.scenes = run_scenes(scenes, places, jobs, threads, args.tuning);
+  run.scenes = run_scenes(scenes, places, jobs, threads, args.command_line);
   if (args.update) {
     const std::vector<std::string> written = update_references(run.scenes, places);
     for (const std::string& path : written) std::printf("updated %s\n", path.c_str());

@@ -71,6 +71,12 @@ struct BatchArgs {
   std::optional<std::string> junit;  ///< default OUT/junit.xml
   std::optional<double> fail, fail_percent, hard_fail, warn, warn_percent, hard_warn;
   Tuning tuning;
+  std::vector<std::string> command_line;  ///< argv as given, to start the workers with
+  /// A worker (app/batch_worker): render only the scene of this index, on worker_threads
+  /// threads, and write its outcome to worker_result as results.json.
+  std::optional<int> worker_scene;
+  std::string worker_result;
+  int worker_threads = 1;
 };
 
 /// `zeroset batch merge OUT1 OUT2 … -o OUT [--junit FILE]`

@@ -113,6 +113,10 @@ CLI::App* add_batch(CLI::App& app, zs::BatchArgs& args, zs::BatchMergeArgs& merg
   batch->add_option("--hardwarn", args.hard_warn, "any difference above this warns (default: none)")
       ->check(CLI::NonNegativeNumber);
   add_tune(batch);
+  // Hidden (no group): how a batch starts the process that renders one scene (app/batch_worker).
+  batch->add_option("--worker-scene", args.worker_scene)->group("");
+  batch->add_option("--worker-result", args.worker_result)->group("");
+  batch->add_option("--worker-threads", args.worker_threads)->group("");
   CLI::App* merge = batch->add_subcommand("merge", "combine the output directories of shard runs");
   merge->add_option("inputs", merge_args.inputs, "the shards' output directories")->required();
   merge->add_option("-o,--output", merge_args.output, "output directory of the merged report")->required();
@@ -191,6 +195,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("batch")) {
       if (batch_args.input.empty())
         zs::fail(zs::SourceLoc{"batch"}, "give a directory of scene files or a manifest");
+      batch_args.command_line.assign(argv, argv + argc);
       return zs::run_batch(batch_args);
     }
     if (app.got_subcommand("stress")) return zs::run_stress(stress_args);

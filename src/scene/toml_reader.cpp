@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "core/text.h"
+#include "scene/toml_limits.h"
 
 namespace zs {
 
@@ -41,6 +42,7 @@ TomlDocument::TomlDocument(std::string_view text, std::string path)
   for (size_t i = 0; i < text_.size(); ++i) {
     if (text_[i] == '\n') line_starts_.push_back(i + 1);
   }
+  check_toml_structure(text_, path_);  // toml++ recurses per key part (toml_limits.h)
   try {
     // A std::string path, not a literal: parse(sv, "literal") is ambiguous (preflight [4]).
     root_ = toml::parse(text_, std::string(path_));

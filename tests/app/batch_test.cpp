@@ -32,9 +32,10 @@ using nlohmann::json;
 
 using test::CommandResult;
 
-CommandResult run(const std::string& arguments, bool with_stderr = true) {
-  const std::string command =
-      std::string(ZS_BINARY) + " " + arguments + (with_stderr ? " 2>&1" : " 2>/dev/null");
+CommandResult run(const std::string& arguments, bool with_stderr = true,
+                  bool prefix_binary = true) {
+  const std::string command = (prefix_binary ? std::string(ZS_BINARY) + " " : std::string()) +
+                              arguments + (with_stderr ? " 2>&1" : prefix_binary ? " 2>/dev/null" : "");
   return test::run_shell(command);
 }
 
@@ -205,6 +206,58 @@ TEST_F(Batch, BrokenSceneIsAnErrorWhileTheOthersRun) {
   EXPECT_NE(junit.find("tests=\"4\" failures=\"1\" errors=\"1\""), std::string::npos) << junit;
   EXPECT_NE(junit.find("<error message="), std::string::npos);
   EXPECT_NE(junit.find("<failure message=\"no reference image"), std::string::npos);
+}
+
+// A scene whose worker process dies (here by fault injection: SIGSEGV, as a stack overflow in a
+// library would) is an error with the signal named; the others still run and results.json,
+// report.html and junit.xml are written.
+TEST_F(Batch, ASceneThatCrashesIsAnErrorWhileTheOthersRun) {
+  const fs::path in = scenes({"tiny", "cat_sphere_closed_form"});
+  const fs::path refs = references({"tiny", "cat_sphere_closed_form"});
+  const fs::path out = dir_ / "out";
+  const CommandResult r = run("env ZS_BATCH_CRASH_SCENE=tiny " + std::string(ZS_BINARY) +
+                              " batch " + in.string() + " --references " + refs.string() +
+                              " -o " + out.string() + " --jobs 2 2>&1",
+                              /*with_stderr=*/false, /*prefix_binary=*/false);
+  EXPECT_EQ(r.exit_code, 4) << r.output;
+  const json j = results(out);
+  ASSERT_EQ(j.at("scenes").size(), 2u);
+  EXPECT_EQ(scene(j, "tiny").at("status"), "error");
+  EXPECT_NE(scene(j, "tiny").at("message").get<std::string>().find("died of signal 11"),
+            std::string::npos)
+      << scene(j, "tiny").at("message");
+  EXPECT_EQ(scene(j, "cat_sphere_closed_form").at("status"), "pass");
+  EXPECT_TRUE(fs::exists(out / "report.html"));
+  EXPECT_TRUE(fs::exists(out / "junit.xml"));
+  for (const auto& entry : fs::directory_iterator(out))  // no worker file left behind
+    EXPECT_EQ(entry.path().filename().string().rfind(".worker", 0), std::string::npos)
+        << entry.path();
+}
+
+// A scene that would overflow toml++'s stack (a dotted key of 300 000 parts, 600 KB: 30 000
+// already do under ASan) is refused by the structure bounds with its location, in a batch as in
+// `zeroset render`. Without the bounds its worker dies of SIGSEGV and the batch goes on.
+TEST_F(Batch, ADottedKeyOfManyPartsIsALocatedError) {
+  const fs::path in = scenes({"tiny"});
+  {
+    std::ofstream deep(in / "deep.toml");
+    deep << "[render]\nwidth = 8\n";
+    for (int i = 0; i < 300000; ++i) deep << (i ? ".a" : "a");
+    deep << " = 1\n";
+  }
+  const fs::path refs = references({"tiny"});
+  const fs::path out = dir_ / "out";
+  const CommandResult r = run("batch " + in.string() + " --references " + refs.string() + " -o " +
+                              out.string());
+  EXPECT_EQ(r.exit_code, 4) << r.output;
+  const json j = results(out);
+  EXPECT_NE(scene(j, "deep").at("message").get<std::string>().find(
+                (in / "deep.toml").string() + ":3:1: error: a dotted key or table header of "
+                                              "more than 64 parts"),
+            std::string::npos)
+      << scene(j, "deep").at("message");
+  EXPECT_LT(scene(j, "deep").at("message").get<std::string>().size(), 400u);
+  EXPECT_EQ(scene(j, "tiny").at("status"), "pass");
 }
 
 TEST_F(Batch, JUnitValidatesAgainstTheSchema) {

@@ -106,6 +106,7 @@ zs_module(scene  SOURCES src/scene/scene_file.cpp src/scene/toml_reader.cpp src/
                  src/scene/jsurf.cpp src/scene/jsurf_reader.cpp src/scene/scene_input.cpp
                  src/scene/transform_reader.cpp src/scene/object_reader.cpp src/scene/catalog.cpp
                  src/scene/volume_scene.cpp src/scene/stereo_reader.cpp src/scene/toml_limits.cpp
+                 src/scene/scene_extent.cpp
                  DEPS zs_geom tomlplusplus::tomlplusplus)
 target_compile_definitions(zs_scene PRIVATE ZS_CATALOG_DIR="${PROJECT_SOURCE_DIR}/surfaces")
 zs_module(accel  SOURCES src/accel/embree_scene.cpp src/accel/object_list.cpp src/accel/user_geometry.cpp DEPS zs_geom embree)

@@ -20,10 +20,6 @@ glm::dvec3 transform_point(const glm::dmat4& m, const glm::dvec3& p) {
   return glm::dvec3(m * glm::dvec4(p, 1.0));
 }
 
-bool is_finite(const glm::dvec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
-
 /// Whether a root bracket [t, t + t_err] of a non-polynomial field encloses a pole (1/x across
 /// 0) rather than a zero: |g| peaks at the bracket, smaller a step δ outside it on both sides,
 /// where at a zero it is smallest. Two evaluations beyond the bracket ends; undecided (NaN) is

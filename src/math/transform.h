@@ -8,6 +8,15 @@
 
 namespace zs {
 
+/// v / |v| computed at v's own scale (divided by its largest component first), so that a vector
+/// of 1e-200 or 1e300 normalises where glm::normalize under- or overflows to NaN. NaN for a zero
+/// or non-finite v: callers refuse those first, and check the result with is_unit.
+glm::dvec3 unit_vector(const glm::dvec3& v);
+/// True when every component of v is finite.
+bool is_finite(const glm::dvec3& v);
+/// The largest |component| of v.
+double max_abs(const glm::dvec3& v);
+
 /// Translation by t.
 glm::dmat4 translation(const glm::dvec3& t);
 /// Scale by s per axis.

@@ -4,6 +4,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "math/transform.h"
+
 namespace zs {
 
 Camera::Camera(const CameraDesc& desc, int width, int height)
@@ -12,8 +14,9 @@ Camera::Camera(const CameraDesc& desc, int width, int height)
       aspect_(static_cast<double>(width) / height),
       width_(width),
       height_(height) {
-  w_ = glm::normalize(desc.eye - desc.target);
-  u_ = glm::normalize(glm::cross(desc.up, w_));
+  // At the vectors' own scale: an eye 1e-200 from its target still has a direction (math/transform).
+  w_ = unit_vector(desc.eye - desc.target);
+  u_ = unit_vector(glm::cross(unit_vector(desc.up), w_));
   v_ = glm::cross(w_, u_);
   half_height_ = orthographic_ ? 0.5 * desc.height : std::tan(0.5 * desc.fov * M_PI / 180.0);
 }

@@ -13,6 +13,7 @@
 
 #include "core/text.h"
 #include "scene/catalog.h"
+#include "scene/scene_extent.h"
 #include "scene/stereo_reader.h"
 #include "scene/transform_reader.h"
 
@@ -132,19 +133,7 @@ CameraDesc read_camera(const TomlDocument& doc, const toml::table& table) {
     fail(reader.key_loc("stereo"), "stereo needs a perspective camera: two orthographic views "
                                    "of a scene are the same image");
 
-  const glm::dvec3 view = camera.target - camera.eye;
-  if (view == glm::dvec3(0)) {
-    fail(camera.loc,
-         fmt::format("camera eye and target are the same point {}", format_vec3(camera.eye)));
-  }
-  if (camera.up == glm::dvec3(0)) fail(camera.loc, "camera up is the zero vector");
-  // sin(angle between up and view) below 1e-9: no usable image plane (docs/architecture.md §4
-  // builds u = normalize(cross(up, w))). The normalizations keep the test independent of scale.
-  if (glm::length(glm::cross(glm::normalize(camera.up), glm::normalize(view))) < 1e-9) {
-    fail(camera.loc, fmt::format("camera up {} is parallel to the view direction {} "
-                                 "(target - eye)",
-                                 format_vec3(camera.up), format_vec3(view)));
-  }
+  check_camera_geometry(camera);  // again in build_scene, for every scene format
   return camera;
 }
 

@@ -8,6 +8,7 @@
 
 #include "core/text.h"
 #include "math/transform.h"
+#include "scene/scene_extent.h"
 #include "scene/scene_file.h"
 #include "scene/volume_scene.h"
 
@@ -40,8 +41,8 @@ Material builtin_material(const std::string& name, const glm::dvec3& diffuse) {
 /// Two lights placed relative to the camera when the file has none: a key light above and to
 /// the right of the eye, and a dimmer fill from the left.
 std::vector<Light> default_lights(const CameraDesc& camera) {
-  const glm::dvec3 w = glm::normalize(camera.eye - camera.target);
-  const glm::dvec3 u = glm::normalize(glm::cross(camera.up, w));
+  const glm::dvec3 w = unit_vector(camera.eye - camera.target);
+  const glm::dvec3 u = unit_vector(glm::cross(unit_vector(camera.up), w));
   const glm::dvec3 v = glm::cross(w, u);
   const double distance = glm::length(camera.eye - camera.target);
   Light key, fill;
@@ -56,7 +57,7 @@ Light resolve_light(const LightDesc& d) {
   Light l;
   l.directional = d.directional;
   l.position = d.position;
-  l.direction = glm::normalize(d.direction);
+  l.direction = unit_vector(d.direction);
   l.radiance = d.color * d.intensity;
   return l;
 }
@@ -214,6 +215,7 @@ Scene build_scene(SceneDesc desc, const SceneOverrides& overrides) {
     scene.objects.push_back(std::move(object));
   }
   scene.volumes = build_volumes(desc.volumes, scene.warnings);
+  check_scene_extent(scene, desc);  // what float and double can hold (scene/scene_extent.h)
   scene.desc = std::move(desc);
   return scene;
 }

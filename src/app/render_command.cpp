@@ -118,6 +118,7 @@ void print_stats(const RenderArgs& args, const std::string& output, const Scene&
       "  \"hits\": {}, \"misses\": {},\n"
       "  \"steps\": {}, \"refine_iterations\": {}, \"brackets\": {},\n"
       "  \"nonfinite_evaluations\": {}, \"budget_exhausted_rays\": {}, \"singular_normals\": {},\n"
+      "  \"clamped_radiance\": {},\n"
       "  \"mesh_prototypes\": {}, \"texture_system\": {}, \"embree\": {},\n"
       "  \"cpu_seconds\": {:.6f}, \"coherent_restrictions\": {},\n"
       "  \"shadow_pencils\": {}, \"shadow_restrictions\": {}, \"shadow_fallbacks\": {},\n"
@@ -132,7 +133,7 @@ void print_stats(const RenderArgs& args, const std::string& output, const Scene&
       s.primary_rays, s.shadow_rays, s.reflection_rays, evaluations,
       rays ? static_cast<double>(evaluations) / static_cast<double>(rays) : 0.0, s.eval.evals,
       s.eval.gradient_evals, s.hits, s.misses, s.eval.steps, s.eval.refine_iterations,
-      s.eval.brackets, s.eval.nonfinite, s.eval.budget_exhausted, s.singular_normals,
+      s.eval.brackets, s.eval.nonfinite, s.eval.budget_exhausted, s.singular_normals, s.clamped_radiance,
       s.mesh_prototypes, s.texture_system, s.embree, s.cpu_seconds, s.eval.coherent,
       s.shadow_pencils, s.eval.shadow_restrictions, s.eval.shadow_fallbacks, tuning,
       volume_stats(scene, s),
@@ -142,6 +143,9 @@ void print_stats(const RenderArgs& args, const std::string& output, const Scene&
 /// Per-object warnings about work that may have cost accuracy.
 void report_warnings(const Scene& scene, const RenderStats& stats) {
   for (const auto& w : scene.warnings) fmt::print(stderr, "warning: {}\n", w);
+  if (stats.clamped_radiance > 0)
+    fmt::print(stderr, "warning: {} colour values were NaN or beyond ±{:.0e} and were clamped at "
+                       "the film\n", stats.clamped_radiance, kMaxFilmRadiance);
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     const EvalStats& s = stats.per_object[i];
     const std::string& name = scene.objects[i]->name();

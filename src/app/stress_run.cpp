@@ -74,7 +74,10 @@ StressCell run_stress_cell(const StressCase& c, const StressReference& reference
   cell.false_misses = cmp.false_misses;
   cell.tangent_pixels = cmp.tangent_pixels;
   cell.tangent_mismatches = cmp.tangent_mismatches;
-  cell.nonfinite_pixels = count_nonfinite_pixels(cell.result.film);
+  // The film clamps non-finite colour (render/integrator); a clamp still counts as a NaN pixel
+  // here, so the suite keeps seeing what the renderer computed.
+  cell.nonfinite_pixels = count_nonfinite_pixels(cell.result.film) +
+                          static_cast<long>(cell.result.stats.clamped_radiance);
   cell.evals_per_pixel = cmp.evals_per_pixel_mean;
   const uint64_t rays = s.primary_rays + s.shadow_rays + s.reflection_rays;
   cell.evals_per_ray = rays ? static_cast<double>(s.eval.evals + s.eval.gradient_evals) / static_cast<double>(rays) : 0;

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cstdint>
 #include <cstring>
+#include <cmath>
 #include <limits>
 #include <map>
 #include <optional>
@@ -178,7 +179,15 @@ VoxelGrid parse_inr(std::string_view bytes, const std::string& path) {
                      grid.nx, grid.ny, grid.nz, size, expected, header_size, found));
   grid.values.resize(count);
   const char* data = bytes.data() + header_size;
-  for (size_t i = 0; i < count; ++i) grid.values[i] = decode(data + i * size, sample, swap);
+  for (size_t i = 0; i < count; ++i) {
+    grid.values[i] = decode(data + i * size, sample, swap);
+    // A NaN or Inf voxel would be NaN wherever the volume is seen through it.
+    if (!std::isfinite(grid.values[i])) {
+      const size_t x = i % grid.nx, y = i / grid.nx % grid.ny, z = i / grid.nx / grid.ny;
+      fail(SourceLoc{path}, fmt::format("voxel ({}, {}, {}) is {}: every density must be finite",
+                                        x, y, z, grid.values[i]));
+    }
+  }
   return grid;
 }
 

@@ -139,12 +139,20 @@ void add_sample(const Context& c, const CameraRay& ray, const std::optional<Scen
   pixel.depth = std::min(pixel.depth, s.depth);
 }
 
+/// A colour channel as the film stores it: finite whatever the inputs did (NaN → 0, beyond
+/// ±kMaxFilmRadiance → that bound), each change counted.
+float film_radiance(double v, uint64_t& clamped) {
+  if (std::abs(v) <= kMaxFilmRadiance) return static_cast<float>(v);
+  ++clamped;
+  return std::isnan(v) ? 0.0f : static_cast<float>(std::copysign(kMaxFilmRadiance, v));
+}
+
 /// The film's pixel (x, y) from the sum of its `samples`.
-void write_pixel(Film& film, int x, int y, const PixelSum& p, int samples) {
+void write_pixel(Film& film, int x, int y, const PixelSum& p, int samples, uint64_t& clamped) {
   const FilmPlanes planes = film.planes();
   const double inv = 1.0 / samples;
-  film.rgba(x, y) = {static_cast<float>(p.color.r * inv), static_cast<float>(p.color.g * inv),
-                     static_cast<float>(p.color.b * inv), static_cast<float>(p.hits * inv)};
+  film.rgba(x, y) = {film_radiance(p.color.r * inv, clamped), film_radiance(p.color.g * inv, clamped),
+                     film_radiance(p.color.b * inv, clamped), static_cast<float>(p.hits * inv)};
   if (planes.depth) film.depth(x, y) = static_cast<float>(p.depth);
   if (planes.normal) {
     const double length = glm::length(p.normal);
@@ -212,7 +220,8 @@ void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, T
           }
         }
         for (int lane = 0; lane < packet.count(); ++lane)
-          write_pixel(film, packet.pixel_x(lane), packet.pixel_y(lane), sums[lane], samples);
+          write_pixel(film, packet.pixel_x(lane), packet.pixel_y(lane), sums[lane], samples,
+                      stats.render.clamped_radiance);
       }
     return;
   }
@@ -236,7 +245,7 @@ void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, T
         pixel.evals = evals() - evals_before;
         pixel.unresolved = unresolved() - unresolved_before;
       }
-      write_pixel(film, x, y, pixel, samples);
+      write_pixel(film, x, y, pixel, samples, stats.render.clamped_radiance);
     }
   }
 }
@@ -331,6 +340,7 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
     total.shadow_packets += t.shade.shadow_packets;
     total.reflection_rays += t.render.reflection_rays;
     total.singular_normals += t.shade.singular_normals;
+    total.clamped_radiance += t.render.clamped_radiance;
     total.volumes += t.shade.volume;
   }
   for (const auto& o : total.per_object) total.eval += o;

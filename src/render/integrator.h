@@ -60,6 +60,7 @@ struct RenderStats {
   uint64_t hits = 0;             ///< primary rays that hit a surface
   uint64_t misses = 0;
   uint64_t singular_normals = 0;
+  uint64_t clamped_radiance = 0; ///< colour channels the film made finite (film_radiance)
   int shadow_pencils = 0;        ///< light × object pairs whose shadow rays had a line pencil
   uint64_t camera_packets = 0;   ///< Embree packets of camera rays (0: traced one by one)
   uint64_t shadow_packets = 0;   ///< Embree packets of shadow rays (0: packets shaded lane by lane)
@@ -67,6 +68,10 @@ struct RenderStats {
   std::vector<EvalStats> per_object;  ///< indexed like the scene's objects
   VolumeStats volumes;                ///< ray marching through [[volume]]s
 };
+
+/// The largest |radiance| a film channel holds: float-representable with room for the sums of
+/// 1024 samples, so that no input, however extreme, paints an Inf or NaN pixel.
+inline constexpr double kMaxFilmRadiance = 1e30;
 
 struct RenderResult {
   Film film;

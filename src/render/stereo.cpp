@@ -18,6 +18,7 @@ void add(RenderStats& total, const RenderStats& s) {
   total.hits += s.hits;
   total.misses += s.misses;
   total.singular_normals += s.singular_normals;
+  total.clamped_radiance += s.clamped_radiance;
   total.eval += s.eval;
   total.per_object.resize(s.per_object.size());
   for (size_t i = 0; i < s.per_object.size(); ++i) total.per_object[i] += s.per_object[i];

@@ -45,9 +45,10 @@ std::string required_string(TableReader& reader, std::string_view key) {
 
 glm::dvec3 colour(const Vec3Value& value, std::string_view key) {
   for (int i = 0; i < 3; ++i)
-    if (value.value[i] < 0)
+    if (value.value[i] < 0 || value.value[i] > kMaxSceneQuantity)
       fail(value.component_locs[static_cast<size_t>(i)],
-           fmt::format("{} components must not be negative, got {}", key, value.value[i]));
+           fmt::format("{} components must be in [0, {:.0e}], got {}", key, kMaxSceneQuantity,
+                       value.value[i]));
   return value.value;
 }
 

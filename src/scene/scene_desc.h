@@ -14,6 +14,11 @@
 
 namespace zs {
 
+/// The largest colour component, intensity, shininess or texture scale (and the inverse of the
+/// smallest scale) a scene may give: products of a few of them stay far inside double and
+/// float, so radiance never overflows to Inf (scene-format.md, Limits).
+inline constexpr double kMaxSceneQuantity = 1e9;
+
 /// A value with the place in the scene file it came from (default-constructed loc = a default).
 template <class T>
 struct Located {

@@ -60,14 +60,22 @@ double nonnegative_number(TableReader& reader, std::string_view key, double fall
   if (value->value < 0) {
     fail(value->loc, fmt::format("{} must not be negative, got {}", key, value->value));
   }
+  if (value->value > kMaxSceneQuantity)
+    fail(value->loc, fmt::format("{} = {} is above the limit of {:.0e}", key, value->value,
+                                 kMaxSceneQuantity));
   return value->value;
 }
 
 glm::dvec3 nonnegative(const Vec3Value& value, std::string_view key) {
-  for (int i = 0; i < 3; ++i)
+  for (int i = 0; i < 3; ++i) {
     if (value.value[i] < 0)
       fail(value.component_locs[static_cast<size_t>(i)],
            fmt::format("{} components must not be negative, got {}", key, value.value[i]));
+    if (value.value[i] > kMaxSceneQuantity)
+      fail(value.component_locs[static_cast<size_t>(i)],
+           fmt::format("{} components must be at most {:.0e}, got {}", key, kMaxSceneQuantity,
+                       value.value[i]));
+  }
   return value.value;
 }
 
@@ -145,6 +153,11 @@ TextureDesc read_texture(const TomlDocument& doc, const toml::table& table) {
   }
   if (auto scale = reader.number("scale")) {
     if (!(scale->value > 0)) fail(scale->loc, "a texture scale must be positive");
+    // Texture coordinates are position × scale: bounded both ways, so neither overflows nor
+    // collapses to one texel.
+    if (!(scale->value >= 1 / kMaxSceneQuantity && scale->value <= kMaxSceneQuantity))
+      fail(scale->loc, fmt::format("a texture scale must be in [{:.0e}, {:.0e}], got {}",
+                                   1 / kMaxSceneQuantity, kMaxSceneQuantity, scale->value));
     texture.scale = scale->value;
   }
   reader.reject_unknown();

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -72,6 +73,34 @@ TEST_F(Faults, ExtremeButRepresentableCamerasAndLightsRenderFinitePixels) {
     // The sphere (radius 1 at distance 5 or 6 on the axis) fills the middle of the view.
     EXPECT_GT(hits, 20) << camera;
   }
+}
+
+// Every input at its limit (1e9) and 2 000 lights: the radiance sums past float's range, and
+// the film clamps it to a finite bound, counts each clamp in --stats and warns.
+TEST_F(Faults, RadianceBeyondFloatIsClampedAtTheFilmAndCounted) {
+  std::string scene =
+      "[render]\nwidth = 8\nheight = 8\n\n[camera]\neye = [0, 0, 4]\n\n"
+      "[material.m]\ndiffuse = [1e9, 1e9, 1e9]\nspecular = [1e9, 1e9, 1e9]\n\n"
+      "[[object]]\nname = \"ball\"\nequation = \"x^2 + y^2 + z^2 - 1\"\n"
+      "bounds = { sphere = 1.1 }\nmaterial = \"m\"\n";
+  for (int i = 0; i < 2000; ++i)
+    scene += "\n[[light]]\nposition = [0, 0, 10]\ncolor = [1e9, 1e9, 1e9]\nintensity = 1e9\n";
+  const fs::path file = dir_ / "bright.toml", image = dir_ / "bright.exr";
+  std::ofstream(file) << scene;
+  const test::CommandResult r = run("render " + file.string() + " -o " + image.string() + " --stats");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("colour values were NaN or beyond ±1e+30 and were clamped"),
+            std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("\"clamped_radiance\": 0,"), std::string::npos) << r.output;
+  const LoadedImage exr = read_image_values(image.string());
+  const int red = exr.channel_index("R");
+  float brightest = 0;
+  for (size_t p = 0; p < static_cast<size_t>(exr.width * exr.height); ++p) {
+    const float v = exr.pixels[p * exr.channels + red];
+    ASSERT_TRUE(std::isfinite(v)) << "pixel " << p;
+    brightest = std::max(brightest, v);
+  }
+  EXPECT_EQ(brightest, 1e30f);  // the centre saturates at the film's bound
 }
 
 TEST_F(Faults, InputsThatAreNotRegularFilesOrTooLargeAreRefused) {

@@ -105,6 +105,31 @@ Rendered render_repeatedly(const Scene& scene, int repeat, int threads, const Tu
   return r;
 }
 
+/// A sweep is bad input unless some strategy has its option and every value is in the option's
+/// range for each strategy that has it (as a scene's options are checked): a value out of range
+/// once gave a "not run" row and exit 0.
+void check_sweep(const std::pair<std::string, std::vector<double>>& sweep,
+                 const std::vector<std::string>& strategies) {
+  if (sweep.first.empty()) return;
+  bool any = false;
+  for (const std::string& name : strategies) {
+    const OptionSpec* spec = find_strategy(name)->find_option(sweep.first);
+    if (!spec) continue;
+    any = true;
+    for (const double v : sweep.second) {
+      if (!(v >= spec->min && v <= spec->max))
+        fail(SourceLoc{"--sweep"}, fmt::format("option '{}' of '{}' must be in [{}, {}], got {}",
+                                               sweep.first, name, spec->min, spec->max, v));
+      if (spec->integer && v != std::floor(v))
+        fail(SourceLoc{"--sweep"}, fmt::format("option '{}' of '{}' must be a whole number, got {}",
+                                               sweep.first, name, v));
+    }
+  }
+  if (!any)
+    fail(SourceLoc{"--sweep"},
+         fmt::format("none of the strategies compared has an option '{}'", sweep.first));
+}
+
 double rays_of(const RenderStats& s) {
   return static_cast<double>(s.primary_rays + s.shadow_rays + s.reflection_rays);
 }
@@ -118,6 +143,9 @@ int run_compare(const CompareArgs& args) {
     if (!find_strategy(s))
       fail(SourceLoc{"--strategies"},
            fmt::format("unknown strategy '{}'{}", s, did_you_mean(s, strategy_names())));
+  const auto sweep = args.sweep.empty() ? std::pair<std::string, std::vector<double>>{}
+                                        : parse_sweep(args.sweep);
+  check_sweep(sweep, args.strategies);
   fs::create_directories(args.output);
   check_writable((fs::path(args.output) / "report.png").string());
 
@@ -129,8 +157,6 @@ int run_compare(const CompareArgs& args) {
   base.samples = args.samples.value_or(1);
   base.precision = args.precision;
   apply_tuning(args.tuning, base);
-  const auto sweep = args.sweep.empty() ? std::pair<std::string, std::vector<double>>{}
-                                        : parse_sweep(args.sweep);
 
   // The reference: a strategy's render, or the extremes suite's long-double tracer.
   CompareSetup setup;

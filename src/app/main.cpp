@@ -18,6 +18,21 @@ constexpr const char* tune_help =
     "packet_shadows=on|off, coherent=on|off, coherent_shadows=on|off, root_hints=on|off, "
     "bricks=auto|0|1|2|…|128, embree_config=SETTING[:SETTING…], catalog_dir=DIR";
 
+/// A path option given an empty value (`-o ''`) is bad input, not "the default".
+const CLI::Validator non_empty_path(
+    [](std::string& value) { return value.empty() ? std::string("an empty path") : std::string(); },
+    "PATH");
+
+/// One name of a comma-separated list: not empty (`--strategies ,`) and not the next option
+/// taken as a value (`--strategies , --width 8` once read "--width" as a strategy).
+const CLI::Validator list_name(
+    [](std::string& value) {
+      if (value.empty()) return std::string("an empty name in the list");
+      if (value[0] == '-') return "'" + value + "' is an option, not a name";
+      return std::string();
+    },
+    "NAME");
+
 /// The --tune text of whichever command runs; parsed once, after the command line.
 std::string tune_flag;
 
@@ -26,7 +41,7 @@ void add_tune(CLI::App* command) { command->add_option("--tune", tune_flag, tune
 void add_render(CLI::App& app, zs::RenderArgs& args) {
   CLI::App* render = app.add_subcommand("render", "render a scene file to an image");
   render->add_option("scene", args.scene, "scene file (.toml)")->required();
-  render->add_option("-o,--output", args.output, "output image: .png, .jpg or .exr (EXR keeps depth and normal AOVs)");
+  render->add_option("-o,--output", args.output, "output image: .png, .jpg or .exr (EXR keeps depth and normal AOVs)")->check(non_empty_path);
   render->add_option("--width", args.width, "image width in pixels")->check(CLI::Range(1, 16384));
   render->add_option("--height", args.height, "image height in pixels")->check(CLI::Range(1, 16384));
   render->add_option("--samples", args.samples, "samples per pixel")->check(CLI::Range(1, 1024));
@@ -54,12 +69,12 @@ void add_compare(CLI::App& app, zs::CompareArgs& args) {
   compare->add_option("scene", args.scene, "scene file (.toml)")->required();
   compare->add_option("--strategies", args.strategies, "strategies to compare (comma-separated)")
       ->required()
-      ->delimiter(',');
+      ->delimiter(',')->check(list_name);
   compare->add_option("--reference", args.reference,
                       "reference strategy, or long-double for the extremes suite's independent long-double tracer (default: sturm for polynomials, interval otherwise)");
   compare->add_option("--sweep", args.sweep, "one option over several values, e.g. step=0.1,0.03,0.01");
   compare->add_option("--repeat", args.repeat, "renders per run (median time)")->check(CLI::Range(1, 100));
-  compare->add_option("-o,--output", args.output, "directory for the report and images");
+  compare->add_option("-o,--output", args.output, "directory for the report and images")->check(non_empty_path);
   compare->add_option("--width", args.width, "image width")->check(CLI::Range(1, 16384));
   compare->add_option("--height", args.height, "image height")->check(CLI::Range(1, 16384));
   compare->add_option("--samples", args.samples, "samples per pixel (default 1)")->check(CLI::Range(1, 1024));
@@ -73,7 +88,7 @@ void add_gallery(CLI::App& app, zs::GalleryArgs& args) {
   CLI::App* gallery = app.add_subcommand(
       "gallery", "render catalogue surfaces into images, a contact sheet and index.html");
   gallery->add_option("entries", args.entries, "catalogue ids (default: all)");
-  gallery->add_option("-o,--output", args.output, "output directory");
+  gallery->add_option("-o,--output", args.output, "output directory")->check(non_empty_path);
   gallery->add_option("--size", args.size, "image size in pixels")->check(CLI::Range(16, 4096));
   gallery->add_option("--strategy", args.strategy, "root finder for every surface");
   gallery->add_option("--threads", args.threads, "worker threads")->check(CLI::Range(1, 1024));
@@ -83,7 +98,7 @@ void add_gallery(CLI::App& app, zs::GalleryArgs& args) {
 void add_import(CLI::App& app, zs::ImportArgs& args) {
   CLI::App* import = app.add_subcommand("import", "convert a SURFER .jsurf file to a scene file");
   import->add_option("input", args.input, "the .jsurf file")->required();
-  import->add_option("-o,--output", args.output, "the scene file to write (.toml)")->required();
+  import->add_option("-o,--output", args.output, "the scene file to write (.toml)")->required()->check(non_empty_path);
 }
 
 CLI::App* add_batch(CLI::App& app, zs::BatchArgs& args, zs::BatchMergeArgs& merge_args) {
@@ -91,15 +106,15 @@ CLI::App* add_batch(CLI::App& app, zs::BatchArgs& args, zs::BatchMergeArgs& merg
       "batch", "render scenes and compare them with reference images (exit 0: all passed, "
                "3: differences, 4: errors)");
   batch->add_option("input", args.input, "a directory of scene files (*.toml) or a manifest (.toml)");
-  batch->add_option("--references", args.references, "directory of reference images NAME.png");
+  batch->add_option("--references", args.references, "directory of reference images NAME.png")->check(non_empty_path);
   batch->add_flag("--update", args.update, "write the result as the reference for each scene that failed or had none");
-  batch->add_option("-o,--output", args.output, "output directory: report.html, results.json, junit.xml, images/");
+  batch->add_option("-o,--output", args.output, "output directory: report.html, results.json, junit.xml, images/")->check(non_empty_path);
   batch->add_option("--jobs", args.jobs, "scenes rendered at a time (the threads are shared out)")
       ->check(CLI::Range(1, 1024));
   batch->add_option("--threads", args.threads, "threads for all scenes together (default: all cores)")
       ->check(CLI::Range(1, 1024));
   batch->add_option("--shard", args.shard, "render only shard I of N (0 <= I < N), e.g. 0/4");
-  batch->add_option("--junit", args.junit, "JUnit XML file (default: OUT/junit.xml)");
+  batch->add_option("--junit", args.junit, "JUnit XML file (default: OUT/junit.xml)")->check(non_empty_path);
   batch->add_option("--fail", args.fail, "a pixel fails when a channel differs by more (default 2.5/255)")
       ->check(CLI::NonNegativeNumber);
   batch->add_option("--failpercent", args.fail_percent, "failing pixels allowed, percent (default 0)")
@@ -119,17 +134,17 @@ CLI::App* add_batch(CLI::App& app, zs::BatchArgs& args, zs::BatchMergeArgs& merg
   batch->add_option("--worker-threads", args.worker_threads)->group("");
   CLI::App* merge = batch->add_subcommand("merge", "combine the output directories of shard runs");
   merge->add_option("inputs", merge_args.inputs, "the shards' output directories")->required();
-  merge->add_option("-o,--output", merge_args.output, "output directory of the merged report")->required();
-  merge->add_option("--junit", merge_args.junit, "JUnit XML file (default: OUT/junit.xml)");
+  merge->add_option("-o,--output", merge_args.output, "output directory of the merged report")->required()->check(non_empty_path);
+  merge->add_option("--junit", merge_args.junit, "JUnit XML file (default: OUT/junit.xml)")->check(non_empty_path);
   return batch;
 }
 
 void add_stress(CLI::App& app, zs::StressArgs& args) {
   CLI::App* stress = app.add_subcommand(
       "stress", "the extremes suite: every case, strategy and precision against a long-double reference");
-  stress->add_option("-o,--output", args.output, "directory for stress.md and stress.json");
-  stress->add_option("--case", args.cases, "case ids (default: all)")->delimiter(',');
-  stress->add_option("--strategies", args.strategies, "strategies (default: all)")->delimiter(',');
+  stress->add_option("-o,--output", args.output, "directory for stress.md and stress.json")->check(non_empty_path);
+  stress->add_option("--case", args.cases, "case ids (default: all)")->delimiter(',')->check(list_name);
+  stress->add_option("--strategies", args.strategies, "strategies (default: all)")->delimiter(',')->check(list_name);
   stress->add_option("--size", args.size, "image edge in pixels")->check(CLI::Range(9, 1024));
   stress->add_option("--threads", args.threads, "worker threads")->check(CLI::Range(1, 1024));
   add_tune(stress);
@@ -138,7 +153,7 @@ void add_stress(CLI::App& app, zs::StressArgs& args) {
 void add_povray(CLI::App& app, zs::PovrayArgs& args) {
   CLI::App* povray = app.add_subcommand("povray", "write a scene's polynomial objects as a POV-Ray 3.7 scene (poly + sturm)");
   povray->add_option("scene", args.scene, "scene file (.toml)")->required();
-  povray->add_option("-o,--output", args.output, "the POV-Ray scene to write (.pov)")->required();
+  povray->add_option("-o,--output", args.output, "the POV-Ray scene to write (.pov)")->required()->check(non_empty_path);
 }
 
 }  // namespace

@@ -33,9 +33,19 @@ void write_file_atomically(const std::string& path, std::string_view contents) {
     out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
     out.close();
     if (!out) {
+      const int why = errno;
       std::error_code ignored;
       fs::remove(temp, ignored);
-      throw Error(SourceLoc{path}, "cannot write the file", ErrorKind::runtime);
+      // A directory that is not there is the command line's mistake (exit 2), and says so.
+      const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+      if (!fs::exists(dir, ignored))
+        throw Error(SourceLoc{path}, fmt::format("cannot write the file: there is no directory '{}'",
+                                                 dir.string()));
+      if (!fs::is_directory(dir, ignored))
+        throw Error(SourceLoc{path}, fmt::format("cannot write the file: '{}' is not a directory",
+                                                 dir.string()));
+      throw Error(SourceLoc{path}, fmt::format("cannot write the file: {}", std::strerror(why)),
+                  ErrorKind::runtime);
     }
   }
   std::error_code error;

@@ -164,10 +164,22 @@ void finish_mesh(TriangleMesh& mesh, const std::string& file_name) {
   mesh.indices.shrink_to_fit();
   mesh.stats.triangles = kept;
   if (kept == 0) {
-    throw Error(where, count == 0 ? std::string("the mesh has no faces")
-                                  : fmt::format("all {} triangles of the mesh are degenerate "
-                                                "(zero area, repeated or non-finite vertices)",
-                                                count));
+    if (count == 0) throw Error(where, "the mesh has no faces");
+    // Say which vertex is at fault when one is: a NaN corner of a polygon spoils every triangle
+    // assimp's fan makes of it, which "degenerate" alone does not explain.
+    std::size_t nonfinite = 0, first = 0;
+    for (std::size_t v = 0; v < nv; ++v)
+      if (!finite(mesh.positions[v]) && nonfinite++ == 0) first = v;
+    if (nonfinite == 0)
+      throw Error(where, fmt::format("all {} triangles of the mesh are degenerate (zero area, "
+                                     "repeated or non-finite vertices)",
+                                     count));
+    throw Error(where, fmt::format("all {} triangles of the mesh are degenerate: {} of the {} "
+                                   "vertices {} not finite, the first vertex {} ({}, {}, {}), and "
+                                   "every triangle has one as a corner",
+                                   count, nonfinite, nv, nonfinite == 1 ? "is" : "are", first + 1,
+                                   mesh.positions[first].x, mesh.positions[first].y,
+                                   mesh.positions[first].z));
   }
 
   // Normals: generate them all when the file had none; replace the unusable ones otherwise.

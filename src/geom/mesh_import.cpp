@@ -6,6 +6,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
 #include <assimp/Importer.hpp>
 #include <cctype>
 #include <filesystem>
@@ -15,6 +17,7 @@
 #include <glm/matrix.hpp>
 #include <optional>
 #include <sstream>
+#include <string_view>
 
 #include "core/text.h"
 
@@ -158,6 +161,24 @@ PlyHeader read_ply_header(const std::string& path) {
   return header;
 }
 
+/// The triangle count a binary STL declares (the 32-bit word after its 80-byte header), checked
+/// against the file's size (50 bytes per triangle); nullopt for an ASCII STL.
+std::optional<std::size_t> binary_stl_triangles(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::array<char, 84> head{};
+  if (!file.read(head.data(), head.size())) return std::nullopt;
+  file.seekg(0, std::ios::end);
+  const auto size = static_cast<std::size_t>(std::max<std::streamoff>(file.tellg(), 0));
+  const std::uint32_t count = static_cast<std::uint32_t>(static_cast<unsigned char>(head[80])) |
+                              static_cast<std::uint32_t>(static_cast<unsigned char>(head[81])) << 8 |
+                              static_cast<std::uint32_t>(static_cast<unsigned char>(head[82])) << 16 |
+                              static_cast<std::uint32_t>(static_cast<unsigned char>(head[83])) << 24;
+  // ASCII STL starts with "solid" and does not have the binary size (assimp decides the same way).
+  const bool ascii = std::string_view(head.data(), 5) == "solid" && size != 84 + 50 * std::size_t{count};
+  if (ascii) return std::nullopt;
+  return count;
+}
+
 }  // namespace
 
 bool is_assimp_mesh_extension(std::string_view ext) {
@@ -168,8 +189,12 @@ TriangleMesh import_mesh(const std::string& path) {
   const SourceLoc where{path};
   const std::string ext = lowercase(std::filesystem::path(path).extension().string());
   PlyHeader ply;
+  // Every count a header declares is checked against the limits before assimp allocates for it
+  // (a 200-byte PLY declaring 10^8 faces once made assimp take 1.6 GB before failing).
   if (ext == ".ply") {
     ply = read_ply_header(path);
+    // Each face is at least one triangle.
+    check_mesh_size(ply.vertices.value_or(0), ply.faces.value_or(0), where);
     check_mesh_memory(ply.vertices.value_or(0), ply.faces.value_or(0), where);
     if (ply.faces && *ply.faces == 0) {
       throw Error(where, fmt::format("the PLY header declares {} vertices and no faces (a point "
@@ -182,6 +207,17 @@ TriangleMesh import_mesh(const std::string& path) {
                                      "faces), the file has {}",
                                      ply.declared_lines, ply.vertices.value_or(0),
                                      ply.faces.value_or(0), ply.data_lines));
+    }
+  }
+  if (ext == ".stl") {
+    if (const auto triangles = binary_stl_triangles(path)) {
+      check_mesh_size(3 * *triangles, *triangles, where);
+      const auto size = std::filesystem::file_size(path);
+      if (size < 84 + 50 * *triangles)
+        throw Error(where, fmt::format("the binary STL header declares {} triangles ({} bytes), "
+                                       "the file has {} bytes",
+                                       *triangles, 84 + 50 * *triangles, size));
+      check_mesh_memory(3 * *triangles, *triangles, where);
     }
   }
   Assimp::Importer importer;

@@ -47,8 +47,10 @@ glm::dvec3 colour(const Vec3Value& value, std::string_view key) {
   for (int i = 0; i < 3; ++i)
     if (value.value[i] < 0 || value.value[i] > kMaxSceneQuantity)
       fail(value.component_locs[static_cast<size_t>(i)],
-           fmt::format("{} components must be in [0, {:.0e}], got {}", key, kMaxSceneQuantity,
-                       value.value[i]));
+           value.value[i] < 0
+               ? fmt::format("{} components must not be negative, got {}", key, value.value[i])
+               : fmt::format("{} components must be at most {:.0e}, got {}", key,
+                             kMaxSceneQuantity, value.value[i]));
   return value.value;
 }
 

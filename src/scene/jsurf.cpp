@@ -215,6 +215,30 @@ const std::vector<std::string>& known_keys() {
   return keys;
 }
 
+/// expr::compile of a .jsurf equation, its errors located in the file.
+expr::Tape compile_located(const std::string& equation, const Property& property,
+                           const expr::Params& params) {
+  try {
+    return expr::compile(equation, property.value_loc, params);
+  } catch (const Error& e) {
+    // The parser counts columns along the value as one line from its start; continuations and
+    // escapes moved its characters apart in the file: map the column back through them.
+    if (e.loc().file != property.value_loc.file || e.loc().line != property.value_loc.line ||
+        e.loc().column < property.value_loc.column || property.value_char_locs.empty())
+      throw;
+    size_t code_points = static_cast<size_t>(e.loc().column - property.value_loc.column);
+    size_t byte = 0;
+    for (; byte < equation.size(); ++byte) {
+      if ((static_cast<unsigned char>(equation[byte]) & 0xC0) == 0x80) continue;
+      if (code_points-- == 0) break;
+    }
+    const SourceLoc& at = byte < property.value_char_locs.size() ? property.value_char_locs[byte]
+                                                                 : property.value_char_locs.back();
+    // No excerpt: parse_jsurf_text shows the file's own line under the message.
+    throw Error(at, e.message(), e.kind());
+  }
+}
+
 JsurfScene parse_jsurf(std::string_view text, const std::string& path) {
   JsurfScene result;
   const std::vector<Property> properties = parse_properties(text, path);
@@ -287,7 +311,7 @@ JsurfScene parse_jsurf(std::string_view text, const std::string& path) {
   // descartes strategy can take the polynomial.
   expr::Params params;
   for (const auto& [name, value] : object.params) params[name] = value.value;
-  const expr::Tape tape = expr::compile(object.equation.value, object.equation.loc, params);
+  const expr::Tape tape = compile_located(object.equation.value, *equation, params);
   if (tape.is_polynomial() && tape.degree() >= 1 && tape.degree() <= RayPolynomial::max_degree)
     object.strategy = StrategyDesc{{"descartes", equation->key_loc}, {}, {}};
 

@@ -41,8 +41,10 @@ TransferPointDesc read_transfer_point(const TomlDocument& doc, const toml::node&
     for (int i = 0; i < 3; ++i)
       if (color->value[i] < 0 || color->value[i] > kMaxSceneQuantity)
         fail(color->component_locs[static_cast<size_t>(i)],
-             fmt::format("color components must be in [0, {:.0e}], got {}", kMaxSceneQuantity,
-                         color->value[i]));
+             color->value[i] < 0
+                 ? fmt::format("color components must not be negative, got {}", color->value[i])
+                 : fmt::format("color components must be at most {:.0e}, got {}",
+                               kMaxSceneQuantity, color->value[i]));
     point.color = color->value;
   }
   return point;

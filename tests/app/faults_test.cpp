@@ -129,5 +129,41 @@ TEST_F(Faults, InputsThatAreNotRegularFilesOrTooLargeAreRefused) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// Exit codes and messages: each of these once exited 0 or said too little.
+TEST_F(Faults, CommandLineMistakesExitTwoAndSayWhy) {
+  const std::string tiny = std::string(ZS_TEST_DIR) + "/scenes/tiny.toml";
+  const fs::path jsurf = dir_ / "a.jsurf";
+  std::ofstream(jsurf) << "surface_equation=x^2+y^2+z^2-1\n";
+  const std::string small = " --width 8 --height 8 -o " + (dir_ / "cmp").string();
+  const std::pair<std::string, std::string> cases[] = {
+      {"render " + tiny + " -o ''", "--output: an empty path"},
+      {"compare " + tiny + " --strategies march-bisect --sweep step=0" + small,
+       "--sweep: error: option 'step' of 'march-bisect' must be in [1e-12, 1000000000000], got 0"},
+      {"compare " + tiny + " --strategies , --width 8", "--strategies: '--width' is an option, not a name"},
+      {"povray " + tiny + " -o " + (dir_ / "no" / "x.pov").string(),
+       "x.pov: error: cannot write the file: there is no directory '" + (dir_ / "no").string() + "'"},
+      {"import " + jsurf.string() + " -o " + (dir_ / "no" / "x.toml").string(),
+       "x.toml: error: cannot write the file: there is no directory '" + (dir_ / "no").string() + "'"},
+  };
+  for (const auto& [command, message] : cases) {
+    const test::CommandResult r = run(command);
+    EXPECT_EQ(r.exit_code, 2) << command << "\n" << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << command << "\n" << r.output;
+  }
+  EXPECT_FALSE(fs::exists(fs::current_path() / "tiny.png"));  // `-o ''` wrote nothing
+}
+
+// A .jsurf equation continued over backslash lines: the error is at the line and column of the
+// file where the offending character is (once 1:2071 on a 31-character line).
+TEST_F(Faults, ContinuedJsurfEquationErrorsPointIntoTheirLine) {
+  const fs::path jsurf = dir_ / "cont.jsurf";
+  std::ofstream(jsurf) << "surface_equation=x^2 + y^2 \\\n    + z^2 - 1 \\\n    + (x *)\n";
+  const test::CommandResult r = run("render " + jsurf.string() + " -o " + (dir_ / "c.png").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(jsurf.string() + ":3:11: error: expected an expression after '*'"),
+            std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\n        + (x *)\n              ^"), std::string::npos) << r.output;
+}
+
 }  // namespace
 }  // namespace zs

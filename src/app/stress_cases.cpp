@@ -245,6 +245,19 @@ std::vector<StressCase> stress_cases() {
                          camera("[2, 3, 4]", "[0, 0, 0]") +
                              object("dome", "sqrt(1 - x^2 - y^2) - z", box(-2, -2, -2, 2, 2, 2))));
 
+  // Camera and light vectors at the edges of double (issue 21): each once normalised to NaN and
+  // aborted Embree; normalised at their own scale now, they must render like any other view.
+  cases.push_back(simple("eye-1e-200-from-target", "camera", "eye 1e-200 from its target, a ball at distance 4 beyond it",
+                         camera("[0, 0, 1e-200]", "[0, 0, 0]", 40) + light("[2, 5, 6]") +
+                             object("ball", "x^2 + y^2 + (z + 4)^2 - 1", "{ sphere = 5.2 }")));
+  cases.push_back(simple("up-1e-170", "camera", "up = [1e-170, 1e-170, 0]: a cross product of 1e-170, squared below double's range",
+                         camera("[0.3, 0.2, 4]", "[0, 0, 0]", 40, "[1e-170, 1e-170, 0]") + light("[2, 5, 6]") +
+                             object("ball", sphere, "{ sphere = 1.2 }")));
+  cases.push_back(simple("light-direction-1e-300", "camera", "a directional light [1e-300, -1e-300, -1e-300]: its squared length underflows",
+                         camera("[0.3, 0.2, 4]", "[0, 0, 0]", 40) +
+                             "[[light]]\ndirection = [1e-300, -1e-300, -1e-300]\n" +
+                             object("ball", sphere, "{ sphere = 1.2 }")));
+
   // Rays starting inside.
   cases.push_back(simple("camera-inside-object", "inside", "camera inside a ball of radius 2 (f < 0 at every ray origin)",
                          camera("[0.3, 0.2, 0.5]", "[0, 0, -1]", 60) + light("[0, 1, 0]") +

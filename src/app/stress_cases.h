@@ -16,7 +16,7 @@ namespace zs {
 struct StressCase {
   std::string id;     ///< short, unique: "offset-1e6"
   std::string group;  ///< "offset", "scale", "tangent", "singular", "degree", "undefined",
-                      ///< "inside", "mesh"
+                      ///< "inside", "mesh", "camera"
   std::string title;  ///< what the case is, for the table
   std::string toml;   ///< the scene; [render] width/height/samples are set by the runner
   /// Changes the built scene before rendering (meshes generated in code, bounds no scene file

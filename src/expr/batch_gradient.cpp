@@ -454,7 +454,13 @@ std::pair<GradientFn, GradientFn> entries(BatchIsa isa) {
 #if HWY_TARGETS & HWY_SSE4
     case BatchIsa::sse4: return {&N_SSE4::Gradient4, &N_SSE4::Gradient8};
 #endif
+#if HWY_TARGETS & HWY_SCALAR
     default: return {&N_SCALAR::Gradient4, &N_SCALAR::Gradient8};
+#else
+    // Builds without the scalar target (clang 14 with sanitizers: the fuzz preset) never ask
+    // for it: batch_eval only chooses an isa this build has.
+    default: return {nullptr, nullptr};
+#endif
   }
 }
 

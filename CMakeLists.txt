@@ -56,6 +56,7 @@ function(zs_module name)
 endfunction()
 
 zs_module(core   SOURCES src/core/error.cpp src/core/stats.cpp src/core/text.cpp src/core/file.cpp
+                 src/core/temp_files.cpp
                  DEPS fmt::fmt)
 zs_module(math   SOURCES src/math/math.cpp src/math/transform.cpp DEPS zs_core glm::glm)
 zs_module(expr   SOURCES src/expr/opcodes.cpp src/expr/parser.cpp src/expr/graph.cpp src/expr/tape.cpp
@@ -89,7 +90,8 @@ target_link_libraries(zs_image_oiio PUBLIC zs_image OpenImageIO::OpenImageIO)
 # independent, every symbol hidden but the two entry points of oiio_module.cpp.
 add_library(zeroset-oiio MODULE ${zs_image_oiio_sources} src/image/oiio/oiio_module.cpp
             src/image/image_io.cpp src/image/image_file.cpp src/image/png_writer.cpp
-            src/image/srgb8.cpp src/image/film.cpp src/core/error.cpp)
+            src/image/srgb8.cpp src/image/film.cpp src/core/error.cpp
+            src/core/temp_files.cpp)
 target_include_directories(zeroset-oiio PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(zeroset-oiio PRIVATE zs_options fmt::fmt glm::glm PNG::PNG ZLIB::ZLIB TBB::tbb
                       OpenImageIO::OpenImageIO)
@@ -105,7 +107,8 @@ file(GLOB zs_shading_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/scene/s
 zs_module(scene  SOURCES src/scene/scene_file.cpp src/scene/toml_reader.cpp src/scene/scene.cpp
                  src/scene/jsurf.cpp src/scene/jsurf_reader.cpp src/scene/scene_input.cpp
                  src/scene/transform_reader.cpp src/scene/object_reader.cpp src/scene/catalog.cpp
-                 src/scene/volume_scene.cpp src/scene/stereo_reader.cpp
+                 src/scene/volume_scene.cpp src/scene/stereo_reader.cpp src/scene/toml_limits.cpp
+                 src/scene/scene_extent.cpp
                  src/scene/material_reader.cpp src/scene/shading_model.cpp ${zs_shading_sources}
                  DEPS zs_geom tomlplusplus::tomlplusplus)
 target_compile_definitions(zs_scene PRIVATE ZS_CATALOG_DIR="${PROJECT_SOURCE_DIR}/surfaces")
@@ -122,7 +125,7 @@ zs_module(app    SOURCES src/app/render_command.cpp src/app/info_command.cpp
                  src/app/compare_command.cpp src/app/compare_report.cpp
                  src/app/gallery_command.cpp src/app/gallery_page.cpp
                  src/app/import_command.cpp src/app/frames.cpp
-                 src/app/batch_command.cpp src/app/batch_manifest.cpp src/app/batch_results.cpp
+                 src/app/batch_command.cpp src/app/batch_worker.cpp src/app/batch_manifest.cpp src/app/batch_results.cpp
                  src/app/batch_report.cpp src/app/junit.cpp src/app/batch_merge.cpp
                  src/app/stress_command.cpp src/app/stress_cases.cpp src/app/stress_reference.cpp
                  src/app/stress_run.cpp src/app/stress_report.cpp

@@ -141,12 +141,23 @@ void add_sample(const Context& c, const CameraRay& ray, const std::optional<Scen
   pixel.depth = std::min(pixel.depth, s.depth);
 }
 
-/// The film's pixel (x, y) from the sum of its `samples`. In display values ([render]
-/// shading_space) the average is a display value: the film, linear, gets its decoded equivalent.
-void write_pixel(Film& film, int x, int y, const PixelSum& p, int samples, bool display) {
+/// A colour channel as the film stores it: finite whatever the inputs did (NaN → 0, beyond
+/// ±kMaxFilmRadiance → that bound), each change counted.
+float film_radiance(double v, uint64_t& clamped) {
+  if (std::abs(v) <= kMaxFilmRadiance) return static_cast<float>(v);
+  ++clamped;
+  return std::isnan(v) ? 0.0f : static_cast<float>(std::copysign(kMaxFilmRadiance, v));
+}
+
+/// The film's pixel (x, y) from the sum of its `samples`, finite (film_radiance). In display
+/// values ([render] shading_space) the average is a display value: the film, linear, gets its
+/// decoded equivalent.
+void write_pixel(Film& film, int x, int y, const PixelSum& p, int samples, bool display,
+                 uint64_t& clamped) {
   const FilmPlanes planes = film.planes();
   const double inv = 1.0 / samples;
-  glm::vec3 rgb(p.color * inv);
+  glm::vec3 rgb(film_radiance(p.color.r * inv, clamped), film_radiance(p.color.g * inv, clamped),
+                film_radiance(p.color.b * inv, clamped));
   if (display)
     for (int i = 0; i < 3; ++i) rgb[i] = srgb_decode(std::clamp(rgb[i], 0.0f, 1.0f));
   film.rgba(x, y) = {rgb.r, rgb.g, rgb.b, static_cast<float>(p.hits * inv)};
@@ -217,7 +228,8 @@ void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, T
           }
         }
         for (int lane = 0; lane < packet.count(); ++lane)
-          write_pixel(film, packet.pixel_x(lane), packet.pixel_y(lane), sums[lane], samples, c.display);
+          write_pixel(film, packet.pixel_x(lane), packet.pixel_y(lane), sums[lane], samples,
+                      c.display, stats.render.clamped_radiance);
       }
     return;
   }
@@ -241,7 +253,7 @@ void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, T
         pixel.evals = evals() - evals_before;
         pixel.unresolved = unresolved() - unresolved_before;
       }
-      write_pixel(film, x, y, pixel, samples, c.display);
+      write_pixel(film, x, y, pixel, samples, c.display, stats.render.clamped_radiance);
     }
   }
 }
@@ -338,6 +350,7 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
     total.shadow_packets += t.shade.shadow_packets;
     total.reflection_rays += t.render.reflection_rays;
     total.singular_normals += t.shade.singular_normals;
+    total.clamped_radiance += t.render.clamped_radiance;
     total.volumes += t.shade.volume;
   }
   for (const auto& o : total.per_object) total.eval += o;

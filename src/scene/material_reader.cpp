@@ -13,14 +13,6 @@
 namespace zs {
 namespace {
 
-glm::dvec3 nonnegative(const Vec3Value& value, std::string_view key) {
-  for (int i = 0; i < 3; ++i)
-    if (value.value[i] < 0)
-      fail(value.component_locs[static_cast<size_t>(i)],
-           fmt::format("{} components must not be negative, got {}", key, value.value[i]));
-  return value.value;
-}
-
 /// `{ texture = "file", mapping = "uv" | "spherical" | "triplanar", scale = s }`.
 TextureDesc read_texture(const TomlDocument& doc, const toml::table& table) {
   TableReader reader(doc, table, "texture");
@@ -41,6 +33,11 @@ TextureDesc read_texture(const TomlDocument& doc, const toml::table& table) {
   }
   if (auto scale = reader.number("scale")) {
     if (!(scale->value > 0)) fail(scale->loc, "a texture scale must be positive");
+    // Texture coordinates are position × scale: bounded both ways, so neither overflows nor
+    // collapses to one texel.
+    if (!(scale->value >= 1 / kMaxSceneQuantity && scale->value <= kMaxSceneQuantity))
+      fail(scale->loc, fmt::format("a texture scale must be in [{:.0e}, {:.0e}], got {}",
+                                   1 / kMaxSceneQuantity, kMaxSceneQuantity, scale->value));
     texture.scale = scale->value;
   }
   reader.reject_unknown();
@@ -64,6 +61,9 @@ void read_material_keys(TableReader& reader, MaterialDesc& material) {
   if (auto shininess = reader.number("shininess")) {
     if (shininess->value < 0)
       fail(shininess->loc, fmt::format("shininess must not be negative, got {}", shininess->value));
+    if (shininess->value > kMaxSceneQuantity)
+      fail(shininess->loc, fmt::format("shininess = {} is above the limit of {:.0e}",
+                                       shininess->value, kMaxSceneQuantity));
     material.shininess = shininess->value;
   }
   if (auto model = reader.string("model")) {

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <glm/vec3.hpp>
 
+#include "core/file.h"
 #include "core/text.h"
 #include "scene/material_reader.h"
 #include "scene/object_reader.h"
@@ -60,15 +61,10 @@ double nonnegative_number(TableReader& reader, std::string_view key, double fall
   if (value->value < 0) {
     fail(value->loc, fmt::format("{} must not be negative, got {}", key, value->value));
   }
+  if (value->value > kMaxSceneQuantity)
+    fail(value->loc, fmt::format("{} = {} is above the limit of {:.0e}", key, value->value,
+                                 kMaxSceneQuantity));
   return value->value;
-}
-
-glm::dvec3 nonnegative(const Vec3Value& value, std::string_view key) {
-  for (int i = 0; i < 3; ++i)
-    if (value.value[i] < 0)
-      fail(value.component_locs[static_cast<size_t>(i)],
-           fmt::format("{} components must not be negative, got {}", key, value.value[i]));
-  return value.value;
 }
 
 std::optional<glm::dvec3> nonnegative_vec3(TableReader& reader, std::string_view key) {
@@ -315,19 +311,7 @@ SceneDesc parse_scene_text(std::string_view text, const std::string& path) {
 }
 
 SceneDesc read_scene_file(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    fail(SourceLoc{path, 0, 0}, "cannot read the scene file: it is a directory");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    fail(SourceLoc{path, 0, 0},
-         fmt::format("cannot open the scene file: {}", std::generic_category().message(errno)));
-  }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) fail(SourceLoc{path, 0, 0}, "cannot read the scene file");
-  return parse_scene_text(buffer.str(), path);
+  return parse_scene_text(read_file(path, kMaxTextFileBytes, "the scene file"), path);
 }
 
 }  // namespace zs

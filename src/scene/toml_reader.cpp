@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "core/text.h"
+#include "scene/toml_limits.h"
 
 namespace zs {
 
@@ -41,6 +42,7 @@ TomlDocument::TomlDocument(std::string_view text, std::string path)
   for (size_t i = 0; i < text_.size(); ++i) {
     if (text_[i] == '\n') line_starts_.push_back(i + 1);
   }
+  check_toml_structure(text_, path_);  // toml++ recurses per key part (toml_limits.h)
   try {
     // A std::string path, not a literal: parse(sv, "literal") is ambiguous (preflight [4]).
     root_ = toml::parse(text_, std::string(path_));
@@ -172,6 +174,19 @@ Located<std::string> read_string(const TomlDocument& doc, const toml::node& node
                                  std::string_view what) {
   if (const auto* text = node.as_string()) return {text->get(), doc.loc(node)};
   fail(doc.loc(node), fmt::format("expected a string for {}, got {}", what, type_name(node)));
+}
+
+glm::dvec3 nonnegative(const Vec3Value& value, std::string_view key) {
+  for (int i = 0; i < 3; ++i) {
+    if (value.value[i] < 0)
+      fail(value.component_locs[static_cast<size_t>(i)],
+           fmt::format("{} components must not be negative, got {}", key, value.value[i]));
+    if (value.value[i] > kMaxSceneQuantity)
+      fail(value.component_locs[static_cast<size_t>(i)],
+           fmt::format("{} components must be at most {:.0e}, got {}", key, kMaxSceneQuantity,
+                       value.value[i]));
+  }
+  return value.value;
 }
 
 Vec3Value read_vec3(const TomlDocument& doc, const toml::node& node, std::string_view what) {

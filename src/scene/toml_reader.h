@@ -74,6 +74,9 @@ Located<std::string> read_string(const TomlDocument& doc, const toml::node& node
                                  std::string_view what);
 /// An array of exactly three numbers.
 Vec3Value read_vec3(const TomlDocument& doc, const toml::node& node, std::string_view what);
+/// The vector of a colour-like key: each component in [0, kMaxSceneQuantity], else an error at
+/// that component naming `key`.
+glm::dvec3 nonnegative(const Vec3Value& value, std::string_view key);
 /// A table (standard or inline).
 const toml::table& read_table(const TomlDocument& doc, const toml::node& node,
                               std::string_view what);

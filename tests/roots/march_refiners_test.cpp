@@ -52,8 +52,10 @@ TEST_P(MarchRefiners, SqrtTwoToTheToleranceFromTheNearSide) {
 TEST_P(MarchRefiners, RefinementWorkMatchesTheMethod) {
   // Same bracket [1.25, 1.5], tolerance 1e-10: bisection needs ceil(log2(0.25e10)) = 32 halvings
   // (in float it stops at 2 ulp ≈ 2.4e-7: ceil(log2(0.25/2.4e-7)) = 21 at most). The others
-  // converge superlinearly (Newton ≈ 2, TOMS 748 ≈ 1.65, Illinois ≈ 1.44 digits-doubling order)
-  // from a start already ~2 digits good: bounds well below bisection's count.
+  // converge superlinearly (Newton 2, TOMS 748 ≈ 1.65, Illinois ≈ 1.44 per evaluation) from a
+  // start already ~2 digits good, to the counts derived in refine_test.cpp
+  // (Refine.FastRefinersNeedFarFewerEvaluationsThanBisection): 4, 5 and 6 — plain regula falsi
+  // would take 8, so the Illinois halving must act.
   Univariate g("x^2 - 2", 0, 3);
   EvalStats stats;
   ASSERT_TRUE(finder(0.25, 1e-10).first_root(g.query, stats));
@@ -65,9 +67,9 @@ TEST_P(MarchRefiners, RefinementWorkMatchesTheMethod) {
         EXPECT_EQ(stats.refine_iterations, 32u);
       }
       break;
-    case BracketRefiner::newton: EXPECT_LE(stats.refine_iterations, 6u); break;
-    case BracketRefiner::toms748: EXPECT_LE(stats.refine_iterations, 10u); break;
-    case BracketRefiner::illinois: EXPECT_LE(stats.refine_iterations, 12u); break;
+    case BracketRefiner::newton: EXPECT_LE(stats.refine_iterations, 4u); break;
+    case BracketRefiner::toms748: EXPECT_LE(stats.refine_iterations, 5u); break;
+    case BracketRefiner::illinois: EXPECT_LE(stats.refine_iterations, 6u); break;
   }
 }
 

@@ -1,6 +1,7 @@
 // The bracket refiners on brackets with known roots: each ends with a bracket around the root no
 // wider than the tolerance, the fast ones in far fewer evaluations than bisection, and none turns
 // a sign change across a NaN gap into a hit.
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -31,6 +32,30 @@ std::optional<Bracket<T>> run(BracketRefiner kind, const std::string& f, T a, T 
 constexpr BracketRefiner kAll[] = {BracketRefiner::bisection, BracketRefiner::illinois,
                                    BracketRefiner::toms748, BracketRefiner::newton};
 
+/// Plain regula falsi, written out here as the reference the Illinois rule improves on: the
+/// false-position point, no halving, the same stopping rule as refine.h's Illinois (a sample
+/// kept tol/2 inside the bracket). Returns the number of evaluations to a bracket ≤ tol wide.
+template <class F>
+int plain_regula_falsi(F g, double a, double b, double tol) {
+  double ga = g(a), gb = g(b);
+  int evaluations = 0;
+  while (b - a > tol && evaluations < 1000) {
+    double c = a + (b - a) * (ga / (ga - gb));
+    c = std::clamp(c, a + tol / 2, b - tol / 2);
+    const double gc = g(c);
+    ++evaluations;
+    if (gc == 0) break;
+    if ((gc < 0) == (ga < 0)) {
+      a = c;
+      ga = gc;
+    } else {
+      b = c;
+      gb = gc;
+    }
+  }
+  return evaluations;
+}
+
 TEST(Refine, EveryRefinerBracketsSqrtTwoToTheTolerance) {
   for (BracketRefiner kind : kAll) {
     EvalStats stats;
@@ -47,19 +72,59 @@ TEST(Refine, EveryRefinerBracketsSqrtTwoToTheTolerance) {
 }
 
 TEST(Refine, FastRefinersNeedFarFewerEvaluationsThanBisection) {
-  // Bisection from a 0.25 bracket to 1e-10 halves ceil(log2(0.25e10)) = 32 times. Newton roughly
-  // doubles the correct digits per step (≈1e-2 after the secant start, then 1e-5, 1e-10, plus
-  // one sample to close the bracket); TOMS 748 is of order ≈1.65 per evaluation and Illinois
-  // ≈1.44, so from ~2 correct digits to 10 they need well under half of bisection's count.
+  // Bisection from a 0.25 bracket to 1e-10 halves ceil(log2(0.25e10)) = 32 times. The others
+  // are held to what their order gives from the first false-position point, c0 = 1.4091
+  // (error e0 = 5.1e-3), counting c0 and the one sample each needs past the root to close the
+  // bracket from the far side (refine.h); the counts are exact, the bounds leave no slack:
+  // - Newton, e ↦ e²/(2√2): 5.1e-3 → 9.2e-6 → 3.0e-11, then the closing sample: 4.
+  // - TOMS 748 (asymptotic order ≈ 1.65 per evaluation; Alefeld, Potra & Shi 1995): 5.
+  // - Illinois (order ≈ 1.44 per evaluation, Dowell & Jarratt 1971): 6. Plain regula falsi on
+  //   this convex g keeps b = 1.5 for good and shrinks only from a, linearly (factor ≈ 0.03 per
+  //   step), and needs 8 (plain_regula_falsi, checked below): with the halving removed the
+  //   Illinois count becomes 8 and this test fails.
   auto iterations = [](BracketRefiner kind) {
     EvalStats stats;
     run<double>(kind, "x^2 - 2", 1.25, 1.5, 1e-10, stats);
     return stats.refine_iterations;
   };
   EXPECT_EQ(iterations(BracketRefiner::bisection), 32u);
-  EXPECT_LE(iterations(BracketRefiner::newton), 6u);
-  EXPECT_LE(iterations(BracketRefiner::toms748), 10u);
-  EXPECT_LE(iterations(BracketRefiner::illinois), 12u);
+  EXPECT_LE(iterations(BracketRefiner::newton), 4u);
+  EXPECT_LE(iterations(BracketRefiner::toms748), 5u);
+  EXPECT_LE(iterations(BracketRefiner::illinois), 6u);
+  EXPECT_EQ(plain_regula_falsi([](double x) { return x * x - 2; }, 1.25, 1.5, 1e-10), 8);
+}
+
+TEST(Refine, IllinoisDoesNotStallWherePlainRegulaFalsiDoes) {
+  // g = exp(x) − 2 on [0, 4]: convex and steep at b (g(4) ≈ 52.6), so plain regula falsi keeps
+  // b for good and gains only a factor ≈ 1 − g′(ln 2)·(4 − ln 2)/g(4) ≈ 0.87 per step: 168
+  // steps to 1e-10 (plain_regula_falsi counts them). The Illinois halving of the
+  // retained value moves b after two steps on one side and restores superlinear order; every
+  // refiner but bisection must close the bracket far inside the budget of 100.
+  const double root = std::log(2.0);
+  EXPECT_EQ(plain_regula_falsi([](double x) { return std::exp(x) - 2; }, 0.0, 4.0, 1e-10), 168);
+  for (BracketRefiner kind : kAll) {
+    EvalStats stats;
+    auto br = run<double>(kind, "exp(x) - 2", 0.0, 4.0, 1e-10, stats);
+    ASSERT_TRUE(br) << to_string(kind);
+    EXPECT_LE(br->a, root) << to_string(kind);
+    EXPECT_GE(br->b, root) << to_string(kind);
+    EXPECT_LE(br->b - br->a, 1e-10) << to_string(kind);
+    EXPECT_EQ(stats.budget_exhausted, 0u) << to_string(kind);
+    EXPECT_EQ(stats.fallbacks, 0u) << to_string(kind);
+  }
+  auto iterations = [](BracketRefiner kind) {
+    EvalStats stats;
+    run<double>(kind, "exp(x) - 2", 0.0, 4.0, 1e-10, stats);
+    return stats.refine_iterations;
+  };
+  // Bisection: ceil(log2(4e10)) = 36. The others start from c0 = 0.0746 (error 0.62, the
+  // secant of a steep convex g is poor): Newton's quadratic steps need 7 with the closing
+  // sample, TOMS 748 8, Illinois 11 (its first steps are regula falsi's until the halving
+  // pulls b in) — all far from plain regula falsi's 168 and the budget of 100.
+  EXPECT_EQ(iterations(BracketRefiner::bisection), 36u);
+  EXPECT_LE(iterations(BracketRefiner::illinois), 11u);
+  EXPECT_LE(iterations(BracketRefiner::toms748), 8u);
+  EXPECT_LE(iterations(BracketRefiner::newton), 7u);
 }
 
 TEST(Refine, FloatRefinementStopsAtTheResolutionOfFloat) {

@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "core/text.h"
+#include "math/transform.h"
 
 namespace zs {
 namespace {
@@ -64,14 +65,14 @@ struct Flattener {
 
   void add_node(const aiNode& node, const glm::dmat4& parent, const std::string& path) {
     const glm::dmat4 world = parent * to_glm(node.mTransformation);
-    const glm::dmat3 normal_matrix = glm::transpose(glm::inverse(glm::dmat3(world)));
+    const glm::dmat3 normals_to_world = normal_matrix(world);  // math/transform, as for objects
     for (unsigned m = 0; m < node.mNumMeshes; ++m) {
-      add_mesh(*scene.mMeshes[node.mMeshes[m]], world, normal_matrix, path);
+      add_mesh(*scene.mMeshes[node.mMeshes[m]], world, normals_to_world, path);
     }
     for (unsigned c = 0; c < node.mNumChildren; ++c) add_node(*node.mChildren[c], world, path);
   }
 
-  void add_mesh(const aiMesh& mesh, const glm::dmat4& world, const glm::dmat3& normal_matrix,
+  void add_mesh(const aiMesh& mesh, const glm::dmat4& world, const glm::dmat3& normals_to_world,
                 const std::string& path) {
     const std::size_t base = out.positions.size();
     check_mesh_size(base + mesh.mNumVertices, out.triangle_count(), SourceLoc{path});
@@ -80,7 +81,7 @@ struct Flattener {
       out.positions.emplace_back(world * glm::dvec4(p.x, p.y, p.z, 1.0));
       if (mesh.HasNormals()) {
         const aiVector3D& n = mesh.mNormals[i];
-        out.normals.emplace_back(normal_matrix * glm::dvec3(n.x, n.y, n.z));
+        out.normals.emplace_back(normals_to_world * glm::dvec3(n.x, n.y, n.z));
       } else {
         out.normals.emplace_back(0.0f);  // finish_mesh replaces zero normals with generated ones
       }

@@ -15,6 +15,7 @@
 
 #include "geom/mesh_import.h"
 #include "mesh_test_util.h"
+#include "../support/require.h"
 
 namespace zs {
 namespace {
@@ -288,12 +289,74 @@ TEST(MeshImport, GlbWrittenByAssimpRoundTrips) {
   Assimp::Exporter exporter;
   const std::string glb = dir.path("tetra.glb");
   if (exporter.Export(scene, "glb2", glb) != AI_SUCCESS) {
-    GTEST_SKIP() << "this assimp cannot write glb: " << exporter.GetErrorString();
+    ZS_SKIP_OR_FAIL(std::string("this assimp cannot write glb: ") + exporter.GetErrorString());
   }
   const TriangleMesh mesh = load_mesh(glb);
   EXPECT_EQ(mesh.triangle_count(), 4u);
   EXPECT_EQ(mesh.stats.loaded_polygons, 4u);
   expect_outward(mesh);
+}
+
+/// A glTF file with one triangle, its vertex normals and a node matrix (column-major, as glTF
+/// writes it), the buffer beside it as `tri.bin`.
+std::string write_placed_triangle(const test::TempDir& dir, const float (&positions)[9],
+                                  const float (&normal)[3], const double (&matrix)[16]) {
+  std::string bin(reinterpret_cast<const char*>(positions), sizeof positions);
+  for (int v = 0; v < 3; ++v) bin.append(reinterpret_cast<const char*>(normal), sizeof normal);
+  dir.write("tri.bin", bin);
+  std::string m;
+  for (double x : matrix) m += fmt::format("{}{}", m.empty() ? "" : ", ", x);
+  return dir.write("tri.gltf", fmt::format(R"({{
+  "asset": {{"version": "2.0"}},
+  "scene": 0, "scenes": [{{"nodes": [0]}}],
+  "nodes": [{{"mesh": 0, "matrix": [{}]}}],
+  "meshes": [{{"primitives": [{{"attributes": {{"POSITION": 0, "NORMAL": 1}}, "mode": 4}}]}}],
+  "buffers": [{{"uri": "tri.bin", "byteLength": 72}}],
+  "bufferViews": [{{"buffer": 0, "byteOffset": 0, "byteLength": 36}},
+                  {{"buffer": 0, "byteOffset": 36, "byteLength": 36}}],
+  "accessors": [
+    {{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+      "min": [0, 0, 0], "max": [1, 1, 1]}},
+    {{"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3"}}]
+}}
+)", m));
+}
+
+TEST(MeshImport, NodeTransformTakesFileNormalsByTheNormalMatrix) {
+  // The triangle (1,0,0), (0,1,0), (0,0,1) with its true normal (1,1,1)/√3 in the file, placed
+  // by a node matrix with a shear and an uneven scale. The normal the import keeps must be the
+  // placed triangle's own face normal, computed here from the placed corners: M n (or M⁻¹ n,
+  // the inverse without the transpose) would tilt it.
+  const test::TempDir dir;
+  const float positions[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  const float s = static_cast<float>(1 / std::sqrt(3.0));
+  const float normal[3] = {s, s, s};
+  // Columns: M e_x = (2, 0, 0), M e_y = (1.5, 1, 0), M e_z = (0, 0.7, 0.5); translation (0.3, -1, 4).
+  const double matrix[16] = {2, 0, 0, 0, 1.5, 1, 0, 0, 0, 0.7, 0.5, 0, 0.3, -1, 4, 1};
+  const TriangleMesh mesh = load_mesh(write_placed_triangle(dir, positions, normal, matrix));
+  ASSERT_EQ(mesh.triangle_count(), 1u);
+  ASSERT_EQ(mesh.vertex_count(), 3u);
+  ASSERT_EQ(mesh.normals.size(), 3u);
+  EXPECT_FALSE(mesh.stats.normals_generated);
+  // The placed corners themselves: M p + translation, written out.
+  auto placed = [](double x, double y, double z) {
+    return glm::dvec3(2 * x + 1.5 * y + 0.3, y + 0.7 * z - 1, 0.5 * z + 4);
+  };
+  for (std::size_t v = 0; v < 3; ++v) {
+    const glm::vec3 p = mesh.positions[v];
+    bool found = false;
+    for (const glm::dvec3 q : {placed(1, 0, 0), placed(0, 1, 0), placed(0, 0, 1)})
+      found = found || glm::length(glm::dvec3(p) - q) < 1e-6;
+    EXPECT_TRUE(found) << "vertex " << v << " at " << p.x << " " << p.y << " " << p.z;
+  }
+  const glm::dvec3 a = placed(1, 0, 0), b = placed(0, 1, 0), c = placed(0, 0, 1);
+  const glm::dvec3 expected = glm::normalize(glm::cross(b - a, c - a));  // det M > 0: same side
+  for (std::size_t v = 0; v < 3; ++v) {
+    const glm::dvec3 n(mesh.normals[v]);
+    EXPECT_NEAR(n.x, expected.x, 1e-6) << "vertex " << v;
+    EXPECT_NEAR(n.y, expected.y, 1e-6) << "vertex " << v;
+    EXPECT_NEAR(n.z, expected.z, 1e-6) << "vertex " << v;
+  }
 }
 
 }  // namespace

@@ -5,7 +5,8 @@
 //   1e6 and scales 1e-4 … 1e4;
 // - fields that overflow or are undefined warn per object with a count;
 // - singular points get a defined, unit normal;
-// - shadows: a ball over a plane under a point light, every pixel classified analytically (lit,
+// - shadows: a ball over a plane under a point light, every pixel classified analytically (its
+//   camera ray written out from §4, not render/camera's; lit,
 //   in the ball's shadow, or too close to the shadow's edge to say): no acne, no leaks, at every
 //   scale and far from the origin.
 #include <cmath>
@@ -17,7 +18,6 @@
 
 #include "app/stress_cases.h"
 #include "app/stress_run.h"
-#include "render/camera.h"
 #include "render/integrator.h"
 #include "scene/scene.h"
 #include "scene/scene_file.h"
@@ -194,18 +194,29 @@ struct ShadowCount {
   long lit = 0, shadowed = 0, acne = 0, leaks = 0;
 };
 
-/// Classifies each pixel from the analytic scene (unit scale, no offset: the camera ray is
-/// scale- and translation-invariant) and checks what the render shows there.
-ShadowCount check_shadows(const RenderResult& r, const Scene& scene, double s, double c) {
+/// The primary ray through the centre of pixel (x, y) of shadow_scene at unit scale and no
+/// offset (the camera ray is scale- and translation-invariant), written out from
+/// docs/architecture.md §4 rather than taken from render/camera, so a camera bug shows.
+void shadow_scene_ray(int x, int y, glm::dvec3& o, glm::dvec3& d) {
+  o = glm::dvec3(2.6, 3.9, 5.3);
+  const glm::dvec3 w = glm::normalize(o - glm::dvec3(0, 0.2, 0));
+  const glm::dvec3 u = glm::normalize(glm::cross(glm::dvec3(0, 1, 0), w));
+  const glm::dvec3 v = glm::cross(w, u);
+  const double tan_half = std::tan(25 * M_PI / 180);  // fov 50, a square 49 × 49 image
+  const double fx = (2 * (x + 0.5) / 49 - 1) * tan_half, fy = (1 - 2 * (y + 0.5) / 49) * tan_half;
+  d = glm::normalize(fx * u + fy * v - w);
+}
+
+/// Classifies each pixel from the analytic scene and checks what the render shows there.
+ShadowCount check_shadows(const RenderResult& r) {
   ShadowCount count;
-  const Camera camera(scene.desc.camera, 49, 49);
   const glm::dvec3 centre(0, 1, 0), light(-1.5, 3, -1);
   const double radius = 0.5;
   const double pixel = 2 * std::tan(25 * M_PI / 180) / 49;  // footprint per unit distance
   for (int y = 0; y < 49; ++y)
     for (int x = 0; x < 49; ++x) {
-      CameraRay ray = camera.ray(x + 0.5, y + 0.5);
-      const glm::dvec3 o = (ray.origin - glm::dvec3(c)) / s, d = ray.direction;
+      glm::dvec3 o, d;
+      shadow_scene_ray(x, y, o, d);
       // The ball first (analytic), then the plane.
       const glm::dvec3 oc = o - centre;
       const double b = glm::dot(oc, d), disc = b * b - (glm::dot(oc, oc) - radius * radius);
@@ -260,7 +271,7 @@ TEST(Extremes, ShadowsHaveNoAcneAndNoLeaks) {
         const std::string label = fmt::format("scale {} offset {} {} {}", place.scale, place.offset, strategy, precision);
         const Scene scene = build_scene(parse_scene_text(shadow_scene(place.scale, place.offset, strategy, precision), label));
         const RenderResult r = render(scene);
-        const ShadowCount count = check_shadows(r, scene, place.scale, place.offset);
+        const ShadowCount count = check_shadows(r);
         EXPECT_GT(count.lit, 400) << label;
         EXPECT_GT(count.shadowed, 40) << label;
         EXPECT_EQ(count.acne, 0) << label << ": lit pixels rendered dark";

@@ -41,6 +41,31 @@ double distance_to_ray(const CameraRay& ray, const glm::dvec3& p) {
   return glm::length(v - glm::dot(v, ray.direction) * ray.direction);
 }
 
+/// The image position whose ray from `camera` passes through p, found by asking the camera
+/// alone: Newton on the pixel coordinates with a finite-difference Jacobian of the ray's miss
+/// (the component of p − origin across the ray, in the image's axes), from the image centre.
+glm::dvec2 pixel_seeing(const Camera& camera, const glm::dvec3& p) {
+  glm::dvec2 q(W / 2.0, H / 2.0);
+  const CameraRay centre = camera.ray(q.x, q.y);
+  // Two fixed directions across the view to measure the miss in.
+  const glm::dvec3 a = glm::normalize(glm::cross(centre.direction, glm::dvec3(0, 1, 0)));
+  const glm::dvec3 b = glm::cross(a, centre.direction);
+  auto miss = [&](glm::dvec2 at) {
+    const CameraRay r = camera.ray(at.x, at.y);
+    const glm::dvec3 v = p - r.origin;
+    const glm::dvec3 across = v / glm::dot(v, r.direction) - r.direction;  // at unit depth
+    return glm::dvec2(glm::dot(across, a), glm::dot(across, b));
+  };
+  for (int k = 0; k < 20; ++k) {
+    const glm::dvec2 m = miss(q);
+    const double h = 1e-4;
+    const glm::dvec2 mx = (miss(q + glm::dvec2(h, 0)) - m) / h, my = (miss(q + glm::dvec2(0, h)) - m) / h;
+    const double det = mx.x * my.y - my.x * mx.y;
+    q -= glm::dvec2(my.y * m.x - my.x * m.y, -mx.y * m.x + mx.x * m.y) / det;
+  }
+  return q;
+}
+
 TEST(Stereo, EyesSitApartAndSeeThePredictedPixels) {
   const CameraDesc desc = stereo_desc();
   const Camera left = stereo_camera(desc, W, H, false), right = stereo_camera(desc, W, H, true);
@@ -58,18 +83,28 @@ TEST(Stereo, EyesSitApartAndSeeThePredictedPixels) {
 }
 
 TEST(Stereo, ConvergencePlaneHasNoDisparityNearerPointsCross) {
-  // On the convergence plane (depth 6: z = 0) both eyes see a point at the same pixel.
-  const glm::dvec3 on_plane(0.8, -0.5, 0);
-  EXPECT_NEAR(predicted_pixel(on_plane, -separation / 2).x,
-              predicted_pixel(on_plane, separation / 2).x, 1e-12);
-  // Nearer (depth 4): x_right − x_left = s·(1/D − 1/Z)·W / (2·tan(fov/2)·aspect) < 0, crossed.
-  const glm::dvec3 near_point(-0.3, 0.2, 2);
+  // Asked of the stereo cameras themselves: find the pixel where the left eye's ray meets a
+  // point, then ask which pixel of the right eye's image does. On the convergence plane (depth
+  // 6: z = 0) it is the same pixel; a nearer point (depth 4) sits further left in the right
+  // image by x_right − x_left = s·(1/D − 1/Z)·W / (2·tan(fov/2)·aspect) < 0 (crossed).
+  const CameraDesc desc = stereo_desc();
+  const Camera left = stereo_camera(desc, W, H, false), right = stereo_camera(desc, W, H, true);
   const double t = std::tan(fov * M_PI / 360), aspect = static_cast<double>(W) / H;
-  const double disparity = separation * (1 / convergence - 1.0 / 4) * W / (2 * t * aspect);
-  EXPECT_LT(disparity, -5);
-  EXPECT_NEAR(predicted_pixel(near_point, separation / 2).x -
-                  predicted_pixel(near_point, -separation / 2).x,
-              disparity, 1e-12);
+  struct Case {
+    glm::dvec3 p;
+    double depth;
+  };
+  for (const Case& c : {Case{{0.8, -0.5, 0}, 6}, Case{{-0.3, 0.2, 2}, 4}, Case{{1.1, 0.6, -3}, 9}}) {
+    const double disparity = separation * (1 / convergence - 1 / c.depth) * W / (2 * t * aspect);
+    const glm::dvec2 l = pixel_seeing(left, c.p);
+    const glm::dvec2 r = pixel_seeing(right, c.p);
+    EXPECT_LT(distance_to_ray(left.ray(l.x, l.y), c.p), 1e-9);
+    EXPECT_LT(distance_to_ray(right.ray(r.x, r.y), c.p), 1e-9);
+    EXPECT_NEAR(r.x - l.x, disparity, 1e-7) << "depth " << c.depth;
+    EXPECT_NEAR(r.y, l.y, 1e-7) << "depth " << c.depth;  // no vertical disparity
+    if (c.depth < convergence) EXPECT_LT(r.x - l.x, -5);  // crossed, several pixels
+    if (c.depth > convergence) EXPECT_GT(r.x - l.x, 1);   // uncrossed
+  }
 }
 
 /// The coverage-weighted centre of the pixels in columns [x0, x1) of a film.

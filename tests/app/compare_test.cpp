@@ -1,6 +1,6 @@
 // `zeroset compare` on a small scene: every report file is written, and the numbers hang
 // together — the reference strategy measured against itself has no error at all, and a coarser
-// step costs fewer evaluations.
+// step costs fewer evaluations, by the ratio the step lengths give.
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -34,13 +34,30 @@ TEST(Compare, WritesEveryFileAndTheReferenceMatchesItself) {
   fs::remove_all(dir);
   const std::string scene = std::string(ZS_TEST_DIR) + "/scenes/tiny.toml";
   ASSERT_EQ(run("compare " + scene + " --strategies march-bisect --reference march-bisect "
-                "--sweep step=0.03 --repeat 2 --width 40 --height 30 -o " + dir.string()),
+                "--sweep step=0.01,0.03 --repeat 2 --width 40 --height 30 -o " + dir.string()),
             0);
   for (const char* f : {"report.md", "report.csv", "report.json", "report.html", "pareto.svg",
-                        "reference.png", "march-bisect_step_0.03.png",
+                        "reference.png", "march-bisect_step_0.03.png", "march-bisect_step_0.01.png",
                         "march-bisect_step_0.03_evals.png", "march-bisect_step_0.03_depth_error.png",
                         "march-bisect_step_0.03_mismatch.png"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
+  // A march samples its span once per step: three times the step, a third of the samples.
+  // Bisection from a step-wide bracket down to the tolerance costs log2(step/tolerance), about
+  // 22 halvings either way (1.6 more for the coarse step), and does not shrink; so fewer
+  // evaluations, by a ratio between 1.5 and 3 (2.0 on this scene at 40 × 30).
+  const std::string sweep_json = slurp(dir / "report.json");
+  auto evaluations = [&](const std::string& run) {
+    const size_t at = sweep_json.find("\"run\": \"" + run + "\"");
+    EXPECT_NE(at, std::string::npos) << run << " in\n" << sweep_json;
+    const std::string key = "\"evaluations\": ";
+    const size_t value = sweep_json.find(key, at);
+    return at == std::string::npos || value == std::string::npos ? 0.0
+                                                                   : std::stod(sweep_json.substr(value + key.size()));
+  };
+  const double fine = evaluations("march-bisect step=0.01"), coarse = evaluations("march-bisect step=0.03");
+  EXPECT_GT(coarse, 0);
+  EXPECT_LT(coarse, fine / 1.5) << "fine " << fine << ", coarse " << coarse;
+  EXPECT_GT(coarse, fine / 3) << "fine " << fine << ", coarse " << coarse;
   const std::string html = slurp(dir / "report.html");
   EXPECT_EQ(html.find("src=\"http"), std::string::npos);  // self-contained
   EXPECT_NE(html.find("data:image/png;base64,"), std::string::npos);

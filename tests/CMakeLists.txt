@@ -32,7 +32,8 @@ zs_test_suite(accel LINK zs_accel zs_scene)
 zs_test_suite(render)
 zs_test_suite(app)
 # Real data no one here wrote (Debian packages' meshes and images, fetched by scripts/fetch-data);
-# label "realdata". The tests skip, saying why, when the data is absent.
+# label "realdata". The tests skip, saying why, when the data is absent (and fail instead under
+# ZS_NO_SKIPS=1, i.e. scripts/test --no-skips, which CI runs).
 zs_test_suite(realdata LINK zs_render)
 # The extremes suite (issue 5): the cases of `zeroset stress` with their acceptance criteria.
 zs_test_suite(extremes LINK zs_app)

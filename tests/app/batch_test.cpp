@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "image/image_io.h"
+#include "../support/require.h"
 
 namespace zs {
 namespace {
@@ -209,7 +210,7 @@ TEST_F(Batch, BrokenSceneIsAnErrorWhileTheOthersRun) {
 
 TEST_F(Batch, JUnitValidatesAgainstTheSchema) {
   if (std::system("command -v xmllint >/dev/null 2>&1") != 0)
-    GTEST_SKIP() << "xmllint (libxml2-utils, installed by scripts/setup) is missing";
+    ZS_SKIP_OR_FAIL("xmllint (libxml2-utils, installed by scripts/setup) is missing");
   const fs::path in = scenes({"tiny", "cat_sphere_closed_form", "cat_torus_sturm"});
   { std::ofstream(in / "zz <broken> & \"quoted\".toml") << "[render]\nwidth = \"wide\"\n"; }
   const fs::path refs = references({"tiny", "cat_torus_sturm"});

@@ -18,6 +18,7 @@
 
 #include "image/image_io.h"
 #include "scene/catalog.h"
+#include "../support/require.h"
 
 namespace zs {
 namespace {
@@ -139,7 +140,7 @@ std::string find_chromium() {
 
 TEST_F(Gallery, HeadlessChromiumLoadsEveryImageWithoutConsoleErrors) {
   const std::string chromium = find_chromium();
-  if (chromium.empty()) GTEST_SKIP() << "chromium is not installed (scripts/setup installs it)";
+  if (chromium.empty()) ZS_SKIP_OR_FAIL("chromium is not installed (scripts/setup installs it)");
   ASSERT_EQ(result_->exit_code, 0) << result_->output;
   const fs::path profile = *dir_ / "chromium-profile";  // fresh: nothing from earlier runs
   const fs::path log = fs::temp_directory_path() /

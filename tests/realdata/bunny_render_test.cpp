@@ -13,6 +13,7 @@
 #include "render/integrator.h"
 #include "scene/scene.h"
 #include "scene/scene_file.h"
+#include "../support/require.h"
 
 namespace zs {
 namespace {
@@ -27,7 +28,7 @@ fs::path bunny_path() {
 
 TEST(RealData, BunnyRenders) {
   const fs::path bunny = bunny_path();
-  if (!fs::exists(bunny)) GTEST_SKIP() << bunny << " is absent: run scripts/fetch-data";
+  if (!fs::exists(bunny)) ZS_SKIP_OR_FAIL(bunny.string() + " is absent: run scripts/fetch-data");
   const TriangleMesh mesh = load_mesh(bunny.string());
   glm::dvec3 lo(INFINITY), hi(-INFINITY);
   for (const auto& p : mesh.positions) {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "geom/mesh.h"
+#include "../support/require.h"
 
 namespace zs {
 namespace {
@@ -28,7 +29,7 @@ fs::path cgal_meshes_dir() {
 
 #define ZS_REQUIRE_CGAL_DATA(dir)                                                       \
   if (!fs::is_directory(dir)) {                                                         \
-    GTEST_SKIP() << (dir) << " is absent: run scripts/fetch-data (or set ZS_DATA_DIR)"; \
+    ZS_SKIP_OR_FAIL(fs::path(dir).string() + " is absent: run scripts/fetch-data (or set ZS_DATA_DIR)"); \
   }
 
 std::vector<fs::path> files_with_extension(const fs::path& dir, const std::string& ext) {

@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "geom/inr_reader.h"
+#include "../support/require.h"
 
 namespace zs {
 namespace {
@@ -32,7 +33,7 @@ std::string bytes_of(const fs::path& p) {
 
 TEST(RealData, SkullGridMatchesItsBytes) {
   const fs::path skull = images_dir() / "skull_2.9.inr";
-  if (!fs::exists(skull)) GTEST_SKIP() << skull << " is absent: run scripts/fetch-data";
+  if (!fs::exists(skull)) ZS_SKIP_OR_FAIL(skull.string() + " is absent: run scripts/fetch-data");
   const VoxelGrid g = read_inr(skull.string());
   EXPECT_EQ(g.nx, 64);
   EXPECT_EQ(g.ny, 64);
@@ -55,7 +56,7 @@ TEST(RealData, SkullGridMatchesItsBytes) {
 
 TEST(RealData, SmallCgalGridsOfBothTypes) {
   const fs::path dir = images_dir();
-  if (!fs::exists(dir / "12323.inr")) GTEST_SKIP() << dir << " is absent: run scripts/fetch-data";
+  if (!fs::exists(dir / "12323.inr")) ZS_SKIP_OR_FAIL(dir.string() + " is absent: run scripts/fetch-data");
   // 2 × 2 × 2 unsigned 8-bit voxels: the last 8 bytes of the file.
   const VoxelGrid u8 = read_inr((dir / "12323.inr").string());
   const std::string u8_bytes = bytes_of(dir / "12323.inr");

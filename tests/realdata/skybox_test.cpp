@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "render/environment.h"
+#include "../support/require.h"
 
 namespace zs {
 namespace {
@@ -18,7 +19,7 @@ namespace fs = std::filesystem;
 TEST(RealData, SkyboxFacesMeetWithoutSeams) {
   const char* env = std::getenv("ZS_DATA_DIR");
   const fs::path sky = (env && *env ? fs::path(env) : fs::path(ZS_SOURCE_DIR) / "build" / "data") / "sky";
-  if (!fs::exists(sky / "sky_nz.png")) GTEST_SKIP() << sky << " is absent: run scripts/fetch-data";
+  if (!fs::exists(sky / "sky_nz.png")) ZS_SKIP_OR_FAIL(sky.string() + " is absent: run scripts/fetch-data");
   EnvironmentDesc desc;
   desc.kind = EnvironmentDesc::Kind::cubemap;
   desc.path.value = (sky / "sky_{face}.png").string();

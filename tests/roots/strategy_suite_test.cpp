@@ -113,7 +113,7 @@ constexpr Expect budget_miss{Outcome::miss, Count::zero, Count::positive};  // s
 using Row = std::array<Expect, case_count>;
 
 /// The documented behaviour of each strategy on each case, the same in both precisions.
-/// Non-polynomial cases are skipped for polynomial-only strategies (cannot_serve).
+/// Polynomial-only strategies refuse the non-polynomial cases (cannot_serve), which is checked.
 const std::map<std::string, Row>& table() {
   // Columns, in CaseId order: simple, simple_nonpolynomial, close_pair, pair_below_step,
   // root_at_t0, root_at_t1, no_root, tangent, root_past_t1.
@@ -213,7 +213,13 @@ class StrategySuite : public ::testing::TestWithParam<Param> {
   void check(CaseId id) const {
     const Case& c = cases()[id];
     const expr::Tape tape = expr::compile(c.equation, SourceLoc{"strategy_suite", 1, 1});
-    if (const std::string why = info().cannot_serve(tape); !why.empty()) GTEST_SKIP() << why;
+    if (const std::string why = info().cannot_serve(tape); !why.empty()) {
+      // A polynomial-only strategy refuses a field that is no polynomial: that refusal is its
+      // documented outcome (not a skip, so `scripts/test --no-skips` holds it to it).
+      EXPECT_TRUE(info().polynomial_only) << why;
+      EXPECT_FALSE(tape.is_polynomial()) << why;
+      return;
+    }
     const auto row = table().find(GetParam().strategy);
     ASSERT_NE(row, table().end()) << "strategy '" << GetParam().strategy
                                   << "' has no row in the expectation table: add one";

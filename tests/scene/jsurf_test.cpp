@@ -333,12 +333,11 @@ TEST(Jsurf, ImportRoundTripsQuotesAndBackslashesInTheEquation) {
   EXPECT_EQ(back.objects[0].equation.value, j.scene.objects[0].equation.value);
 }
 
-// The 28 gallery files of IMAGINARY/jsurf's examples/ (Apache-2.0), copied into the shared data
-// directory of this project's machines; skipped where they are absent.
+// The 28 gallery files of IMAGINARY/jsurf's examples/ (Apache-2.0), committed under
+// tests/scene/jsurf_gallery (its README: where they come from, the licence).
 TEST(JsurfGallery, EveryRealFileImportsAndCompiles) {
-  const std::filesystem::path dir = "/work/shared/data/jsurf";
-  std::error_code ec;
-  if (!std::filesystem::is_directory(dir, ec)) GTEST_SKIP() << dir << " is absent";
+  const std::filesystem::path dir = std::filesystem::path(ZS_TEST_DIR) / "scene" / "jsurf_gallery";
+  ASSERT_TRUE(std::filesystem::is_directory(dir)) << dir;
   int files = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     if (entry.path().extension() != ".jsurf") continue;

@@ -221,14 +221,12 @@ TEST(Reintersection, UnitSphereDistanceField) { EXPECT_GT(check_surface(sphere_s
 TEST(Reintersection, Torus) { EXPECT_EQ(check_surface(torus), every_strategy()); }
 TEST(Reintersection, KummerQuartic) { EXPECT_EQ(check_surface(kummer), every_strategy()); }
 
-// Disabled until float hits carry their evaluation error (run them with
-// --gtest_also_run_disabled_tests). In float, the rounding of g near the surface — a few float
+// The same in float. These once failed: the rounding of float g near the surface — a few float
 // ulps of f's largest terms, e.g. (|p|² + 0.91)² ≈ 4–9 on the torus, over |∇f| — exceeds t_err
-// when t_err is the float bracket (~2 ulps of t: march-*, adaptive-march, interval), and so the
-// offset derived from it: some hits lie past the surface in double (f(spawn) on the wrong
-// side), and spawned rays re-hit at t = 0 because float g at the spawn is 0 or has the wrong
-// sign. lipschitz-bisect (t_err = accuracy) and the sphere tracers (t_err covers ε) mostly
-// pass; the polynomial family computes in double and passes.
+// when t_err is the float bracket (~2 ulps of t: march-*, adaptive-march, interval), so hits
+// lay past the surface in double and spawned rays re-hit at t = 0. Float hits now carry that
+// evaluation error in their offset (ImplicitObject::surface_at adds the width of f over the
+// hit point in float interval arithmetic), and these run and must pass like the double ones.
 TEST(Reintersection, UnitSphereInFloat) { check_surface(sphere, Precision::single); }
 TEST(Reintersection, UnitSphereDistanceFieldInFloat) {
   check_surface(sphere_sdf, Precision::single);

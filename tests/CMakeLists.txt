@@ -68,3 +68,9 @@ add_test(NAME k8s_indexed_job
           examples/batch/k8s-indexed-job.yaml ${CMAKE_CURRENT_SOURCE_DIR}/app/k8s_job.schema.json
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(k8s_indexed_job PROPERTIES LABELS batch TIMEOUT 300)
+# The mpmath derivation of the Endraß roots that tests/roots/polynomial_test.cpp states
+# (python3-mpmath, installed by scripts/setup): it reads the coefficients from the test itself.
+add_test(NAME endrass_roots
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/roots/endrass_roots.py
+          ${CMAKE_CURRENT_SOURCE_DIR}/roots/polynomial_test.cpp)
+set_tests_properties(endrass_roots PROPERTIES LABELS roots TIMEOUT 120)

@@ -390,7 +390,8 @@ TEST(PolynomialStrategies, RegisteredWithLimitsAndAFloatWarning) {
 // variations run 4, 3, 4, 3 across the first pair of roots, and it counts a root at a clear
 // minimum (|P| ≥ 0.49) of the second. Expected roots: mpmath polyroots at 50 digits of these
 // very coefficients (the first ray: 0.38712735839456054 and 0.41127351760412477; the second
-// none in [0, 1]).
+// none in [0, 1]), derived again by tests/roots/endrass_roots.py (ctest endrass_roots), which
+// reads the coefficients from this file.
 TEST(PolynomialStrategies, SignsOverruleRoundedSturmCounts) {
   auto ray = [](std::vector<double> c) {
     RayPolynomial p;

@@ -1,0 +1,188 @@
+// The committed references of `zeroset batch` (tests/references/*.png) against expectations
+// that do not come from the renderer that wrote them (tests/references/README.md):
+// - every reference: its silhouette — which pixels show a surface and which the background — is
+//   the long-double reference tracer's (app/stress_reference: its own camera rays, dense sampling
+//   and bisection in long double, no Embree, no root finder), pixel by pixel away from the edges
+//   and tangent contacts; the one mesh, a square floor, is intersected here in closed form;
+// - the catalogue sphere: every pixel's colour is the Phong formula of docs/scene-format.md
+//   evaluated here on the closed-form ray–sphere hit, to within one 8-bit code.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+#include "app/stress_reference.h"
+#include "image/image_io.h"
+#include "scene/scene.h"
+#include "scene/scene_input.h"
+
+namespace zs {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kScenes = fs::path(ZS_TEST_DIR) / "scenes";
+const fs::path kReferences = fs::path(ZS_TEST_DIR) / "references";
+
+std::vector<std::string> reference_names() {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(kReferences))
+    if (entry.path().extension() == ".png") names.push_back(entry.path().stem().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+/// 8-bit code of a linear value as the PNG writer stores it (sRGB, clamped).
+int code_of(double linear) {
+  const double c = std::clamp(linear, 0.0, 1.0);
+  return static_cast<int>(std::lround(255 * srgb_encode(static_cast<float>(c))));
+}
+
+struct Codes {
+  int r, g, b;
+};
+
+Codes codes_at(const LoadedImage& image, int x, int y) {
+  const size_t i = (static_cast<size_t>(y) * image.width + x) * image.channels;
+  auto code = [&](int c) { return static_cast<int>(std::lround(255 * image.pixels[i + c])); };
+  return {code(0), code(1), code(2)};
+}
+
+/// The ray of pixel (i, j)'s centre, docs/architecture.md §4, written out (perspective only).
+void camera_ray(const CameraDesc& c, int W, int H, int i, int j, glm::dvec3& o, glm::dvec3& d) {
+  const glm::dvec3 w = glm::normalize(c.eye - c.target);
+  const glm::dvec3 u = glm::normalize(glm::cross(c.up, w));
+  const glm::dvec3 v = glm::cross(w, u);
+  const double t = std::tan(c.fov * M_PI / 360);
+  const double fx = (2 * (i + 0.5) / W - 1) * t * W / H, fy = (1 - 2 * (j + 0.5) / H) * t;
+  o = c.eye;
+  d = glm::normalize(fx * u + fy * v - w);
+}
+
+class Reference : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Reference, SilhouetteIsTheLongDoubleTracers) {
+  const std::string name = GetParam();
+  const fs::path scene_path = kScenes / (name + ".toml");
+  ASSERT_TRUE(fs::exists(scene_path)) << "a reference without its scene: " << name;
+  const Scene scene = build_scene(read_any_scene_file(scene_path.string()));
+  const LoadedImage image = read_image_values((kReferences / (name + ".png")).string());
+  const int W = scene.desc.render.width, H = scene.desc.render.height;
+  ASSERT_EQ(image.width, W);
+  ASSERT_EQ(image.height, H);
+
+  const ReferenceRender reference = reference_render(scene);
+  // Hits of the reference tracer; the one mesh in these scenes is examples/meshes/floor.off,
+  // the square |x|, |z| ≤ 8 of the plane y = 0 (placed unmoved), hit here in closed form.
+  std::vector<char> hit(static_cast<size_t>(W) * H), unsure(hit.size());
+  for (int j = 0; j < H; ++j)
+    for (int i = 0; i < W; ++i) {
+      const size_t k = static_cast<size_t>(j) * W + i;
+      hit[k] = std::isfinite(reference.film.depth(i, j));
+      unsure[k] = reference.film.unresolved(i, j) > 0;
+      if (!scene.meshes.empty()) {
+        ASSERT_EQ(scene.meshes.size(), 1u);
+        ASSERT_EQ(scene.meshes[0].world_from_object, glm::dmat4(1.0));
+        glm::dvec3 o, d;
+        camera_ray(scene.desc.camera, W, H, i, j, o, d);
+        const double t = -o.y / d.y;
+        const glm::dvec3 p = o + t * d;
+        if (t > 0 && std::abs(p.x) <= 8 && std::abs(p.z) <= 8) hit[k] = true;
+      }
+    }
+  // Pixels next to a change of hit, or next to a tangent contact, may go either way (and with
+  // several samples per pixel blend): compared are the others.
+  auto at = [&](const std::vector<char>& plane, int i, int j) {
+    return plane[static_cast<size_t>(std::clamp(j, 0, H - 1)) * W + std::clamp(i, 0, W - 1)];
+  };
+  // What a miss shows: the background, or a uniform environment's colour (reflect_spheres).
+  const EnvironmentDesc& env = scene.desc.environment;
+  ASSERT_TRUE(env.kind == EnvironmentDesc::Kind::none || env.kind == EnvironmentDesc::Kind::color) << name;
+  const glm::dvec3 bg = env.kind == EnvironmentDesc::Kind::color ? env.color * env.intensity : scene.desc.render.background;
+  const Codes background{code_of(bg.r), code_of(bg.g), code_of(bg.b)};
+  int compared = 0, hits = 0, mismatches = 0;
+  std::string first;
+  for (int j = 0; j < H; ++j)
+    for (int i = 0; i < W; ++i) {
+      bool edge = false;
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di)
+          edge = edge || at(unsure, i + di, j + dj) || at(hit, i + di, j + dj) != at(hit, i, j);
+      if (edge) continue;
+      ++compared;
+      const Codes c = codes_at(image, i, j);
+      const bool shows_background = std::abs(c.r - background.r) <= 1 && std::abs(c.g - background.g) <= 1 &&
+                                    std::abs(c.b - background.b) <= 1;
+      if (at(hit, i, j)) ++hits;
+      if (shows_background == static_cast<bool>(at(hit, i, j))) {
+        if (!mismatches++) first = std::to_string(i) + "," + std::to_string(j);
+      }
+    }
+  EXPECT_EQ(mismatches, 0) << name << ": first at pixel " << first;
+  EXPECT_GT(compared, W * H / 2) << name << ": too much of the image is edge";
+  EXPECT_GT(hits, W * H / 40) << name << ": the surface is (nearly) out of the picture";
+}
+
+INSTANTIATE_TEST_SUITE_P(Committed, Reference, ::testing::ValuesIn(reference_names()),
+                         [](const auto& info) { return info.param; });
+
+TEST(References, EveryReferenceHasItsSceneAndEverySceneItsReference) {
+  std::vector<std::string> scenes;
+  for (const auto& entry : fs::directory_iterator(kScenes))
+    if (entry.path().extension() == ".toml") scenes.push_back(entry.path().stem().string());
+  std::sort(scenes.begin(), scenes.end());
+  EXPECT_EQ(scenes, reference_names());
+  EXPECT_EQ(reference_names().size(), 23u);
+}
+
+TEST(References, CatalogueSphereIsPhongOnTheClosedFormHit) {
+  // cat_sphere_closed_form: the unit sphere in "gold" (diffuse [0.85, 0.58, 0.2], specular
+  // [0.6, 0.55, 0.45], shininess 50, ambient 0.15 × diffuse), the catalogue camera, the two
+  // default lights. Colour = ambient + Σ light·(diffuse·(N·L) + specular·(R·V)^shininess) over
+  // the lights with N·L > 0 (a convex surface shadows nothing else), R = 2(N·L)N − L, V = −d.
+  const Scene scene = build_scene(read_any_scene_file((kScenes / "cat_sphere_closed_form.toml").string()));
+  const LoadedImage image = read_image_values((kReferences / "cat_sphere_closed_form.png").string());
+  const int W = scene.desc.render.width, H = scene.desc.render.height;
+  ASSERT_EQ(image.width, W);
+  const glm::dvec3 diffuse(0.85, 0.58, 0.2), specular(0.6, 0.55, 0.45), ambient = 0.15 * diffuse;
+  ASSERT_EQ(scene.lights.size(), 2u);
+  int shaded = 0, off = 0;
+  std::string first;
+  for (int j = 0; j < H; ++j)
+    for (int i = 0; i < W; ++i) {
+      glm::dvec3 o, d;
+      camera_ray(scene.desc.camera, W, H, i, j, o, d);
+      const double b = glm::dot(o, d), disc = b * b - (glm::dot(o, o) - 1);
+      if (disc < 0.05) continue;  // misses, and the silhouette (its own test)
+      const glm::dvec3 p = o + (-b - std::sqrt(disc)) * d, n = p;
+      glm::dvec3 colour = ambient;
+      bool near_terminator = false;
+      for (const Light& light : scene.lights) {
+        const glm::dvec3 l = light.directional ? -glm::normalize(light.direction) : glm::normalize(light.position - p);
+        const double nl = glm::dot(n, l);
+        if (std::abs(nl) < 0.02) near_terminator = true;
+        if (nl <= 0) continue;
+        const glm::dvec3 r = 2 * nl * n - l;
+        colour += light.radiance * (diffuse * nl + specular * std::pow(std::max(0.0, glm::dot(r, -d)), 50.0));
+      }
+      if (near_terminator) continue;
+      ++shaded;
+      const Codes c = codes_at(image, i, j);
+      if (std::abs(c.r - code_of(colour.r)) > 1 || std::abs(c.g - code_of(colour.g)) > 1 ||
+          std::abs(c.b - code_of(colour.b)) > 1) {
+        if (!off++)
+          first = std::to_string(i) + "," + std::to_string(j) + ": " + std::to_string(c.r) + " " + std::to_string(c.g) +
+                  " " + std::to_string(c.b) + " for " + std::to_string(code_of(colour.r)) + " " +
+                  std::to_string(code_of(colour.g)) + " " + std::to_string(code_of(colour.b));
+      }
+    }
+  EXPECT_GT(shaded, 300);
+  EXPECT_EQ(off, 0) << "first at " << first;
+}
+
+}  // namespace
+}  // namespace zs

@@ -176,6 +176,64 @@ std::string id_name(const ::testing::TestParamInfo<std::string>& info) { return 
 
 INSTANTIATE_TEST_SUITE_P(Surfaces, CatalogEntryTest, ::testing::ValuesIn(catalog_ids()), id_name);
 
+// Points known in closed form to lie on a catalogue surface at its default parameters — and,
+// for nodes, where the gradient vanishes too. They hold the entry's equation, parameters and
+// derived values to the surface it names (a sign, a coefficient or a default gone astray moves
+// them off), where the tests above only see that the entry loads and compiles.
+struct KnownPoint {
+  const char* id;
+  glm::dvec3 p;
+  bool node;  ///< a singular point: ∇f = 0 as well
+  const char* why;
+};
+
+TEST(CatalogEntryValues, KnownPointsLieOnTheirSurfaces) {
+  // tanglecube x⁴ − 5x² + y⁴ − 5y² + z⁴ − 5z² + 11.8 on the diagonal x = y = z = s:
+  // 3(s⁴ − 5s²) + 11.8 = 0, so s² = (5 ± √(25 − 4·11.8/3))/2.
+  const double s_out = std::sqrt((5 + std::sqrt(25 - 4 * 11.8 / 3)) / 2);
+  const double s_in = std::sqrt((5 - std::sqrt(25 - 4 * 11.8 / 3)) / 2);
+  const KnownPoint points[] = {
+      {"sphere", {1, 0, 0}, false, "r = 1"},
+      {"sphere", {0.6, 0, -0.8}, false, "r = 1"},
+      {"torus", {1.4, 0, 0}, false, "outer equator R + r, axis y (R = 1, r = 0.4)"},
+      {"torus", {0, 0, -0.6}, false, "inner equator R − r"},
+      {"torus", {0, 0.4, 1}, false, "top of the tube over the core circle"},
+      {"heart", {1, 0, 0}, false, "(x² + 9/4 y² + z² − 1)³ = 0 where x²z³ and y²z³ vanish"},
+      {"heart", {0, 2.0 / 3, 0}, false, "9/4 y² = 1"},
+      {"heart", {0, 0, -1}, false, "z = −1: (0)³ − 0 = 0"},
+      {"cayley_cubic", {1, 1, -1}, true, "a node of Cayley's cubic (a = b = 1/2: x³+y³+z³+1 = (x+y+z+1)³/4)"},
+      {"cayley_cubic", {-1, -1, -1}, true, "a node"},
+      {"cayley_cubic", {-1, 1, 1}, true, "a node"},
+      {"tanglecube", {s_out, s_out, s_out}, false, "outer crossing of the diagonal"},
+      {"tanglecube", {-s_in, -s_in, -s_in}, false, "inner crossing of the diagonal"},
+      // Kummer at y = 0, z = −1: the factors (1 + z ± √2 y) both vanish, so f = (x² + 1 − μ²)²:
+      // a node at x = √(μ² − 1) (μ = 1.3) where a double root meets the vanishing product.
+      {"kummer", {std::sqrt(1.3 * 1.3 - 1), 0, -1}, true, "a node, (x² + 1 − μ²)² = 0"},
+  };
+  for (const KnownPoint& k : points) {
+    SCOPED_TRACE(std::string(k.id) + ": " + k.why);
+    const CatalogEntry entry = load_catalog_entry(k.id, SourceLoc{"test"});
+    const expr::Tape tape = expr::compile(entry.equation.value, entry.equation.loc, resolve_params(entry));
+    auto f = [&](const glm::dvec3& q) { return tape.eval(q.x, q.y, q.z); };
+    // The scale of f near p: its largest change over a step of 0.01.
+    double scale = 0;
+    for (int a = 0; a < 3; ++a) {
+      glm::dvec3 e(0);
+      e[a] = 0.01;
+      scale = std::max({scale, std::abs(f(k.p + e)), std::abs(f(k.p - e))});
+    }
+    ASSERT_GT(scale, 0);
+    EXPECT_LE(std::abs(f(k.p)), 1e-12 * std::max(1.0, scale) + 1e-9 * scale) << "f = " << f(k.p);
+    if (!k.node) continue;
+    // ∇f = 0: central differences at h = 1e-5 are O(h²)·|f‴| ≈ 1e-10 of the scale there.
+    for (int a = 0; a < 3; ++a) {
+      glm::dvec3 e(0);
+      e[a] = 1e-5;
+      EXPECT_LE(std::abs(f(k.p + e) - f(k.p - e)) / 2e-5, 1e-6 * scale / 0.01) << "∂/∂x" << a;
+    }
+  }
+}
+
 // --- entry files ---------------------------------------------------------------------------
 
 /// Expects parse_catalog_entry(text) to fail with `part` at line:column of the entry file.

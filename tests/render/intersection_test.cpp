@@ -23,13 +23,13 @@ Scene scene_from(const std::string& text) {
 /// The primary ray through the centre of pixel (i, j), written out from docs/architecture.md §4
 /// rather than taken from render/camera.
 void camera_ray(glm::dvec3 eye, glm::dvec3 target, double fov_degrees, int i, int j,
-                glm::dvec3& d) {
+                glm::dvec3& d, int W = kSize, int H = kSize) {
   const glm::dvec3 w = glm::normalize(eye - target);
   const glm::dvec3 u = glm::normalize(glm::cross(glm::dvec3(0, 1, 0), w));
   const glm::dvec3 v = glm::cross(w, u);
   const double tan_half = std::tan(fov_degrees * M_PI / 360);
-  const double fx = (2 * (i + 0.5) / kSize - 1) * tan_half;
-  const double fy = (1 - 2 * (j + 0.5) / kSize) * tan_half;
+  const double fx = (2 * (i + 0.5) / W - 1) * tan_half * W / H;
+  const double fy = (1 - 2 * (j + 0.5) / H) * tan_half;
   d = glm::normalize(fx * u + fy * v - w);
 }
 
@@ -40,8 +40,8 @@ struct MaskComparison {
 TEST(Intersection, SphereMatchesClosedFormQuadratic) {
   const Scene scene = scene_from(R"toml(
 [render]
-width = 64
-height = 64
+width = 80
+height = 48
 samples = 1
 [camera]
 eye = [0.3, 0.2, 4]
@@ -52,13 +52,16 @@ equation = "x^2 + y^2 + z^2 - 1"
 bounds = { sphere = 1.25 }
 strategy = { name = "march-bisect", step = 0.01, tolerance = 1e-10 }
 )toml");
+  // A wide image (80 × 48): an inverted aspect ratio (H/W) or one applied to the wrong axis moves
+  // the silhouette by several pixels.
+  constexpr int W = 80, H = 48;
   const RenderResult result = render(scene);
   const glm::dvec3 eye(0.3, 0.2, 4);
   MaskComparison c;
-  for (int j = 0; j < kSize; ++j) {
-    for (int i = 0; i < kSize; ++i) {
+  for (int j = 0; j < H; ++j) {
+    for (int i = 0; i < W; ++i) {
       glm::dvec3 d;
-      camera_ray(eye, {0, 0, 0}, 45, i, j, d);
+      camera_ray(eye, {0, 0, 0}, 45, i, j, d, W, H);
       // |eye + t d|² = 1 with unit d: t² + 2(eye·d)t + |eye|² − 1 = 0.
       const double b = glm::dot(eye, d);
       const double distance_to_centre = glm::length(eye - b * d);
@@ -82,8 +85,8 @@ strategy = { name = "march-bisect", step = 0.01, tolerance = 1e-10 }
   }
   EXPECT_EQ(c.mismatches, 0);
   EXPECT_EQ(c.depth_errors, 0);
-  EXPECT_GT(c.hits, 900);                     // the sphere covers a good part of the image
-  EXPECT_LT(c.excluded, kSize * kSize / 20);  // and the exclusion band is thin
+  EXPECT_GT(c.hits, 600);             // the sphere covers a good part of the image (≈ π·15²)
+  EXPECT_LT(c.excluded, W * H / 20);  // and the exclusion band is thin
 }
 
 // Torus about the z axis, major radius R, tube radius r.

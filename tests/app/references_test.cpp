@@ -5,7 +5,10 @@
 //   and bisection in long double, no Embree, no root finder), pixel by pixel away from the edges
 //   and tangent contacts; the one mesh, a square floor, is intersected here in closed form;
 // - the catalogue sphere: every pixel's colour is the Phong formula of docs/scene-format.md
-//   evaluated here on the closed-form ray–sphere hit, to within one 8-bit code.
+//   evaluated here on the closed-form ray–sphere hit, to within one 8-bit code;
+// - the 17 references of one sample per pixel and one implicit object: every pixel away from an
+//   edge is that Phong formula at the long-double tracer's hit, with the normal from the field's
+//   gradient and shadows found by sampling the field towards each light, within two codes.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -183,6 +186,160 @@ TEST(References, CatalogueSphereIsPhongOnTheClosedFormHit) {
   EXPECT_GT(shaded, 300);
   EXPECT_EQ(off, 0) << "first at " << first;
 }
+
+/// One implicit object's field in world coordinates, as the scene places it.
+struct WorldField {
+  const ImplicitObject& object;
+  glm::dmat4 object_from_world;
+  glm::dmat3 normals;  ///< (M⁻¹)ᵀ, written out here
+  explicit WorldField(const ImplicitObject& o)
+      : object(o),
+        object_from_world(glm::inverse(o.world_from_object())),
+        normals(glm::transpose(glm::inverse(glm::dmat3(o.world_from_object())))) {}
+  glm::dvec3 local(const glm::dvec3& p) const { return glm::dvec3(object_from_world * glm::dvec4(p, 1)); }
+  double operator()(const glm::dvec3& p) const {
+    const glm::dvec3 q = local(p);
+    return object.field().eval(q.x, q.y, q.z);
+  }
+  /// ∇f by central differences in object space, carried to the world.
+  glm::dvec3 gradient(const glm::dvec3& p) const {
+    const glm::dvec3 q = local(p);
+    const double h = 1e-6 * object.bounds().diagonal();
+    glm::dvec3 g;
+    for (int a = 0; a < 3; ++a) {
+      glm::dvec3 e(0);
+      e[a] = h;
+      const glm::dvec3 qp = q + e, qm = q - e;
+      g[a] = (object.field().eval(qp.x, qp.y, qp.z) - object.field().eval(qm.x, qm.y, qm.z)) / (2 * h);
+    }
+    return normals * g;
+  }
+};
+
+/// The object's bounds along o + t·d in world coordinates (t ≥ t_min), by sampling which
+/// world points map inside: the bounds are convex, so the inside is one interval.
+bool inside_bounds(const WorldField& f, const glm::dvec3& p) {
+  const Bounds& b = f.object.bounds();
+  const glm::dvec3 q = f.local(p);
+  if (b.kind == Bounds::Kind::sphere) return glm::length(q) <= b.radius;
+  return glm::all(glm::lessThanEqual(b.lo, q)) && glm::all(glm::lessThanEqual(q, b.hi));
+}
+
+/// Whether the segment from p towards the light crosses f's zero set inside the bounds: 4000
+/// samples from just off the surface, a sign change between two samples inside the bounds.
+bool shadowed(const WorldField& f, const glm::dvec3& p, const glm::dvec3& to_light, double length) {
+  const double size = f.object.bounds().diagonal() * 4;  // the bounds lie within this of p
+  const double end = std::min(length, size), start = 1e-4 * f.object.bounds().diagonal();
+  constexpr int n = 4000;
+  double previous = NAN;
+  for (int k = 0; k <= n; ++k) {
+    const glm::dvec3 q = p + (start + (end - start) * k / n) * to_light;
+    if (!inside_bounds(f, q)) {
+      previous = NAN;
+      continue;
+    }
+    const double g = f(q);
+    if (std::isfinite(previous) && std::isfinite(g) && ((g < 0) != (previous < 0) || g == 0)) return true;
+    previous = g;
+  }
+  return false;
+}
+
+// One sample per pixel, one implicit object, no mirror: each pixel away from edges is the Phong
+// colour of docs/scene-format.md at the long-double tracer's hit — normal from the field's
+// gradient (facing the viewer, the back material where the viewer is on the f < 0 side),
+// shadows by sampling the field towards each light — within two 8-bit codes.
+class ReferenceShading : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ReferenceShading, PixelsArePhongAtTheLongDoubleHit) {
+  const std::string name = GetParam();
+  const Scene scene = build_scene(read_any_scene_file((kScenes / (name + ".toml")).string()));
+  const LoadedImage image = read_image_values((kReferences / (name + ".png")).string());
+  ASSERT_EQ(scene.desc.render.samples, 1);
+  ASSERT_EQ(scene.objects.size(), 1u);
+  ASSERT_TRUE(scene.meshes.empty());
+  const int W = scene.desc.render.width, H = scene.desc.render.height;
+  const ReferenceRender reference = reference_render(scene);
+  const WorldField f(*scene.objects[0]);
+  const CameraDesc& cam = scene.desc.camera;
+  const glm::dvec3 w = glm::normalize(cam.eye - cam.target), u = glm::normalize(glm::cross(cam.up, w));
+  const glm::dvec3 v = glm::cross(w, u);
+  const double half = cam.orthographic ? cam.height / 2 : std::tan(cam.fov * M_PI / 360);
+  // Per pixel: a state (miss, or which lights shadow it and which side is seen) and a colour.
+  std::vector<int> state(static_cast<size_t>(W) * H, -1);
+  std::vector<glm::dvec3> colour(state.size());
+  for (int j = 0; j < H; ++j)
+    for (int i = 0; i < W; ++i) {
+      const size_t k = static_cast<size_t>(j) * W + i;
+      const double depth = reference.film.depth(i, j);
+      if (!std::isfinite(depth) || reference.film.unresolved(i, j) > 0) continue;
+      const double fx = (2 * (i + 0.5) / W - 1) * half * W / H, fy = (1 - 2 * (j + 0.5) / H) * half;
+      const glm::dvec3 o = cam.orthographic ? cam.eye + fx * u + fy * v : cam.eye;
+      const glm::dvec3 d = cam.orthographic ? -w : glm::normalize(fx * u + fy * v - w);
+      const glm::dvec3 p = o + depth * d;
+      glm::dvec3 n = f.gradient(p);
+      if (!(glm::length(n) > 0)) continue;
+      n = glm::normalize(n);
+      const bool back = glm::dot(n, d) > 0;
+      if (back) n = -n;
+      if (glm::dot(n, -d) < 0.05) continue;  // grazing
+      const Material& m = scene.materials[back ? f.object.back_material : f.object.front_material];
+      glm::dvec3 c = m.ambient;
+      int s = back ? 1 : 0;
+      bool unsure = false;
+      for (size_t l = 0; l < scene.lights.size(); ++l) {
+        const Light& light = scene.lights[l];
+        const glm::dvec3 to = light.directional ? -light.direction : light.position - p;
+        const glm::dvec3 L = glm::normalize(to);
+        const double nl = glm::dot(n, L);
+        if (std::abs(nl) < 0.05) unsure = true;
+        if (nl <= 0) continue;
+        if (shadowed(f, p, L, light.directional ? INFINITY : glm::length(to))) {
+          s |= 2 << l;
+          continue;
+        }
+        const glm::dvec3 R = 2 * nl * n - L;
+        c += light.radiance * (m.diffuse * nl + m.specular * std::pow(std::max(0.0, glm::dot(R, -d)), m.shininess));
+      }
+      if (unsure) continue;
+      state[k] = s;
+      colour[k] = c;
+    }
+  int compared = 0, off = 0;
+  std::string first;
+  for (int j = 1; j + 1 < H; ++j)
+    for (int i = 1; i + 1 < W; ++i) {
+      const size_t k = static_cast<size_t>(j) * W + i;
+      if (state[k] < 0) continue;
+      bool edge = false;  // a neighbour differs in hit, side or shadow: the pixel may blend
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) edge = edge || state[k + dj * W + di] != state[k];
+      if (edge) continue;
+      ++compared;
+      const Codes got = codes_at(image, i, j);
+      const Codes want{code_of(colour[k].r), code_of(colour[k].g), code_of(colour[k].b)};
+      if (std::abs(got.r - want.r) > 2 || std::abs(got.g - want.g) > 2 || std::abs(got.b - want.b) > 2) {
+        if (!off++)
+          first = std::to_string(i) + "," + std::to_string(j) + ": " + std::to_string(got.r) + " " + std::to_string(got.g) +
+                  " " + std::to_string(got.b) + " for " + std::to_string(want.r) + " " + std::to_string(want.g) + " " +
+                  std::to_string(want.b);
+      }
+    }
+  EXPECT_GE(compared, 10) << name;  // intricate surfaces (Barth, gyroid) are mostly edges at 48²
+  EXPECT_EQ(off, 0) << name << ": " << off << " of " << compared << " pixels off, first at " << first;
+}
+
+// The references of one sample per pixel, one implicit object and no mirror (the others are
+// held to their silhouette only: several samples blend, reflections and meshes need more).
+INSTANTIATE_TEST_SUITE_P(OneSampleOneObject, ReferenceShading,
+                         ::testing::Values("cat_barth_sextic_sturm", "cat_capsule_relaxed_sphere_trace",
+                                           "cat_cayley_descartes", "cat_chair_interval", "cat_clebsch_interval",
+                                           "cat_ding_dong_march_bisect", "cat_dupin_march_illinois",
+                                           "cat_gyroid_interval", "cat_heart_march_toms748", "cat_kummer_sturm",
+                                           "cat_rounded_box_sphere_trace", "cat_schwarz_p_adaptive",
+                                           "cat_sphere_closed_form", "cat_tanglecube_march_newton",
+                                           "float_precision_torus", "lights_two_colours", "ortho_torus"),
+                         [](const auto& info) { return std::string(info.param); });
 
 }  // namespace
 }  // namespace zs

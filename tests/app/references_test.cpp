@@ -216,8 +216,7 @@ struct WorldField {
   }
 };
 
-/// The object's bounds along o + t·d in world coordinates (t ≥ t_min), by sampling which
-/// world points map inside: the bounds are convex, so the inside is one interval.
+/// Whether the world point p lies inside the object's bounds (in object space, written out).
 bool inside_bounds(const WorldField& f, const glm::dvec3& p) {
   const Bounds& b = f.object.bounds();
   const glm::dvec3 q = f.local(p);

@@ -131,7 +131,7 @@ TEST_P(Reference, SilhouetteIsTheLongDoubleTracers) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Committed, Reference, ::testing::ValuesIn(reference_names()),
-                         [](const auto& info) { return info.param; });
+                         [](const auto& test) { return test.param; });
 
 TEST(References, EveryReferenceHasItsSceneAndEverySceneItsReference) {
   std::vector<std::string> scenes;
@@ -338,7 +338,7 @@ INSTANTIATE_TEST_SUITE_P(OneSampleOneObject, ReferenceShading,
                                            "cat_rounded_box_sphere_trace", "cat_schwarz_p_adaptive",
                                            "cat_sphere_closed_form", "cat_tanglecube_march_newton",
                                            "float_precision_torus", "lights_two_colours", "ortho_torus"),
-                         [](const auto& info) { return std::string(info.param); });
+                         [](const auto& test) { return std::string(test.param); });
 
 }  // namespace
 }  // namespace zs

@@ -109,8 +109,15 @@ TEST(VolumeCli, VolumeExampleRendersWithVolumeStats) {
   // with the data elsewhere, ZS_DATA_DIR).
   std::ifstream in(std::string(ZS_SOURCE_DIR) + "/examples/volume.toml");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  for (const auto& [from, to] : {std::pair<std::string, std::string>{"\"../build/data/cgal/images/skull_2.9.inr\"", "\"" + skull.string() + "\""},
-                                 {"\"meshes/floor.off\"", "\"" + std::string(ZS_SOURCE_DIR) + "/examples/meshes/floor.off\""}}) {
+  auto quoted = [](const std::string& path) {
+    std::string q(1, '"');
+    q += path;
+    q += '"';
+    return q;
+  };
+  for (const auto& [from, to] :
+       {std::pair{quoted("../build/data/cgal/images/skull_2.9.inr"), quoted(skull.string())},
+        std::pair{quoted("meshes/floor.off"), quoted(std::string(ZS_SOURCE_DIR) + "/examples/meshes/floor.off")}}) {
     const size_t at = text.find(from);
     ASSERT_NE(at, std::string::npos) << from << " is no longer in examples/volume.toml";
     text.replace(at, from.size(), to);

@@ -83,14 +83,14 @@ mesh = "{}"
   };
   std::vector<std::vector<uint32_t>> bins(64 * 64);
   for (uint32_t k = 0; k < mesh.triangle_count(); ++k) {
-    glm::dvec2 lo(1e9), hi(-1e9);
+    glm::dvec2 first(1e9), last(-1e9);  // the projection's box
     for (int c = 0; c < 3; ++c) {
       const glm::dvec2 q = pixel_of(glm::dvec3(mesh.positions[mesh.indices[3 * k + c]]));
-      lo = glm::min(lo, q);
-      hi = glm::max(hi, q);
+      first = glm::min(first, q);
+      last = glm::max(last, q);
     }
-    for (int y = std::max(0, static_cast<int>(lo.y) - 1); y <= std::min(63, static_cast<int>(hi.y) + 1); ++y)
-      for (int x = std::max(0, static_cast<int>(lo.x) - 1); x <= std::min(63, static_cast<int>(hi.x) + 1); ++x)
+    for (int y = std::max(0, static_cast<int>(first.y) - 1); y <= std::min(63, static_cast<int>(last.y) + 1); ++y)
+      for (int x = std::max(0, static_cast<int>(first.x) - 1); x <= std::min(63, static_cast<int>(last.x) + 1); ++x)
         bins[y * 64 + x].push_back(k);
   }
   auto nearest = [&](int x, int y) {

@@ -90,8 +90,8 @@ TEST_P(NonSquareCamera, OrthographicWindowIsHeightTallAndAspectWide) {
 
 INSTANTIATE_TEST_SUITE_P(WideAndTall, NonSquareCamera,
                          ::testing::Values(std::pair{160, 48}, std::pair{36, 100}),
-                         [](const auto& info) {
-                           return std::to_string(info.param.first) + "x" + std::to_string(info.param.second);
+                         [](const auto& test) {
+                           return std::to_string(test.param.first) + "x" + std::to_string(test.param.second);
                          });
 
 }  // namespace

@@ -102,8 +102,11 @@ TEST(Stereo, ConvergencePlaneHasNoDisparityNearerPointsCross) {
     EXPECT_LT(distance_to_ray(right.ray(r.x, r.y), c.p), 1e-9);
     EXPECT_NEAR(r.x - l.x, disparity, 1e-7) << "depth " << c.depth;
     EXPECT_NEAR(r.y, l.y, 1e-7) << "depth " << c.depth;  // no vertical disparity
-    if (c.depth < convergence) EXPECT_LT(r.x - l.x, -5);  // crossed, several pixels
-    if (c.depth > convergence) EXPECT_GT(r.x - l.x, 1);   // uncrossed
+    if (c.depth < convergence) {
+      EXPECT_LT(r.x - l.x, -5);  // crossed, several pixels
+    } else if (c.depth > convergence) {
+      EXPECT_GT(r.x - l.x, 1);  // uncrossed
+    }
   }
 }
 

@@ -32,7 +32,8 @@ zs_test_suite(accel LINK zs_accel zs_scene)
 zs_test_suite(render)
 zs_test_suite(app)
 # Real data no one here wrote (Debian packages' meshes and images, fetched by scripts/fetch-data);
-# label "realdata". The tests skip, saying why, when the data is absent.
+# label "realdata". The tests skip, saying why, when the data is absent (and fail instead under
+# ZS_NO_SKIPS=1, i.e. scripts/test --no-skips, which CI runs).
 zs_test_suite(realdata LINK zs_render)
 # The extremes suite (issue 5): the cases of `zeroset stress` with their acceptance criteria.
 zs_test_suite(extremes LINK zs_app)
@@ -67,3 +68,9 @@ add_test(NAME k8s_indexed_job
           examples/batch/k8s-indexed-job.yaml ${CMAKE_CURRENT_SOURCE_DIR}/app/k8s_job.schema.json
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(k8s_indexed_job PROPERTIES LABELS batch TIMEOUT 300)
+# The mpmath derivation of the Endraß roots that tests/roots/polynomial_test.cpp states
+# (python3-mpmath, installed by scripts/setup): it reads the coefficients from the test itself.
+add_test(NAME endrass_roots
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/roots/endrass_roots.py
+          ${CMAKE_CURRENT_SOURCE_DIR}/roots/polynomial_test.cpp)
+set_tests_properties(endrass_roots PROPERTIES LABELS roots TIMEOUT 120)

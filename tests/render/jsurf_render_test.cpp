@@ -192,14 +192,12 @@ TEST(JsurfRender, AFileAsSurferSavesItRendersTheSameView) {
     for (int i = 0; i < 24; ++i) ASSERT_EQ(a.film.rgba(i, j), b.film.rgba(i, j)) << i << "," << j;
 }
 
-// The 28 gallery files of IMAGINARY/jsurf's examples/ (Apache-2.0), copied into the shared data
-// directory of this project's machines; skipped where they are absent (as
-// tests/scene/jsurf_test.cpp). Each renders without a warning, and its `zeroset import` TOML
-// renders the same picture.
+// The 28 gallery files of IMAGINARY/jsurf's examples/ (Apache-2.0), committed under
+// tests/scene/jsurf_gallery (its README: where they come from, the licence). Each renders
+// without a warning, and its `zeroset import` TOML renders the same picture.
 TEST(JsurfGallery, EveryRealFileRendersAsItsImportedToml) {
-  const std::filesystem::path dir = "/work/shared/data/jsurf";
-  std::error_code ec;
-  if (!std::filesystem::is_directory(dir, ec)) GTEST_SKIP() << dir << " is absent";
+  const std::filesystem::path dir = std::filesystem::path(ZS_TEST_DIR) / "scene" / "jsurf_gallery";
+  ASSERT_TRUE(std::filesystem::is_directory(dir)) << dir;
   int files = 0;
   SceneOverrides small;
   small.width = small.height = 20;
@@ -235,9 +233,8 @@ TEST(JsurfGallery, EveryRealFileRendersAsItsImportedToml) {
 // from the sign of f across the surface — gives the 8-bit colours zeroset wrote: the lit colours
 // of any gallery surface are SURFER's, given the same geometry.
 TEST(JsurfGallery, EveryRealFileIsShadedWithSurfersFormula) {
-  const std::filesystem::path dir = "/work/shared/data/jsurf";
-  std::error_code ec;
-  if (!std::filesystem::is_directory(dir, ec)) GTEST_SKIP() << dir << " is absent";
+  const std::filesystem::path dir = std::filesystem::path(ZS_TEST_DIR) / "scene" / "jsurf_gallery";
+  ASSERT_TRUE(std::filesystem::is_directory(dir)) << dir;
   constexpr int n = 48;
   SceneOverrides small;
   small.width = small.height = n;

@@ -50,22 +50,38 @@ TEST_P(MarchRefiners, SqrtTwoToTheToleranceFromTheNearSide) {
 }
 
 TEST_P(MarchRefiners, RefinementWorkMatchesTheMethod) {
-  // Same bracket [1.25, 1.5], tolerance 1e-10: bisection cuts it into 9 parts a pass (8 points
-  // in the lanes), ceil(log9(0.25e10)) = 10 passes of 1 … 8 counted points (in float it stops
-  // at 2 ulp ≈ 3.6e-7 after ceil(log9(0.25/3.6e-7)) = 7 passes). The others
-  // converge superlinearly (Newton ≈ 2, TOMS 748 ≈ 1.65, Illinois ≈ 1.44 digits-doubling order)
-  // from a start already ~2 digits good: bounds well below bisection's count.
+  // Same bracket [1.25, 1.5], tolerance 1e-10. Bisection cuts it into 9 parts a pass (8 points
+  // in the lanes) and counts the points up to the first past √2: the count below follows from
+  // that definition (in float it stops at 2 ulp ≈ 3.6e-7, after at most 7 passes). The others
+  // converge superlinearly (Newton 2, TOMS 748 ≈ 1.65, Illinois ≈ 1.44 per evaluation) from a
+  // start already ~2 digits good, to the counts derived in refine_test.cpp
+  // (Refine.FastRefinersNeedFarFewerEvaluationsThanBisection): 4, 5 and 6 — plain regula falsi
+  // would take 8, so the Illinois halving must act.
   Univariate g("x^2 - 2", 0, 3);
   EvalStats stats;
   ASSERT_TRUE(finder(0.25, 1e-10).first_root(g.query, stats));
   switch (refiner()) {
     case BracketRefiner::bisection:
-      EXPECT_GE(stats.refine_iterations, single() ? 7u : 10u);
-      EXPECT_LE(stats.refine_iterations, single() ? 56u : 80u);
+      if (single()) {
+        EXPECT_GE(stats.refine_iterations, 7u);
+        EXPECT_LE(stats.refine_iterations, 56u);
+      } else {
+        uint64_t points = 0;
+        for (double a = 1.25, b = 1.5; b - a > 1e-10;) {
+          const double h = (b - a) / 9;
+          int below = 0;  // points left of √2: the pass reads them and the first one past it
+          while (below < 8 && a + (below + 1) * h < std::sqrt(2.0)) ++below;
+          points += static_cast<uint64_t>(std::min(below + 1, 8));
+          const double next_a = a + below * h;
+          b = below < 8 ? a + (below + 1) * h : b;
+          a = next_a;
+        }
+        EXPECT_EQ(stats.refine_iterations, points);
+      }
       break;
-    case BracketRefiner::newton: EXPECT_LE(stats.refine_iterations, 6u); break;
-    case BracketRefiner::toms748: EXPECT_LE(stats.refine_iterations, 10u); break;
-    case BracketRefiner::illinois: EXPECT_LE(stats.refine_iterations, 12u); break;
+    case BracketRefiner::newton: EXPECT_LE(stats.refine_iterations, 4u); break;
+    case BracketRefiner::toms748: EXPECT_LE(stats.refine_iterations, 5u); break;
+    case BracketRefiner::illinois: EXPECT_LE(stats.refine_iterations, 6u); break;
   }
 }
 

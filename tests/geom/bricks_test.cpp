@@ -21,25 +21,12 @@
 #include "geom/implicit.h"
 #include "roots/root_finder.h"
 
+#include "../support/random.h"
+
 namespace zs {
 namespace {
 
-/// 53 random bits of a 64-bit Mersenne twister as a double in [0, 1): the same on every library.
-class Random {
- public:
-  explicit Random(uint64_t seed) : engine_(seed) {}
-  double uniform(double lo, double hi) {
-    return lo + (hi - lo) * (static_cast<double>(engine_() >> 11) * 0x1.0p-53);
-  }
-  glm::dvec3 direction() {
-    const double z = uniform(-1, 1), phi = uniform(0, 2 * M_PI);
-    const double r = std::sqrt(std::max(0.0, 1 - z * z));
-    return {r * std::cos(phi), r * std::sin(phi), z};
-  }
-
- private:
-  std::mt19937_64 engine_;
-};
+using testing_support::Random;
 
 /// The squared distances from the origin to the nearest and the farthest point of brick
 /// [a, b]: per axis the nearest coordinate is 0 when the brick straddles it, else the end

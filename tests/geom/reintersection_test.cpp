@@ -18,6 +18,8 @@
 #include "geom/implicit.h"
 #include "roots/root_finder.h"
 
+#include "../support/random.h"
+
 namespace zs {
 namespace {
 
@@ -31,23 +33,7 @@ double offset_distance(const glm::dvec3& p, const glm::dvec3& n, double position
   return d + std::numeric_limits<float>::min();
 }
 
-/// Deterministic on every standard library (std::uniform_real_distribution is not specified
-/// bit for bit): 53 random bits of a 64-bit Mersenne twister as a double in [0, 1).
-class Random {
- public:
-  explicit Random(uint64_t seed) : engine_(seed) {}
-  double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-  /// A uniformly distributed unit vector.
-  glm::dvec3 direction() {
-    const double z = uniform(-1, 1), phi = uniform(0, 2 * M_PI);
-    const double r = std::sqrt(std::max(0.0, 1 - z * z));
-    return {r * std::cos(phi), r * std::sin(phi), z};
-  }
-
- private:
-  std::mt19937_64 engine_;
-};
+using testing_support::Random;
 
 struct Surface {
   const char* name;

@@ -16,20 +16,12 @@
 #include "scene/scene.h"
 #include "scene/scene_file.h"
 
+#include "../support/random.h"
+
 namespace zs {
 namespace {
 
-/// Uniform doubles from a fixed seed: the same cases every run.
-class Random {
- public:
-  explicit Random(uint64_t seed) : engine_(seed) {}
-  double uniform(double lo, double hi) {
-    return lo + (hi - lo) * (static_cast<double>(engine_() >> 11) * 0x1.0p-53);
-  }
-
- private:
-  std::mt19937_64 engine_;
-};
+using testing_support::Random;
 
 CameraDesc camera_desc(bool orthographic) {
   CameraDesc desc;

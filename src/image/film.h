@@ -11,6 +11,13 @@
 
 namespace zs {
 
+/// Storage for one large plane of pixels. From 2 MiB up it is aligned to 2 MiB and offered to the
+/// kernel as transparent huge pages (madvise): a 1024² colour plane, 16 MB, is first touched in 8
+/// page faults instead of 4096, which were ~8 % of a Kummer frame's CPU time on this machine's
+/// VM (bench/HISTORY.md, "Issue 16, session 8"). Smaller planes come from operator new.
+void* allocate_plane(size_t bytes);
+void release_plane(void* plane, size_t bytes) noexcept;
+
 /// Which per-pixel planes a film holds besides its colour: a render fills only what its output
 /// reads (a PNG needs none of them, an EXR depth and normal, compare and stress all).
 struct FilmPlanes {
@@ -69,7 +76,8 @@ class Film {
   int width_ = 0;
   int height_ = 0;
   FilmPlanes planes_;
-  /// std::allocator that default-initialises: resize(n) leaves trivial elements unset.
+  /// An allocator that default-initialises (resize(n) leaves trivial elements unset), from
+  /// allocate_plane.
   template <class T>
   struct Unset : std::allocator<T> {
     template <class U>
@@ -79,6 +87,8 @@ class Film {
     Unset() = default;
     template <class U>
     Unset(const Unset<U>&) noexcept {}
+    T* allocate(size_t n) { return static_cast<T*>(allocate_plane(n * sizeof(T))); }
+    void deallocate(T* p, size_t n) noexcept { release_plane(p, n * sizeof(T)); }
     template <class U>
     void construct(U* p) noexcept {
       ::new (static_cast<void*>(p)) U;

@@ -1,6 +1,8 @@
 #include "roots/march.h"
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include "roots/families.h"
 #include "roots/ray_batch.h"
@@ -40,6 +42,10 @@ class UniformBrackets {
       if (ga_ == 0) return Bracket<T>{ta_, ta_, ga_, ga_};
     }
     for (; i_ <= n_; ++i_) {
+      if (!std::isnan(ga_)) {
+        skip_quiet();
+        if (i_ > n_) break;
+      }
       // t from the index, not by accumulating h, so the last sample is exactly t1.
       const T tb = t_at(i_);
       const T gb = sample(i_);
@@ -88,15 +94,50 @@ class UniformBrackets {
   /// g(t_at(i)), from the block of samples i, i + 1, … evaluated together when i is past the
   /// block in hand. The last block repeats t1 in its lanes beyond n.
   T sample(long i) {
-    if (i < first_ || i >= first_ + batch_.lanes()) {
-      first_ = i;
-      T t[RayBatch<T>::max_lanes];
-      for (int l = 0; l < batch_.lanes(); ++l) t[l] = t_at(std::min(i + l, n_));
-      batch_(t, g_block_);
-    }
+    fetch(i);
     const T g = g_block_[i - first_];
     RayBatch<T>::count(g_.stats(), g);
     return g;
+  }
+
+  /// Makes sample i one of the block in hand.
+  void fetch(long i) {
+    if (i >= first_ && i < first_ + batch_.lanes()) return;
+    first_ = i;
+    T t[RayBatch<T>::max_lanes];
+    for (int l = 0; l < batch_.lanes(); ++l) t[l] = t_at(std::min(i + l, n_));
+    batch_(t, g_block_);
+  }
+
+  /// Moves i_ past the samples of its block that are quiet: not NaN, not zero, of ga_'s sign
+  /// (finite ga_). They give no bracket, so they are only counted, as the loop would count them
+  /// one by one; the first sample that is not quiet is left to the loop. The block is tested in
+  /// one branch-free pass (a mask) instead of sample by sample.
+  void skip_quiet() {
+    fetch(i_);
+    const int lanes = batch_.lanes();
+    const bool negative = ga_ < 0;
+    uint32_t loud = 0, infinite = 0;
+    for (int l = 0; l < lanes; ++l) {
+      const T g = g_block_[l];
+      const bool quiet = g == g && g != 0 && (g < 0) == negative;
+      loud |= static_cast<uint32_t>(!quiet) << l;
+      infinite |= static_cast<uint32_t>(std::isinf(g)) << l;
+    }
+    const int from = static_cast<int>(i_ - first_);
+    const int in_block = static_cast<int>(std::min<long>(lanes, n_ + 1 - first_));
+    const uint32_t ahead = (loud >> from) << from;
+    const int to = ahead ? std::min(std::countr_zero(ahead), in_block) : in_block;
+    if (to == from) return;
+    const uint32_t skipped = (to == 32 ? ~0u : (1u << to) - 1) & ~((1u << from) - 1);
+    EvalStats& stats = g_.stats();
+    stats.evals += static_cast<uint64_t>(to - from);
+    stats.steps += static_cast<uint64_t>(to - from);
+    stats.nonfinite += static_cast<uint64_t>(std::popcount(infinite & skipped));
+    i_ = first_ + to;
+    ta_ = t_at(i_ - 1);
+    ga_ = g_block_[to - 1];
+    skipped_ = false;
   }
 
   const RayFunction<T>& g_;

@@ -170,12 +170,15 @@ std::optional<Root> ImplicitObject::search_bricks(const RayQuery& q, EvalStats& 
     }
     return found.has_value();
   };
-  // A camera ray's source knows the spans of its tile where the occupied bricks can be
-  // (render/brick_spans), in world t: the runs are their parts within the query, with no walk
-  // of the grid.
-  if (const auto spans = source ? source->candidate_spans() : std::nullopt) {
-    for (const DistanceSpan& s : *spans) {
-      const double a = std::max(q.t0, s.near - q.t_offset), b = std::min(q.t1, s.far - q.t_offset);
+  // A camera ray's source knows the spans of its tile where the occupied bricks can be, and
+  // a shadow ray's the spans of the light's (render/brick_spans): the runs are their parts
+  // within the query, with no walk of the grid. A light's spans come farthest from the ray's
+  // origin first; a shadow ray takes any root, so the order does not matter there.
+  if (const auto candidates = source ? source->candidate_spans(q) : std::nullopt) {
+    const double t0 = candidates->t_at_zero - q.t_offset, dt = candidates->t_per_unit;
+    for (const DistanceSpan& s : candidates->spans) {
+      const double near = t0 + dt * s.near, far = t0 + dt * s.far;
+      const double a = std::max(q.t0, std::min(near, far)), b = std::min(q.t1, std::max(near, far));
       if (a <= b && solve_run(a, b)) break;
     }
     return found;

@@ -1,36 +1,11 @@
 // image/film: storage for the pixels of a render; see film.h.
 #include "image/film.h"
 
-#include <sys/mman.h>
-
-#include <cstdlib>
-#include <new>
 #include <string>
 
 #include "core/error.h"
 
 namespace zs {
-
-namespace {
-constexpr size_t kHugePage = size_t{2} << 20;
-}
-
-void* allocate_plane(size_t bytes) {
-  if (bytes < kHugePage) return ::operator new(bytes);
-  const size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
-  void* plane = std::aligned_alloc(kHugePage, rounded);
-  if (plane == nullptr) throw std::bad_alloc();
-  // Advice only: where the kernel has no huge pages the plane is still good.
-  (void)madvise(plane, rounded, MADV_HUGEPAGE);
-  return plane;
-}
-
-void release_plane(void* plane, size_t bytes) noexcept {
-  if (bytes < kHugePage)
-    ::operator delete(plane);
-  else
-    std::free(plane);
-}
 
 Film::Film(int width, int height, FilmPlanes planes, Fill fill)
     : width_(width), height_(height), planes_(planes) {

@@ -9,14 +9,9 @@
 #include <utility>
 #include <vector>
 
-namespace zs {
+#include "core/pages.h"
 
-/// Storage for one large plane of pixels. From 2 MiB up it is aligned to 2 MiB and offered to the
-/// kernel as transparent huge pages (madvise): a 1024² colour plane, 16 MB, is first touched in 8
-/// page faults instead of 4096, which were ~8 % of a Kummer frame's CPU time on this machine's
-/// VM (bench/HISTORY.md, "Issue 16, session 8"). Smaller planes come from operator new.
-void* allocate_plane(size_t bytes);
-void release_plane(void* plane, size_t bytes) noexcept;
+namespace zs {
 
 /// Which per-pixel planes a film holds besides its colour: a render fills only what its output
 /// reads (a PNG needs none of them, an EXR depth and normal, compare and stress all).
@@ -76,30 +71,10 @@ class Film {
   int width_ = 0;
   int height_ = 0;
   FilmPlanes planes_;
-  /// An allocator that default-initialises (resize(n) leaves trivial elements unset), from
-  /// allocate_plane.
+  /// Planes on huge pages (core/pages: a 1024² colour plane is 16 MB, 8 faults instead of
+  /// 4096), unset until render() writes them.
   template <class T>
-  struct Unset : std::allocator<T> {
-    template <class U>
-    struct rebind {
-      using other = Unset<U>;
-    };
-    Unset() = default;
-    template <class U>
-    Unset(const Unset<U>&) noexcept {}
-    T* allocate(size_t n) { return static_cast<T*>(allocate_plane(n * sizeof(T))); }
-    void deallocate(T* p, size_t n) noexcept { release_plane(p, n * sizeof(T)); }
-    template <class U>
-    void construct(U* p) noexcept {
-      ::new (static_cast<void*>(p)) U;
-    }
-    template <class U, class... A>
-    void construct(U* p, A&&... a) {
-      ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
-    }
-  };
-  template <class T>
-  using Plane = std::vector<T, Unset<T>>;
+  using Plane = PageVector<T>;
 
   Plane<std::array<float, 4>> rgba_;
   Plane<float> depth_;

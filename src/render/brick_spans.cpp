@@ -3,12 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+
+#include "core/pages.h"
 
 namespace zs {
 namespace {
@@ -23,7 +26,7 @@ struct Footprint {
 
 std::unique_ptr<CameraBrickSpans> CameraBrickSpans::build(const ImplicitObject& object,
                                                           const Camera& camera, int width,
-                                                          int height) {
+                                                          int height, double budget) {
   const BrickGrid* grid = object.bricks();
   if (!grid || camera.orthographic() || width <= 0 || height <= 0) return nullptr;
   auto spans = std::make_unique<CameraBrickSpans>();
@@ -54,13 +57,13 @@ std::unique_ptr<CameraBrickSpans> CameraBrickSpans::build(const ImplicitObject& 
 
   // The occupied bricks in the grid's order, then per brick (in parallel, each on its own)
   // the tiles its image covers and its distances.
-  std::vector<uint32_t> occupied;
+  PageVector<uint32_t> occupied;
   occupied.reserve(grid->occupied_count());
   for (int k = 0; k < res; ++k)
     for (int j = 0; j < res; ++j)
       for (int i = 0; i < res; ++i)
         if (grid->occupied(i, j, k)) occupied.push_back(static_cast<uint32_t>((k * res + j) * res + i));
-  std::vector<Footprint> footprints(occupied.size());
+  PageVector<Footprint> footprints(occupied.size());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, occupied.size(), 256),
                     [&](const tbb::blocked_range<size_t>& bricks) {
     for (size_t b = bricks.begin(); b != bricks.end(); ++b) {
@@ -104,7 +107,6 @@ std::unique_ptr<CameraBrickSpans> CameraBrickSpans::build(const ImplicitObject& 
   });
   // The finest tiles whose binned spans stay within a budget: a tile's rays see little more
   // than their own bricks, and each brick lands in a few tiles.
-  constexpr double budget = 1 << 21;
   int tile = 1;
   for (; tile < max_tile; tile *= 2) {
     double entries = 0;
@@ -123,7 +125,7 @@ std::unique_ptr<CameraBrickSpans> CameraBrickSpans::build(const ImplicitObject& 
     const double t = std::floor(p / tile);
     return t < 0 ? 0 : t >= count ? count - 1 : static_cast<int>(t);
   };
-  std::vector<Range> ranges(footprints.size());
+  PageVector<Range> ranges(footprints.size());
   for (size_t b = 0; b < footprints.size(); ++b) {
     const Footprint& f = footprints[b];
     if (f.x1 < f.x0) continue;
@@ -133,19 +135,19 @@ std::unique_ptr<CameraBrickSpans> CameraBrickSpans::build(const ImplicitObject& 
   // Binned per tile in the grid's order, then sorted and merged per tile: the same spans for
   // any thread count.
   const size_t tiles = static_cast<size_t>(spans->columns_) * spans->rows_;
-  std::vector<uint32_t> count(tiles + 1, 0);
+  PageVector<uint32_t> count(tiles + 1, 0);
   for (const Range& r : ranges)
     for (int y = r.y0; y <= r.y1; ++y)
       for (int x = r.x0; x <= r.x1; ++x) ++count[static_cast<size_t>(y) * spans->columns_ + x];
-  std::vector<uint32_t> start(tiles + 1, 0);
+  PageVector<uint32_t> start(tiles + 1, 0);
   for (size_t t = 0; t < tiles; ++t) start[t + 1] = start[t] + count[t];
-  std::vector<DistanceSpan> binned(start[tiles]);
-  std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+  PageVector<DistanceSpan> binned(start[tiles]);
+  PageVector<uint32_t> fill(start.begin(), start.end() - 1);
   for (size_t b = 0; b < footprints.size(); ++b)
     for (int y = ranges[b].y0; y <= ranges[b].y1; ++y)
       for (int x = ranges[b].x0; x <= ranges[b].x1; ++x)
         binned[fill[static_cast<size_t>(y) * spans->columns_ + x]++] = footprints[b].span;
-  std::vector<uint32_t> merged(tiles, 0);
+  PageVector<uint32_t> merged(tiles, 0);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, tiles), [&](const tbb::blocked_range<size_t>& ts) {
     for (size_t t = ts.begin(); t != ts.end(); ++t) {
       auto first = binned.begin() + start[t], last = binned.begin() + start[t + 1];
@@ -176,6 +178,56 @@ std::span<const DistanceSpan> CameraBrickSpans::at(double px, double py) const {
   const int y = ty < 0 ? 0 : ty >= rows_ ? rows_ - 1 : static_cast<int>(ty);
   const size_t t = static_cast<size_t>(y) * columns_ + x;
   return {spans_.data() + first_[t], first_[t + 1] - first_[t]};
+}
+
+std::unique_ptr<LightBrickSpans> LightBrickSpans::build(const ImplicitObject& object,
+                                                        const glm::dvec3& light) {
+  if (!object.bricks()) return nullptr;
+  // The world bounding sphere of the object's box (its corners through the placement).
+  const glm::dmat4& m = object.world_from_object();
+  const glm::dvec3 lo = object.bounds().lo, hi = object.bounds().hi;
+  const glm::dvec3 centre(m * glm::dvec4(0.5 * (lo + hi), 1.0));
+  double radius = 0;
+  for (int c = 0; c < 8; ++c) {
+    const glm::dvec3 p(c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y, c & 4 ? hi.z : lo.z);
+    radius = std::max(radius, glm::length(glm::dvec3(m * glm::dvec4(p, 1.0)) - centre));
+  }
+  const double distance = glm::length(centre - light);
+  // Clearly outside: the sphere's cone from the light is then under 2·asin(1/1.1) ≈ 130°.
+  if (!(radius > 0) || !(distance > 1.1 * radius) || !std::isfinite(distance)) return nullptr;
+  CameraDesc desc;
+  desc.eye = light;
+  desc.target = centre;
+  // Any up not along the view: the axis least aligned with it.
+  const glm::dvec3 view = (centre - light) / distance;
+  const glm::dvec3 a = glm::abs(view);
+  desc.up = a.x <= a.y && a.x <= a.z ? glm::dvec3(1, 0, 0) : a.y <= a.z ? glm::dvec3(0, 1, 0)
+                                                                          : glm::dvec3(0, 0, 1);
+  // The square image holds the sphere's cone with a margin, so no brick lands near its edge.
+  const double half_angle = std::asin(radius / distance);
+  desc.fov = std::min(179.0, 2 * half_angle * 180 / std::numbers::pi * 1.05 + 0.5);
+  const Camera camera(desc, image_size, image_size);
+  std::unique_ptr<LightBrickSpans> spans(new LightBrickSpans(camera, m, light));
+  spans->spans_ = CameraBrickSpans::build(object, camera, image_size, image_size, budget);
+  if (!spans->spans_) return nullptr;
+  return spans;
+}
+
+std::optional<CandidateSpans> LightBrickSpans::candidate_spans(const RayQuery& query) const {
+  // The query's ray in world space: its origin moved back by t_offset, through the placement.
+  const glm::dvec3 o_object = query.origin - query.t_offset * query.direction;
+  const glm::dvec3 o(world_from_object_ * glm::dvec4(o_object, 1.0));
+  const glm::dvec3 d(world_from_object_ * glm::dvec4(query.direction, 0.0));
+  const double d2 = glm::dot(d, d);
+  // Where the ray's line passes the light (the shadow ray ends there) and its pixel.
+  const double t_light = glm::dot(light_ - o, d) / d2;
+  double px, py;
+  // A start behind the light, or a line outside the image, meets no brick: the image holds
+  // the bounding sphere's whole cone from the light, with a margin.
+  if (!camera_.project(o, px, py) || px < -1 || py < -1 || px > image_size + 1 ||
+      py > image_size + 1)
+    return CandidateSpans{{}, 0, 1};
+  return CandidateSpans{spans_->at(px, py), t_light, -1 / std::sqrt(d2)};
 }
 
 }  // namespace zs

@@ -2,14 +2,19 @@
 // (geom/bricks), per square tile of a few pixels: the bricks are
 // projected into the image once per render, so a camera ray of a uniform marcher skips empty
 // space by reading its tile's spans of distance, without a walk of the grid per ray
-// (docs/architecture.md §7).
+// (docs/architecture.md §7). The same from a point light, for the shadow rays toward it.
 #pragma once
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include "core/pages.h"
 #include "geom/implicit.h"
 #include "render/camera.h"
 #include "roots/coherent.h"
@@ -23,9 +28,10 @@ class CameraBrickSpans {
   static constexpr int max_tile = 16;
 
   /// For an object with bricks seen by a perspective camera on a W×H image; null otherwise
-  /// (the rays then walk the grid themselves).
+  /// (the rays then walk the grid themselves). `budget`: the most spans binned over all tiles
+  /// before merging (the tile grows until they fit, up to max_tile).
   static std::unique_ptr<CameraBrickSpans> build(const ImplicitObject& object, const Camera& camera,
-                                                 int width, int height);
+                                                 int width, int height, double budget = 1 << 21);
 
   /// The spans of world t (distance from the eye along a unit direction) of the tile holding
   /// image position (px, py), nearest first and disjoint: every occupied brick that a ray
@@ -40,8 +46,41 @@ class CameraBrickSpans {
  private:
   int tile_ = 1;
   int columns_ = 0, rows_ = 0;
-  std::vector<uint32_t> first_;  ///< per tile, where its spans start in spans_ (one more entry)
-  std::vector<DistanceSpan> spans_;
+  PageVector<uint32_t> first_;  ///< per tile, where its spans start in spans_ (one more entry)
+  PageVector<DistanceSpan> spans_;
+};
+
+/// The same for the shadow rays toward one point light: the occupied bricks projected from the
+/// light into a square image framing the object's bounding sphere, so a shadow ray reads the
+/// spans (of distance from the light) of the tile its line crosses. Only for a light well
+/// outside that sphere, where one image sees all of it; a shadow ray whose line leaves the
+/// image, or whose start lies behind the light, misses every brick.
+class LightBrickSpans final : public PolynomialSource {
+ public:
+  /// The image's edge in pixels, and the budget its tiles are chosen within (CameraBrickSpans):
+  /// a quarter of the camera's, since a point's shadow rays are fewer than its camera rays.
+  static constexpr int image_size = 512;
+  static constexpr double budget = 1 << 19;
+
+  /// For an object with bricks and a point light at `light` (world); null where the light is
+  /// not clearly outside the object's bounding sphere.
+  static std::unique_ptr<LightBrickSpans> build(const ImplicitObject& object, const glm::dvec3& light);
+
+  /// The spans of the tile of the query's ray, in world t along it (CandidateSpans).
+  std::optional<CandidateSpans> candidate_spans(const RayQuery& query) const override;
+  /// No restriction: the strategy evaluates the field itself.
+  bool restrict(const RayQuery& /*query*/, RayPolynomial& /*p*/) const override { return false; }
+
+  /// Spans over all tiles (for tests and measurements).
+  size_t size() const { return spans_->size(); }
+
+ private:
+  LightBrickSpans(const Camera& camera, glm::dmat4 world_from_object, glm::dvec3 light)
+      : camera_(camera), world_from_object_(world_from_object), light_(light) {}
+  Camera camera_;
+  glm::dmat4 world_from_object_;
+  glm::dvec3 light_;
+  std::unique_ptr<CameraBrickSpans> spans_;
 };
 
 }  // namespace zs

@@ -60,9 +60,9 @@ class CoherentCamera {
       /// when hints are off.
       double* last_root = nullptr;
       bool restrict(const RayQuery& query, RayPolynomial& p) const override;
-      std::optional<std::span<const DistanceSpan>> candidate_spans() const override {
+      std::optional<CandidateSpans> candidate_spans(const RayQuery& /*query*/) const override {
         if (!spans) return std::nullopt;
-        return candidates;
+        return CandidateSpans{candidates};
       }
       void found(const RayQuery& query, const std::optional<Root>& root) const override;
     };

@@ -1,16 +1,43 @@
 #include "render/coherent_shadow.h"
 
 #include <glm/matrix.hpp>
+#include <tbb/parallel_for.h>
 
 #include "render/coherent_camera.h"
 
 namespace zs {
-CoherentShadows::CoherentShadows(const Scene& scene, ObjectStats& stats, bool enabled)
+CoherentShadows::CoherentShadows(const Scene& scene, ObjectStats& stats, bool enabled,
+                                 bool light_spans)
     : objects_(scene.objects.size()),
       pencils_(scene.lights.size() * scene.objects.size()),
       pointers_(pencils_.size(), nullptr),
       lit_(scene.lights.size(), false) {
-  if (!enabled) return;
+  if (enabled) build_pencils(scene, stats);
+  if (!light_spans) return;
+  // The objects with bricks and no pencil: their shadow rays toward a point light read the
+  // light's spans instead of walking the grid.
+  std::vector<size_t> slots;
+  for (size_t l = 0; l < scene.lights.size(); ++l) {
+    const Light& light = scene.lights[l];
+    if (!light.shadows || light.directional) continue;
+    for (size_t i = 0; i < scene.objects.size(); ++i)
+      if (!pointers_[l * objects_ + i] && scene.objects[i]->bricks()) slots.push_back(l * objects_ + i);
+  }
+  // The pairs side by side: each build is partly serial (its binning).
+  std::vector<std::unique_ptr<LightBrickSpans>> built(slots.size());
+  tbb::parallel_for(size_t{0}, slots.size(), [&](size_t k) {
+    built[k] = LightBrickSpans::build(*scene.objects[slots[k] % objects_],
+                                      scene.lights[slots[k] / objects_].position);
+  });
+  for (size_t k = 0; k < slots.size(); ++k) {
+    if (!built[k]) continue;
+    pointers_[slots[k]] = built[k].get();
+    lit_[slots[k] / objects_] = true;
+    spans_.push_back(std::move(built[k]));
+  }
+}
+
+void CoherentShadows::build_pencils(const Scene& scene, ObjectStats& stats) {
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     const ImplicitObject& object = *scene.objects[i];
     if (!takes_coherent_restriction(object)) continue;

@@ -1,12 +1,15 @@
 // render/coherent_shadow: shadow rays handed to each implicit object's polynomial strategy as
 // one line-pencil restriction (roots/pencil) per object and light — the lines through a point
-// light, or along a directional light — instead of one Jet evaluation of the tape per ray.
+// light, or along a directional light — instead of one Jet evaluation of the tape per ray; and
+// to each other object with bricks the spans its point lights' shadow rays can meet them in
+// (render/brick_spans).
 #pragma once
 
 #include <memory>
 #include <vector>
 
 #include "accel/embree_scene.h"
+#include "render/brick_spans.h"
 #include "roots/pencil.h"
 #include "scene/scene.h"
 
@@ -17,16 +20,23 @@ namespace zs {
 /// to the bounds a grid of tiles (LinePencil::tiles_per_side). Pairs the pencil cannot serve
 /// well (a point light inside the bounds, or nearer than max_tiles_per_side tiles can cover)
 /// get none, and their rays keep the Jet evaluation. Off with `enabled` false
-/// (RenderOptions::coherent or coherent_shadows false).
+/// (RenderOptions::coherent or coherent_shadows false). With `light_spans`, each pair of a
+/// point light and an object with bricks (geom/bricks) that has no pencil gets the light's brick
+/// spans (LightBrickSpans) instead of a walk of the grid per ray (RenderOptions::brick_spans).
 class CoherentShadows {
  public:
   /// The pencils' Jet evaluations ((n+1)² per tile) are counted in `stats`.
-  CoherentShadows(const Scene& scene, ObjectStats& stats, bool enabled = true);
+  CoherentShadows(const Scene& scene, ObjectStats& stats, bool enabled = true,
+                  bool light_spans = true);
 
   /// Pencils built (light × object pairs served, tiled or not): RenderStats::shadow_pencils.
   int count() const { return active_; }
   /// Fits built: Σ tiles² over the pencils (count() when none is tiled).
   int fits() const { return fits_; }
+  /// Light × object pairs served by brick spans.
+  int light_spans() const { return static_cast<int>(spans_.size()); }
+  /// Whether any light has a source for any object (pencil or spans).
+  bool serves_any() const { return active_ > 0 || !spans_.empty(); }
 
   /// Per object (indexed like the scene's objects) the source for shadow rays toward light
   /// `light` (index into scene.lights), null entries where there is none; null when no object
@@ -35,9 +45,12 @@ class CoherentShadows {
   const PolynomialSource* const* sources(size_t light) const;
 
  private:
+  void build_pencils(const Scene& scene, ObjectStats& stats);
+
   size_t objects_ = 0;
   std::vector<std::unique_ptr<LinePencil>> pencils_;  ///< [light·objects + object], null: none
-  std::vector<const PolynomialSource*> pointers_;     ///< the same, as sources
+  std::vector<std::unique_ptr<LightBrickSpans>> spans_;  ///< the pairs with brick spans
+  std::vector<const PolynomialSource*> pointers_;     ///< pencils or spans, as sources
   std::vector<bool> lit_;                             ///< per light: any pencil
   int active_ = 0;
   int fits_ = 0;

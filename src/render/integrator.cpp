@@ -308,8 +308,9 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
   ObjectStats coherent_stats(objects.size());
   const CoherentCamera coherent(scene, camera, coherent_stats, options.coherent, options.root_hints,
                                 options.brick_spans);
-  const CoherentShadows shadows(scene, coherent_stats, options.coherent && options.coherent_shadows);
-  if (shadows.count() > 0) shading.shadows = &shadows;
+  const CoherentShadows shadows(scene, coherent_stats, options.coherent && options.coherent_shadows,
+                                options.brick_spans);
+  if (shadows.serves_any()) shading.shadows = &shadows;
   const Context context{scene, accel, camera, environment.get(), shading,
                         coherent.empty() ? nullptr : &coherent,
                         checked_packet_shape(options.packets),

@@ -36,8 +36,9 @@ struct RenderOptions {
   PacketShading packet_shadows = PacketShading::automatic;
   /// Coherent restrictions start from the previous ray's root (render/coherent_camera).
   bool root_hints = true;
-  /// Camera rays of objects with bricks march their tile's spans (render/brick_spans), not
-  /// runs of their own walk of the grid.
+  /// Camera rays, and shadow rays toward point lights, of objects with bricks march the spans
+  /// of their tile of the camera's or the light's image (render/brick_spans), not runs of their
+  /// own walk of the grid.
   bool brick_spans = true;
   /// Embree's device configuration, e.g. "isa=avx2" (empty: Embree's defaults).
   std::string embree_config{};

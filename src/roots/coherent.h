@@ -106,9 +106,18 @@ inline bool shift_and_scale(double* c, int n, double shift, double span) {
   return finite;
 }
 
-/// A part [near, far] of a ray in world t (a query's t + t_offset).
+/// A part [near, far] of a ray's line, in a distance u along it (CandidateSpans).
 struct DistanceSpan {
   double near = 0, far = 0;
+};
+
+/// Parts of a ray outside which it has no root of an object: spans of a distance u along the
+/// ray's line, disjoint, with the ray's world t (a query's t + t_offset) = t_at_zero +
+/// t_per_unit·u. A camera's spans measure u from the eye along the ray (t = u); a light's from
+/// the light back along it (t = D − u/|direction| for a light at world t = D).
+struct CandidateSpans {
+  std::span<const DistanceSpan> spans;
+  double t_at_zero = 0, t_per_unit = 1;
 };
 
 /// Something that can hand a polynomial strategy its restriction without a Jet evaluation —
@@ -117,10 +126,12 @@ struct DistanceSpan {
 class PolynomialSource {
  public:
   virtual ~PolynomialSource() = default;
-  /// The spans of world t, nearest first and disjoint, outside which the ray has no root of
-  /// the object (render/brick_spans: the occupied bricks a camera ray can meet); nullopt when
-  /// the source does not know.
-  virtual std::optional<std::span<const DistanceSpan>> candidate_spans() const { return std::nullopt; }
+  /// Where on the query's ray the object can have roots (render/brick_spans: the occupied
+  /// bricks a camera ray or a shadow ray toward a point light can meet); nullopt when the
+  /// source does not know.
+  virtual std::optional<CandidateSpans> candidate_spans(const RayQuery& /*query*/) const {
+    return std::nullopt;
+  }
   /// The restriction of the query's field to [query.t0, query.t1], or false to fall back to
   /// the Jet evaluation.
   virtual bool restrict(const RayQuery& query, RayPolynomial& p) const = 0;

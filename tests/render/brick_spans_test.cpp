@@ -1,7 +1,9 @@
 // The camera's inverse (Camera::project) and the tiles' spans of occupied bricks
 // (render/brick_spans) that camera rays of the uniform marchers march instead of walking the
 // grid: every occupied brick a ray meets lies within its tile's spans, and a render through
-// them finds the closed-form sphere.
+// them finds the closed-form sphere. The same for a point light's spans and the shadow rays
+// toward it: every brick such a ray meets lies within them, and the shadows cast through them
+// are the closed-form ones.
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -12,6 +14,8 @@
 
 #include "render/brick_spans.h"
 #include "render/camera.h"
+#include "render/coherent_shadow.h"
+#include "roots/coherent.h"
 #include "render/integrator.h"
 #include "scene/scene.h"
 #include "scene/scene_file.h"
@@ -191,6 +195,144 @@ TEST(CameraBrickSpans, MarchThroughThemFindsTheClosedFormSphere) {
   // brick is about a pixel across (64³ here) they are longer than its own runs: a bound against
   // spans gone loose, not a speed claim (bench/README.md has those).
   EXPECT_LT(spans.stats.eval.steps, 3 * walk.stats.eval.steps);
+}
+
+TEST(LightBrickSpans, HoldEveryOccupiedBrickAShadowRayMeets) {
+  const Scene scene = build_scene(parse_scene_text(kTorus, "torus.toml"));
+  const ImplicitObject& object = *scene.objects.at(0);
+  const BrickGrid* grid = object.bricks();
+  ASSERT_NE(grid, nullptr);
+  const glm::dvec3 light(6, 8, 7);
+  const auto spans = LightBrickSpans::build(object, light);
+  ASSERT_NE(spans, nullptr);
+  // A light inside the bounding sphere gets none (its rays walk the grid).
+  EXPECT_EQ(LightBrickSpans::build(object, glm::dvec3(0.4, -0.5, 0.2)), nullptr);
+  const glm::dmat4 inverse = glm::inverse(object.world_from_object());
+  const Bounds box = Bounds::box(object.bounds().lo, object.bounds().hi);
+  Random random(11);
+  double run_length = 0, span_length = 0;
+  int rays_with_runs = 0;
+  for (int n = 0; n < 20000; ++n) {
+    // Shadow rays as the shading makes them: from a point (here anywhere around the torus,
+    // some beyond it, some between it and the light) toward the light, unit world direction.
+    const glm::dvec3 p(random.uniform(-2.5, 2.5), random.uniform(-2.5, 2.5), random.uniform(-2.5, 2.5));
+    const double distance = glm::length(light - p);
+    const glm::dvec3 d = (light - p) / distance;
+    const glm::dvec3 o(inverse * glm::dvec4(p, 1.0));
+    const glm::dvec3 ld(glm::dmat3(inverse) * d);
+    auto clip = box.clip(o, ld, 0, distance);
+    if (!clip) continue;
+    // The query as ImplicitObject::local_query makes it: origin moved to the entry.
+    RayQuery q;
+    q.origin = o + clip->first * ld;
+    q.direction = ld;
+    q.t0 = 0;
+    q.t1 = clip->second - clip->first;
+    q.t_offset = clip->first;
+    const auto candidates = spans->candidate_spans(q);
+    ASSERT_TRUE(candidates.has_value());
+    // The spans in the query's t, as ImplicitObject::search_bricks reads them.
+    std::vector<DistanceSpan> in_t;
+    for (const DistanceSpan& s : candidates->spans) {
+      const double a = candidates->t_at_zero + candidates->t_per_unit * s.near,
+                   b = candidates->t_at_zero + candidates->t_per_unit * s.far;
+      in_t.push_back({std::min(a, b), std::max(a, b)});
+    }
+    const double pad = grid->pad_for(ld);
+    bool any = false;
+    grid->for_each_run(o, ld, clip->first, clip->second, [&](double a, double b) {
+      any = true;
+      run_length += b - a;
+      const bool inside = std::any_of(in_t.begin(), in_t.end(), [&](const DistanceSpan& s) {
+        return s.near <= std::min(a + pad, b) && std::max(b - pad, a) <= s.far;
+      });
+      EXPECT_TRUE(inside) << "from (" << p.x << ", " << p.y << ", " << p.z << ") run [" << a
+                          << ", " << b << "]";
+      return false;
+    });
+    if (!any) continue;
+    ++rays_with_runs;
+    for (const DistanceSpan& s : in_t)
+      span_length += std::max(0.0, std::min(s.far, clip->second) - std::max(s.near, clip->first));
+  }
+  EXPECT_GT(rays_with_runs, 1000);
+  EXPECT_LT(span_length, 3 * run_length);  // a bound against spans gone loose
+}
+
+constexpr const char* kShadowedSphere = R"toml(
+[render]
+width = 96
+height = 72
+samples = 1
+strategy = "march-bisect"
+[camera]
+eye = [0, 0.5, 6]
+target = [0, 0, 0]
+fov = 40
+[[light]]
+position = [4, 6, 5]
+[material.matte]
+diffuse = [0.8, 0.8, 0.8]
+specular = [0, 0, 0]
+ambient = [0, 0, 0]
+[[object]]
+name = "floor ball"
+equation = "x^2 + (y + 41)^2 + z^2 - 1600"
+bounds = { box = [[-4, -1.5, -4], [4, -0.9, 4]] }
+material = "matte"
+[[object]]
+name = "caster"
+equation = "(x - 0.2)^2 + (y - 0.4)^2 + z^2 - 0.36"
+bounds = { box = [[-0.5, -0.3, -0.7], [0.9, 1.1, 0.7]] }
+material = "matte"
+)toml";
+
+TEST(LightBrickSpans, ShadowsThroughThemAreTheClosedFormOnes) {
+  const Scene scene = build_scene(parse_scene_text(kShadowedSphere, "shadow.toml"));
+  ASSERT_NE(scene.objects.at(0)->bricks(), nullptr);
+  ASSERT_NE(scene.objects.at(1)->bricks(), nullptr);
+  const RenderResult spans = render(scene, RenderOptions{.threads = 2, .brick_spans = true});
+  const Camera camera(scene.desc.camera, 96, 72);
+  const glm::dvec3 light(4, 6, 5), ball(0, -41, 0), caster(0.2, 0.4, 0);
+  // The first root of |o + t·d − c|² = r² (unit d), or −1.
+  auto sphere_hit = [](const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& c, double r) {
+    const glm::dvec3 oc = o - c;
+    const double b = glm::dot(d, oc), disc = b * b - (glm::dot(oc, oc) - r * r);
+    return disc < 0 ? -1.0 : -b - std::sqrt(disc);
+  };
+  int shadowed = 0, lit = 0;
+  for (int y = 0; y < 72; ++y)
+    for (int x = 0; x < 96; ++x) {
+      const CameraRay ray = camera.ray(x + 0.5, y + 0.5);
+      if (sphere_hit(ray.origin, ray.direction, caster, 0.6) > 0) continue;
+      const double t = sphere_hit(ray.origin, ray.direction, ball, 40);
+      if (t < 0) continue;
+      const glm::dvec3 p = ray.origin + t * ray.direction;
+      if (std::abs(p.x) > 3.9 || std::abs(p.z) > 3.9) continue;  // the floor's box edge
+      const glm::dvec3 n = glm::normalize(p - ball), l = glm::normalize(light - p);
+      if (glm::dot(n, l) < 0.05) continue;
+      // In shadow when the segment to the light crosses the caster; skip the penumbra's
+      // closed-form ambiguity near its rim (the segment's distance to the centre ≈ r).
+      const glm::dvec3 pc = caster - p;
+      const double along = glm::dot(pc, l);
+      const double miss = glm::length(pc - along * l);
+      if (std::abs(miss - 0.6) < 0.02) continue;
+      const bool in_shadow = along > 0 && miss < 0.6;
+      const float r = spans.film.rgba(x, y)[0];
+      if (in_shadow) {
+        ++shadowed;
+        EXPECT_EQ(r, 0.0f) << x << ", " << y;  // no ambient, no specular: black
+      } else {
+        ++lit;
+        EXPECT_NEAR(r, 0.8 * glm::dot(n, l) / 1.0, 0.02) << x << ", " << y;
+      }
+    }
+  EXPECT_GT(shadowed, 50);
+  EXPECT_GT(lit, 1000);
+  // Both objects' shadow rays read the light's spans.
+  ObjectStats stats(scene.objects.size());
+  EXPECT_EQ(CoherentShadows(scene, stats, true, true).light_spans(), 2);
+  EXPECT_EQ(CoherentShadows(scene, stats, true, false).light_spans(), 0);
 }
 
 }  // namespace

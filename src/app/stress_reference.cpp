@@ -274,6 +274,9 @@ ReferenceRender reference_render(const Scene& scene) {
           if (len > 0 && std::isfinite(len)) n = glm::normalize(best_object->normal_to_world * (g / len));
           else singular[i] = 1, graze = true;
           if (!std::isfinite(n.x + n.y + n.z)) n = -to_d(ray.d), graze = true;
+          // Turned to the viewer, as the renderer's film normal is (render/phong.h
+          // ShadedSample::normal): where the inside is seen (the ray runs along ∇f), −∇f.
+          if (glm::dot(n, to_d(ray.d)) > 0) n = -n;
           out.film.normal(x, y) = {static_cast<float>(n.x), static_cast<float>(n.y), static_cast<float>(n.z)};
           out.view_cosines[i] = static_cast<float>(glm::dot(n, to_d(ray.d)));
         }

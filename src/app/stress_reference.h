@@ -11,7 +11,8 @@
 namespace zs {
 
 /// Per pixel, the first root of the exact (long double) camera ray through the pixel centre
-/// over the scene's implicit objects. `film` has depth (+inf on a miss) and world normals;
+/// over the scene's implicit objects. `film` has depth (+inf on a miss) and world normals
+/// (±∇f/|∇f|, turned to face the viewer as the renderer's film normals are);
 /// `film.unresolved` is 1 where the ray grazes a surface without crossing it (within half a
 /// pixel footprint) or hits a singular point, so compare's tangent_pixels sets it apart.
 struct ReferenceRender {

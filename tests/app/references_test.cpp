@@ -20,7 +20,9 @@
 
 #include "app/stress_reference.h"
 #include "image/image_io.h"
+#include "render/integrator.h"
 #include "scene/scene.h"
+#include "scene/scene_file.h"
 #include "scene/scene_input.h"
 
 namespace zs {
@@ -339,6 +341,70 @@ INSTANTIATE_TEST_SUITE_P(OneSampleOneObject, ReferenceShading,
                                            "cat_sphere_closed_form", "cat_tanglecube_march_newton",
                                            "float_precision_torus", "lights_two_colours", "ortho_torus"),
                          [](const auto& test) { return std::string(test.param); });
+
+
+// The normal plane of compare's two sides, against the closed form. The eye is inside a sphere
+// of radius 2, which every ray meets from inside (the ray runs along ∇f: the viewer sees −∇f),
+// and a ball of radius 0.5 in front of it is seen from outside (+∇f). Both the long-double
+// reference and the renderer's film give the unit normal facing the viewer, so compare's normal
+// error is an error of the normal, not of the side it is written for (issue 19: 180° where the
+// inside of Barth's sextic shows).
+TEST(References, NormalsFaceTheViewerInTheReferenceAndTheFilm) {
+  const Scene scene = build_scene(parse_scene_text(R"(
+[render]
+width = 32
+height = 24
+samples = 1
+strategy = "sturm"
+[camera]
+eye = [0, 0, 0.5]
+target = [0, 0, -1]
+fov = 90
+[[light]]
+position = [0, 0, 0.5]
+[[object]]
+name = "shell"
+equation = "x^2 + y^2 + z^2 - 4"
+bounds = { sphere = 2.5 }
+[[object]]
+name = "ball"
+equation = "x^2 + y^2 + (z + 1)^2 - 0.25"
+bounds = { box = [[-0.6, -0.6, -1.6], [0.6, 0.6, -0.4]] }
+)", "normals.toml"));
+  const int W = 32, H = 24;
+  const ReferenceRender reference = reference_render(scene);
+  const RenderResult film = render(scene, RenderOptions{.threads = 1});
+  int inside = 0, outside = 0;
+  for (int j = 0; j < H; ++j)
+    for (int i = 0; i < W; ++i) {
+      glm::dvec3 o, d;
+      camera_ray(scene.desc.camera, W, H, i, j, o, d);
+      // First the ball (centre c, radius 0.5), from outside: the nearer root.
+      const glm::dvec3 c(0, 0, -1);
+      const double b = glm::dot(o - c, d), disc = b * b - (glm::dot(o - c, o - c) - 0.25);
+      glm::dvec3 want;
+      if (disc > 1e-3) {  // clear of the ball's silhouette
+        want = (o + (-b - std::sqrt(disc)) * d - c) / 0.5;
+        ++outside;
+      } else if (disc < -1e-3) {  // the shell, from inside: the positive root, normal −p/2
+        const double bs = glm::dot(o, d);
+        want = -(o + (-bs + std::sqrt(bs * bs - (glm::dot(o, o) - 4))) * d) / 2.0;
+        ++inside;
+      } else {
+        continue;
+      }
+      ASSERT_LT(glm::dot(want, d), 0) << i << "," << j;
+      for (const Film* f : {&reference.film, &film.film}) {
+        const auto& n = f->normal(i, j);
+        const glm::dvec3 got(n[0], n[1], n[2]);
+        EXPECT_LT(glm::length(got - want), 1e-5)
+            << (f == &film.film ? "film" : "reference") << " at " << i << "," << j << ": (" << got.x << ", "
+            << got.y << ", " << got.z << ") for (" << want.x << ", " << want.y << ", " << want.z << ")";
+      }
+    }
+  EXPECT_GT(inside, W * H / 2);
+  EXPECT_GT(outside, 20);
+}
 
 }  // namespace
 }  // namespace zs

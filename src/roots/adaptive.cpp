@@ -154,6 +154,9 @@ std::optional<Root> LipschitzBisect::search(const RayQuery& q, EvalStats& stats,
 
   long subdivisions = 0;
   bool unresolved = false, bracketed = false;
+  // The leaves visited so far (in t order) that join at t0 with σg rising: the ray leaving
+  // the surface it starts on (a shadow ray), which no halving of a leaf holding t0 excludes.
+  T rising_to = t0;
   while (top > 0) {
     const Span s = stack[--top];
     const T width = s.b - s.a;
@@ -187,7 +190,14 @@ std::optional<Root> LipschitzBisect::search(const RayQuery& q, EvalStats& stats,
     const T m = s.a + width / 2;
     if (!(width > accuracy) || s.depth == max_depth || !(m > s.a && m < s.b)) {
       if (proven) return to_root(Bracket<T>{s.a, s.b, s.ga, s.gb});
-      if (finite) unresolved = true;  // not excluded, no sign change: tangent or near miss
+      // Not excluded, no sign change: a tangent contact or a near miss, unless the leaf
+      // continues the rise of σg from t0 (it survived because L exceeds the slope there, and
+      // a contact at the ray's start is the surface the ray leaves).
+      if (finite) {
+        const bool rising = s.a == rising_to && (s.ga < 0 ? s.ga > s.gb : s.gb > s.ga);
+        if (rising) rising_to = s.b;
+        else unresolved = true;
+      }
       continue;
     }
     if (subdivisions == options_.max_steps) {
@@ -288,8 +298,8 @@ StrategyInfo lipschitz_bisect_strategy() {
       {"max_gradient", 0, 0, 1e12, OptionScale::absolute,
        "claimed bound L on |grad f| inside the bounds; too small leaves holes, too large is slow "
        "(the largest slope seen is reported); 0: estimated from |grad f| sampled over the "
-       "bounds (times 1.5), with a warning — POV-Ray's fixed default 1.1 leaves most polynomial "
-       "surfaces full of holes",
+       "bounds (times 1.5), with a warning, and shown as max_gradient in the strategy's label "
+       "and --stats — POV-Ray's fixed default 1.1 leaves most polynomial surfaces full of holes",
        false},
       {"accuracy", 1e-5, 1e-15, 1e12, OptionScale::bounds,
        "bisection stops at spans this short (default: bounds diagonal × 1e-5)", false},

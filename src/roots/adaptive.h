@@ -42,7 +42,10 @@ class AdaptiveMarch final : public RootFinder {
 
 /// Options of lipschitz-bisect.
 struct LipschitzBisectOptions {
-  double max_gradient = 1.1;  ///< L: the claimed bound on |∇f| (POV-Ray's default is 1.1)
+  /// L: the bound on |∇f| the search relies on. The registry's option defaults to 0, which
+  /// `create` replaces by an estimate (lipschitz_bound: 1.5 × the largest |∇f| sampled over the
+  /// bounds); POV-Ray's fixed 1.1 is no default here (it leaves most polynomials full of holes).
+  double max_gradient = 1;
   double accuracy = 1e-5;     ///< spans narrower than this are leaves (object units)
   long max_steps = 10000;     ///< subdivisions per ray; when used up the ray is a miss (counted)
   Precision precision = Precision::double_;
@@ -53,8 +56,11 @@ struct LipschitzBisectOptions {
 /// σg(a) + σg(b) − L·|d|·(b − a) ≥ 0: with |g′| ≤ L·|d| the function cannot reach 0 inside.
 /// A leaf (narrower than `accuracy`) with a sign change between finite values is the root;
 /// a leaf without one that could not be discarded is a tangent contact or a near miss: no hit,
-/// and the ray counts once in `unresolved`. Guaranteed to miss nothing only if L bounds |∇f|;
-/// unlike POV-Ray, a span with a sign change is never discarded even if L is too small. A span
+/// and the ray counts once in `unresolved` — except the leaves that join t0 with σg rising all
+/// the way: a ray leaving the surface it starts on (a shadow ray), where σg rises from ~0 more
+/// slowly than L allows and no halving of the leaf that holds t0 can exclude it. Guaranteed to
+/// miss nothing only if L bounds |∇f|; unlike POV-Ray, a span with a sign change is never
+/// discarded even if L is too small. A span
 /// with NaN at both ends is skipped (one NaN end: searched, to reach the roots beside it). Every
 /// span's slope |g(b) − g(a)|/((b − a)|d|) goes into EvalStats::max_slope, so a renderer can warn
 /// when L was too small (holes possible) or far too large (slow). any_root stops at the first

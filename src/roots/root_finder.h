@@ -88,6 +88,10 @@ struct StrategyContext {
                                       ///< estimate a Lipschitz bound; RayQuery carries it later)
   Precision precision = Precision::double_;
   std::vector<std::string>* warnings = nullptr;  ///< where to report choices made at creation
+  /// Where `create` records an option value it chose itself (an estimated Lipschitz bound for an
+  /// option given as 0), so that labels, --stats and StrategyInfo::check_render see the value
+  /// the strategy runs with; null: not recorded.
+  StrategyOptions* chosen = nullptr;
 };
 
 /// A registered strategy: its name, a one-line summary, its options, what fields it can serve

@@ -152,6 +152,7 @@ double lipschitz_bound(double given, const StrategyContext& context, double safe
                           option);
   }
   if (context.warnings) context.warnings->push_back(message);
+  if (context.chosen) (*context.chosen)[option] = bound;
   return bound;
 }
 

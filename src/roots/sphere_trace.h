@@ -56,7 +56,8 @@ LipschitzEstimate estimate_lipschitz(const expr::Tape& field, const glm::dvec3& 
                                      const glm::dvec3& hi, double safety, int n = 16);
 
 /// `given` if positive; else a bound estimated from the field over the bounds (times `safety`),
-/// with a warning pushed to context.warnings naming `strategy` and its `option`.
+/// with a warning pushed to context.warnings naming `strategy` and its `option`, and the value
+/// recorded in context.chosen under `option`.
 double lipschitz_bound(double given, const StrategyContext& context, double safety,
                        const char* strategy, const char* option);
 

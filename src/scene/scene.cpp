@@ -110,8 +110,13 @@ std::shared_ptr<const RootFinder> make_finder(const StrategyDesc& desc, const st
   context.precision = precision;
   context.warnings = &warnings;
   resolved = info->resolve(given, context);
+  StrategyOptions picked;
+  context.chosen = &picked;
+  auto finder = info->create(resolved, context);
+  // An option left to the strategy (0: estimate) is shown and checked with the value it chose.
+  for (const auto& [option, value] : picked) resolved[option] = value;
   label = describe_strategy(name, resolved) + " precision=" + to_string(precision);
-  return info->create(resolved, context);
+  return finder;
 }
 
 }  // namespace

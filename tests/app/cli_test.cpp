@@ -129,5 +129,23 @@ TEST(Cli, InfoPrintsDegreeBoundsAndStrategy) {
   EXPECT_NE(r.output.find("march-bisect"), std::string::npos) << r.output;
 }
 
+
+TEST(Cli, LipschitzBisectShowsAndChecksTheBoundItEstimated) {
+  // tiny.toml's torus (R = 1, r = 0.3) in [±1.35] × [±0.35] × [±1.35]: the largest |∇f| of
+  // the estimate's grid is at a corner, ∇f = 4(ρ² + R² − r²)p − 8R²(x, 0, z) with ρ² = 3.7675:
+  // (1.35·10.71, 0.35·18.71, 1.35·10.71), |∇f| = 21.4704, estimate 1.5× that = 32.2056.
+  const fs::path dir = scratch_dir("lipschitz");
+  const CommandResult r = run("render " + std::string(ZS_TEST_DIR) + "/scenes/tiny.toml --width 32 --height 24 "
+                              "--strategy lipschitz-bisect --stats -o " + (dir / "tiny.png").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("estimated 32.21 (largest |grad f| 21.47"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("lipschitz-bisect accuracy=3.88201e-05 max_gradient=32.2056 "), std::string::npos)
+      << r.output;
+  // The slopes the rays saw stay below the bound the render used: no "max_gradient is 0".
+  EXPECT_EQ(r.output.find("may have holes"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("max_gradient is 0"), std::string::npos) << r.output;
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace zs

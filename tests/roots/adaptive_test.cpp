@@ -1,11 +1,14 @@
 // adaptive-march and lipschitz-bisect against functions with known roots; their step and
 // evaluation counts against what the step rule and the Lipschitz exclusion imply.
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "roots/adaptive.h"
 #include "roots/root_finder.h"
+#include "roots/sphere_trace.h"
 #include "univariate.h"
 
 namespace zs {
@@ -289,6 +292,107 @@ TEST(LipschitzBisect, RenderCheckWarnsAboutTheBound) {
   EXPECT_TRUE(info->check_render(options, stats).empty());
   // Strategies without a claimed bound check nothing.
   EXPECT_FALSE(find_strategy("adaptive-march")->check_render);
+}
+
+
+// ---- lipschitz-bisect on a torus --------------------------------------------------------------
+
+/// The ring torus R = 1, r = 0.5 about the y axis, in its box [±1.5] × [±0.5] × [±1.5] (the
+/// constants 0.75 = R² − r² and 0.25 = r² are exact). Its gradient is
+/// ∇f = 4(ρ² + R² − r²)·p − 8R²·(x, 0, z), so |∇f| ≤ 4(ρ² + 0.75)ρ + 8s with ρ² ≤ 4.75 and
+/// s² = x² + z² ≤ 4.5 in the box: 22·√4.75 + 8·√4.5 = 64.9 < 65 is a true Lipschitz bound.
+struct Torus {
+  expr::Tape tape = expr::compile("(x^2 + y^2 + z^2 + 0.75)^2 - 4*(x^2 + z^2)", SourceLoc{"test", 1, 1});
+  static constexpr double bound = 65;
+  static constexpr double R = 1, r = 0.5;
+  RayQuery ray(glm::dvec3 origin, glm::dvec3 direction, double t1) const {
+    RayQuery q;
+    q.field = &tape;
+    q.origin = origin;
+    q.direction = direction;
+    q.t0 = 0;
+    q.t1 = t1;
+    return q;
+  }
+};
+
+TEST(LipschitzBisect, RaysLeavingTheTorusLeaveNothingUnresolved) {
+  // Shadow rays: from a point of the outer half of the tube (|v| < π/2), a hair off the surface
+  // as the renderer spawns them (by the rounding error of the hit), along the outward normal, which only moves away from the tube.
+  // σg rises from ~1e-9 more slowly than L allows, so the leaf holding t0 is never excluded; it
+  // is the surface the ray leaves, not a tangent contact (issue 19: 14,187 of them on a plain
+  // torus, one per shadow ray).
+  const Torus torus;
+  int rays = 0;
+  for (double v : {-1.4, -0.7, 0.0, 0.7, 1.4})
+    for (double u : {0.0, 0.9, 2.1, 3.0, 4.4, 5.5}) {
+      const glm::dvec3 n(std::cos(v) * std::cos(u), std::sin(v), std::cos(v) * std::sin(u));
+      const glm::dvec3 p = glm::dvec3((Torus::R + Torus::r * std::cos(v)) * std::cos(u), Torus::r * std::sin(v),
+                                      (Torus::R + Torus::r * std::cos(v)) * std::sin(u));
+      for (Precision precision : {Precision::double_, Precision::single}) {
+        // Off the surface by more than the rounding of f at p in the precision searched.
+        const RayQuery q = torus.ray(p + (precision == Precision::single ? 1e-5 : 1e-9) * n, n, 1.0);
+        EvalStats shadow, camera;
+        EXPECT_FALSE(lipschitz(Torus::bound, 1e-5, precision).any_root(q, shadow));
+        EXPECT_FALSE(lipschitz(Torus::bound, 1e-5, precision).first_root(q, camera));
+        EXPECT_EQ(shadow.unresolved, 0u) << "u " << u << ", v " << v << ", " << to_string(precision);
+        EXPECT_EQ(camera.unresolved, 0u) << "u " << u << ", v " << v << ", " << to_string(precision);
+        ++rays;
+      }
+    }
+  EXPECT_EQ(rays, 60);
+}
+
+TEST(LipschitzBisect, RayTangentToTheTorusIsUnresolved) {
+  // Along y = r, z = 0 the torus is g = (x² − 1)²: double roots at x = ±1, touched, not crossed.
+  // A real contact still counts, also when the ray starts just before it.
+  const Torus torus;
+  for (double start : {-1.5, -1.001}) {
+    EvalStats stats;
+    EXPECT_FALSE(lipschitz(Torus::bound, 1e-4).first_root(torus.ray({start, 0.5, 0}, {1, 0, 0}, 3), stats));
+    EXPECT_EQ(stats.unresolved, 1u) << start;
+    EXPECT_EQ(stats.budget_exhausted, 0u) << start;
+  }
+  // Below the top of the tube, at y = 0.4, the ray crosses the tube's section
+  // (|x| − 1)² + y² = r² first at x = −1.3: nothing unresolved on the way.
+  EvalStats stats;
+  const auto hit = lipschitz(Torus::bound, 1e-9).first_root(torus.ray({-1.5, 0.4, 0}, {1, 0, 0}, 3), stats);
+  ASSERT_TRUE(hit);
+  EXPECT_NEAR(-1.5 + hit->t, -1.3, 1e-8);
+  EXPECT_EQ(stats.unresolved, 0u);
+}
+
+TEST(LipschitzBisect, EstimatedBoundIsTheOneCheckedAndShown) {
+  // max_gradient = 0 (the default): create estimates 1.5 × the largest |∇f| on a 17³ grid over
+  // the bounds, here at the corners (1.5, 0.5, 1.5): ∇f = (22·1.5 − 12, 22·0.5, 22·1.5 − 12),
+  // |∇f| = √1003. The value is recorded where labels and the render check read it, so a slope
+  // below it does not warn "max_gradient is 0: the surface may have holes".
+  const Torus torus;
+  const StrategyInfo* info = find_strategy("lipschitz-bisect");
+  ASSERT_NE(info, nullptr);
+  std::vector<std::string> warnings;
+  StrategyOptions chosen;
+  StrategyContext context;
+  context.bounds_diagonal = std::sqrt(19.0);
+  context.box_lo = {-1.5, -0.5, -1.5};
+  context.box_hi = {1.5, 0.5, 1.5};
+  context.field = &torus.tape;
+  context.warnings = &warnings;
+  context.chosen = &chosen;
+  StrategyOptions options = info->resolve({}, context);
+  EXPECT_EQ(options.at("max_gradient"), 0);
+  ASSERT_TRUE(info->create(options, context));
+  ASSERT_EQ(chosen.count("max_gradient"), 1u);
+  EXPECT_NEAR(chosen.at("max_gradient"), 1.5 * std::sqrt(1003.0), 1e-9);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("estimated 47.5"), std::string::npos) << warnings[0];
+  options["max_gradient"] = chosen.at("max_gradient");
+  EvalStats stats;
+  stats.max_slope = std::sqrt(1003.0);  // the largest slope a ray can see in the box
+  EXPECT_TRUE(info->check_render(options, stats).empty());
+  stats.max_slope = 50;
+  ASSERT_EQ(info->check_render(options, stats).size(), 1u);
+  EXPECT_NE(info->check_render(options, stats)[0].find("but max_gradient is 47.5"), std::string::npos);
 }
 
 }  // namespace

@@ -42,8 +42,8 @@ enum CaseId {
 
 /// g(t) = f(t, 0, 0) on [t0, t1]: the ray is the x axis. Every equation is written in factored
 /// form, so float evaluation near a root is as well conditioned as double (x − r loses nothing
-/// by Sterbenz), and has |g′| ≤ 1 on the whole context box, so the distance-bound default
-/// L = 1.1 of lipschitz-bisect holds (both checked in CasesAreWhatTheySay).
+/// by Sterbenz), and has |g′| ≤ 1 on the whole context box, so a Lipschitz bound of 1.1 would
+/// hold (both checked in CasesAreWhatTheySay; lipschitz-bisect estimates its own by default).
 struct Case {
   const char* name;
   const char* equation;
@@ -340,7 +340,7 @@ TEST(StrategySuiteCases, CasesAreWhatTheySay) {
   for (const Case& c : cases()) {
     SCOPED_TRACE(c.name);
     const expr::Tape tape = expr::compile(c.equation, SourceLoc{"strategy_suite", 1, 1});
-    // |g′| ≤ 1 on the box (lipschitz-bisect's default L = 1.1 is a true bound), and the root
+    // |g′| ≤ 1 on the box (so L = 1.1 would be a true bound), and the root
     // is a root of the slope and curvature stated.
     double max_slope = 0;
     for (int i = 0; i <= 2000; ++i) {

@@ -1,3 +1,8 @@
+// app/info_command: `zeroset info` (what a scene holds, object by object) and `zeroset
+// strategies` (the registry as a table).
+#include <string>
+#include <vector>
+
 #include <fmt/format.h>
 
 #include "app/commands.h"
@@ -5,12 +10,32 @@
 #include "scene/scene_input.h"
 
 namespace zs {
+namespace {
+
+std::string counted(size_t n, const char* one, const char* many) {
+  return fmt::format("{} {}", n, n == 1 ? one : many);
+}
+
+/// "4 objects: 2 implicit, 2 meshes" (every [[object]], whatever it is), then the volumes.
+std::string scene_contents(const Scene& scene) {
+  const size_t implicit = scene.objects.size(), meshes = scene.meshes.size();
+  std::string out = counted(implicit + meshes, "object", "objects");
+  std::vector<std::string> kinds;
+  if (implicit > 0) kinds.push_back(counted(implicit, "implicit", "implicit"));
+  if (meshes > 0) kinds.push_back(counted(meshes, "mesh", "meshes"));
+  for (size_t i = 0; i < kinds.size(); ++i) out += (i == 0 ? ": " : ", ") + kinds[i];
+  if (!scene.volumes.empty()) out += ", " + counted(scene.volumes.size(), "volume", "volumes");
+  return out;
+}
+
+}  // namespace
 
 int run_info(const InfoArgs& args) {
   const Scene scene = build_scene(read_any_scene_file(args.scene));
   const RenderDesc& r = scene.desc.render;
-  fmt::print("scene {}: {}x{}, {} samples per pixel, {} lights, {} objects\n", args.scene,
-             r.width, r.height, r.samples, scene.lights.size(), scene.objects.size());
+  fmt::print("scene {}: {}x{}, {} per pixel, {}, {}\n", args.scene, r.width, r.height,
+             counted(r.samples, "sample", "samples"),
+             counted(scene.lights.size(), "light", "lights"), scene_contents(scene));
   for (const auto& object : scene.objects) {
     const expr::Tape& f = object->field();
     fmt::print("\nobject '{}'\n", object->name());

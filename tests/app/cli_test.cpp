@@ -127,6 +127,15 @@ TEST(Cli, InfoPrintsDegreeBoundsAndStrategy) {
   EXPECT_NE(r.output.find("polynomial: yes, degree 2"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("sphere 1.2"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("march-bisect"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(", 4 samples per pixel, 2 lights, 2 objects: 2 implicit\n"), std::string::npos) << r.output;
+}
+
+TEST(Cli, InfoHeaderCountsMeshesAmongTheObjects) {
+  // A floor mesh and a ball: two [[object]]s, one of each kind (issue 19: "1 objects").
+  const CommandResult r = run("info " + std::string(ZS_TEST_DIR) + "/scenes/mesh_floor_ball.toml");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find(", 1 sample per pixel, 1 light, 2 objects: 1 implicit, 1 mesh\n"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\nmesh '"), std::string::npos) << r.output;
 }
 
 

@@ -53,10 +53,17 @@ std::string finish(const Material& m) {
                      rgb(m.diffuse), ambient, mean(m.specular), m.shininess);
 }
 
-std::string object(const Scene& scene, const ImplicitObject& o) {
+/// Where the scene file wrote the object called `name` (its equation), for errors; else the file.
+SourceLoc equation_loc(const Scene& scene, const std::string& name, const std::string& path) {
+  for (const ObjectDesc& d : scene.desc.objects)
+    if (d.name == name && !d.mesh) return d.equation.loc.file.empty() ? d.loc : d.equation.loc;
+  return SourceLoc{path};
+}
+
+std::string object(const Scene& scene, const ImplicitObject& o, const std::string& path) {
   const auto terms = expr::expand_polynomial(o.field());
   if (!terms || o.field().degree() < 2)
-    throw Error({}, fmt::format("object '{}' is not a polynomial of degree 2 or more: POV-Ray's "
+    throw Error(equation_loc(scene, o.name(), path), fmt::format("object '{}' is not a polynomial of degree 2 or more: POV-Ray's "
                                 "polynomial object cannot take it", o.name()));
   std::string s = fmt::format("// {}\npolynomial {{ {},\n", o.name(), o.field().degree());
   for (size_t n = 0; n < terms->size(); ++n) {
@@ -82,8 +89,9 @@ std::string object(const Scene& scene, const ImplicitObject& o) {
 
 int run_povray(const PovrayArgs& args) {
   const Scene scene = build_scene(read_any_scene_file(args.scene));
-  if (!scene.meshes.empty())
-    throw Error({}, "zeroset povray exports polynomial objects only; the scene has meshes");
+  for (const ObjectDesc& d : scene.desc.objects)
+    if (d.mesh)
+      throw Error(d.mesh->loc, "zeroset povray exports polynomial objects only; this object is a mesh");
   const RenderDesc& r = scene.desc.render;
   std::string pov = fmt::format(
       "// POV-Ray 3.7 version of {} (zeroset povray). Render with:\n"
@@ -99,7 +107,7 @@ int run_povray(const PovrayArgs& args) {
     else
       pov += fmt::format("light_source {{ {} color {} }}\n", vec(l.position), rgb(l.radiance));
   }
-  for (const auto& o : scene.objects) pov += object(scene, *o);
+  for (const auto& o : scene.objects) pov += object(scene, *o, args.scene);
   write_file_atomically(args.output, pov);
   return 0;
 }

@@ -158,6 +158,20 @@ transform = [{ scale = [2, 1, 1] }, { translate = [1, -2, 3] }]
                                                   " -o " + (s.dir / "never.pov").string() + " 2>&1");
   EXPECT_EQ(bad.exit_code, 2) << bad.output;
   EXPECT_NE(bad.output.find("is not a polynomial of degree 2 or more"), std::string::npos) << bad.output;
+  // Located at the equation (line 2, inside the quotes), not at "<input>".
+  EXPECT_NE(bad.output.find(scene.string() + ":2:13: error: object 'object 1' is not"), std::string::npos)
+      << bad.output;
+  EXPECT_FALSE(fs::exists(s.dir / "never.pov"));
+  // A mesh is located at its file name.
+  std::ofstream(scene) << "[[object]]\nequation = \"x^2 + y^2 + z^2 - 1\"\nbounds = { sphere = 2 }\n"
+                          "[[object]]\nmesh = \"" << ZS_SOURCE_DIR << "/examples/meshes/floor.off\"\n";
+  const test::CommandResult mesh = test::run_shell(std::string(ZS_BINARY) + " povray " + scene.string() +
+                                                   " -o " + (s.dir / "never.pov").string() + " 2>&1");
+  EXPECT_EQ(mesh.exit_code, 2) << mesh.output;
+  EXPECT_NE(mesh.output.find(scene.string() + ":5:8: error: zeroset povray exports polynomial objects only"),
+            std::string::npos)
+      << mesh.output;
+  EXPECT_EQ(mesh.output.find("<input>"), std::string::npos) << mesh.output;
   EXPECT_FALSE(fs::exists(s.dir / "never.pov"));
 }
 

@@ -94,7 +94,11 @@ struct StressArgs {
   int size = 49;                        ///< image edge in pixels (odd: a pixel centre on the axis)
   std::optional<int> threads;
   Tuning tuning;
+  std::string tune;  ///< --tune as given (for the report's command line)
 };
+
+/// The `zeroset stress …` command that reproduces `args`, every option given, shell-quoted.
+std::string stress_command_line(const StressArgs& args);
 
 /// `zeroset povray SCENE -o out.pov`
 struct PovrayArgs {

@@ -200,6 +200,7 @@ int main(int argc, char** argv) {
     zs::apply_process_tuning(tuning);
     render_args.tuning = compare_args.tuning = gallery_args.tuning = batch_args.tuning =
         stress_args.tuning = tuning;
+    stress_args.tune = tune_flag;
     if (app.got_subcommand("render")) return zs::run_render(render_args);
     if (app.got_subcommand("info")) return zs::run_info(info_args);
     if (app.got_subcommand("compare")) return zs::run_compare(compare_args);

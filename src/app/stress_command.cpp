@@ -2,6 +2,8 @@
 // strategy in float and double against its long-double reference; writes stress.md/.json.
 #include <chrono>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
 #include <tbb/global_control.h>
@@ -13,6 +15,35 @@
 #include "image/image_backend.h"
 
 namespace zs {
+namespace {
+
+/// `word` as a shell reads it back: as is when it holds only safe characters, else in single quotes.
+std::string shell_word(const std::string& word) {
+  const bool safe = !word.empty() && word.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                                            "0123456789-_./,=:+@%") == std::string::npos;
+  if (safe) return word;
+  std::string out = "'";
+  for (char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string joined(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& item : items) out += (out.empty() ? "" : ",") + item;
+  return out;
+}
+
+}  // namespace
+
+std::string stress_command_line(const StressArgs& args) {
+  std::string out = "zeroset stress -o " + shell_word(args.output);
+  if (!args.cases.empty()) out += " --case " + shell_word(joined(args.cases));
+  if (!args.strategies.empty()) out += " --strategies " + shell_word(joined(args.strategies));
+  if (args.size != StressArgs{}.size) out += fmt::format(" --size {}", args.size);
+  if (args.threads) out += fmt::format(" --threads {}", *args.threads);
+  if (!args.tune.empty()) out += " --tune " + shell_word(args.tune);
+  return out;
+}
 
 int run_stress(const StressArgs& args) {
   preload_image_backend();  // OpenImageIO loads in the background (image/image_backend.h)
@@ -42,7 +73,7 @@ int run_stress(const StressArgs& args) {
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
 
   StressSetup setup;
-  setup.command = fmt::format("zeroset stress -o {}{}", args.output, args.size != 49 ? fmt::format(" --size {}", args.size) : "");
+  setup.command = stress_command_line(args);
   setup.size = args.size;
   setup.threads = threads;
   setup.strategies = strategies;

@@ -58,6 +58,10 @@ double seconds_since_process_start() {
          static_cast<double>(start_ticks) / ticks;
 }
 
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
 std::string default_output(const std::string& scene_path) {
   return std::filesystem::path(scene_path).stem().string() + ".png";
 }
@@ -84,10 +88,11 @@ std::string volume_stats(const Scene& scene, const RenderStats& s) {
       v.rays ? v.doubling_sum / static_cast<double>(v.rays) : 0.0, v.doubling_max, steps);
 }
 
-/// `tuning`: tuning_json's object, the switches the render ran with.
-void print_stats(const RenderArgs& args, const std::string& output, const Scene& scene,
-                 const RenderStats& s, double load_seconds, const Phases& phases,
-                 const std::string& tuning) {
+/// The --stats JSON object of one render (several lines, indented). `tuning`: tuning_json's
+/// object, the switches the render ran with; `frame`: "" or the "frame" entries of a sequence.
+std::string stats_json(const RenderArgs& args, const std::string& output, const Scene& scene,
+                       const RenderStats& s, double load_seconds, const Phases& phases,
+                       const std::string& tuning, const std::string& frame = "") {
   const uint64_t rays = s.primary_rays + s.shadow_rays + s.reflection_rays;
   const uint64_t evaluations = s.eval.evals + s.eval.gradient_evals;
   std::string objects;
@@ -103,8 +108,9 @@ void print_stats(const RenderArgs& args, const std::string& output, const Scene&
         e.evals + e.gradient_evals, e.steps, e.refine_iterations, e.nonfinite, e.unresolved,
         e.fallbacks, e.max_slope, bricks ? bricks->resolution() : 0);
   }
-  fmt::print(
+  return fmt::format(
       "{{\n"
+      "{}"
       "  \"scene\": {},\n  \"output\": {},\n"
       "  \"width\": {}, \"height\": {}, \"samples\": {}, \"threads\": {},\n"
       "  \"load_seconds\": {:.6f}, \"setup_seconds\": {:.6f}, \"time_seconds\": {:.6f},\n"
@@ -126,7 +132,7 @@ void print_stats(const RenderArgs& args, const std::string& output, const Scene&
       "{}"
       "  \"objects\": [{}\n  ]\n"
       "}}\n",
-      json_quote(args.scene), json_quote(output), scene.desc.render.width,
+      frame, json_quote(args.scene), json_quote(output), scene.desc.render.width,
       scene.desc.render.height, scene.desc.render.samples, s.threads, load_seconds,
       s.setup_seconds, s.seconds, phases.process_start, phases.parse, phases.build_scene,
       s.device_seconds, phases.write, phases.image_module_wait, phases.image_module_load, rays,
@@ -138,6 +144,23 @@ void print_stats(const RenderArgs& args, const std::string& output, const Scene&
       s.shadow_pencils, s.eval.shadow_restrictions, s.eval.shadow_fallbacks, tuning,
       volume_stats(scene, s),
       objects);
+}
+
+/// `json` on one line (JSON Lines): its line breaks and indentation are layout only, since
+/// json_quote escapes every control character inside strings.
+std::string one_line(const std::string& json) {
+  std::string out;
+  for (size_t i = 0; i < json.size(); ++i) {
+    if (json[i] != '\n') {
+      out += json[i];
+      continue;
+    }
+    while (i + 1 < json.size() && json[i + 1] == ' ') ++i;
+    if (i + 1 < json.size() && out.back() != '{' && out.back() != '[' && json[i + 1] != '}' &&
+        json[i + 1] != ']')
+      out += ' ';
+  }
+  return out + "\n";
 }
 
 /// Per-object warnings about work that may have cost accuracy.
@@ -183,7 +206,8 @@ FilmPlanes planes_written(const std::string& path) {
 /// Renders each frame to its numbered file. The first and last frames are built before any is
 /// traced, so a bad value fails early; each frame's scene lives only while it renders.
 int render_frames(const RenderArgs& args, const std::vector<SceneDesc>& frames,
-                  const SceneOverrides& overrides, const std::string& output) {
+                  const SceneOverrides& overrides, const std::string& output,
+                  double parse_seconds) {
   build_scene(frames.back(), overrides);
   // As in run_render: no frame is traced when the image module is needed and cannot load.
   if (image_format_for(output) != ImageFormat::png) image_backend();
@@ -193,11 +217,26 @@ int render_frames(const RenderArgs& args, const std::vector<SceneDesc>& frames,
   options.planes = planes_written(output);
   apply_tuning(args.tuning, options);
   for (size_t k = 0; k < frames.size(); ++k) {
+    const auto start = std::chrono::steady_clock::now();
+    Phases phases;
+    phases.parse = parse_seconds;
     const Scene scene = build_scene(frames[k], overrides);
+    phases.build_scene = seconds_since(start);
     const RenderResult result = render_view(scene, options);
     const std::string path = frame_path(output, static_cast<int>(k));
+    const auto write_start = std::chrono::steady_clock::now();
     write_image(path, result.film);
+    phases.write = seconds_since(write_start);
+    phases.image_module_wait = image_backend_wait_seconds();
+    phases.image_module_load = image_backend_load_seconds();
     report_warnings(scene, result.stats);
+    report_volume_warnings(result.stats);
+    // --stats: one JSON object per frame and line (JSON Lines), numbered from 1 as the files.
+    if (args.stats)
+      fmt::print("{}", one_line(stats_json(
+                           args, path, scene, result.stats, phases.build_scene, phases,
+                           tuning_json(options, overrides),
+                           fmt::format("  \"frame\": {}, \"frames\": {},\n", k + 1, frames.size()))));
     fmt::print(stderr, "wrote {} ({:.2f} s)\n", path, result.stats.seconds);
   }
   return 0;
@@ -238,7 +277,7 @@ int run_render(const RenderArgs& args) {
     const std::vector<SceneDesc> frames = args.param_sweep
                                               ? sweep_frames(desc, parse_param_sweep(*args.param_sweep))
                                               : orbit_frames(desc, *args.orbit);
-    return render_frames(args, frames, overrides, output);
+    return render_frames(args, frames, overrides, output, phases.parse);
   }
   const auto build_start = clock::now();
   const Scene scene = build_scene(std::move(desc), overrides);
@@ -262,8 +301,8 @@ int run_render(const RenderArgs& args) {
   report_warnings(scene, result.stats);
   report_volume_warnings(result.stats);
   if (args.stats)
-    print_stats(args, output, scene, result.stats, load_seconds, phases,
-                tuning_json(options, overrides));
+    fmt::print("{}", stats_json(args, output, scene, result.stats, load_seconds, phases,
+                                tuning_json(options, overrides)));
   else fmt::print(stderr, "wrote {} ({}x{}, {:.2f} s)\n", output, scene.desc.render.width,
                   scene.desc.render.height, result.stats.seconds);
   return 0;

@@ -7,8 +7,12 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "../support/run_command.h"
 
 #include "image/image_io.h"
 
@@ -76,6 +80,47 @@ TEST(Frames, OrbitStartsAtTheSceneViewAndTurnsAHalfAtTheMiddle) {
   double worst = 0;  // the turned eye is computed, so allow the last bit of rounding
   for (size_t i = 0; i < a.pixels.size(); ++i) worst = std::max(worst, double(std::abs(a.pixels[i] - b.pixels[i])));
   EXPECT_LE(worst, 1.0 / 255 + 1e-6);
+}
+
+/// --stats's standard output of `arguments`, one parsed JSON object per line.
+std::vector<nlohmann::json> stats_lines(const std::string& arguments, int expected_exit = 0) {
+  const test::CommandResult r = test::run_shell(std::string(ZS_BINARY) + " " + arguments + " --stats 2>/dev/null");
+  EXPECT_EQ(r.exit_code, expected_exit) << r.output;
+  std::vector<nlohmann::json> lines;
+  std::istringstream in(r.output);
+  for (std::string line; std::getline(in, line);) {
+    const nlohmann::json j = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
+    EXPECT_FALSE(j.is_discarded()) << "not one JSON object: " << line;
+    lines.push_back(j);
+  }
+  return lines;
+}
+
+TEST(Frames, StatsAreOneJsonLinePerFrame) {
+  Scratch s;
+  const std::string tiny = std::string(ZS_TEST_DIR) + "/scenes/tiny.toml --width 24 --height 18 ";
+  // The plain render's statistics: one object over several lines.
+  const test::CommandResult plain =
+      test::run_shell(std::string(ZS_BINARY) + " render " + tiny + "-o " + s.path("plain.png") + " --stats 2>/dev/null");
+  ASSERT_EQ(plain.exit_code, 0);
+  const nlohmann::json single = nlohmann::json::parse(plain.output);
+  // Three frames of r, the last the scene as written (r = 0.3), whose work is the plain render's.
+  const auto sweep = stats_lines("render " + tiny + "-o " + s.path("sweep.png") + " --param r=0.2:0.3:3");
+  ASSERT_EQ(sweep.size(), 3u);
+  for (size_t k = 0; k < sweep.size(); ++k) {
+    EXPECT_EQ(sweep[k]["frame"], k + 1);
+    EXPECT_EQ(sweep[k]["frames"], 3);
+    EXPECT_EQ(sweep[k]["output"], s.path("sweep_000" + std::to_string(k + 1) + ".png"));
+    EXPECT_EQ(sweep[k]["objects"].size(), 2u);
+  }
+  for (const char* key : {"rays", "hits", "misses", "evaluations", "steps"})
+    EXPECT_EQ(sweep[2][key], single[key]) << key;
+  EXPECT_NE(sweep[0]["evaluations"], single["evaluations"]);  // a thinner torus: other work
+  // An orbit of 4 frames, the first the scene's own view.
+  const auto orbit = stats_lines("render " + tiny + "-o " + s.path("orbit.png") + " --orbit 4");
+  ASSERT_EQ(orbit.size(), 4u);
+  EXPECT_EQ(orbit[3]["frame"], 4);
+  for (const char* key : {"rays", "hits", "evaluations"}) EXPECT_EQ(orbit[0][key], single[key]) << key;
 }
 
 TEST(Frames, BadSweepsAreInputErrors) {

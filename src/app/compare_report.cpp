@@ -27,8 +27,6 @@ double mrays_per_second(const CompareRun& r) {
 
 double evals_per_ray(const CompareRun& r) { return r.rays > 0 ? r.evaluations / r.rays : 0; }
 
-long mismatches(const CompareRun& r) { return r.metrics.false_misses + r.metrics.false_hits; }
-
 struct Column {
   const char* title;
   std::string (*cell)(const CompareRun&);
@@ -143,89 +141,6 @@ std::string json(const CompareSetup& setup, const std::vector<CompareRun>& runs,
   return out + "\n  ]\n}\n";
 }
 
-/// One panel of the Pareto plot: log time against log(error + floor), with the front drawn.
-/// `floor` keeps zero errors on the plot: 1 for counts; for a continuous error, a tenth of the
-/// smallest non-zero one.
-std::string pareto_panel(const std::vector<CompareRun>& runs, double x0, const char* y_title,
-                         double (*error)(const CompareRun&), bool counts) {
-  constexpr double w = 420, h = 330, left = 60, top = 30, plot_w = 330, plot_h = 240;
-  std::vector<const CompareRun*> ok;
-  for (const auto& r : runs)
-    if (r.error.empty()) ok.push_back(&r);
-  std::string out = fmt::format("<g transform=\"translate({},0)\">", x0);
-  out += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" "
-                     "stroke=\"#444\"/>",
-                     left, top, plot_w, plot_h);
-  out += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\" font-size=\"13\">render time "
-                     "(ms, log)</text>",
-                     left + plot_w / 2, top + plot_h + 36);
-  out += fmt::format("<text transform=\"translate(16,{}) rotate(-90)\" text-anchor=\"middle\" "
-                     "font-size=\"13\">{}</text>",
-                     top + plot_h / 2, y_title);
-  if (ok.empty()) return out + "</g>";
-  double t_lo = std::numeric_limits<double>::infinity(), t_hi = 0, e_hi = 0;
-  double e_lo = std::numeric_limits<double>::infinity();
-  for (const auto* r : ok) {
-    t_lo = std::min(t_lo, r->median_seconds * 1e3);
-    t_hi = std::max(t_hi, r->median_seconds * 1e3);
-    e_hi = std::max(e_hi, error(*r));
-    if (error(*r) > 0) e_lo = std::min(e_lo, error(*r));
-  }
-  const double floor = counts ? 1.0 : std::isfinite(e_lo) ? e_lo / 10 : 1e-12;
-  const double lx0 = std::log10(t_lo) - 0.1, lx1 = std::log10(t_hi) + 0.1;
-  const double ly0 = std::log10(floor), ly1 = std::log10(e_hi + floor) + 0.1;
-  auto px = [&](double ms) { return left + (std::log10(ms) - lx0) / (lx1 - lx0) * plot_w; };
-  auto py = [&](double e) {
-    return top + plot_h - (std::log10(e + floor) - ly0) / (ly1 - ly0) * plot_h;
-  };
-  // Axis labels at the ends.
-  out += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"11\">{}</text>", left, top + plot_h + 16,
-                     number(std::pow(10, lx0)));
-  out += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"11\" text-anchor=\"end\">{}</text>",
-                     left + plot_w, top + plot_h + 16, number(std::pow(10, lx1)));
-  out += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"11\" text-anchor=\"end\">0</text>",
-                     left - 4, top + plot_h);
-  out += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"11\" text-anchor=\"end\">{}</text>",
-                     left - 4, top + 10, number(std::pow(10, ly1) - floor));
-  // The front: by time, each point that has less error than every faster one.
-  std::vector<const CompareRun*> by_time = ok;
-  std::sort(by_time.begin(), by_time.end(),
-            [](auto* a, auto* b) { return a->median_seconds < b->median_seconds; });
-  std::string front;
-  double best = std::numeric_limits<double>::infinity();
-  for (const auto* r : by_time) {
-    if (error(*r) < best) {
-      best = error(*r);
-      front += fmt::format("{:.1f},{:.1f} ", px(r->median_seconds * 1e3), py(error(*r)));
-    }
-  }
-  out += fmt::format("<polyline points=\"{}\" fill=\"none\" stroke=\"#c0392b\" "
-                     "stroke-width=\"1.5\" stroke-dasharray=\"4 3\"/>",
-                     front);
-  for (const auto* r : ok) {
-    const double x = px(r->median_seconds * 1e3), y = py(error(*r));
-    out += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"4\" fill=\"#2c7fb8\"/>", x, y);
-    out += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"10\">{}</text>", x + 6, y - 5,
-                       r->label);
-  }
-  (void)w;
-  (void)h;
-  return out + "</g>";
-}
-
-std::string pareto_svg(const std::vector<CompareRun>& runs) {
-  std::string out =
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"860\" height=\"340\" "
-      "viewBox=\"0 0 860 340\" font-family=\"sans-serif\">"
-      "<text x=\"430\" y=\"16\" text-anchor=\"middle\" font-size=\"14\">Speed against accuracy "
-      "(dashed: Pareto front; lower left is better)</text>";
-  out += pareto_panel(runs, 0, "hit mismatches (log)",
-                      [](const CompareRun& r) { return static_cast<double>(mismatches(r)); }, true);
-  out += pareto_panel(runs, 430, "max depth error (log)",
-                      [](const CompareRun& r) { return r.metrics.depth_error_max; }, false);
-  return out + "</svg>\n";
-}
-
 std::string embedded_png(const std::string& dir, const std::string& file) {
   if (file.empty()) return {};
   return "data:image/png;base64," + base64(read_file((fs::path(dir) / file).string(), kMaxImageFileBytes));
@@ -239,8 +154,9 @@ std::string html(const std::string& dir, const CompareSetup& setup,
       "{}</title><style>body{{font-family:sans-serif;margin:2em;color:#222}}"
       "table{{border-collapse:collapse;font-size:13px}}td,th{{border:1px solid #ccc;padding:3px "
       "6px;text-align:right}}td:first-child,th:first-child{{text-align:left}}"
-      ".runs{{display:flex;flex-wrap:wrap;gap:18px}}.run{{border:1px solid #ddd;padding:8px}}"
-      ".run img{{image-rendering:pixelated;width:200px;margin:2px}}.key span{{padding:0 6px}}"
+      ".runs{{display:flex;flex-wrap:wrap;gap:18px;align-items:flex-start}}"
+      ".run{{border:1px solid #ddd;padding:8px}}"
+      ".run img{{image-rendering:pixelated;width:200px;margin:2px;vertical-align:top}}.key span{{padding:0 6px}}"
       "</style></head><body><h1>zeroset compare: {}</h1><p>{}</p><table><tr><th>run</th>",
       html_escape(setup.scene), html_escape(setup.scene),
       html_escape(setup_sentence(setup, tangent_pixels)));

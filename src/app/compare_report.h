@@ -35,6 +35,10 @@ struct CompareSetup {
   double evals_scale_hi = 1, depth_error_scale_lo = 1e-9, depth_error_scale_hi = 1;
 };
 
+/// The Pareto plot (app/compare_pareto): per run, median render time against hit mismatches
+/// and against the maximum depth error, on logarithmic axes (a band under each for 0).
+std::string pareto_svg(const std::vector<CompareRun>& runs);
+
 /// Writes report.md, report.csv, report.json, pareto.svg and report.html into `dir`.
 void write_compare_report(const std::string& dir, const CompareSetup& setup,
                           const std::vector<CompareRun>& runs);

@@ -3,14 +3,18 @@
 // step costs fewer evaluations, by the ratio the step lengths give.
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <regex>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "app/compare_report.h"
 
 namespace zs {
 namespace {
@@ -20,6 +24,12 @@ namespace fs = std::filesystem;
 int run(const std::string& arguments) {
   const int status = std::system((std::string(ZS_BINARY) + " " + arguments + " 2>/dev/null").c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string fmt_circle(double cx, double cy) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "<circle cx=\"%.1f\" cy=\"%.1f\"", cx, cy);
+  return buffer;
 }
 
 std::string slurp(const fs::path& p) {
@@ -62,6 +72,11 @@ TEST(Compare, WritesEveryFileAndTheReferenceMatchesItself) {
   EXPECT_EQ(html.find("src=\"http"), std::string::npos);  // self-contained
   EXPECT_NE(html.find("data:image/png;base64,"), std::string::npos);
   EXPECT_NE(slurp(dir / "pareto.svg").find("<polyline"), std::string::npos);
+  // The images of a run are top-aligned: a heat map with its colour bar is taller than the
+  // image beside it, and inline images would line up at their bottoms.
+  EXPECT_NE(html.find(".run img{image-rendering:pixelated;width:200px;margin:2px;vertical-align:top}"),
+            std::string::npos);
+  EXPECT_NE(html.find("align-items:flex-start"), std::string::npos);
 
   // The reference run again (no sweep: the same strategy and options) has zero error.
   const fs::path self = dir / "self";
@@ -115,6 +130,47 @@ TEST(Compare, LongDoubleReference) {
                 "--reference long-double -o " + (dir / "mesh").string()),
             2);
   fs::remove_all(dir);
+}
+
+/// The numbers of `cls` ticks ("tick-x" or "tick-y") in `svg`, and the y of each circle.
+std::vector<std::string> ticks(const std::string& svg, const std::string& cls) {
+  std::vector<std::string> out;
+  const std::regex tick("class=\"" + cls + "\"[^>]*>([^<]*)<");
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), tick); it != std::sregex_iterator(); ++it)
+    out.push_back((*it)[1]);
+  return out;
+}
+
+TEST(Compare, ParetoAxesAreLogarithmicWithTicksAtPowersOfTen) {
+  // Three runs: 2, 20 and 200 ms; 0, 5 and 120 hit mismatches; depth errors 0, 3e-7, 4e-5.
+  std::vector<CompareRun> runs(3);
+  const double ms[] = {2, 20, 200}, depth[] = {0, 3e-7, 4e-5};
+  const long misses[] = {0, 5, 120};
+  for (int i = 0; i < 3; ++i) {
+    runs[i].label = "run" + std::to_string(i);
+    runs[i].median_seconds = ms[i] / 1e3;
+    runs[i].metrics.false_misses = misses[i];
+    runs[i].metrics.depth_error_max = depth[i];
+  }
+  const std::string svg = pareto_svg(runs);
+  // Time: the decades 1 … 1000 around 2 … 200, in both panels.
+  const std::vector<std::string> x = ticks(svg, "tick-x");
+  EXPECT_EQ(x, (std::vector<std::string>{"1", "10", "100", "1000", "1", "10", "100", "1000"}));
+  // Mismatches 1 … 1000 (counts start at 1), depth error 1e-7 … 1e-4: every tick a power of
+  // ten above 0, a real log axis. Zero errors have a band of their own, labelled 0 once a panel.
+  const std::vector<std::string> y = ticks(svg, "tick-y");
+  EXPECT_EQ(y, (std::vector<std::string>{"1", "10", "100", "1000", "1e-7", "1e-6", "1e-5", "1e-4"}));
+  for (const std::string& t : y) EXPECT_GT(std::stod(t), 0) << t;
+  size_t zeros = 0;
+  for (size_t at = svg.find("class=\"zero\""); at != std::string::npos; at = svg.find("class=\"zero\"", at + 1))
+    ++zeros;
+  EXPECT_EQ(zeros, 2u);
+  EXPECT_EQ(svg.find("(log)"), std::string::npos);
+  // Where the points sit: log10 of 20 ms is halfway between 1 and 1000 on the 326-pixel axis
+  // from x = 64 (1/3 of the way), 5 mismatches at log10(5)/3 of the 214-pixel axis above
+  // y = 30 + 214.
+  const double cx = 64 + std::log10(20.0) / 3 * 326, cy = 30 + 214 - std::log10(5.0) / 3 * 214;
+  EXPECT_NE(svg.find(fmt_circle(cx, cy)), std::string::npos) << fmt_circle(cx, cy) << "\n" << svg;
 }
 
 TEST(Compare, UnknownStrategyIsAnInputError) {

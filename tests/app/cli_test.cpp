@@ -127,6 +127,33 @@ TEST(Cli, InfoPrintsDegreeBoundsAndStrategy) {
   EXPECT_NE(r.output.find("polynomial: yes, degree 2"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("sphere 1.2"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("march-bisect"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(", 4 samples per pixel, 2 lights, 2 objects: 2 implicit\n"), std::string::npos) << r.output;
+}
+
+TEST(Cli, InfoHeaderCountsMeshesAmongTheObjects) {
+  // A floor mesh and a ball: two [[object]]s, one of each kind (issue 19: "1 objects").
+  const CommandResult r = run("info " + std::string(ZS_TEST_DIR) + "/scenes/mesh_floor_ball.toml");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find(", 1 sample per pixel, 1 light, 2 objects: 1 implicit, 1 mesh\n"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\nmesh '"), std::string::npos) << r.output;
+}
+
+
+TEST(Cli, LipschitzBisectShowsAndChecksTheBoundItEstimated) {
+  // tiny.toml's torus (R = 1, r = 0.3) in [±1.35] × [±0.35] × [±1.35]: the largest |∇f| of
+  // the estimate's grid is at a corner, ∇f = 4(ρ² + R² − r²)p − 8R²(x, 0, z) with ρ² = 3.7675:
+  // (1.35·10.71, 0.35·18.71, 1.35·10.71), |∇f| = 21.4704, estimate 1.5× that = 32.2056.
+  const fs::path dir = scratch_dir("lipschitz");
+  const CommandResult r = run("render " + std::string(ZS_TEST_DIR) + "/scenes/tiny.toml --width 32 --height 24 "
+                              "--strategy lipschitz-bisect --stats -o " + (dir / "tiny.png").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("estimated 32.21 (largest |grad f| 21.47"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("lipschitz-bisect accuracy=3.88201e-05 max_gradient=32.2056 "), std::string::npos)
+      << r.output;
+  // The slopes the rays saw stay below the bound the render used: no "max_gradient is 0".
+  EXPECT_EQ(r.output.find("may have holes"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("max_gradient is 0"), std::string::npos) << r.output;
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -26,15 +26,30 @@ namespace zs {
 
 /// Bumped whenever ImageBackend, TextureBackend or a type they pass changes: the loader refuses
 /// a module built against another version.
-inline constexpr int kImageBackendVersion = 1;
+inline constexpr int kImageBackendVersion = 2;
+
+/// Sampling between texels: OpenImageIO's InterpBilinear, InterpBicubic, InterpClosest.
+enum class TextureInterp { bilinear, bicubic, closest };
+
+/// One texture lookup at (s, t) (t = 0 at the image top). The derivatives are how (s, t)
+/// change across the pixel's footprint, which chooses the MIP level (all zero: level 0).
+struct TextureQuery {
+  double s = 0, t = 0;
+  double dsdx = 0, dtdx = 0, dsdy = 0, dtdy = 0;
+  TextureInterp interp = TextureInterp::bilinear;
+  bool periodic = false;  ///< else clamped to the edge
+};
 
 /// One OpenImageIO TextureSystem (render/texture's TextureCache forwards to it).
 class TextureBackend {
  public:
   virtual ~TextureBackend() = default;
   virtual int open(const std::string& path, const SourceLoc& where) = 0;
-  virtual glm::dvec3 lookup(int id, double s, double t, bool periodic) const = 0;
-  virtual glm::dvec3 environment(int id, const glm::dvec3& direction) const = 0;
+  virtual glm::dvec3 lookup(int id, const TextureQuery& query) const = 0;
+  /// A lat-long map along `direction`; `ddx`, `ddy` span the footprint's directions (zero:
+  /// level 0).
+  virtual glm::dvec3 environment(int id, const glm::dvec3& direction, const glm::dvec3& ddx,
+                                 const glm::dvec3& ddy, TextureInterp interp) const = 0;
 };
 
 /// A contact sheet (zeroset gallery): `tiles` films (nullptr: a failed entry, drawn as a dark
@@ -70,11 +85,13 @@ class ImageBackend {
   virtual Film resized(const Film& film, int n) const = 0;
   virtual Film contact_sheet(const ContactSheetLayout& layout) const = 0;
   /// Cuts the 4×3 horizontal cross `path` into six square faces: checks the layout, creates
-  /// `dir` and writes face f to dir/files[f] from the cell cells[f] = (column, row). Returns an
-  /// error text ("" on success); on an error `dir` may exist and the caller removes it.
+  /// `dir` and writes face f from the cell cells[f] = (column, row) to dir/files[f] plus an
+  /// extension, in the cross's pixel type (8- and 16-bit: PNG, so still sRGB-decoded; else
+  /// float EXR); files[f] becomes that path. Returns an error text ("" on success); on an
+  /// error `dir` may exist and the caller removes it.
   virtual std::string cut_cube_cross(const std::string& path, const int (&cells)[6][2],
                                      const std::filesystem::path& dir,
-                                     const std::array<std::string, 6>& files) const = 0;
+                                     std::array<std::string, 6>& files) const = 0;
   // render/texture.h
   virtual std::unique_ptr<TextureBackend> make_texture_system() const = 0;
 };

@@ -38,17 +38,15 @@ std::array<std::string, 6> cut_cross(const EnvironmentDesc& desc, fs::path& scra
   static std::atomic<int> counter{0};
   const fs::path dir =
       fs::temp_directory_path() / fmt::format("zeroset-cubemap-{}-{}", getpid(), counter++);
-  std::array<std::string, 6> names;
-  for (int f = 0; f < 6; ++f) names[f] = fmt::format("{}.exr", face_names[f]);
-  const std::string why = image_backend().cut_cube_cross(desc.path.value, cross_cell, dir, names);
+  std::array<std::string, 6> files;
+  for (int f = 0; f < 6; ++f) files[f] = face_names[f];
+  const std::string why = image_backend().cut_cube_cross(desc.path.value, cross_cell, dir, files);
   if (!why.empty()) {
     std::error_code ignored;
     fs::remove_all(dir, ignored);
     texture_error(desc, why);
   }
   scratch = dir;
-  std::array<std::string, 6> files;
-  for (int f = 0; f < 6; ++f) files[f] = (dir / names[f]).string();
   return files;
 }
 
@@ -83,6 +81,7 @@ Environment::Environment(const EnvironmentDesc& desc, TextureCache* textures)
     : kind_(desc.kind),
       color_(desc.color),
       intensity_(desc.intensity),
+      filter_(desc.filter),
       env_from_world_(glm::dmat3(rotation({0, 1, 0}, -desc.rotate))),
       textures_(textures) {
   if (kind_ != EnvironmentDesc::Kind::latlong && kind_ != EnvironmentDesc::Kind::cubemap) return;
@@ -123,10 +122,10 @@ glm::dvec3 Environment::radiance(const glm::dvec3& direction) const {
   if (kind_ == EnvironmentDesc::Kind::none) return glm::dvec3(0);
   if (kind_ == EnvironmentDesc::Kind::color) return color_ * intensity_;
   const glm::dvec3 d = env_from_world_ * direction;
-  if (kind_ == EnvironmentDesc::Kind::latlong) return textures_->environment(latlong_, d) * intensity_;
+  if (kind_ == EnvironmentDesc::Kind::latlong) return textures_->environment(latlong_, d, filter_) * intensity_;
   double s, t;
   const int face = cube_face(d, s, t);
-  return textures_->lookup(faces_[face], s, t, TextureWrap::clamp) * intensity_;
+  return textures_->lookup(faces_[face], s, t, TextureWrap::clamp, filter_) * intensity_;
 }
 
 }  // namespace zs

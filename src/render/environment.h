@@ -36,6 +36,7 @@ class Environment {
   EnvironmentDesc::Kind kind_;
   glm::dvec3 color_;
   double intensity_;
+  TextureFilter filter_;
   glm::dmat3 env_from_world_;  ///< undoes `rotate`
   TextureCache* textures_ = nullptr;
   int latlong_ = -1;

@@ -40,11 +40,11 @@ glm::dvec3 texture_color(const TextureCache& textures, int id, const TextureDesc
   if (mapping == Mapping::uv && !p.has_uv) mapping = Mapping::spherical;
   switch (mapping) {
     case Mapping::uv:
-      return textures.lookup(id, p.uv_s * desc.scale, p.uv_t * desc.scale, TextureWrap::periodic);
+      return textures.lookup(id, p.uv_s * desc.scale, p.uv_t * desc.scale, TextureWrap::periodic, desc.filter);
     case Mapping::spherical: {
       double s, t;
       spherical_coordinates(p.object_position, desc.scale, s, t);
-      return textures.lookup(id, s, t, TextureWrap::periodic);
+      return textures.lookup(id, s, t, TextureWrap::periodic, desc.filter);
     }
     case Mapping::triplanar:
     case Mapping::automatic: {
@@ -53,9 +53,9 @@ glm::dvec3 texture_color(const TextureCache& textures, int id, const TextureDesc
       glm::dvec3 w = glm::abs(p.object_normal);
       w = w * w * w * w;
       w /= (w.x + w.y + w.z);
-      return w.x * textures.lookup(id, q.z, 1 - q.y, TextureWrap::periodic) +
-             w.y * textures.lookup(id, q.x, 1 - q.z, TextureWrap::periodic) +
-             w.z * textures.lookup(id, q.x, 1 - q.y, TextureWrap::periodic);
+      return w.x * textures.lookup(id, q.z, 1 - q.y, TextureWrap::periodic, desc.filter) +
+             w.y * textures.lookup(id, q.x, 1 - q.z, TextureWrap::periodic, desc.filter) +
+             w.z * textures.lookup(id, q.x, 1 - q.y, TextureWrap::periodic, desc.filter);
     }
   }
   return glm::dvec3(1);

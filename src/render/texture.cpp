@@ -5,6 +5,18 @@
 #include "image/image_backend.h"
 
 namespace zs {
+namespace {
+
+TextureInterp interp(TextureFilter filter) {
+  switch (filter) {
+    case TextureFilter::bicubic: return TextureInterp::bicubic;
+    case TextureFilter::closest: return TextureInterp::closest;
+    case TextureFilter::bilinear: break;
+  }
+  return TextureInterp::bilinear;
+}
+
+}  // namespace
 
 struct TextureCache::Impl {
   std::unique_ptr<TextureBackend> system;
@@ -20,12 +32,23 @@ int TextureCache::open(const std::string& path, const SourceLoc& where) {
   return impl_->system->open(path, where);
 }
 
-glm::dvec3 TextureCache::lookup(int id, double s, double t, TextureWrap wrap) const {
-  return impl_->system->lookup(id, s, t, wrap == TextureWrap::periodic);
+glm::dvec3 TextureCache::lookup(int id, double s, double t, TextureWrap wrap, TextureFilter filter,
+                                const TextureFootprint& f) const {
+  TextureQuery q;
+  q.s = s;
+  q.t = t;
+  q.dsdx = f.dsdx;
+  q.dtdx = f.dtdx;
+  q.dsdy = f.dsdy;
+  q.dtdy = f.dtdy;
+  q.interp = interp(filter);
+  q.periodic = wrap == TextureWrap::periodic;
+  return impl_->system->lookup(id, q);
 }
 
-glm::dvec3 TextureCache::environment(int id, const glm::dvec3& d) const {
-  return impl_->system->environment(id, d);
+glm::dvec3 TextureCache::environment(int id, const glm::dvec3& d, TextureFilter filter,
+                                     const glm::dvec3& ddx, const glm::dvec3& ddy) const {
+  return impl_->system->environment(id, d, ddx, ddy, interp(filter));
 }
 
 }  // namespace zs

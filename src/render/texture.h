@@ -9,11 +9,17 @@
 #include <glm/vec3.hpp>
 
 #include "core/error.h"
+#include "scene/scene_desc.h"
 
 namespace zs {
 
 /// How lookups outside [0, 1] behave.
 enum class TextureWrap { clamp, periodic };
+
+/// How (s, t) change across a pixel's footprint (render/footprint); all zero reads MIP level 0.
+struct TextureFootprint {
+  double dsdx = 0, dtdx = 0, dsdy = 0, dtdy = 0;
+};
 
 /// Opened textures by id. Lookups are thread-safe.
 class TextureCache {
@@ -27,10 +33,15 @@ class TextureCache {
   /// id. The same path opened twice gives the same id.
   int open(const std::string& path, const SourceLoc& where);
 
-  /// Linear RGB at (s, t), t = 0 at the top of the image.
-  glm::dvec3 lookup(int id, double s, double t, TextureWrap wrap) const;
-  /// Linear RGB of a lat-long environment map along `direction` (y up).
-  glm::dvec3 environment(int id, const glm::dvec3& direction) const;
+  /// Linear RGB at (s, t), t = 0 at the top of the image, filtered by `filter` over the MIP
+  /// level the footprint asks for.
+  glm::dvec3 lookup(int id, double s, double t, TextureWrap wrap, TextureFilter filter,
+                    const TextureFootprint& footprint = {}) const;
+  /// Linear RGB of a lat-long environment map along `direction` (y up); `ddx`, `ddy` are the
+  /// footprint's spread of directions (zero: level 0).
+  glm::dvec3 environment(int id, const glm::dvec3& direction, TextureFilter filter,
+                         const glm::dvec3& ddx = glm::dvec3(0),
+                         const glm::dvec3& ddy = glm::dvec3(0)) const;
 
   struct Impl;
 

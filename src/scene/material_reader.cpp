@@ -13,7 +13,7 @@
 namespace zs {
 namespace {
 
-/// `{ texture = "file", mapping = "uv" | "spherical" | "triplanar", scale = s }`.
+/// `{ texture = "file", mapping = "uv" | "spherical" | "triplanar", scale = s, filter = "…" }`.
 TextureDesc read_texture(const TomlDocument& doc, const toml::table& table) {
   TableReader reader(doc, table, "texture");
   TextureDesc texture;
@@ -40,11 +40,23 @@ TextureDesc read_texture(const TomlDocument& doc, const toml::table& table) {
                                    1 / kMaxSceneQuantity, kMaxSceneQuantity, scale->value));
     texture.scale = scale->value;
   }
+  texture.filter = read_texture_filter(reader);
   reader.reject_unknown();
   return texture;
 }
 
 }  // namespace
+
+TextureFilter read_texture_filter(TableReader& reader) {
+  auto filter = reader.string("filter");
+  if (!filter) return TextureFilter::bilinear;
+  const std::vector<std::string> names = {"bilinear", "bicubic", "closest"};
+  if (filter->value == "bilinear") return TextureFilter::bilinear;
+  if (filter->value == "bicubic") return TextureFilter::bicubic;
+  if (filter->value == "closest") return TextureFilter::closest;
+  fail(filter->loc, fmt::format("unknown filter '{}'{}: use bilinear, bicubic or closest",
+                                filter->value, did_you_mean(filter->value, names)));
+}
 
 void read_material_keys(TableReader& reader, MaterialDesc& material) {
   const TomlDocument& doc = reader.doc();

@@ -12,4 +12,8 @@ namespace zs {
 /// a colour in the catalogue) and the unknown keys are the caller's.
 void read_material_keys(TableReader& reader, MaterialDesc& material);
 
+/// `filter = "bilinear" | "bicubic" | "closest"` of a texture or an [environment] (default
+/// bilinear); an unknown name is an error at its place with a "did you mean".
+TextureFilter read_texture_filter(TableReader& reader);
+
 }  // namespace zs

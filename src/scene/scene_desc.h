@@ -35,6 +35,11 @@ struct StrategyDesc {
 };
 
 /// [environment]: what rays that leave the scene see — the background and what mirrors reflect.
+/// How an image texture is sampled between texels (`filter = "…"`): OpenImageIO's
+/// InterpBilinear, InterpBicubic (a cubic B-spline) or InterpClosest, with MIP levels by the
+/// ray footprint in every case.
+enum class TextureFilter { bilinear, bicubic, closest };
+
 struct EnvironmentDesc {
   enum class Kind { none, color, latlong, cubemap } kind = Kind::none;
   glm::dvec3 color{0};
@@ -43,6 +48,7 @@ struct EnvironmentDesc {
   Located<std::string> path;
   double intensity = 1;
   double rotate = 0;  ///< degrees about +y
+  TextureFilter filter = TextureFilter::bilinear;
   SourceLoc loc;
 };
 
@@ -104,6 +110,7 @@ struct TextureDesc {
     triplanar,  ///< three axis projections blended by the object-space normal
   } mapping = Mapping::automatic;
   double scale = 1;  ///< texture repeats per object unit (triplanar) or per turn (spherical)
+  TextureFilter filter = TextureFilter::bilinear;
   SourceLoc loc;
 };
 

@@ -211,6 +211,7 @@ EnvironmentDesc read_environment(const TomlDocument& doc, const toml::table& tab
   }
   env.intensity = nonnegative_number(reader, "intensity", env.intensity);
   if (auto rotate = reader.number("rotate")) env.rotate = rotate->value;
+  env.filter = read_texture_filter(reader);
   reader.reject_unknown();
   if (kinds != 1)
     fail(env.loc, "[environment] needs exactly one of color, latlong, cubemap");

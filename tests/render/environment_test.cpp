@@ -101,6 +101,62 @@ TEST(Environment, HorizontalCrossGivesExactColours) {
   check_faces(env);
 }
 
+/// An 8-bit code pattern of face f: a gradient and a checker, so that lookups between texels
+/// blend unequal codes and the order of filtering and sRGB decoding shows.
+uint8_t face_code(int f, int x, int y, int c) {
+  return static_cast<uint8_t>((37 * f + 11 * x + 5 * y + 60 * c + ((x + y) % 2) * 90) % 256);
+}
+
+/// sRGB decoding of an 8-bit code written out (IEC 61966-2-1), not the renderer's table.
+double srgb_to_linear(int code) {
+  const double v = code / 255.0;
+  return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+}
+
+TEST(Environment, EightBitCrossIsDecodedAsItsSixFaces) {
+  Scratch scratch;
+  const int size = 8;
+  const int cell[6][2] = {{2, 1}, {0, 1}, {1, 0}, {1, 2}, {1, 1}, {3, 1}};
+  OIIO::ImageBuf cross(OIIO::ImageSpec(4 * size, 3 * size, 3, OIIO::TypeDesc::UINT8));
+  for (int f = 0; f < 6; ++f) {
+    OIIO::ImageBuf face(OIIO::ImageSpec(size, size, 3, OIIO::TypeDesc::UINT8));
+    for (int y = 0; y < size; ++y)
+      for (int x = 0; x < size; ++x) {
+        float v[3];
+        for (int c = 0; c < 3; ++c) v[c] = face_code(f, x, y, c) / 255.0f;
+        face.setpixel(x, y, v);
+        cross.setpixel(cell[f][0] * size + x, cell[f][1] * size + y, v);
+      }
+    ASSERT_TRUE(face.write((scratch.dir / (std::string("sky_") + kFaceName[f] + ".png")).string()));
+  }
+  ASSERT_TRUE(cross.write((scratch.dir / "cross.png").string()));
+  EnvironmentDesc faces_desc, cross_desc;
+  faces_desc.kind = cross_desc.kind = EnvironmentDesc::Kind::cubemap;
+  faces_desc.path.value = (scratch.dir / "sky_{face}.png").string();
+  cross_desc.path.value = (scratch.dir / "cross.png").string();
+  TextureCache textures;
+  const Environment faces(faces_desc, &textures), from_cross(cross_desc, &textures);
+  // The centre of texel (3, 5) of +z, by closest lookup... and by bilinear at that centre: the
+  // decoded code, written out here.
+  const glm::dvec3 centre(-1 + 2 * 3.5 / size, 1 - 2 * 5.5 / size, 1);  // +z: s from x, t from −y
+  const glm::dvec3 want(srgb_to_linear(face_code(4, 3, 5, 0)), srgb_to_linear(face_code(4, 3, 5, 1)),
+                        srgb_to_linear(face_code(4, 3, 5, 2)));
+  expect_color(from_cross.radiance(centre), want, "cross, texel centre of +z");
+  expect_color(faces.radiance(centre), want, "faces, texel centre of +z");
+  // Everywhere else (between texels too), the cross and the six faces agree.
+  int checked = 0;
+  for (int i = 0; i < 24; ++i)
+    for (int j = 0; j < 12; ++j) {
+      const double phi = 2 * M_PI * (i + 0.3) / 24, theta = M_PI * (j + 0.4) / 12;
+      const glm::dvec3 d(std::sin(theta) * std::cos(phi), std::cos(theta),
+                         std::sin(theta) * std::sin(phi));
+      expect_color(from_cross.radiance(d), faces.radiance(d), "direction " + std::to_string(i) +
+                                                                  "," + std::to_string(j));
+      ++checked;
+    }
+  EXPECT_EQ(checked, 288);
+}
+
 TEST(Environment, LatLongPolesAndHorizon) {
   // Columns by longitude around +x (s = 1/4), +z (1/2), −x (3/4), −z (0 and 1); the top and
   // bottom eighths are the poles.

@@ -34,7 +34,7 @@ Film resized(const Film& film, int n);
 Film contact_sheet(const ContactSheetLayout& layout);
 std::string cut_cube_cross(const std::string& path, const int (&cells)[6][2],
                            const std::filesystem::path& dir,
-                           const std::array<std::string, 6>& files);
+                           std::array<std::string, 6>& files);
 
 // oiio_texture.cpp
 std::unique_ptr<TextureBackend> make_texture_system();

@@ -37,7 +37,7 @@ class OiioBackend final : public ImageBackend {
   }
   std::string cut_cube_cross(const std::string& path, const int (&cells)[6][2],
                              const std::filesystem::path& dir,
-                             const std::array<std::string, 6>& files) const override {
+                             std::array<std::string, 6>& files) const override {
     return oiio::cut_cube_cross(path, cells, dir, files);
   }
   std::unique_ptr<TextureBackend> make_texture_system() const override {

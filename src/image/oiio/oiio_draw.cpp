@@ -145,19 +145,27 @@ Film contact_sheet(const ContactSheetLayout& layout) {
 }
 
 std::string cut_cube_cross(const std::string& path, const int (&cells)[6][2],
-                           const std::filesystem::path& dir,
-                           const std::array<std::string, 6>& files) {
+                           const std::filesystem::path& dir, std::array<std::string, 6>& files) {
+  // Read in the file's own pixel type: an 8-bit cross holds sRGB-encoded values, and faces cut
+  // into float would lose the 8 bits that tell the TextureSystem to decode them
+  // (oiio_texture's Entry::srgb), so the cross would come out encoded twice.
   OIIO::ImageBuf cross(path);
-  if (!cross.read(0, 0, true, OIIO::TypeDesc::FLOAT)) return cross.geterror();
+  if (!cross.read(0, 0, true)) return cross.geterror();
   const int w = cross.spec().width, h = cross.spec().height;
   if (w % 4 != 0 || h % 3 != 0 || w / 4 != h / 3)
     return fmt::format("a cross-layout cube map must be 4 × 3 square faces, got {}×{}", w, h);
+  // 8- and 16-bit crosses become PNG faces of the same type and colour space, exactly what six
+  // face files of that kind would be; anything else float EXR.
+  const OIIO::TypeDesc format = cross.spec().format;
+  const bool integer = format == OIIO::TypeDesc::UINT8 || format == OIIO::TypeDesc::UINT16;
   std::filesystem::create_directories(dir);
   const int size = w / 4;
   for (int f = 0; f < 6; ++f) {
     const int x0 = cells[f][0] * size, y0 = cells[f][1] * size;
     OIIO::ImageBuf face = OIIO::ImageBufAlgo::cut(cross, OIIO::ROI(x0, x0 + size, y0, y0 + size));
-    if (!face.write((dir / files[f]).string())) return face.geterror();
+    files[f] = (dir / (files[f] + (integer ? ".png" : ".exr"))).string();
+    if (!integer) face.set_write_format(OIIO::TypeDesc::FLOAT);
+    if (!face.write(files[f])) return face.geterror();
   }
   return "";
 }

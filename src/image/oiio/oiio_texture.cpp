@@ -45,27 +45,30 @@ class Textures final : public TextureBackend {
     return static_cast<int>(entries_.size() - 1);
   }
 
-  glm::dvec3 lookup(int id, double s, double t, bool periodic) const override {
+  glm::dvec3 lookup(int id, const TextureQuery& q) const override {
     const Entry& e = entries_[static_cast<size_t>(id)];
-    OIIO::TextureOpt options;
+    OIIO::TextureOpt options = with_interp(q.interp);
     options.swrap = options.twrap =
-        periodic ? OIIO::TextureOpt::WrapPeriodic : OIIO::TextureOpt::WrapClamp;
+        q.periodic ? OIIO::TextureOpt::WrapPeriodic : OIIO::TextureOpt::WrapClamp;
+    auto f = [](double v) { return static_cast<float>(v); };
     float rgb[3] = {0, 0, 0};
-    if (!system_->texture(e.name, options, static_cast<float>(s), static_cast<float>(t), 0, 0, 0,
-                          0, 3, rgb))
+    if (!system_->texture(e.name, options, f(q.s), f(q.t), f(q.dsdx), f(q.dtdx), f(q.dsdy),
+                          f(q.dtdy), 3, rgb))
       return glm::dvec3(0);
     return linear(e, rgb);
   }
 
-  glm::dvec3 environment(int id, const glm::dvec3& d) const override {
+  glm::dvec3 environment(int id, const glm::dvec3& d, const glm::dvec3& ddx,
+                         const glm::dvec3& ddy, TextureInterp interp) const override {
     const Entry& e = entries_[static_cast<size_t>(id)];
-    OIIO::TextureOpt options;
+    OIIO::TextureOpt options = with_interp(interp);
     options.swrap = OIIO::TextureOpt::WrapPeriodic;
     options.twrap = OIIO::TextureOpt::WrapClamp;
-    const Imath::V3f r(static_cast<float>(d.x), static_cast<float>(d.y), static_cast<float>(d.z));
-    const Imath::V3f zero(0, 0, 0);
+    auto v = [](const glm::dvec3& a) {
+      return Imath::V3f(static_cast<float>(a.x), static_cast<float>(a.y), static_cast<float>(a.z));
+    };
     float rgb[3] = {0, 0, 0};
-    if (!system_->environment(e.name, options, r, zero, zero, 3, rgb)) return glm::dvec3(0);
+    if (!system_->environment(e.name, options, v(d), v(ddx), v(ddy), 3, rgb)) return glm::dvec3(0);
     return linear(e, rgb);
   }
 
@@ -74,6 +77,18 @@ class Textures final : public TextureBackend {
     OIIO::ustring name;
     bool srgb = false;  ///< 8-bit images store sRGB-encoded values: decode lookups to linear
   };
+
+  /// Options with the filter asked for: OpenImageIO 2.4's own default is SmartBicubic (a
+  /// B-spline when magnifying), not the bilinear interpolation the docs promise.
+  static OIIO::TextureOpt with_interp(TextureInterp interp) {
+    OIIO::TextureOpt options;
+    switch (interp) {
+      case TextureInterp::bilinear: options.interpmode = OIIO::TextureOpt::InterpBilinear; break;
+      case TextureInterp::bicubic: options.interpmode = OIIO::TextureOpt::InterpBicubic; break;
+      case TextureInterp::closest: options.interpmode = OIIO::TextureOpt::InterpClosest; break;
+    }
+    return options;
+  }
 
   static glm::dvec3 linear(const Entry& e, float rgb[3]) {
     if (e.srgb)

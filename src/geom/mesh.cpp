@@ -146,6 +146,8 @@ void finish_mesh(TriangleMesh& mesh, const std::string& file_name) {
   }
   if (!mesh.uvs.empty() && mesh.uvs.size() != nv) mesh.uvs.clear();
   if (!mesh.colors.empty() && mesh.colors.size() != nv) mesh.colors.clear();
+  if (!mesh.face_colors.empty() && mesh.face_colors.size() != mesh.triangle_count())
+    mesh.face_colors.clear();
 
   // Drop degenerate triangles in place, keeping the order of the others.
   std::size_t kept = 0;
@@ -157,11 +159,13 @@ void finish_mesh(TriangleMesh& mesh, const std::string& file_name) {
     mesh.indices[3 * kept] = a;
     mesh.indices[3 * kept + 1] = b;
     mesh.indices[3 * kept + 2] = c;
+    if (!mesh.face_colors.empty()) mesh.face_colors[kept] = mesh.face_colors[tri];
     ++kept;
   }
   mesh.stats.degenerate_dropped += count - kept;
   mesh.indices.resize(3 * kept);
   mesh.indices.shrink_to_fit();
+  if (!mesh.face_colors.empty()) mesh.face_colors.resize(kept);
   mesh.stats.triangles = kept;
   if (kept == 0) {
     if (count == 0) throw Error(where, "the mesh has no faces");

@@ -36,6 +36,8 @@ struct TriangleMesh {
   std::vector<glm::vec3> normals;  ///< unit length; may be empty before finish_mesh
   std::vector<glm::vec2> uvs;      ///< may be empty
   std::vector<glm::vec3> colors;   ///< linear RGB in [0, 1]; may be empty
+  /// Per triangle (as `indices` / 3), linear RGB in [0, 1]: OFF face colours; may be empty.
+  std::vector<glm::vec3> face_colors;
   std::vector<uint32_t> indices;   ///< 3 per triangle, counter-clockwise seen from the front
   MeshLoadStats stats;
 

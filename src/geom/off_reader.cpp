@@ -358,7 +358,23 @@ class OffParser {
                                               extra, extra == 1 ? "" : "s", count, f));
       }
       for (std::size_t i = 1 + count; i < t.size(); ++i) coordinate(t[i], "face colour value");
+      const std::size_t before = mesh_.indices.size() / 3;
       add_polygon(polygon, corners, f);
+      // r g b [a] is the face's colour (Geomview: integers 0..255 or reals 0..1); a colour-map
+      // index names a map the file does not carry, so it gives none (white). Face colours are
+      // kept from the first face that has one; the faces before it get white.
+      if (extra < 3 && !any_face_color_) continue;
+      glm::vec3 rgb(1.0f);
+      if (extra >= 3) {
+        const bool bytes = std::all_of(t.begin() + static_cast<std::ptrdiff_t>(1 + count),
+                                       t.end(),
+                                       [](const Token& c) { return is_integer_literal(c.text); });
+        for (int c = 0; c < 3; ++c) rgb[c] = coordinate(t[1 + count + c], "face colour value");
+        if (bytes) rgb /= 255.0f;
+        any_face_color_ = true;
+      }
+      mesh_.face_colors.resize(before, glm::vec3(1.0f));
+      mesh_.face_colors.resize(mesh_.indices.size() / 3, rgb);
     }
   }
 
@@ -383,6 +399,7 @@ class OffParser {
 
   LineReader in_;
   OffFormat format_;
+  bool any_face_color_ = false;  ///< some face gave r g b: keep face_colors
   std::size_t vertex_count_ = 0;
   std::size_t face_count_ = 0;
   TriangleMesh mesh_;

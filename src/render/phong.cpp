@@ -31,6 +31,28 @@ void mesh_texture_fields(const Scene& scene, const SceneHit& hit, ShadingPoint& 
   }
 }
 
+/// A coloured mesh's colour at the hit: the triangle's face colour; else its vertex colours,
+/// interpolated barycentrically on smooth meshes and their mean on flat-shaded ones.
+void mesh_color(const MeshObject& object, const SceneHit& hit, ShadingPoint& s) {
+  const TriangleMesh& mesh = *object.mesh;
+  const size_t triangle = static_cast<size_t>(hit.triangle);
+  if (!mesh.face_colors.empty()) {
+    s.has_color = true;
+    s.color = glm::dvec3(mesh.face_colors[triangle]);
+    return;
+  }
+  if (mesh.colors.empty()) return;
+  const uint32_t* corner = &mesh.indices[3 * triangle];
+  const glm::dvec3 c0(mesh.colors[corner[0]]), c1(mesh.colors[corner[1]]), c2(mesh.colors[corner[2]]);
+  s.has_color = true;
+  if (object.flat) {
+    s.color = (c0 + c1 + c2) / 3.0;
+  } else {
+    const double u = hit.u, v = hit.v;
+    s.color = (1.0 - u - v) * c0 + u * c1 + v * c2;
+  }
+}
+
 /// The texture's colour at a surface point, by the material's mapping.
 glm::dvec3 texture_color(const TextureCache& textures, int id, const TextureDesc& desc,
                          const ShadingPoint& p) {
@@ -121,6 +143,7 @@ ShadingPoint mesh_point(const Scene& scene, const SceneHit& hit, const glm::dvec
                      (std::max({a.x, a.y, a.z}) + hit.root.t * glm::length(hit.direction));
   s.front_material = object.front_material;
   s.back_material = object.back_material;
+  mesh_color(object, hit, s);
   return s;
 }
 
@@ -141,13 +164,21 @@ LitPoint lit_point(const ShadeContext& context, const SceneHit& hit, const glm::
   point.material = &m;
   point.diffuse = m.diffuse;
   point.ambient = m.ambient;
+  // A mesh's colours and a texture each multiply the diffuse colour; an ambient the material
+  // does not set follows the product.
+  bool tinted = false;
+  if (surface.has_color) {
+    point.diffuse *= surface.color;
+    tinted = true;
+  }
   if (m.diffuse_texture && context.textures) {
     if (hit.kind == SceneHit::Kind::mesh) mesh_texture_fields(scene, hit, surface);
     const glm::dvec3 texel = texture_color(*context.textures, context.material_texture[material],
                                            *m.diffuse_texture, surface);
     point.diffuse *= texel;
-    if (m.ambient_follows_texture) point.ambient = ambient_per_diffuse * point.diffuse;
+    tinted = true;
   }
+  if (tinted && m.ambient_follows_texture) point.ambient = ambient_per_diffuse * point.diffuse;
 
   const glm::dvec3 p = surface.position;
   // Spawned rays leave along the geometric normal, by the hit's error bound: an interpolated

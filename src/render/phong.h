@@ -65,6 +65,9 @@ struct ShadingPoint {
   glm::dvec3 object_position{0}, object_normal{0};  ///< for texture mappings
   bool has_uv = false;
   double uv_s = 0, uv_t = 0;  ///< the mesh's texture coordinates, t = 0 at the image top
+  /// A mesh's vertex or face colour at the hit (linear RGB), which multiplies the diffuse colour.
+  bool has_color = false;
+  glm::dvec3 color{1};
 };
 
 /// (a) An implicit hit's point from its SurfacePoint (ImplicitObject::surface_at / surfaces_at).

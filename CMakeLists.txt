@@ -114,7 +114,7 @@ zs_module(scene  SOURCES src/scene/scene_file.cpp src/scene/toml_reader.cpp src/
 target_compile_definitions(zs_scene PRIVATE ZS_CATALOG_DIR="${PROJECT_SOURCE_DIR}/surfaces")
 zs_module(accel  SOURCES src/accel/embree_scene.cpp src/accel/object_list.cpp src/accel/user_geometry.cpp DEPS zs_geom embree)
 zs_module(render SOURCES src/render/camera.cpp src/render/phong.cpp src/render/integrator.cpp
-                 src/render/environment.cpp src/render/texture.cpp
+                 src/render/environment.cpp src/render/texture.cpp src/render/footprint.cpp
                  src/render/progress.cpp src/render/volume.cpp src/render/stereo.cpp
                  src/render/coherent_camera.cpp src/render/coherent_shadow.cpp
                  src/render/brick_spans.cpp DEPS zs_scene zs_accel zs_image TBB::tbb)

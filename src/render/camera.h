@@ -30,6 +30,9 @@ class Camera {
   /// How fast a pixel's footprint grows with distance: the angle one pixel subtends
   /// (perspective), 0 for orthographic views whose footprint does not grow.
   double pixel_spread() const { return orthographic_ ? 0.0 : 2 * half_height_ / height_; }
+  /// A pixel's width where rays start: the view height over the rows (orthographic), 0 for a
+  /// pinhole.
+  double pixel_width() const { return orthographic_ ? 2 * half_height_ / height_ : 0.0; }
 
   /// The same rays as affine functions of (px, py), direction not normalised (roots/coherent).
   AffineRays affine_rays() const;

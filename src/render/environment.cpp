@@ -14,6 +14,7 @@
 #include "image/image_backend.h"
 #include "image/image_check.h"
 #include "math/transform.h"
+#include "render/footprint.h"
 
 namespace zs {
 
@@ -77,6 +78,20 @@ int cube_face(const glm::dvec3& d, double& s, double& t) {
   return face;
 }
 
+void face_coordinates(int face, const glm::dvec3& d, double& s, double& t) {
+  double sc, tc, ma;
+  switch (face) {
+    case 0: ma = d.x, sc = -d.z, tc = -d.y; break;
+    case 1: ma = -d.x, sc = d.z, tc = -d.y; break;
+    case 2: ma = d.y, sc = d.x, tc = d.z; break;
+    case 3: ma = -d.y, sc = d.x, tc = -d.z; break;
+    case 4: ma = d.z, sc = d.x, tc = -d.y; break;
+    default: ma = -d.z, sc = -d.x, tc = -d.y; break;
+  }
+  s = 0.5 * (sc / ma + 1);
+  t = 0.5 * (tc / ma + 1);
+}
+
 Environment::Environment(const EnvironmentDesc& desc, TextureCache* textures)
     : kind_(desc.kind),
       color_(desc.color),
@@ -118,14 +133,30 @@ Environment::~Environment() {
   if (!scratch_.empty()) fs::remove_all(scratch_, ignored);
 }
 
-glm::dvec3 Environment::radiance(const glm::dvec3& direction) const {
+glm::dvec3 Environment::radiance(const glm::dvec3& direction, double spread) const {
   if (kind_ == EnvironmentDesc::Kind::none) return glm::dvec3(0);
   if (kind_ == EnvironmentDesc::Kind::color) return color_ * intensity_;
   const glm::dvec3 d = env_from_world_ * direction;
-  if (kind_ == EnvironmentDesc::Kind::latlong) return textures_->environment(latlong_, d, filter_) * intensity_;
+  // The cone's directions about d: what the lookup filters over (its MIP level).
+  glm::dvec3 ddx(0), ddy(0);
+  if (spread > 0) direction_footprint(glm::normalize(d), spread, ddx, ddy);
+  if (kind_ == EnvironmentDesc::Kind::latlong)
+    return textures_->environment(latlong_, d, filter_, ddx, ddy) * intensity_;
   double s, t;
   const int face = cube_face(d, s, t);
-  return textures_->lookup(faces_[face], s, t, TextureWrap::clamp, filter_) * intensity_;
+  TextureFootprint footprint;
+  if (spread > 0) {
+    // The face's (s, t) of the cone's edge directions, on this face, less the centre's.
+    const glm::dvec3 unit = glm::normalize(d);
+    double sx, tx, sy, ty;
+    face_coordinates(face, unit + ddx, sx, tx);
+    face_coordinates(face, unit + ddy, sy, ty);
+    double s0, t0;
+    face_coordinates(face, unit, s0, t0);
+    footprint = {sx - s0, tx - t0, sy - s0, ty - t0};
+  }
+  return textures_->lookup(faces_[face], s, t, TextureWrap::clamp, filter_, footprint) *
+         intensity_;
 }
 
 }  // namespace zs

@@ -18,6 +18,9 @@ namespace zs {
 /// The cube-map face for a direction by its major axis, OpenGL convention: 0..5 = +x −x +y −y
 /// +z −z, with (s, t) in [0, 1]² and t = 0 at the top of the face image.
 int cube_face(const glm::dvec3& direction, double& s, double& t);
+/// (s, t) of `direction` projected onto cube face `face` (as cube_face gives them on its own
+/// face), for the footprint of a lookup whose directions straddle a face's edge.
+void face_coordinates(int face, const glm::dvec3& direction, double& s, double& t);
 
 /// Radiance arriving from infinitely far away along a direction.
 class Environment {
@@ -29,8 +32,9 @@ class Environment {
   Environment(const Environment&) = delete;
   Environment& operator=(const Environment&) = delete;
 
-  /// Linear RGB seen looking along `direction` (world space, any length). Thread-safe.
-  glm::dvec3 radiance(const glm::dvec3& direction) const;
+  /// Linear RGB seen looking along `direction` (world space, any length) by a ray cone of
+  /// angle `spread` (render/footprint; 0: MIP level 0). Thread-safe.
+  glm::dvec3 radiance(const glm::dvec3& direction, double spread = 0) const;
 
  private:
   EnvironmentDesc::Kind kind_;

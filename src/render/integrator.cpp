@@ -70,8 +70,15 @@ struct Context {
   bool display = false;  ///< [render] shading_space = "display" (write_pixel)
 };
 
-glm::dvec3 escaped(const Context& c, const glm::dvec3& direction) {
-  return c.environment ? c.environment->radiance(direction) : c.scene.desc.render.background;
+glm::dvec3 escaped(const Context& c, const glm::dvec3& direction, const RayCone& cone) {
+  return c.environment ? c.environment->radiance(direction, cone.spread)
+                       : c.scene.desc.render.background;
+}
+
+/// The cone of a mirror ray leaving a hit at `distance` along a ray with cone `cone`: it starts
+/// as wide as the cone was there and keeps its spread (render/footprint).
+RayCone reflected_cone(const RayCone& cone, double distance) {
+  return {cone.width_at(distance), cone.spread};
 }
 
 /// The volumes between o and the first opaque surface along d (render/volume); nothing to
@@ -88,19 +95,21 @@ void through_volumes(const VolumeSegment& fog, const glm::dvec3& before, glm::dv
   color = before + fog.color + fog.transmittance * (color - before);
 }
 
-/// Colour seen along a mirror-reflection ray, following up to `depth` more reflections.
+/// Colour seen along a mirror-reflection ray with cone `cone`, following up to `depth` more
+/// reflections.
 glm::dvec3 reflected(const Context& c, const glm::dvec3& origin, const glm::dvec3& direction,
-                     int depth, TileStats& stats) {
+                     int depth, TileStats& stats, const RayCone& cone) {
   ++stats.render.reflection_rays;
   auto hit = c.accel.intersect(origin, direction, 0, std::numeric_limits<double>::infinity(),
                                stats.objects);
   const VolumeSegment fog = volumes_along(c, origin, direction, hit, stats);
-  if (!hit) return fog.color + fog.transmittance * escaped(c, direction);
-  const ShadedSample s = shade(c.shading, *hit, direction, stats.objects, stats.shade);
+  if (!hit) return fog.color + fog.transmittance * escaped(c, direction, cone);
+  const ShadedSample s = shade(c.shading, *hit, direction, stats.objects, stats.shade, cone);
   glm::dvec3 color = s.color;
   if (depth > 0 && s.reflect != glm::dvec3(0)) {
     const glm::dvec3 r = direction - 2 * glm::dot(direction, s.normal) * s.normal;
-    color += s.reflect * reflected(c, s.spawn_origin, r, depth - 1, stats);
+    color += s.reflect * reflected(c, s.spawn_origin, r, depth - 1, stats,
+                                   reflected_cone(cone, s.depth));
   }
   return fog.color + fog.transmittance * color;
 }
@@ -122,19 +131,22 @@ void add_sample(const Context& c, const CameraRay& ray, const std::optional<Scen
   const VolumeSegment fog = volumes_along(c, ray.origin, ray.direction, hit, stats);
   if (!hit) {
     ++stats.render.misses;
-    color += c.environment ? c.environment->radiance(ray.direction) : c.scene.desc.render.background;
+    color += escaped(c, ray.direction, c.shading.camera_cone);
     if (c.shading.volumes) through_volumes(fog, color_before, color);
     return;
   }
   ++stats.render.hits;
   ++pixel.hits;
   const ShadedSample s =
-      shaded ? *shaded : shade(c.shading, *hit, ray.direction, stats.objects, stats.shade);
+      shaded ? *shaded
+             : shade(c.shading, *hit, ray.direction, stats.objects, stats.shade,
+                     c.shading.camera_cone);
   color += s.color;
   const int max_depth = c.scene.desc.render.max_depth;
   if (max_depth > 0 && s.reflect != glm::dvec3(0)) {
     const glm::dvec3 r = ray.direction - 2 * glm::dot(ray.direction, s.normal) * s.normal;
-    color += s.reflect * reflected(c, s.spawn_origin, r, max_depth - 1, stats);
+    color += s.reflect * reflected(c, s.spawn_origin, r, max_depth - 1, stats,
+                                   reflected_cone(c.shading.camera_cone, s.depth));
   }
   if (c.shading.volumes) through_volumes(fog, color_before, color);
   pixel.normal += s.normal;
@@ -298,6 +310,12 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
   if (scene.desc.environment.kind != EnvironmentDesc::Kind::none)
     environment = std::make_unique<Environment>(scene.desc.environment, textures.get());
   ShadeContext shading{scene, accel, textures.get(), {}};
+  // Ray cones only where an image is looked up (the cost stays zero without one): each sample
+  // covers 1/samples of its pixel, so its cone is the pixel's over √samples.
+  if (textures) {
+    const double share = 1 / std::sqrt(static_cast<double>(settings.samples));
+    shading.camera_cone = {camera.pixel_width() * share, camera.pixel_spread() * share};
+  }
   std::unique_ptr<VolumeSet> volumes;
   if (!scene.volumes.empty()) volumes = std::make_unique<VolumeSet>(scene.volumes, scene.lights);
   shading.volumes = volumes.get();

@@ -56,7 +56,7 @@ void PacketShader::shade(const CameraPacket& packet, ObjectStats& eval, ShadeSta
   for (int lane = 0; lane < count; ++lane)
     if (packet.hit(lane))
       points_[lane] = lit_point(context_, *packet.hit(lane), packet.ray(lane).direction,
-                                surfaces_[lane], stats);
+                                surfaces_[lane], stats, context_.camera_cone);
   // Per light, the lanes whose shadow ray it casts go out as one packet; each lane then adds
   // the lights in scene order, as shade() does.
   for (size_t i = 0; i < scene.lights.size(); ++i) {

@@ -11,8 +11,8 @@
 namespace zs {
 namespace {
 
-/// The texture-mapping fields of a mesh hit (object position and normal, UV), which shading
-/// reads only for a textured material.
+/// The texture-mapping fields of a mesh hit (object position and normal, UV and its
+/// gradients), which shading reads only for a textured material.
 void mesh_texture_fields(const Scene& scene, const SceneHit& hit, ShadingPoint& s) {
   const TriangleMesh& mesh = *scene.meshes[hit.object].mesh;
   const uint32_t* corner = &mesh.indices[3 * static_cast<size_t>(hit.triangle)];
@@ -22,13 +22,35 @@ void mesh_texture_fields(const Scene& scene, const SceneHit& hit, ShadingPoint& 
   s.object_position = w * p0 + static_cast<double>(hit.u) * p1 + static_cast<double>(hit.v) * p2;
   s.object_normal = glm::normalize(glm::cross(p1 - p0, p2 - p0));
   if (!mesh.uvs.empty()) {
-    const glm::dvec2 uv = w * glm::dvec2(mesh.uvs[corner[0]]) +
-                          static_cast<double>(hit.u) * glm::dvec2(mesh.uvs[corner[1]]) +
-                          static_cast<double>(hit.v) * glm::dvec2(mesh.uvs[corner[2]]);
+    const glm::dvec2 uv0(mesh.uvs[corner[0]]), uv1(mesh.uvs[corner[1]]), uv2(mesh.uvs[corner[2]]);
+    const glm::dvec2 uv = w * uv0 + static_cast<double>(hit.u) * uv1 + static_cast<double>(hit.v) * uv2;
     s.has_uv = true;
     s.uv_s = uv.x;
     s.uv_t = 1 - uv.y;  // UV v grows upwards, image rows downwards
+    triangle_uv_gradients(p0, p1, p2, uv0, uv1, uv2, s.grad_u, s.grad_v);
   }
+}
+
+/// Object-space vectors spanning the footprint of a textured hit: the cone's ellipse on the
+/// surface (render/footprint), carried into the object's coordinates.
+struct SurfaceFootprint {
+  glm::dvec3 dpdx{0}, dpdy{0};
+};
+
+SurfaceFootprint surface_footprint_at(const Scene& scene, const SceneHit& hit,
+                                      const glm::dvec3& direction, const ShadingPoint& p,
+                                      double distance, const RayCone& cone) {
+  SurfaceFootprint f;
+  if (cone.empty()) return f;
+  glm::dvec3 dpdx, dpdy;
+  surface_footprint(direction, p.geometric_normal, cone.width_at(distance), dpdx, dpdy);
+  const glm::dmat4& world_from_object = hit.kind == SceneHit::Kind::mesh
+                                            ? scene.meshes[hit.object].world_from_object
+                                            : scene.objects[hit.object]->world_from_object();
+  const glm::dmat3 object_from_world = glm::inverse(glm::dmat3(world_from_object));
+  f.dpdx = object_from_world * dpdx;
+  f.dpdy = object_from_world * dpdy;
+  return f;
 }
 
 /// A coloured mesh's colour at the hit: the triangle's face colour; else its vertex colours,
@@ -53,31 +75,45 @@ void mesh_color(const MeshObject& object, const SceneHit& hit, ShadingPoint& s) 
   }
 }
 
-/// The texture's colour at a surface point, by the material's mapping.
+/// The texture's colour at a surface point, by the material's mapping, filtered over `f`.
 glm::dvec3 texture_color(const TextureCache& textures, int id, const TextureDesc& desc,
-                         const ShadingPoint& p) {
+                         const ShadingPoint& p, const SurfaceFootprint& f) {
   using Mapping = TextureDesc::Mapping;
   Mapping mapping = desc.mapping;
   if (mapping == Mapping::automatic) mapping = p.has_uv ? Mapping::uv : Mapping::spherical;
   if (mapping == Mapping::uv && !p.has_uv) mapping = Mapping::spherical;
+  const TextureFilter filter = desc.filter;
   switch (mapping) {
-    case Mapping::uv:
-      return textures.lookup(id, p.uv_s * desc.scale, p.uv_t * desc.scale, TextureWrap::periodic, desc.filter);
+    case Mapping::uv: {
+      // t = 1 − v: its gradient is −∇v.
+      const TextureFootprint d =
+          footprint_of(desc.scale * p.grad_u, -desc.scale * p.grad_v, f.dpdx, f.dpdy);
+      return textures.lookup(id, p.uv_s * desc.scale, p.uv_t * desc.scale, TextureWrap::periodic,
+                             filter, d);
+    }
     case Mapping::spherical: {
       double s, t;
       spherical_coordinates(p.object_position, desc.scale, s, t);
-      return textures.lookup(id, s, t, TextureWrap::periodic, desc.filter);
+      glm::dvec3 grad_s, grad_t;
+      spherical_gradients(p.object_position, desc.scale, grad_s, grad_t);
+      return textures.lookup(id, s, t, TextureWrap::periodic, filter,
+                             footprint_of(grad_s, grad_t, f.dpdx, f.dpdy));
     }
     case Mapping::triplanar:
     case Mapping::automatic: {
-      // Three projections along the axes, blended by how much the normal faces each.
+      // Three projections along the axes, blended by how much the normal faces each; each
+      // projection's (s, t) moves with two components of the footprint.
       const glm::dvec3 q = p.object_position * desc.scale;
+      const glm::dvec3 dx = f.dpdx * desc.scale, dy = f.dpdy * desc.scale;
       glm::dvec3 w = glm::abs(p.object_normal);
       w = w * w * w * w;
       w /= (w.x + w.y + w.z);
-      return w.x * textures.lookup(id, q.z, 1 - q.y, TextureWrap::periodic, desc.filter) +
-             w.y * textures.lookup(id, q.x, 1 - q.z, TextureWrap::periodic, desc.filter) +
-             w.z * textures.lookup(id, q.x, 1 - q.y, TextureWrap::periodic, desc.filter);
+      return w.x * textures.lookup(id, q.z, 1 - q.y, TextureWrap::periodic, filter,
+                                   {dx.z, -dx.y, dy.z, -dy.y}) +
+             w.y * textures.lookup(id, q.x, 1 - q.z, TextureWrap::periodic, filter,
+                                   {dx.x, -dx.z, dy.x, -dy.z}) +
+             w.z * textures.lookup(id, q.x, 1 - q.y, TextureWrap::periodic, filter,
+                                   {dx.x, -dx.y, dy.x, -dy.y});
     }
   }
   return glm::dvec3(1);
@@ -148,7 +184,7 @@ ShadingPoint mesh_point(const Scene& scene, const SceneHit& hit, const glm::dvec
 }
 
 LitPoint lit_point(const ShadeContext& context, const SceneHit& hit, const glm::dvec3& direction,
-                   ShadingPoint& surface, ShadeStats& stats) {
+                   ShadingPoint& surface, ShadeStats& stats, const RayCone& cone) {
   const Scene& scene = context.scene;
   if (surface.singular) ++stats.singular_normals;
   LitPoint point;
@@ -173,8 +209,10 @@ LitPoint lit_point(const ShadeContext& context, const SceneHit& hit, const glm::
   }
   if (m.diffuse_texture && context.textures) {
     if (hit.kind == SceneHit::Kind::mesh) mesh_texture_fields(scene, hit, surface);
+    const SurfaceFootprint footprint = surface_footprint_at(
+        scene, hit, direction, surface, hit.root.t, cone);  // t: distance (unit direction)
     const glm::dvec3 texel = texture_color(*context.textures, context.material_texture[material],
-                                           *m.diffuse_texture, surface);
+                                           *m.diffuse_texture, surface, footprint);
     point.diffuse *= texel;
     tinted = true;
   }
@@ -237,7 +275,7 @@ ShadedSample shaded_sample(const LitPoint& point) {
 // line they cost the kummer bench 2–3 % of its CPU time).
 [[gnu::flatten]] ShadedSample shade(const ShadeContext& context, const SceneHit& hit,
                                     const glm::dvec3& direction, ObjectStats& eval,
-                                    ShadeStats& stats) {
+                                    ShadeStats& stats, const RayCone& cone) {
   const Scene& scene = context.scene;
   ShadingPoint surface;
   if (hit.kind == SceneHit::Kind::mesh) {
@@ -247,7 +285,7 @@ ShadedSample shaded_sample(const LitPoint& point) {
     surface = implicit_point(object, object.surface_at(hit.origin, hit.direction, hit.root,
                                                        eval[hit.object]));
   }
-  LitPoint point = lit_point(context, hit, direction, surface, stats);
+  LitPoint point = lit_point(context, hit, direction, surface, stats, cone);
   for (size_t i = 0; i < scene.lights.size(); ++i) {
     const Light& light = scene.lights[i];
     LightRay ray;

@@ -10,6 +10,7 @@
 #include "accel/embree_scene.h"
 #include "core/stats.h"
 #include "render/coherent_shadow.h"
+#include "render/footprint.h"
 #include "render/texture.h"
 #include "render/volume.h"
 #include "scene/scene.h"
@@ -42,12 +43,14 @@ struct ShadeContext {
   std::vector<int> material_texture;  ///< texture id per material, −1 for none
   const VolumeSet* volumes = nullptr;  ///< null when the scene has no volume
   const CoherentShadows* shadows = nullptr;  ///< shadow rays' restrictions per light, or null
+  RayCone camera_cone;  ///< a camera sample's cone (render/footprint): the MIP level of textures
 };
 
-/// Shades `hit` seen along `direction` (unit). Shadow rays start from the hit moved off the
-/// surface by its error bound, never by a fixed epsilon.
+/// Shades `hit` seen along `direction` (unit) by a ray whose cone is `cone` (texture
+/// footprints). Shadow rays start from the hit moved off the surface by its error bound, never
+/// by a fixed epsilon.
 ShadedSample shade(const ShadeContext& context, const SceneHit& hit, const glm::dvec3& direction,
-                   ObjectStats& eval, ShadeStats& stats);
+                   ObjectStats& eval, ShadeStats& stats, const RayCone& cone);
 
 // shade() in stages, so that a camera packet's hits can be shaded together
 // (render/packet_shade) with the same arithmetic: (a) the surface point of the hit, (b) the
@@ -65,6 +68,7 @@ struct ShadingPoint {
   glm::dvec3 object_position{0}, object_normal{0};  ///< for texture mappings
   bool has_uv = false;
   double uv_s = 0, uv_t = 0;  ///< the mesh's texture coordinates, t = 0 at the image top
+  glm::dvec3 grad_u{0}, grad_v{0};  ///< object-space gradients of the mesh's (u, v)
   /// A mesh's vertex or face colour at the hit (linear RGB), which multiplies the diffuse colour.
   bool has_color = false;
   glm::dvec3 color{1};
@@ -88,9 +92,10 @@ struct LitPoint {
   bool display = false;    ///< [render] shading_space = "display": the sample is clamped to 1
 };
 
-/// (b) `surface` (of `hit`, seen along `direction`) ready for lighting; counts a singular normal.
+/// (b) `surface` (of `hit`, seen along `direction` by a ray with cone `cone`) ready for
+/// lighting; counts a singular normal.
 LitPoint lit_point(const ShadeContext& context, const SceneHit& hit, const glm::dvec3& direction,
-                   ShadingPoint& surface, ShadeStats& stats);
+                   ShadingPoint& surface, ShadeStats& stats, const RayCone& cone);
 
 /// (c) The shadow ray from a lit point toward a light.
 struct LightRay {

@@ -2,7 +2,9 @@
 // as one horizontal cross) and a lat-long map with known colours at the poles and horizon.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include <OpenImageIO/imagebuf.h>
@@ -145,6 +147,7 @@ TEST(Environment, EightBitCrossIsDecodedAsItsSixFaces) {
   expect_color(faces.radiance(centre), want, "faces, texel centre of +z");
   // Everywhere else (between texels too), the cross and the six faces agree.
   int checked = 0;
+  double largest = 0;
   for (int i = 0; i < 24; ++i)
     for (int j = 0; j < 12; ++j) {
       const double phi = 2 * M_PI * (i + 0.3) / 24, theta = M_PI * (j + 0.4) / 12;
@@ -152,9 +155,12 @@ TEST(Environment, EightBitCrossIsDecodedAsItsSixFaces) {
                          std::sin(theta) * std::sin(phi));
       expect_color(from_cross.radiance(d), faces.radiance(d), "direction " + std::to_string(i) +
                                                                   "," + std::to_string(j));
+      const glm::dvec3 diff = glm::abs(from_cross.radiance(d) - faces.radiance(d));
+      largest = std::max({largest, diff.x, diff.y, diff.z});
       ++checked;
     }
   EXPECT_EQ(checked, 288);
+  std::printf("largest |cross - six faces| over %d directions: %.3g\n", checked, largest);
 }
 
 TEST(Environment, LatLongPolesAndHorizon) {

@@ -198,26 +198,35 @@ double box_filtered(int i, int j, int n) {
 
 TEST(Footprint, RecedingCheckerboardAtOneSampleApproachesItsBoxFilter) {
   Ground ground;
-  const RenderResult one = ground.render(1);
+  const RenderResult one = ground.render(1), many = ground.render(64);
   // Far rows: where a pixel's centre sees the ground beyond 20 units, so that a square (0.5
   // units) is smaller than a pixel (at 20 units a pixel is 20 · 2 tan 20° / 64 = 0.23 units;
   // the ground's foreshortening makes it ~4 squares deep).
-  double sum = 0;
+  double sum = 0, sum_many = 0, sum_between = 0;
   int pixels = 0, rows = 0;
   for (int j = 0; j < kHeight; ++j) {
     double distance = 0;
     if (seen(ray_direction(kWidth / 2.0, j + 0.5), &distance), !(distance > 20)) continue;
     ++rows;
     for (int i = 0; i < kWidth; ++i) {
-      sum += std::abs(one.film.rgba(i, j)[0] - box_filtered(i, j, 16));
+      const double box = box_filtered(i, j, 16);
+      sum += std::abs(one.film.rgba(i, j)[0] - box);
+      sum_many += std::abs(many.film.rgba(i, j)[0] - box);
+      sum_between += std::abs(one.film.rgba(i, j)[0] - many.film.rgba(i, j)[0]);
       ++pixels;
     }
   }
   const double mean = sum / pixels;
-  std::printf("far rows: %d, mean |1 spp − box filter| = %.4f\n", rows, mean);
+  // The figures the issue asks for: 1 spp against the box filter (and against the renderer's
+  // own 64 spp, the issue's measure), and 64 spp against the box filter.
+  std::printf("far rows: %d, mean |1 spp - box filter| = %.4f, |1 spp - 64 spp| = %.4f, "
+              "|64 spp - box filter| = %.4f\n",
+              rows, mean, sum_between / pixels, sum_many / pixels);
+  EXPECT_LT(sum_many / pixels, 0.1);
   EXPECT_GE(rows, 4);
-  // Measured 0.070 with the ray cones (5 rows), 0.403 reading level 0 only (every pixel a
-  // random texel of the black-and-white checker where the box filter is nearly 0.5 grey).
+  // Measured 0.070 with the ray cones (5 rows; 0.036 against 64 spp), 0.403 reading level 0
+  // only (0.393 against 64 spp): every pixel a random texel of the black-and-white checker
+  // where the box filter is nearly 0.5 grey.
   EXPECT_LT(mean, 0.1);
 }
 

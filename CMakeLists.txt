@@ -56,7 +56,7 @@ function(zs_module name)
 endfunction()
 
 zs_module(core   SOURCES src/core/error.cpp src/core/stats.cpp src/core/text.cpp src/core/file.cpp
-                 src/core/temp_files.cpp
+                 src/core/temp_files.cpp src/core/child_process.cpp
                  DEPS fmt::fmt)
 zs_module(math   SOURCES src/math/math.cpp src/math/transform.cpp DEPS zs_core glm::glm)
 zs_module(expr   SOURCES src/expr/opcodes.cpp src/expr/parser.cpp src/expr/graph.cpp src/expr/tape.cpp
@@ -91,7 +91,7 @@ target_link_libraries(zs_image_oiio PUBLIC zs_image OpenImageIO::OpenImageIO)
 add_library(zeroset-oiio MODULE ${zs_image_oiio_sources} src/image/oiio/oiio_module.cpp
             src/image/image_io.cpp src/image/image_file.cpp src/image/png_writer.cpp
             src/image/srgb8.cpp src/image/film.cpp src/core/error.cpp
-            src/core/temp_files.cpp)
+            src/core/temp_files.cpp src/core/child_process.cpp)
 target_include_directories(zeroset-oiio PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(zeroset-oiio PRIVATE zs_options fmt::fmt glm::glm PNG::PNG ZLIB::ZLIB TBB::tbb
                       OpenImageIO::OpenImageIO)

@@ -1,5 +1,7 @@
 #include "core/temp_files.h"
 
+#include "core/child_process.h"
+
 #include <signal.h>
 #include <unistd.h>
 
@@ -20,6 +22,8 @@ Slot own_slots[kSlots];
 std::atomic<Slot*> registry{own_slots};
 
 void on_signal(int sig) {
+  // Children first: each removes its own temporaries when SIGTERM ends it (core/child_process).
+  end_child_processes_for_signal();
   Slot* slots = registry.load();
   for (int i = 0; i < kSlots; ++i) {
     Slot& slot = slots[i];
@@ -57,6 +61,8 @@ void remove_temp_files_on_signals() {
   struct sigaction action {};
   action.sa_handler = on_signal;
   sigemptyset(&action.sa_mask);
+  // One handler run at a time: a second signal waits (and finds the process gone).
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&action.sa_mask, sig);
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
     struct sigaction old {};
     // A signal the parent set to be ignored (nohup, a shell's background job) stays ignored.

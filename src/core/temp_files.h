@@ -1,5 +1,6 @@
 // core/temp_files: the temporary files an atomic write has open, removed if SIGINT, SIGTERM or
-// SIGHUP ends the process before the write is renamed into place (docs/architecture.md §4).
+// SIGHUP ends the process before the write is renamed into place, after the children this
+// process started are ended (core/child_process; docs/architecture.md §4).
 #pragma once
 
 #include <string>
@@ -26,7 +27,8 @@ class TempFileGuard {
 void* temp_file_registry();
 void use_temp_file_registry(void* registry);
 
-/// Installs the handler for SIGINT, SIGTERM and SIGHUP: it unlinks every registered temporary,
+/// Installs the handler for SIGINT, SIGTERM and SIGHUP: it ends the registered child processes
+/// (core/child_process: SIGTERM, a grace period, SIGKILL), unlinks every registered temporary,
 /// then ends the process by the same signal with its default action (so the exit status is
 /// still "killed by SIGINT"). Call once, early in main.
 void remove_temp_files_on_signals();

@@ -12,6 +12,13 @@
 
 namespace zs {
 
+/// How long a scene's worker may run unless --scene-timeout or the manifest says otherwise:
+/// ten minutes, far beyond any scene of tests/scenes (< 1 s) yet short enough that a hung scene
+/// cannot stall a nightly run (docs/batch.md).
+inline constexpr double kDefaultSceneTimeout = 600;
+/// The largest time limit accepted: a week.
+inline constexpr double kMaxSceneTimeout = 7 * 24 * 3600;
+
 /// One scene of a batch, with what the manifest (or the command line) set for it.
 struct BatchScene {
   std::string name;  ///< unique in the batch; the reference is `<references>/<name>.png`
@@ -19,6 +26,7 @@ struct BatchScene {
   int index = 0;     ///< position in the whole batch (before sharding), from 0
   SceneOverrides overrides;
   CompareThresholds thresholds;
+  double timeout = kDefaultSceneTimeout;  ///< seconds its worker may run (0: no limit)
 };
 
 /// The whole batch as read, before sharding.
@@ -121,7 +129,9 @@ int report_batch_summary(const BatchRun& run, const std::string& dir);
 /// Runs `command` (the batch's own command line, argv[0] first) again as this executable with
 /// `--worker-scene INDEX --worker-result FILE --worker-threads N`, waits for it, and returns the
 /// outcome it wrote; a worker that crashes, is killed or exits without one gives an error
-/// outcome saying how it ended. Throws a runtime zs::Error only when no process can be started.
+/// outcome saying how it ended, and so does one that cannot be started. A worker still running
+/// after scene.timeout seconds is stopped (SIGTERM; SIGKILL after core/child_process's grace,
+/// then its temporaries are removed) and its outcome is an error that says "timed out".
 BatchOutcome run_scene_in_worker(const BatchScene& scene, const std::vector<std::string>& command,
                                  const std::string& output_dir, int threads);
 

@@ -1,6 +1,8 @@
 // `zeroset batch`: render every scene of a directory or manifest (or one shard of them), compare
 // each with its reference image, optionally update the references, and write results.json,
 // report.html and JUnit XML (issue 7).
+#include <unistd.h>
+
 #include <algorithm>
 #include <csignal>
 #include <cstdlib>
@@ -18,6 +20,7 @@
 #include "app/commands.h"
 #include "core/error.h"
 #include "core/file.h"
+#include "core/temp_files.h"
 #include "image/compare.h"
 #include "image/image_backend.h"
 #include "image/image_io.h"
@@ -172,6 +175,22 @@ std::vector<BatchOutcome> run_scenes(const std::vector<BatchScene>& scenes,
   return outcomes;
 }
 
+/// Fault injection for the tests (tests/app/batch_test.cpp): the worker hangs as a renderer
+/// stuck while writing its image would, with the image's temporary open (registered as an atomic
+/// write registers it, named as core/file names it). ZS_BATCH_HANG_IGNORING_TERM=1 makes it
+/// ignore SIGTERM too, as a worker the batch can only SIGKILL.
+[[noreturn]] void hang_for_a_test(const BatchPlaces& places) {
+  const fs::path temporary =
+      places.output / "images" / "result" / fmt::format(".hang.png.tmp.{}.0", getpid());
+  std::FILE* file = std::fopen(temporary.c_str(), "wb");
+  if (file) std::fclose(file);
+  static TempFileGuard guard(temporary.string());
+  std::fprintf(stderr, "batch: worker %d hangs (ZS_BATCH_HANG_SCENE)\n", static_cast<int>(getpid()));
+  if (const char* ignore = std::getenv("ZS_BATCH_HANG_IGNORING_TERM"); ignore && *ignore == '1')
+    std::signal(SIGTERM, SIG_IGN);
+  for (;;) pause();
+}
+
 /// The worker's side: render the scene of index `index` alone and write its outcome.
 int run_worker(const BatchPlan& plan, const BatchPlaces& places, const BatchArgs& args) {
   const auto scene = std::find_if(plan.scenes.begin(), plan.scenes.end(),
@@ -182,6 +201,8 @@ int run_worker(const BatchPlan& plan, const BatchPlaces& places, const BatchArgs
   // stack overflow would, which is what a batch must survive.
   if (const char* crash = std::getenv("ZS_BATCH_CRASH_SCENE"); crash && scene->name == crash)
     std::raise(SIGSEGV);
+  if (const char* hang = std::getenv("ZS_BATCH_HANG_SCENE"); hang && scene->name == hang)
+    hang_for_a_test(places);
   const int threads = std::max(1, args.worker_threads);
   // Embree's BVH builds run in the same TBB: capped to the render's share too.
   const tbb::global_control cap(tbb::global_control::max_allowed_parallelism,
@@ -222,6 +243,13 @@ int run_batch(const BatchArgs& args) {
   if (args.warn) t.warn = *args.warn;
   if (args.warn_percent) t.warn_percent = *args.warn_percent;
   if (args.hard_warn) t.hard_warn = *args.hard_warn;
+  if (args.scene_timeout) {
+    // CLI11's range lets NaN through.
+    if (!(*args.scene_timeout >= 0 && *args.scene_timeout <= kMaxSceneTimeout))
+      fail(SourceLoc{"--scene-timeout"},
+           fmt::format("must be in [0, {}] seconds (0: no limit)", kMaxSceneTimeout));
+    defaults.timeout = *args.scene_timeout;
+  }
   const Shard shard = args.shard ? parse_shard(*args.shard) : Shard{};
   const BatchPlan plan = read_batch_plan(args.input, defaults);
 

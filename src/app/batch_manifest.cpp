@@ -65,6 +65,12 @@ void read_settings(TableReader& table, BatchScene& scene) {
                        did_you_mean(precision->value, {"float", "double"})));
     scene.overrides.precision = precision->value;
   }
+  if (const auto timeout = table.number("timeout")) {
+    if (!(timeout->value >= 0 && timeout->value <= kMaxSceneTimeout))
+      fail(timeout->loc, fmt::format("'timeout' must be in [0, {}] seconds (0: no limit), got {}",
+                                     kMaxSceneTimeout, timeout->value));
+    scene.timeout = timeout->value;
+  }
   CompareThresholds& t = scene.thresholds;
   read_threshold(table, "fail", t.fail, false);
   read_threshold(table, "failpercent", t.fail_percent, true);

@@ -70,6 +70,7 @@ struct BatchArgs {
   std::optional<std::string> shard;
   std::optional<std::string> junit;  ///< default OUT/junit.xml
   std::optional<double> fail, fail_percent, hard_fail, warn, warn_percent, hard_warn;
+  std::optional<double> scene_timeout;  ///< seconds per scene (0: none); default kDefaultSceneTimeout
   Tuning tuning;
   std::vector<std::string> command_line;  ///< argv as given, to start the workers with
   /// A worker (app/batch_worker): render only the scene of this index, on worker_threads

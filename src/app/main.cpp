@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "app/batch.h"
 #include "app/commands.h"
 #include "core/error.h"
 #include "core/temp_files.h"
@@ -127,6 +128,10 @@ CLI::App* add_batch(CLI::App& app, zs::BatchArgs& args, zs::BatchMergeArgs& merg
       ->check(CLI::Range(0.0, 100.0));
   batch->add_option("--hardwarn", args.hard_warn, "any difference above this warns (default: none)")
       ->check(CLI::NonNegativeNumber);
+  batch->add_option("--scene-timeout", args.scene_timeout,
+                    "seconds a scene may render before its worker is stopped and the scene "
+                    "fails as timed out (default 600; 0: no limit)")
+      ->check(CLI::Range(0.0, zs::kMaxSceneTimeout));
   add_tune(batch);
   // Hidden (no group): how a batch starts the process that renders one scene (app/batch_worker).
   batch->add_option("--worker-scene", args.worker_scene)->group("");

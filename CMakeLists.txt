@@ -70,8 +70,9 @@ set_source_files_properties(src/expr/batch_eval.cpp src/expr/batch_gradient.cpp 
 file(GLOB zs_roots_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/roots/*.cpp)
 zs_module(roots  SOURCES ${zs_roots_sources} DEPS zs_expr Boost::headers)
 zs_module(geom   SOURCES src/geom/bounds.cpp src/geom/bricks.cpp src/geom/implicit.cpp src/geom/mesh.cpp src/geom/off_reader.cpp
-                 src/geom/mesh_import.cpp
-                 src/geom/inr_reader.cpp src/geom/volume.cpp DEPS zs_roots assimp::assimp TBB::tbb)
+                 src/geom/mesh_import.cpp src/geom/gltf_check.cpp
+                 src/geom/inr_reader.cpp src/geom/volume.cpp
+                 DEPS zs_roots assimp::assimp TBB::tbb nlohmann_json::nlohmann_json)
 zs_module(image  SOURCES src/image/film.cpp src/image/image_io.cpp src/image/compare.cpp
                  src/image/film_metrics.cpp src/image/heatmap.cpp src/image/image_check.cpp
                  src/image/srgb8.cpp src/image/image_file.cpp src/image/png_writer.cpp

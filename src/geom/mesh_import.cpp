@@ -20,6 +20,7 @@
 #include <string_view>
 
 #include "core/text.h"
+#include "geom/gltf_check.h"
 #include "math/transform.h"
 
 namespace zs {
@@ -221,6 +222,9 @@ TriangleMesh import_mesh(const std::string& path) {
       check_mesh_memory(3 * *triangles, *triangles, where);
     }
   }
+  // A glTF's accessors declare its counts; a GLB its chunk lengths (assimp allocates the JSON
+  // chunk as declared) — and its JSON may nest deeper than assimp's parser can recurse.
+  if (ext == ".glb" || ext == ".gltf") check_gltf(path);
   Assimp::Importer importer;
   // Read first without post-processing to count the polygons as the file has them.
   const aiScene* scene = importer.ReadFile(path, aiProcess_ValidateDataStructure);

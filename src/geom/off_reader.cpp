@@ -28,6 +28,9 @@ class LineReader {
     if (text_.starts_with("\xEF\xBB\xBF")) text_.remove_prefix(3);  // UTF-8 byte order mark
   }
 
+  /// Bytes not yet read.
+  std::size_t remaining() const { return text_.size() - std::min(pos_, text_.size()); }
+
   /// Advances to the next line with content; false at the end of the text.
   bool next() {
     while (pos_ < text_.size()) {
@@ -236,8 +239,11 @@ class OffParser {
   }
 
   void read_vertices() {
-    // Guard the reservation: a header may declare far more vertices than the file holds.
-    const std::size_t reserve = std::min<std::size_t>(vertex_count_, 1 << 24);
+    // Guard the reservation: a header may declare far more vertices than the file holds, and a
+    // vertex line takes at least 6 bytes ("0 0 0\n"). (fuzz_off found a 202-byte file that
+    // declared 10^7 faces: reserving 120 MB for them made each run 200 times slower under ASan.)
+    const std::size_t reserve =
+        std::min<std::size_t>({vertex_count_, 1 << 24, in_.remaining() / 6 + 1});
     mesh_.positions.reserve(reserve);
     if (format_.normals) mesh_.normals.reserve(reserve);
     if (format_.colors) mesh_.colors.reserve(reserve);
@@ -296,7 +302,8 @@ class OffParser {
   }
 
   void read_faces() {
-    mesh_.indices.reserve(3 * std::min<std::size_t>(face_count_, 1 << 24));
+    // A triangle's line takes at least 8 bytes ("3 0 1 2\n"): reserve no more than the rest holds.
+    mesh_.indices.reserve(3 * std::min<std::size_t>({face_count_, 1 << 24, in_.remaining() / 8 + 1}));
     std::vector<uint32_t> polygon;
     std::vector<glm::vec3> corners;
     for (std::size_t f = 0; f < face_count_; ++f) {

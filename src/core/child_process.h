@@ -15,9 +15,10 @@ namespace zs {
 /// How long a child sent SIGTERM may take to remove its own temporaries and end before SIGKILL.
 inline constexpr double kChildGraceSeconds = 2.0;
 
-/// One child process. While it runs it is registered (fixed slots, at most 64 at once), and the
-/// signal handler sends it SIGTERM, waits up to kChildGraceSeconds, SIGKILLs it if it is still
-/// there and reaps it, before the temporaries are removed and the signal ends this process.
+/// One child process. While it runs it is registered (fixed slots, 256; past that a child is
+/// not covered), and the signal handler sends it SIGTERM, waits up to kChildGraceSeconds,
+/// SIGKILLs it if it is still there and reaps it, before the temporaries are removed and the
+/// signal ends this process.
 class ChildProcess {
  public:
   /// Starts `path` with `argv` (argv[0] first) and this process's environment, with no signal

@@ -143,6 +143,9 @@ TEST_F(BatchSignals, AWorkerThatIgnoresSigtermIsKilledAndItsTemporaryRemoved) {
 pid_t start_batch(const fs::path& manifest, const fs::path& out, const fs::path& log) {
   const pid_t pid = fork();
   if (pid == 0) {
+    // A background job's shell may have set SIGINT to be ignored, which the batch would keep.
+    signal(SIGINT, SIG_DFL);
+    signal(SIGTERM, SIG_DFL);
     setenv("ZS_BATCH_HANG_SCENE", "tiny", 1);
     if (!freopen(log.c_str(), "w", stdout) || dup2(fileno(stdout), 2) < 0) _exit(126);
     execl(ZS_BINARY, ZS_BINARY, "batch", manifest.c_str(), "-o", out.c_str(), "--jobs", "2",

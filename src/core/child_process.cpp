@@ -59,6 +59,11 @@ ChildProcess::ChildProcess(const std::string& path, const std::vector<std::strin
   for (std::string& w : words) args.push_back(w.data());
   args.push_back(nullptr);
 
+  // A SIGCHLD ignored (inherited across exec) makes the kernel reap children itself, and no
+  // wait could see how one ended: this process wants its children's statuses.
+  struct sigaction chld {};
+  if (sigaction(SIGCHLD, nullptr, &chld) == 0 && chld.sa_handler == SIG_IGN) signal(SIGCHLD, SIG_DFL);
+
   // While this thread starts the child it blocks the ending signals, so the handler runs in
   // another thread and can wait for this start to register its pid. The child gets an empty mask.
   const sigset_t block = ending_signals();
@@ -120,12 +125,17 @@ std::optional<int> ChildProcess::wait_for(double seconds) {
       pid_t got;
       while ((got = waitpid(pid_, &status, 0)) < 0 && errno == EINTR) {
       }
-      if (got < 0) wait_for_the_end();  // the signal handler reaped it first
+      if (got < 0 && ending.load()) wait_for_the_end();  // the signal handler reaped it first
+      if (got < 0) status = W_EXITCODE(255, 0);
       reaped();
       return status;
     }
     if (r < 0 && errno == EINTR) continue;
-    if ((r < 0 && errno == ECHILD) || ending.load()) wait_for_the_end();
+    if (ending.load()) wait_for_the_end();
+    if (r < 0) {  // reaped by someone else: how it ended is lost
+      reaped();
+      return W_EXITCODE(255, 0);
+    }
     if (seconds > 0 &&
         std::chrono::duration<double>(clock::now() - start).count() >= seconds)
       return std::nullopt;

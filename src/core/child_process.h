@@ -22,7 +22,7 @@ inline constexpr double kChildGraceSeconds = 2.0;
 class ChildProcess {
  public:
   /// Starts `path` with `argv` (argv[0] first) and this process's environment, with no signal
-  /// blocked. Throws a runtime zs::Error naming `path` when it cannot be started, or when this
+  /// blocked (and SIGCHLD set back to its default if it was ignored, so statuses are kept). Throws a runtime zs::Error naming `path` when it cannot be started, or when this
   /// process is already ending by a signal.
   ChildProcess(const std::string& path, const std::vector<std::string>& argv);
   /// Ends the child as terminate() does if it still runs.
@@ -33,7 +33,8 @@ class ChildProcess {
   pid_t pid() const { return pid_; }
 
   /// Waits until the child ends or `seconds` pass (0: no limit). Returns its wait status
-  /// (waitpid's), or nullopt when the time ran out and it still runs.
+  /// (waitpid's; exit code 255 if something else reaped it), or nullopt when the time ran out
+  /// and it still runs.
   std::optional<int> wait_for(double seconds);
 
   /// Sends SIGTERM, waits up to `grace` seconds, then SIGKILL; returns the wait status. Whether

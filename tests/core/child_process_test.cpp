@@ -29,6 +29,18 @@ TEST(ChildProcess, WaitReturnsTheExitStatus) {
   EXPECT_EQ(WEXITSTATUS(*status), 7);
 }
 
+// With SIGCHLD ignored (inherited, say) the kernel would reap the child and its status would be
+// lost; starting a child sets SIGCHLD back to its default.
+TEST(ChildProcess, AnIgnoredSigchldDoesNotLoseTheStatus) {
+  signal(SIGCHLD, SIG_IGN);
+  ChildProcess child("/bin/sh", {"sh", "-c", "exit 3"});
+  const auto status = child.wait_for(30);
+  signal(SIGCHLD, SIG_DFL);
+  ASSERT_TRUE(status);
+  EXPECT_TRUE(WIFEXITED(*status));
+  EXPECT_EQ(WEXITSTATUS(*status), 3);
+}
+
 TEST(ChildProcess, WaitTimesOutAndTerminateEndsTheChildBySigterm) {
   ChildProcess child("/bin/sh", {"sh", "-c", "exec sleep 30"});
   const auto start = clock::now();

@@ -56,7 +56,7 @@ function(zs_module name)
 endfunction()
 
 zs_module(core   SOURCES src/core/error.cpp src/core/stats.cpp src/core/text.cpp src/core/file.cpp
-                 src/core/temp_files.cpp src/core/pages.cpp
+                 src/core/temp_files.cpp src/core/pages.cpp src/core/child_process.cpp
                  DEPS fmt::fmt)
 zs_module(math   SOURCES src/math/math.cpp src/math/transform.cpp DEPS zs_core glm::glm)
 zs_module(expr   SOURCES src/expr/opcodes.cpp src/expr/parser.cpp src/expr/graph.cpp src/expr/tape.cpp
@@ -70,8 +70,9 @@ set_source_files_properties(src/expr/batch_eval.cpp src/expr/batch_gradient.cpp 
 file(GLOB zs_roots_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/roots/*.cpp)
 zs_module(roots  SOURCES ${zs_roots_sources} DEPS zs_expr Boost::headers)
 zs_module(geom   SOURCES src/geom/bounds.cpp src/geom/bricks.cpp src/geom/implicit.cpp src/geom/mesh.cpp src/geom/off_reader.cpp
-                 src/geom/mesh_import.cpp
-                 src/geom/inr_reader.cpp src/geom/volume.cpp DEPS zs_roots assimp::assimp TBB::tbb)
+                 src/geom/mesh_import.cpp src/geom/gltf_check.cpp
+                 src/geom/inr_reader.cpp src/geom/volume.cpp
+                 DEPS zs_roots assimp::assimp TBB::tbb nlohmann_json::nlohmann_json)
 zs_module(image  SOURCES src/image/film.cpp src/image/image_io.cpp src/image/compare.cpp
                  src/image/film_metrics.cpp src/image/heatmap.cpp src/image/image_check.cpp
                  src/image/srgb8.cpp src/image/image_file.cpp src/image/png_writer.cpp
@@ -91,7 +92,7 @@ target_link_libraries(zs_image_oiio PUBLIC zs_image OpenImageIO::OpenImageIO)
 add_library(zeroset-oiio MODULE ${zs_image_oiio_sources} src/image/oiio/oiio_module.cpp
             src/image/image_io.cpp src/image/image_file.cpp src/image/png_writer.cpp
             src/image/srgb8.cpp src/image/film.cpp src/core/error.cpp
-            src/core/temp_files.cpp src/core/pages.cpp)
+            src/core/temp_files.cpp src/core/pages.cpp src/core/child_process.cpp)
 target_include_directories(zeroset-oiio PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(zeroset-oiio PRIVATE zs_options fmt::fmt glm::glm PNG::PNG ZLIB::ZLIB TBB::tbb
                       OpenImageIO::OpenImageIO)

@@ -246,8 +246,9 @@ TEST(BatchEval, EveryTargetOfThisCpuIsTested) {
   EXPECT_EQ(isas.front(), BatchIsa::scalar);  // the portable code runs everywhere
   EXPECT_EQ(isas.back(), best_batch_isa());
   if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-      __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw"))
+      __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw")) {
     EXPECT_EQ(best_batch_isa(), BatchIsa::avx3);  // AVX-512 where the CPU has it (Zen 4/5 here)
+  }
 }
 
 TEST(BatchEval, EveryOpcodeIsWithinItsToleranceOfTheScalarInterpreter) {

@@ -24,13 +24,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-void expect_vec(const glm::dvec3& got, const glm::dvec3& want, double tolerance,
-                const std::string& what) {
-  EXPECT_NEAR(glm::length(got - want), 0, tolerance)
-      << what << ": got (" << got.x << ", " << got.y << ", " << got.z << "), want (" << want.x
-      << ", " << want.y << ", " << want.z << ")";
-}
-
 TEST(Footprint, ConeOnAPlaneAtAKnownAngle) {
   // A ray at θ from the plane's normal: the cone's width w across, w / cos θ along the ray's
   // projection onto the plane.
@@ -46,7 +39,9 @@ TEST(Footprint, ConeOnAPlaneAtAKnownAngle) {
     EXPECT_NEAR(glm::length(dpdy), w, 1e-15) << what;
     EXPECT_NEAR(glm::dot(dpdx, n), 0, 1e-15) << what;  // both in the plane
     EXPECT_NEAR(glm::dot(dpdy, n), 0, 1e-15) << what;
-    if (degrees > 0) EXPECT_NEAR(std::abs(dpdx.z), w / std::cos(theta), 1e-15) << what;
+    if (degrees > 0) {
+      EXPECT_NEAR(std::abs(dpdx.z), w / std::cos(theta), 1e-15) << what;
+    }
   }
   // A grazing ray stays finite: at most 64 w.
   glm::dvec3 dpdx, dpdy;

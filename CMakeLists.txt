@@ -58,7 +58,7 @@ endfunction()
 zs_module(core   SOURCES src/core/error.cpp src/core/stats.cpp src/core/text.cpp src/core/file.cpp
                  src/core/temp_files.cpp
                  DEPS fmt::fmt)
-zs_module(math   SOURCES src/math/math.cpp src/math/transform.cpp DEPS zs_core glm::glm)
+zs_module(math   SOURCES src/math/math.cpp src/math/transform.cpp src/math/trackball.cpp DEPS zs_core glm::glm)
 zs_module(expr   SOURCES src/expr/opcodes.cpp src/expr/parser.cpp src/expr/graph.cpp src/expr/tape.cpp
                          src/expr/eval.cpp src/expr/expand.cpp DEPS zs_math hwy::hwy)
 # The batched interpreters on Google Highway: each file is compiled once per target (EMU128, SSE4,

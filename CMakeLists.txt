@@ -108,7 +108,7 @@ zs_module(scene  SOURCES src/scene/scene_file.cpp src/scene/toml_reader.cpp src/
                  src/scene/jsurf.cpp src/scene/jsurf_reader.cpp src/scene/scene_input.cpp
                  src/scene/transform_reader.cpp src/scene/object_reader.cpp src/scene/catalog.cpp
                  src/scene/volume_scene.cpp src/scene/stereo_reader.cpp src/scene/toml_limits.cpp
-                 src/scene/scene_extent.cpp
+                 src/scene/scene_extent.cpp src/scene/scene_edit.cpp
                  src/scene/material_reader.cpp src/scene/shading_model.cpp ${zs_shading_sources}
                  DEPS zs_geom tomlplusplus::tomlplusplus)
 target_compile_definitions(zs_scene PRIVATE ZS_CATALOG_DIR="${PROJECT_SOURCE_DIR}/surfaces")
@@ -129,8 +129,24 @@ zs_module(app    SOURCES src/app/render_command.cpp src/app/info_command.cpp
                  src/app/batch_report.cpp src/app/junit.cpp src/app/batch_merge.cpp
                  src/app/stress_command.cpp src/app/stress_cases.cpp src/app/stress_reference.cpp
                  src/app/stress_run.cpp src/app/stress_report.cpp
-                 src/app/povray_command.cpp src/app/tuning.cpp
+                 src/app/povray_command.cpp src/app/tuning.cpp src/app/reference_strategy.cpp
+                 src/app/view/view_camera.cpp src/app/view/view_session.cpp
+                 src/app/view/view_frames.cpp src/app/view/view_server.cpp
                  DEPS zs_render nlohmann_json::nlohmann_json)
+# zeroset view's page (HTML, CSS, JS) built into the binary as string literals.
+set(zs_view_page ${PROJECT_SOURCE_DIR}/src/app/view/page/index.html
+    ${PROJECT_SOURCE_DIR}/src/app/view/page/view.js ${PROJECT_SOURCE_DIR}/src/app/view/page/view.css)
+set(zs_view_assets ${PROJECT_BINARY_DIR}/generated/app/view/page_assets.h)
+add_custom_command(OUTPUT ${zs_view_assets}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${zs_view_assets} "-DINPUTS=${zs_view_page}"
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+  DEPENDS ${zs_view_page} ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+  COMMENT "Embedding zeroset view's page" VERBATIM)
+target_sources(zs_app PRIVATE ${zs_view_assets})
+target_include_directories(zs_app PRIVATE ${PROJECT_BINARY_DIR}/generated)
+# cpp-httplib (Debian's build: a shared library with its OpenSSL/zlib/Brotli defines, which the
+# header must see the same) only in app/view/view_server.cpp and the view tests.
+target_link_libraries(zs_app PRIVATE PkgConfig::HTTPLIB)
 add_executable(zeroset src/app/main.cpp)
 target_link_libraries(zeroset PRIVATE zs_app CLI11::CLI11)
 target_link_libraries(zeroset PRIVATE zs_image_module)

@@ -13,6 +13,10 @@ find_package(assimp CONFIG REQUIRED)                # assimp::assimp (5.2.4; ask
 find_package(ZLIB REQUIRED)                         # ZLIB::ZLIB (PNG image data deflated in parallel)
 find_package(PNG REQUIRED)                          # PNG::PNG (libpng: PNG output without OpenImageIO)
 find_package(hwy 1.0 CONFIG REQUIRED)               # hwy::hwy (Google Highway 1.0.3: the SIMD of expr/batch_*)
+# cpp-httplib 0.11 (`zeroset view`'s server): Debian ships no CMake config, only cpp-httplib.pc,
+# whose Cflags carry the defines the library was built with (docs/view.md says why this library).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib>=0.11)
 if(ZS_BUILD_TESTS)
   find_package(GTest CONFIG REQUIRED)
 endif()

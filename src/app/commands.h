@@ -102,6 +102,16 @@ struct PovrayArgs {
   std::string output;
 };
 
+/// `zeroset view SCENE.toml | FILE.jsurf | CATALOGUE-ID [--port N] [--host ADDR] [--no-open]`
+struct ViewArgs {
+  std::string scene;             ///< a scene file, a .jsurf file or a catalogue id
+  int port = 0;                  ///< 0: a free port
+  std::string host = "127.0.0.1";
+  bool open = true;              ///< start the browser (xdg-open)
+  std::optional<int> threads;
+  Tuning tuning;
+};
+
 /// Each returns the process exit code; errors in the input are thrown as zs::Error.
 int run_render(const RenderArgs& args);
 int run_info(const InfoArgs& args);
@@ -113,6 +123,8 @@ int run_batch(const BatchArgs& args);
 int run_batch_merge(const BatchMergeArgs& args);
 int run_stress(const StressArgs& args);
 int run_povray(const PovrayArgs& args);
+/// Serves the page until SIGINT or SIGTERM (app/view/view_server).
+int run_view(const ViewArgs& args);
 /// `zeroset strategies`: every root finder with what it serves and its options (markdown).
 int run_strategies();
 

@@ -157,6 +157,16 @@ void add_povray(CLI::App& app, zs::PovrayArgs& args) {
 }
 
 }  // namespace
+void add_view(CLI::App& app, zs::ViewArgs& args) {
+  CLI::App* view = app.add_subcommand(
+      "view", "explore a surface live in the browser: trackball, parameter sliders, strategies, heat maps");
+  view->add_option("scene", args.scene, "scene file (.toml, .jsurf) or catalogue id")->required();
+  view->add_option("--port", args.port, "port to listen on (0: a free one)")->check(CLI::Range(0, 65535));
+  view->add_option("--host", args.host, "address to listen on (default loopback; others warn)");
+  view->add_flag("!--no-open", args.open, "do not start the browser");
+  view->add_option("--threads", args.threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  add_tune(view);
+}
 
 int main(int argc, char** argv) {
   // On every way out, before static destructors run: no image module half loaded at exit.
@@ -183,6 +193,8 @@ int main(int argc, char** argv) {
   add_stress(app, stress_args);
   zs::PovrayArgs povray_args;
   add_povray(app, povray_args);
+  zs::ViewArgs view_args;
+  add_view(app, view_args);
   app.add_subcommand("strategies", "list every root-finding strategy with its options");
   try {
     app.parse(argc, argv);
@@ -199,7 +211,7 @@ int main(int argc, char** argv) {
     const zs::Tuning tuning = zs::read_tuning(tune_flag);
     zs::apply_process_tuning(tuning);
     render_args.tuning = compare_args.tuning = gallery_args.tuning = batch_args.tuning =
-        stress_args.tuning = tuning;
+        stress_args.tuning = view_args.tuning = tuning;
     if (app.got_subcommand("render")) return zs::run_render(render_args);
     if (app.got_subcommand("info")) return zs::run_info(info_args);
     if (app.got_subcommand("compare")) return zs::run_compare(compare_args);
@@ -215,6 +227,7 @@ int main(int argc, char** argv) {
     }
     if (app.got_subcommand("stress")) return zs::run_stress(stress_args);
     if (app.got_subcommand("povray")) return zs::run_povray(povray_args);
+    if (app.got_subcommand("view")) return zs::run_view(view_args);
   } catch (const zs::Error& e) {
     std::fprintf(stderr, "%s\n", e.report().c_str());
     return e.exit_code();

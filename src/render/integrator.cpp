@@ -331,12 +331,15 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
     tbb::parallel_for(tbb::blocked_range<int>(0, grid.count(), 1),
                       [&](const tbb::blocked_range<int>& range) {
                         for (int tile = range.begin(); tile != range.end(); ++tile) {
+                          if (options.cancel && options.cancel->load(std::memory_order_relaxed))
+                            return;
                           render_tile(context, grid, tile, result.film, tile_stats[tile]);
                           progress.tick();
                         }
                       });
   });
   progress.finish();
+  result.stats.cancelled = options.cancel && options.cancel->load();
 
   RenderStats& total = result.stats;
   total.per_object = coherent_stats;

@@ -2,6 +2,7 @@
 // pixel, per-tile statistics merged in tile order. Same scene → same bytes, any thread count.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -44,6 +45,9 @@ struct RenderOptions {
   /// Implicit objects outside Embree where they are few (accel/object_list; no Embree at all
   /// without meshes), or as Embree user geometry (measuring that path). The same hits.
   Traversal traversal = Traversal::automatic;
+  /// Checked before each tile: once it reads true the remaining tiles are skipped and the
+  /// result says `cancelled` (zeroset view drops a frame a newer request supersedes). Null: none.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 /// What a render cost and found.
@@ -67,6 +71,7 @@ struct RenderStats {
   int shadow_pencils = 0;        ///< light × object pairs whose shadow rays had a line pencil
   uint64_t camera_packets = 0;   ///< Embree packets of camera rays (0: traced one by one)
   uint64_t shadow_packets = 0;   ///< Embree packets of shadow rays (0: packets shaded lane by lane)
+  bool cancelled = false;        ///< RenderOptions::cancel stopped it: the film is incomplete
   EvalStats eval;                     ///< all objects together
   std::vector<EvalStats> per_object;  ///< indexed like the scene's objects
   VolumeStats volumes;                ///< ray marching through [[volume]]s

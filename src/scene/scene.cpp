@@ -116,6 +116,14 @@ std::shared_ptr<const RootFinder> make_finder(const StrategyDesc& desc, const st
 
 }  // namespace
 
+void set_scene_camera(Scene& scene, const CameraDesc& camera) {
+  scene.desc.camera = camera;
+  if (!scene.desc.lights.empty()) return;
+  scene.lights = default_lights(camera);
+  if (!scene.desc.render.shadows)
+    for (Light& l : scene.lights) l.shadows = false;
+}
+
 std::string describe_strategy(const std::string& name, const StrategyOptions& options) {
   std::string out = name;
   for (const auto& [option, value] : options) out += fmt::format(" {}={:.6g}", option, value);

@@ -85,6 +85,11 @@ struct Scene {
 /// Compiles every object and resolves names. Throws zs::Error at the offending location.
 Scene build_scene(SceneDesc desc, const SceneOverrides& overrides = {});
 
+/// Gives a built scene another camera without rebuilding its objects (zeroset view between
+/// frames): `desc.camera` and, for a scene without [[light]]s, the default lights that follow the
+/// camera. The same scene as build_scene with that camera in the file.
+void set_scene_camera(Scene& scene, const CameraDesc& camera);
+
 /// The strategy as written plus defaults, e.g. "march-bisect step=0.0117 tolerance=…".
 std::string describe_strategy(const std::string& name, const StrategyOptions& options);
 

@@ -1,0 +1,177 @@
+// app/view/view_frames: cached scenes, cancellation, and images or heat maps as RGBA.
+#include "app/view/view_frames.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "app/reference_strategy.h"
+#include "image/film_metrics.h"
+#include "image/heatmap.h"
+#include "image/srgb8.h"
+#include "render/stereo.h"
+
+namespace zs {
+namespace {
+
+void put(std::vector<uint8_t>& out, size_t i, const std::array<float, 3>& linear) {
+  for (int c = 0; c < 3; ++c) out[4 * i + c] = srgb8(linear[c]);
+  out[4 * i + 3] = 255;
+}
+
+double log_unit(double v, double lo, double hi) {
+  const double a = std::log10(lo), b = std::log10(hi);
+  return b > a ? (std::log10(std::clamp(v, lo, hi)) - a) / (b - a) : 0.0;
+}
+
+/// Evaluations per pixel on a log scale from 1 to the 99th percentile, as `compare` draws them.
+std::vector<uint8_t> evals_rgba(const Film& film) {
+  std::vector<float> evals(film.pixel_count());
+  for (int y = 0; y < film.height(); ++y)
+    for (int x = 0; x < film.width(); ++x)
+      evals[static_cast<size_t>(y) * film.width() + x] = film.evals(x, y);
+  const double hi = std::max(2.0, quantile(evals, 0.99));
+  std::vector<uint8_t> out(4 * evals.size());
+  for (size_t i = 0; i < evals.size(); ++i) put(out, i, viridis(log_unit(evals[i], 1, hi)));
+  return out;
+}
+
+/// Depth error against the reference where both hit (log scale, as `compare`), and the hit
+/// mismatches in compare's mask colours: false miss red, false hit blue, tangent orange.
+std::vector<uint8_t> error_rgba(const Film& reference, const Film& run, const Scene& ref_scene) {
+  const std::vector<bool> tangent = tangent_pixels(reference, view_cosines(ref_scene, reference));
+  const FilmComparison m = compare_films(reference, run, tangent);
+  double lo = std::numeric_limits<double>::infinity(), hi = 0;
+  for (float e : m.depth_error)
+    if (e > 0) lo = std::min(lo, static_cast<double>(e)), hi = std::max(hi, static_cast<double>(e));
+  if (!(hi > 0)) lo = 1e-12, hi = 1e-11;
+  lo = std::max(lo, hi * 1e-9);
+  std::vector<uint8_t> out(4 * m.agreement.size());
+  for (size_t i = 0; i < m.agreement.size(); ++i) {
+    switch (m.agreement[i]) {
+      case PixelAgreement::both_miss: put(out, i, {0.005f, 0.005f, 0.005f}); break;
+      case PixelAgreement::false_miss: put(out, i, {0.8f, 0.04f, 0.04f}); break;
+      case PixelAgreement::false_hit: put(out, i, {0.04f, 0.13f, 1.0f}); break;
+      case PixelAgreement::tangent: put(out, i, {1.0f, 0.6f, 0.03f}); break;
+      case PixelAgreement::both_hit: {
+        const float e = m.depth_error[i];
+        put(out, i, viridis(std::isfinite(e) ? log_unit(e, lo, hi) : 0.0));
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+ViewFigures figures_of(const RenderStats& s) {
+  const double rays = static_cast<double>(s.primary_rays + s.shadow_rays + s.reflection_rays);
+  const double evals = static_cast<double>(s.eval.evals + s.eval.gradient_evals);
+  return {s.seconds * 1e3, s.seconds > 0 ? rays / s.seconds / 1e6 : 0.0, rays > 0 ? evals / rays : 0.0};
+}
+
+}  // namespace
+
+std::vector<uint8_t> film_rgba(const Film& film) {
+  std::vector<uint8_t> out(4 * film.pixel_count());
+  for (int y = 0; y < film.height(); ++y)
+    for (int x = 0; x < film.width(); ++x) {
+      const auto& c = film.rgba(x, y);
+      put(out, static_cast<size_t>(y) * film.width() + x, {c[0], c[1], c[2]});
+    }
+  return out;
+}
+
+RenderOptions ViewRenderer::options(const std::atomic<bool>* cancel) const {
+  RenderOptions o;
+  o.threads = threads_;
+  o.progress = false;
+  o.planes = FilmPlanes::colour_only();
+  apply_tuning(tuning_, o);
+  o.cancel = cancel;
+  return o;
+}
+
+const Scene& ViewRenderer::scene_for(const ViewScene& scene, const ViewRequest& request,
+                                     bool reference) {
+  SceneDesc desc = request_scene(scene, request);
+  SceneOverrides overrides;
+  apply_tuning(tuning_, overrides);
+  if (reference) overrides.strategy = default_reference(desc);
+  else overrides.strategy = request.strategy;
+  // What build_scene makes of the objects depends on these alone; camera and size are set on
+  // the built scene (set_scene_camera keeps the default lights with the camera).
+  std::string key = fmt::format("{}\n{}\n{}\n", scene.label, overrides.strategy.value_or(""),
+                                request.shadows);
+  for (const ObjectDesc& o : desc.objects)
+    for (const auto& [name, v] : o.params) key += fmt::format("{}={:a};", name, v.value);
+  Cached& cached = reference ? reference_ : run_;
+  if (!cached.scene || cached.key != key) {
+    cached.scene.reset();
+    try {
+      cached.scene.emplace(build_scene(desc, overrides));
+    } catch (const Error& e) {
+      throw ViewRequestError(e.message());
+    }
+    cached.key = key;
+  }
+  Scene& s = *cached.scene;
+  s.desc.render.width = request.width;
+  s.desc.render.height = request.height;
+  s.desc.render.samples = request.samples;
+  set_scene_camera(s, request.camera);
+  return s;
+}
+
+ViewFrame ViewRenderer::frame(const ViewScene& scene, const ViewRequest& request) {
+  auto mine = std::make_shared<std::atomic<bool>>(false);
+  {
+    const std::lock_guard lock(flag_mutex_);
+    if (current_) current_->store(true);
+    current_ = mine;
+  }
+  const std::lock_guard lock(render_mutex_);
+  ViewFrame frame;
+  if (mine->load()) {
+    frame.superseded = true;
+    return frame;
+  }
+  const Scene& run_scene = scene_for(scene, request, false);
+  RenderOptions o = options(mine.get());
+  if (request.heat == Heat::evals) o.planes.evals = true;
+  if (request.heat == Heat::error) o.planes = FilmPlanes::all();
+  RenderResult run = render_view(run_scene, o);
+  if (run.stats.cancelled) {
+    frame.superseded = true;
+    return frame;
+  }
+  frame.width = run.film.width();
+  frame.height = run.film.height();
+  frame.figures = figures_of(run.stats);
+  if (request.heat == Heat::none) {
+    frame.rgba = film_rgba(run.film);
+  } else if (request.heat == Heat::evals) {
+    frame.rgba = evals_rgba(run.film);
+  } else {
+    // The reference as compare renders it: one Jet restriction per ray.
+    const Scene& ref_scene = scene_for(scene, request, true);
+    RenderOptions ro = options(mine.get());
+    ro.planes = FilmPlanes::all();
+    ro.coherent = false;
+    RenderResult reference = render_view(ref_scene, ro);
+    if (reference.stats.cancelled) {
+      frame.superseded = true;
+      return frame;
+    }
+    frame.rgba = error_rgba(reference.film, run.film, ref_scene);
+  }
+  return frame;
+}
+
+RenderResult ViewRenderer::render_full(const ViewScene& scene, const ViewRequest& request) {
+  const std::lock_guard lock(render_mutex_);
+  return render_view(scene_for(scene, request, false), options(nullptr));
+}
+
+}  // namespace zs

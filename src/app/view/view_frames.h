@@ -1,0 +1,67 @@
+// app/view/view_frames: the frames of `zeroset view` — rendered in-process by render/ with the
+// built scene kept while only the camera or the size changes, at most one render at a time, a
+// newer frame cancelling the one in flight; shaded images or heat maps as 8-bit RGBA.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/tuning.h"
+#include "app/view/view_session.h"
+#include "render/integrator.h"
+#include "scene/scene.h"
+
+namespace zs {
+
+/// The live figures of a frame.
+struct ViewFigures {
+  double ms = 0;             ///< the pixel loop's wall time
+  double mrays_per_s = 0;    ///< all rays (camera, shadow, reflection) per second, millions
+  double evals_per_ray = 0;  ///< field evaluations (point and gradient) per ray
+};
+
+struct ViewFrame {
+  bool superseded = false;  ///< a newer frame cancelled this one: no image
+  int width = 0, height = 0;
+  std::vector<uint8_t> rgba;  ///< width·height·4, sRGB-encoded, rows from the top
+  ViewFigures figures;
+};
+
+class ViewRenderer {
+ public:
+  ViewRenderer(int threads, Tuning tuning) : threads_(threads), tuning_(std::move(tuning)) {}
+
+  /// The request's frame. Starting it cancels the frame in flight (which then returns
+  /// superseded); a bad strategy or value for this scene throws ViewRequestError.
+  ViewFrame frame(const ViewScene& scene, const ViewRequest& request);
+
+  /// The request's full render, not cancelled by frames (they wait for it).
+  RenderResult render_full(const ViewScene& scene, const ViewRequest& request);
+
+ private:
+  /// The built scene for `request`, rebuilt only when its objects change (parameters,
+  /// strategy, shadows); the camera and size are set on it. Call with render_mutex_ held.
+  const Scene& scene_for(const ViewScene& scene, const ViewRequest& request, bool reference);
+  RenderOptions options(const std::atomic<bool>* cancel) const;
+
+  int threads_;
+  Tuning tuning_;
+  std::mutex flag_mutex_;                     ///< guards current_
+  std::shared_ptr<std::atomic<bool>> current_;  ///< the cancel flag of the newest frame
+  std::mutex render_mutex_;                   ///< one render at a time; guards the caches
+  struct Cached {
+    std::string key;
+    std::optional<Scene> scene;
+  };
+  Cached run_, reference_;
+};
+
+/// Linear colour to the 8-bit sRGB RGBA a canvas shows.
+std::vector<uint8_t> film_rgba(const Film& film);
+
+}  // namespace zs

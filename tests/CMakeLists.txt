@@ -42,6 +42,7 @@ if(TARGET zs_extremes_tests)
 endif()
 if(TARGET zs_app_tests)
   add_dependencies(zs_app_tests zeroset)
+  target_link_libraries(zs_app_tests PRIVATE PkgConfig::HTTPLIB)  # view_test's HTTP client
 endif()
 # The suites that reach the image module link its OpenImageIO side directly (CMakeLists.txt).
 foreach(suite image render app realdata extremes)
@@ -74,3 +75,15 @@ add_test(NAME endrass_roots
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/roots/endrass_roots.py
           ${CMAKE_CURRENT_SOURCE_DIR}/roots/polynomial_test.cpp)
 set_tests_properties(endrass_roots PROPERTIES LABELS roots TIMEOUT 120)
+# zeroset view in headless Chromium over the DevTools protocol (python3-websocket, chromium:
+# scripts/setup); label "app". Exit 77 is a skip when either is absent (a failure under
+# ZS_NO_SKIPS=1). The screenshot stays in the build directory: tests/view_browser/.
+# Debian's python3 first: its python3-websocket is not seen by another python3 earlier on PATH.
+find_program(ZS_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT ZS_SYSTEM_PYTHON)
+  set(ZS_SYSTEM_PYTHON python3)
+endif()
+add_test(NAME view_browser
+  COMMAND ${ZS_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/app/view_browser_test.py $<TARGET_FILE:zeroset>
+          ${CMAKE_CURRENT_BINARY_DIR}/view_browser)
+set_tests_properties(view_browser PROPERTIES LABELS app TIMEOUT 300 SKIP_RETURN_CODE 77)

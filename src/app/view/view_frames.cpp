@@ -130,6 +130,7 @@ ViewFrame ViewRenderer::frame(const ViewScene& scene, const ViewRequest& request
     const std::lock_guard lock(flag_mutex_);
     if (current_) current_->store(true);
     current_ = mine;
+    if (stopping_) mine->store(true);
   }
   const std::lock_guard lock(render_mutex_);
   ViewFrame frame;
@@ -171,7 +172,13 @@ ViewFrame ViewRenderer::frame(const ViewScene& scene, const ViewRequest& request
 
 RenderResult ViewRenderer::render_full(const ViewScene& scene, const ViewRequest& request) {
   const std::lock_guard lock(render_mutex_);
-  return render_view(scene_for(scene, request, false), options(nullptr));
+  return render_view(scene_for(scene, request, false), options(&stopping_));
+}
+
+void ViewRenderer::stop() {
+  const std::lock_guard lock(flag_mutex_);
+  stopping_ = true;
+  if (current_) current_->store(true);
 }
 
 }  // namespace zs

@@ -40,8 +40,11 @@ class ViewRenderer {
   /// superseded); a bad strategy or value for this scene throws ViewRequestError.
   ViewFrame frame(const ViewScene& scene, const ViewRequest& request);
 
-  /// The request's full render, not cancelled by frames (they wait for it).
+  /// The request's full render, not cancelled by frames (they wait for it), only by stop().
   RenderResult render_full(const ViewScene& scene, const ViewRequest& request);
+
+  /// Cancels what is rendering and every later render (the server is stopping).
+  void stop();
 
  private:
   /// The built scene for `request`, rebuilt only when its objects change (parameters,
@@ -53,6 +56,7 @@ class ViewRenderer {
   Tuning tuning_;
   std::mutex flag_mutex_;                     ///< guards current_
   std::shared_ptr<std::atomic<bool>> current_;  ///< the cancel flag of the newest frame
+  std::atomic<bool> stopping_{false};          ///< stop() was called
   std::mutex render_mutex_;                   ///< one render at a time; guards the caches
   struct Cached {
     std::string key;

@@ -168,6 +168,7 @@ void add_routes(httplib::Server& server, Session& session, ViewRenderer& rendere
     const std::string path = output_path(*scene, ".png");
     check_writable(path);
     const RenderResult result = renderer.render_full(*scene, view);
+    if (result.stats.cancelled) throw ViewRequestError("the server is stopping");
     write_image(path, result.film);
     fmt::print(stderr, "zeroset view: wrote {} ({}x{}, {:.2f} s)\n", path, result.film.width(),
                result.film.height(), result.stats.seconds);
@@ -242,6 +243,7 @@ int run_view(const ViewArgs& args) {
     int signal = 0;
     sigwait(&stop_signals, &signal);
     signalled = true;
+    renderer.stop();  // a frame or render in flight ends at its next tile
     server.stop();
   });
   server.listen_after_bind();

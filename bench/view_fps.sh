@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# bench/view_fps.sh — `zeroset view`'s frame rate and input-to-frame latency, measured over HTTP
+# as the page asks for frames (app/view; docs/view.md).
+#
+#   bench/view_fps.sh [ZEROSET_BINARY]        (default build/release/zeroset)
+#
+# Starts `zeroset view` on a free loopback port and, for every catalogue surface (POST /open),
+# asks for FRAMES frames of SIZE² pixels at 1 sample with the default strategy, each with another
+# trackball drag from the entry's camera (so each is a new view of the scene built once), one
+# request at a time as the page sends them. Per surface: fps = frames / wall time, and the
+# latency from sending the request to the last byte of the frame (median and max): what a drag
+# waits for. Also the same for the page's coarse frames while dragging (SIZE/4, 1 sample).
+# The server's pixel-loop time (X-Ms) is shown beside the wall time.
+# Environment: SIZE (512), FRAMES (10), THREADS (all cores), SURFACES (every catalogue id).
+set -euo pipefail
+ZS=${1:-build/release/zeroset}
+SIZE=${SIZE:-512}
+FRAMES=${FRAMES:-10}
+THREAD_FLAG=()
+[ -n "${THREADS:-}" ] && THREAD_FLAG=(--threads "$THREADS")
+OUT=$(mktemp -d)
+"$ZS" view sphere --no-open --port 0 "${THREAD_FLAG[@]}" >"$OUT/url" 2>"$OUT/log" &
+PID=$!
+trap 'kill -TERM $PID 2>/dev/null; wait $PID 2>/dev/null; rm -rf "$OUT"' EXIT
+for _ in $(seq 100); do [ -s "$OUT/url" ] && break; sleep 0.1; done
+URL=$(sed 's/^zeroset view: //' "$OUT/url") SIZE=$SIZE FRAMES=$FRAMES SURFACES=${SURFACES:-} python3 - <<'PY'
+import json, os, statistics, time, urllib.parse, urllib.request
+url = urllib.parse.urlparse(os.environ["URL"])
+base = f"{url.scheme}://{url.netloc}"
+token = urllib.parse.parse_qs(url.query)["token"][0]
+size, frames = int(os.environ["SIZE"]), int(os.environ["FRAMES"])
+
+def call(path, query, method="GET"):
+    query = dict(query, token=token)
+    request = urllib.request.Request(f"{base}{path}?{urllib.parse.urlencode(query)}", method=method,
+                                     data=b"" if method == "POST" else None)
+    start = time.perf_counter()
+    with urllib.request.urlopen(request, timeout=600) as r:
+        body = r.read()
+        return time.perf_counter() - start, r.headers, body
+
+scene = json.loads(call("/scene", {})[2])
+surfaces = os.environ.get("SURFACES", "").split() or scene["catalogue"]
+print(f"| surface | {size}² fps | latency median / max ms | pixel loop ms | {size // 4}² fps | latency median ms |")
+print("|---|---|---|---|---|---|")
+for surface in surfaces:
+    call("/open", {"id": surface}, "POST")
+    row = [surface]
+    for side in (size, size // 4):
+        call("/frame", {"width": side, "height": side, "samples": 1})  # builds the scene once
+        walls, loops = [], []
+        for k in range(frames):
+            drag = f"0,0,{0.02 * (k + 1)},{0.01 * (k + 1)}"
+            wall, headers, _ = call("/frame", {"width": side, "height": side, "samples": 1, "turn": drag})
+            walls.append(wall)
+            loops.append(float(headers["X-Ms"]))
+        fps = frames / sum(walls)
+        if side == size:
+            row += [f"{fps:.1f}", f"{1e3 * statistics.median(walls):.0f} / {1e3 * max(walls):.0f}",
+                    f"{statistics.median(loops):.0f}"]
+        else:
+            row += [f"{fps:.1f}", f"{1e3 * statistics.median(walls):.0f}"]
+    print("| " + " | ".join(row) + " |", flush=True)
+PY

@@ -1,0 +1,196 @@
+#!/usr/bin/env python3
+"""`zeroset view` in a real browser: Debian's headless Chromium driven over the DevTools
+protocol (python3-websocket; no npm, CI has no network but Debian's archive). Loads the page,
+drags across the canvas, moves a slider, switches strategy and turns a heat map on, and asserts
+after each that the frame (the canvas pixels) and the live figures changed. Keeps a screenshot
+in OUTPUT_DIR. Usage: view_browser_test.py ZEROSET OUTPUT_DIR. Exit 77 (skip) when chromium or
+python3-websocket is absent, unless ZS_NO_SKIPS=1 (then 1)."""
+import base64
+import json
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.request
+
+
+def skip(why):
+    print(f"SKIP: {why}")
+    sys.exit(1 if os.environ.get("ZS_NO_SKIPS") == "1" else 77)
+
+
+try:
+    import websocket  # python3-websocket
+except ImportError:
+    skip("python3-websocket is not installed (scripts/setup installs it)")
+
+CHROMIUM = next((c for c in ("/usr/bin/chromium", "/usr/bin/chromium-browser") if os.access(c, os.X_OK)), None)
+if not CHROMIUM:
+    skip("chromium is not installed (scripts/setup installs it)")
+
+
+class Cdp:
+    """One page target's DevTools connection: commands by id, events kept."""
+
+    def __init__(self, url):
+        self.ws = websocket.create_connection(url, timeout=60)
+        self.next_id = 0
+        self.events = []
+
+    def call(self, method, **params):
+        self.next_id += 1
+        self.ws.send(json.dumps({"id": self.next_id, "method": method, "params": params}))
+        while True:
+            message = json.loads(self.ws.recv())
+            if message.get("id") == self.next_id:
+                if "error" in message:
+                    raise RuntimeError(f"{method}: {message['error']}")
+                return message.get("result", {})
+            self.events.append(message)
+
+    def evaluate(self, expression):
+        result = self.call("Runtime.evaluate", expression=expression, returnByValue=True, awaitPromise=True)
+        if "exceptionDetails" in result:
+            raise RuntimeError(f"{expression}: {result['exceptionDetails']}")
+        return result["result"].get("value")
+
+
+def main():
+    zeroset, output = os.path.abspath(sys.argv[1]), sys.argv[2]
+    os.makedirs(output, exist_ok=True)
+    work = tempfile.mkdtemp(prefix="zeroset_view_browser_")
+    server = subprocess.Popen([zeroset, "view", "kummer", "--no-open", "--port", "0"], cwd=work,
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    browser = None
+    failures = []
+
+    def check(condition, what):
+        print(("ok   " if condition else "FAIL ") + what)
+        if not condition:
+            failures.append(what)
+
+    try:
+        banner = server.stdout.readline()
+        match = re.match(r"zeroset view: (http://127\.0\.0\.1:\d+/\?token=[0-9a-f]{32})$", banner.strip())
+        check(match is not None, f"one URL line: {banner.strip()!r}")
+        if not match:
+            return 1
+        url = match.group(1)
+        # --no-sandbox: tests may run as root. The rest keep Chromium off the network.
+        browser = subprocess.Popen(
+            [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+             "--disable-background-networking", "--disable-component-update", "--disable-sync",
+             "--disable-dev-shm-usage", "--remote-debugging-port=0", "--window-size=900,700",
+             f"--user-data-dir={os.path.join(work, 'profile')}", "about:blank"],
+            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        devtools = None
+        deadline = time.time() + 60
+        while time.time() < deadline and devtools is None:
+            line = browser.stderr.readline()
+            if not line and browser.poll() is not None:
+                break
+            m = re.search(r"DevTools listening on (ws://[^\s]+)", line)
+            if m:
+                devtools = m.group(1)
+        check(devtools is not None, "chromium's DevTools endpoint")
+        if devtools is None:
+            return 1
+        port = re.match(r"ws://[^:]+:(\d+)/", devtools).group(1)
+        targets = json.load(urllib.request.urlopen(f"http://127.0.0.1:{port}/json/list", timeout=30))
+        page = next(t for t in targets if t["type"] == "page")
+        cdp = Cdp(page["webSocketDebuggerUrl"])
+        cdp.call("Runtime.enable")
+        cdp.call("Page.enable")
+        cdp.call("Page.navigate", url=url)
+
+        def settled(after_frames):
+            """Waits for a refined frame drawn after `after_frames` and nothing in flight."""
+            deadline = time.time() + 90
+            while time.time() < deadline:
+                s = cdp.evaluate("window.zsView ? JSON.stringify({f: zsView.frames, b: zsView.busy, "
+                                 "g: zsView.figures, e: zsView.errors, m: zsView.lastError, "
+                                 "w: document.getElementById('frame').width}) : null")
+                if s:
+                    s = json.loads(s)
+                    if s["e"]:
+                        raise RuntimeError(f"the page reported an error: {s['m']}")
+                    if s["f"] > after_frames and not s["b"] and s["g"] and s["g"]["width"] == s["w"]:
+                        time.sleep(0.3)  # a refine timer may still be pending
+                        again = json.loads(cdp.evaluate("JSON.stringify({f: zsView.frames, b: zsView.busy})"))
+                        if not again["b"] and again["f"] == s["f"]:
+                            return s
+                time.sleep(0.1)
+            raise RuntimeError("no refined frame within 90 s")
+
+        def pixels():
+            return cdp.evaluate("document.getElementById('frame').toDataURL('image/png')")
+
+        state = settled(0)
+        first = pixels()
+        check(state["g"]["ms"] > 0 and state["g"]["mrays"] > 0 and state["g"]["evals"] > 0,
+              f"live figures after loading: {state['g']}")
+
+        # Drag across the canvas with the left button: the trackball turns the surface.
+        rect = json.loads(cdp.evaluate("JSON.stringify(document.getElementById('frame').getBoundingClientRect())"))
+        x0, y0 = rect["x"] + rect["width"] * 0.35, rect["y"] + rect["height"] * 0.5
+        cdp.call("Input.dispatchMouseEvent", type="mousePressed", x=x0, y=y0, button="left", clickCount=1)
+        for k in range(1, 11):
+            cdp.call("Input.dispatchMouseEvent", type="mouseMoved", x=x0 + 12 * k, y=y0 - 4 * k, button="left")
+            time.sleep(0.03)
+        cdp.call("Input.dispatchMouseEvent", type="mouseReleased", x=x0 + 120, y=y0 - 40, button="left", clickCount=1)
+        state = settled(state["f"])
+        turned = pixels()
+        check(turned != first, "the drag changed the frame")
+
+        # The mu slider: the nodes open.
+        cdp.evaluate("(() => { const s = document.querySelector('input[data-param=mu]'); s.value = 0.9;"
+                     " s.dispatchEvent(new Event('input')); })()")
+        before = state
+        state = settled(state["f"])
+        moved = pixels()
+        check(moved != turned, "moving the mu slider changed the frame")
+        check(state["g"] != before["g"], "moving the slider changed the figures")
+
+        # march-bisect → sturm: another cost per ray.
+        cdp.evaluate("(() => { const s = document.getElementById('strategy'); s.value = 'sturm';"
+                     " s.dispatchEvent(new Event('change')); })()")
+        before = state
+        state = settled(state["f"])
+        check(abs(state["g"]["evals"] - before["g"]["evals"]) > 0.1,
+              f"switching to sturm changed evals/ray: {before['g']['evals']} → {state['g']['evals']}")
+
+        def screenshot(name):
+            path = os.path.join(output, name)
+            with open(path, "wb") as f:
+                f.write(base64.b64decode(cdp.call("Page.captureScreenshot", format="png")["data"]))
+            print(f"screenshot: {path}")
+
+        screenshot("view_browser.png")
+
+        # The heat map of evaluations per pixel.
+        cdp.evaluate("(() => { const s = document.getElementById('heat'); s.value = 'evals';"
+                     " s.dispatchEvent(new Event('change')); })()")
+        state = settled(state["f"])
+        heat = pixels()
+        check(heat != moved, "the heat map changed the frame")
+
+        screenshot("view_browser_heat.png")
+        exceptions = [e for e in cdp.events if e.get("method") == "Runtime.exceptionThrown"]
+        check(not exceptions, f"no uncaught exceptions on the page: {exceptions[:1]}")
+    finally:
+        if browser:
+            browser.kill()
+            browser.wait()
+        server.send_signal(signal.SIGTERM)
+        code = server.wait(timeout=60)
+        check(code == 0, f"zeroset view stopped cleanly on SIGTERM (exit {code})")
+        shutil.rmtree(work, ignore_errors=True)
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

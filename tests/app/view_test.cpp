@@ -1,0 +1,265 @@
+// `zeroset view` as the page talks to it: the binary started on port 0 with --no-open, spoken to
+// over HTTP (cpp-httplib's client). Every request without the run's token is refused (403), bad
+// values are refused with a message naming them (400), the scene saved from a view renders with
+// `zeroset render` to the frame's very bytes, a newer frame cancels the one in flight, and
+// SIGTERM stops the server cleanly.
+#include <signal.h>
+#include <sys/types.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <future>
+#include <string>
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+
+#include "../support/run_command.h"
+#include "image/image_io.h"
+
+namespace zs {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A running `zeroset view`, stopped by SIGTERM when the test ends.
+class ViewServer {
+ public:
+  explicit ViewServer(const std::string& scene, const fs::path& dir) {
+    fs::create_directories(dir);
+    // The shell prints its pid and becomes zeroset (exec), so the pid is zeroset's.
+    const std::string command = "cd '" + dir.string() + "' && sh -c 'echo $$; exec " +
+                                std::string(ZS_BINARY) + " view " + scene +
+                                " --no-open --port 0 2>view.log'";
+    pipe_ = popen(command.c_str(), "r");
+    char line[512];
+    if (pipe_ && std::fgets(line, sizeof line, pipe_)) pid_ = std::stoi(line);
+    if (pipe_ && std::fgets(line, sizeof line, pipe_)) banner_ = line;
+    const std::string prefix = "zeroset view: http://127.0.0.1:";
+    if (banner_.rfind(prefix, 0) == 0) {
+      port_ = std::stoi(banner_.substr(prefix.size()));
+      token_ = banner_.substr(banner_.find("token=") + 6);
+      while (!token_.empty() && (token_.back() == '\n' || token_.back() == '\r')) token_.pop_back();
+    }
+  }
+  ~ViewServer() { stop(); }
+
+  /// SIGTERM, then the exit code (−1 when it died by a signal).
+  int stop() {
+    if (!pipe_) return exit_code_;
+    if (pid_ > 0) kill(pid_, SIGTERM);
+    const int status = pclose(pipe_);
+    pipe_ = nullptr;
+    exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return exit_code_;
+  }
+
+  const std::string& banner() const { return banner_; }
+  const std::string& token() const { return token_; }
+  httplib::Client client() const {
+    httplib::Client c("127.0.0.1", port_);
+    c.set_read_timeout(60, 0);
+    return c;
+  }
+  /// `path?query&token=…`.
+  std::string with_token(const std::string& path, const std::string& query = "") const {
+    return path + "?" + query + (query.empty() ? "" : "&") + "token=" + token_;
+  }
+
+ private:
+  FILE* pipe_ = nullptr;
+  int pid_ = -1, port_ = 0, exit_code_ = -1;
+  std::string banner_, token_;
+};
+
+fs::path test_dir(const std::string& name) {
+  return fs::temp_directory_path() / ("zeroset_view_" + name + "_" + std::to_string(getpid()));
+}
+
+TEST(View, PrintsOneLineWithA128BitToken) {
+  ViewServer server("kummer", test_dir("banner"));
+  ASSERT_EQ(server.token().size(), 32u) << server.banner();
+  EXPECT_EQ(server.token().find_first_not_of("0123456789abcdef"), std::string::npos);
+  ViewServer other("kummer", test_dir("banner2"));
+  EXPECT_NE(server.token(), other.token());
+}
+
+TEST(View, EveryRequestWithoutTheTokenIs403) {
+  ViewServer server("kummer", test_dir("token"));
+  ASSERT_FALSE(server.token().empty()) << server.banner();
+  httplib::Client c = server.client();
+  std::string wrong = server.token();
+  wrong.back() = wrong.back() == '0' ? '1' : '0';
+  for (const std::string path : {"/", "/scene", "/frame", "/view.js", "/camera"}) {
+    auto missing = c.Get(path.c_str());
+    ASSERT_TRUE(missing) << path;
+    EXPECT_EQ(missing->status, 403) << path;
+    auto bad = c.Get((path + "?token=" + wrong).c_str());
+    ASSERT_TRUE(bad);
+    EXPECT_EQ(bad->status, 403) << path;
+  }
+  for (const std::string path : {"/save", "/render", "/open"}) {
+    auto r = c.Post(path.c_str(), "", "text/plain");
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 403) << path;
+  }
+  // The token in the query or in the X-Token header.
+  auto by_query = c.Get(server.with_token("/scene").c_str());
+  ASSERT_TRUE(by_query);
+  EXPECT_EQ(by_query->status, 200);
+  auto by_header = c.Get("/scene", httplib::Headers{{"X-Token", server.token()}});
+  ASSERT_TRUE(by_header);
+  EXPECT_EQ(by_header->status, 200);
+  const nlohmann::json scene = nlohmann::json::parse(by_header->body);
+  ASSERT_EQ(scene["params"].size(), 1u);
+  EXPECT_EQ(scene["params"][0]["name"], "mu");
+  EXPECT_EQ(scene["params"][0]["min"], 0.6);
+  EXPECT_EQ(scene["params"][0]["max"], 1.7);
+}
+
+TEST(View, BadValuesAre400WithAMessage) {
+  ViewServer server("kummer", test_dir("bad"));
+  httplib::Client c = server.client();
+  const std::pair<std::string, std::string> cases[] = {
+      {"p.mu=1.75", "'p.mu' must be in [0.6, 1.7], got 1.75"},
+      {"p.mu=0.5", "'p.mu' must be in [0.6, 1.7], got 0.5"},
+      {"p.nu=1", "the scene has no parameter 'nu'"},
+      {"width=0", "'width' must be in [1, 4096], got 0"},
+      {"samples=65", "'samples' must be in [1, 64], got 65"},
+      {"width=1e9", "'width' must be in [1, 4096]"},
+      {"eye=1,2", "'eye' takes 3 comma-separated numbers"},
+      {"eye=nan,0,1", "'eye' must be a finite number, got 'nan'"},
+      {"eye=0,0,0&target=0,0,0", "the eye must not be at the target"},
+      {"eye=0,5,0&target=0,0,0&up=0,1,0", "up must not be parallel to the view"},
+      {"zoom=0", "'zoom' must be in [0.01, 100], got 0"},
+      {"strategy=sturn", "unknown strategy 'sturn' (did you mean 'sturm'?)"},
+      {"heat=cost", "'heat' must be none, evals or error"},
+      {"shadows=maybe", "'shadows' must be 0 or 1"},
+      {"colour=red", "unknown request parameter 'colour'"},
+  };
+  for (const auto& [query, message] : cases) {
+    auto r = c.Get(server.with_token("/frame", query).c_str());
+    ASSERT_TRUE(r) << query;
+    EXPECT_EQ(r->status, 400) << query;
+    EXPECT_NE(r->body.find(message), std::string::npos) << query << ": " << r->body;
+  }
+  // A strategy that cannot serve the surface is refused when the scene is built: gyroid is not
+  // a polynomial, sturm serves polynomials only.
+  auto open = c.Post(server.with_token("/open", "id=gyroid").c_str(), "", "text/plain");
+  ASSERT_TRUE(open);
+  ASSERT_EQ(open->status, 200) << open->body;
+  auto refused = c.Get(server.with_token("/frame", "strategy=sturm&width=8&height=8").c_str());
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(refused->status, 400);
+  EXPECT_NE(refused->body.find("sturm"), std::string::npos) << refused->body;
+  // Only catalogue ids open: no file of the client's choosing is read.
+  auto file = c.Post(server.with_token("/open", "id=/etc/passwd").c_str(), "", "text/plain");
+  ASSERT_TRUE(file);
+  EXPECT_EQ(file->status, 400);
+  EXPECT_EQ(server.stop(), 0);
+}
+
+/// The frame's RGBA against a PNG's 8-bit RGB, byte for byte.
+void expect_same_pixels(const std::string& rgba, int w, int h, const fs::path& png) {
+  const LoadedImage image = read_image_values(png.string());
+  ASSERT_EQ(image.width, w);
+  ASSERT_EQ(image.height, h);
+  ASSERT_EQ(rgba.size(), static_cast<size_t>(w) * h * 4);
+  int differing = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c) {
+        const int file = static_cast<int>(std::lround(image.at(x, y, c) * 255));
+        const int view = static_cast<unsigned char>(rgba[(static_cast<size_t>(y) * w + x) * 4 + c]);
+        differing += file != view;
+      }
+  EXPECT_EQ(differing, 0) << "of " << w * h * 3 << " channel values";
+}
+
+/// A frame after another of the same objects (`objects`: parameters, strategy, shadows), so the
+/// built scene is reused with the new camera and size (`view`), saved, rendered by `zeroset
+/// render`: the same bytes.
+void check_saved_scene(const std::string& scene, const std::string& objects,
+                       const std::string& view, const std::string& name) {
+  const fs::path dir = test_dir(name);
+  ViewServer server(scene, dir);
+  httplib::Client c = server.client();
+  const std::string view_query = objects + (objects.empty() ? "" : "&") + view;
+  auto first = c.Get(server.with_token("/frame", objects + (objects.empty() ? "" : "&") +
+                                                     "width=40&height=30").c_str());
+  ASSERT_TRUE(first);
+  ASSERT_EQ(first->status, 200) << first->body;
+  auto frame = c.Get(server.with_token("/frame", view_query).c_str());
+  ASSERT_TRUE(frame);
+  ASSERT_EQ(frame->status, 200) << frame->body;
+  const int w = std::stoi(frame->get_header_value("X-Width"));
+  const int h = std::stoi(frame->get_header_value("X-Height"));
+  auto saved = c.Post(server.with_token("/save", view_query).c_str(), "", "text/plain");
+  ASSERT_TRUE(saved);
+  ASSERT_EQ(saved->status, 200) << saved->body;
+  const std::string path = nlohmann::json::parse(saved->body)["path"];
+  ASSERT_TRUE(fs::exists(path)) << path;
+  const fs::path png = dir / "rendered.png";
+  const test::CommandResult r = test::run_shell(std::string(ZS_BINARY) + " render " + path +
+                                                " -o " + png.string() + " 2>&1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  expect_same_pixels(frame->body, w, h, png);
+  fs::remove_all(dir);
+}
+
+TEST(View, SavedSceneRendersTheFramesPixels) {
+  // Catalogue surface, default strategy (bricks, a camera turned by the trackball, the default
+  // lights following the camera), a parameter moved, a non-square frame with 2 samples.
+  check_saved_scene("kummer", "p.mu=1.1", "width=48&height=36&samples=2&turn=0.1,0,0.4,0.3", "save1");
+  // Another strategy, no shadows, panned and zoomed.
+  check_saved_scene("kummer", "strategy=sturm&shadows=0", "width=41&height=29&pan=0.2,-0.1&zoom=0.8",
+                    "save2");
+  // A scene file with its own lights and materials.
+  check_saved_scene(std::string(ZS_SOURCE_DIR) + "/examples/default.toml", "",
+                    "width=32&height=32&turn=0,0,-0.5,0.2", "save3");
+}
+
+TEST(View, ANewFrameCancelsTheOneInFlight) {
+  ViewServer server("kummer", test_dir("cancel"));
+  httplib::Client slow_client = server.client(), fast_client = server.client();
+  const auto start = std::chrono::steady_clock::now();
+  auto slow = std::async(std::launch::async, [&] {
+    return slow_client.Get(server.with_token("/frame", "width=2048&height=2048&samples=16").c_str());
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  auto fast = fast_client.Get(server.with_token("/frame", "width=16&height=16").c_str());
+  ASSERT_TRUE(fast);
+  EXPECT_EQ(fast->status, 200);
+  auto cancelled = slow.get();
+  ASSERT_TRUE(cancelled);
+  EXPECT_EQ(cancelled->status, 409) << "the big frame was not cancelled";
+  // 2048² at 16 samples takes minutes here; cancelled, both answers come in seconds.
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 30);
+}
+
+TEST(View, SigtermStopsCleanly) {
+  const fs::path dir = test_dir("stop");
+  ViewServer server("kummer", dir);
+  ASSERT_FALSE(server.token().empty());
+  EXPECT_EQ(server.stop(), 0);
+  std::FILE* log = std::fopen((dir / "view.log").c_str(), "r");
+  ASSERT_TRUE(log);
+  char text[4096] = {};
+  const size_t n = std::fread(text, 1, sizeof text - 1, log);
+  std::fclose(log);
+  EXPECT_NE(std::string(text, n).find("zeroset view: stopped"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(View, UnknownSceneIsALocatedInputError) {
+  const test::CommandResult r = test::run_shell(std::string(ZS_BINARY) + " view kumer --no-open 2>&1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("did you mean 'kummer'"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace zs

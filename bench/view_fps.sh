@@ -5,12 +5,13 @@
 #   bench/view_fps.sh [ZEROSET_BINARY]        (default build/release/zeroset)
 #
 # Starts `zeroset view` on a free loopback port and, for every catalogue surface (POST /open),
-# asks for FRAMES frames of SIZE² pixels at 1 sample with the default strategy, each with another
-# trackball drag from the entry's camera (so each is a new view of the scene built once), one
-# request at a time as the page sends them. Per surface: fps = frames / wall time, and the
+# asks for FRAMES coarse frames (coarse=1: the page's previews) of SIZE² pixels at 1 sample with
+# the default strategy, each with another trackball drag from the entry's camera (so each is a new
+# view of the scene built once), one request at a time as the page sends them. Per surface: fps = frames / wall time, and the
 # latency from sending the request to the last byte of the frame (median and max): what a drag
-# waits for. Also the same for the page's coarse frames while dragging (SIZE/4, 1 sample).
-# The server's pixel-loop time (X-Ms) is shown beside the wall time.
+# waits for. Also the same at the size of the page's previews (SIZE/4).
+# The server's pixel-loop time (X-Ms) and the render's setup before it (X-Setup-Ms) are shown
+# beside the wall time.
 # Environment: SIZE (512), FRAMES (10), THREADS (all cores), SURFACES (every catalogue id).
 set -euo pipefail
 ZS=${1:-build/release/zeroset}
@@ -41,23 +42,25 @@ def call(path, query, method="GET"):
 
 scene = json.loads(call("/scene", {})[2])
 surfaces = os.environ.get("SURFACES", "").split() or scene["catalogue"]
-print(f"| surface | {size}² fps | latency median / max ms | pixel loop ms | {size // 4}² fps | latency median ms |")
-print("|---|---|---|---|---|---|")
+print(f"| surface | {size}² fps | latency median / max ms | pixel loop ms | setup ms | {size // 4}² fps | latency median ms |")
+print("|---|---|---|---|---|---|---|")
 for surface in surfaces:
     call("/open", {"id": surface}, "POST")
     row = [surface]
     for side in (size, size // 4):
+        coarse = {"coarse": 1}
         call("/frame", {"width": side, "height": side, "samples": 1})  # builds the scene once
-        walls, loops = [], []
+        walls, loops, setups = [], [], []
         for k in range(frames):
             drag = f"0,0,{0.02 * (k + 1)},{0.01 * (k + 1)}"
-            wall, headers, _ = call("/frame", {"width": side, "height": side, "samples": 1, "turn": drag})
+            wall, headers, _ = call("/frame", {"width": side, "height": side, "samples": 1, "turn": drag, **coarse})
             walls.append(wall)
             loops.append(float(headers["X-Ms"]))
+            setups.append(float(headers["X-Setup-Ms"]))
         fps = frames / sum(walls)
         if side == size:
             row += [f"{fps:.1f}", f"{1e3 * statistics.median(walls):.0f} / {1e3 * max(walls):.0f}",
-                    f"{statistics.median(loops):.0f}"]
+                    f"{statistics.median(loops):.0f}", f"{statistics.median(setups):.0f}"]
         else:
             row += [f"{fps:.1f}", f"{1e3 * statistics.median(walls):.0f}"]
     print("| " + " | ".join(row) + " |", flush=True)

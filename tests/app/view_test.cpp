@@ -6,6 +6,7 @@
 #include <signal.h>
 #include <sys/types.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -239,6 +240,37 @@ TEST(View, ANewFrameCancelsTheOneInFlight) {
   EXPECT_EQ(cancelled->status, 409) << "the big frame was not cancelled";
   // 2048² at 16 samples takes minutes here; cancelled, both answers come in seconds.
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 30);
+}
+
+TEST(View, HeatMapsColourByCostAndByErrorClass) {
+  ViewServer server("kummer", test_dir("heat"));
+  httplib::Client c = server.client();
+  const std::string size = "width=40&height=40";
+  auto shaded = c.Get(server.with_token("/frame", size).c_str());
+  auto evals = c.Get(server.with_token("/frame", size + "&heat=evals").c_str());
+  auto error = c.Get(server.with_token("/frame", size + "&heat=error").c_str());
+  ASSERT_TRUE(shaded && evals && error);
+  ASSERT_EQ(shaded->status, 200);
+  ASSERT_EQ(evals->status, 200) << evals->body;
+  ASSERT_EQ(error->status, 200) << error->body;
+  ASSERT_EQ(error->body.size(), 40u * 40u * 4u);
+  EXPECT_NE(evals->body, shaded->body);
+  auto pixel = [](const std::string& rgba, int x, int y) {
+    const size_t i = (static_cast<size_t>(y) * 40 + x) * 4;
+    return std::array<int, 3>{static_cast<unsigned char>(rgba[i]), static_cast<unsigned char>(rgba[i + 1]),
+                              static_cast<unsigned char>(rgba[i + 2])};
+  };
+  // compare's mask colours, linear → 8-bit sRGB by IEC 61966-2-1 (all above the linear segment).
+  auto code = [](double linear) { return static_cast<int>(std::lround(255 * (1.055 * std::pow(linear, 1 / 2.4) - 0.055))); };
+  auto colour = [&](double r, double g, double b) { return std::array<int, 3>{code(r), code(g), code(b)}; };
+  const auto both_miss = colour(0.005, 0.005, 0.005), false_miss = colour(0.8, 0.04, 0.04),
+             false_hit = colour(0.04, 0.13, 1.0), tangent = colour(1.0, 0.6, 0.03);
+  // A corner misses in both renders.
+  EXPECT_EQ(pixel(error->body, 0, 0), both_miss);
+  // The centre hits the surface in both: a colour of the depth-error scale, no mask colour.
+  const auto centre = pixel(error->body, 20, 20);
+  for (const auto& mask : {both_miss, false_miss, false_hit, tangent}) EXPECT_NE(centre, mask);
+  EXPECT_NE(centre, pixel(shaded->body, 20, 20));
 }
 
 TEST(View, SigtermStopsCleanly) {

@@ -68,7 +68,7 @@ std::vector<uint8_t> error_rgba(const Film& reference, const Film& run, const Sc
 ViewFigures figures_of(const RenderStats& s) {
   const double rays = static_cast<double>(s.primary_rays + s.shadow_rays + s.reflection_rays);
   const double evals = static_cast<double>(s.eval.evals + s.eval.gradient_evals);
-  return {s.seconds * 1e3, s.seconds > 0 ? rays / s.seconds / 1e6 : 0.0, rays > 0 ? evals / rays : 0.0};
+  return {s.seconds * 1e3, s.setup_seconds * 1e3, s.seconds > 0 ? rays / s.seconds / 1e6 : 0.0, rays > 0 ? evals / rays : 0.0};
 }
 
 }  // namespace
@@ -83,11 +83,14 @@ std::vector<uint8_t> film_rgba(const Film& film) {
   return out;
 }
 
-RenderOptions ViewRenderer::options(const std::atomic<bool>* cancel) const {
+RenderOptions ViewRenderer::options(const std::atomic<bool>* cancel, bool coarse) const {
   RenderOptions o;
   o.threads = threads_;
   o.progress = false;
   o.planes = FilmPlanes::colour_only();
+  // Brick spans project every occupied brick into the image once per render: on a coarse
+  // frame that costs more than it saves (bench/view_fps.sh, kummer 128²: 82 → 51 ms a frame).
+  if (coarse) o.brick_spans = false;
   apply_tuning(tuning_, o);
   o.cancel = cancel;
   return o;
@@ -139,7 +142,7 @@ ViewFrame ViewRenderer::frame(const ViewScene& scene, const ViewRequest& request
     return frame;
   }
   const Scene& run_scene = scene_for(scene, request, false);
-  RenderOptions o = options(mine.get());
+  RenderOptions o = options(mine.get(), request.coarse);
   if (request.heat == Heat::evals) o.planes.evals = true;
   if (request.heat == Heat::error) o.planes = FilmPlanes::all();
   RenderResult run = render_view(run_scene, o);
@@ -157,7 +160,7 @@ ViewFrame ViewRenderer::frame(const ViewScene& scene, const ViewRequest& request
   } else {
     // The reference as compare renders it: one Jet restriction per ray.
     const Scene& ref_scene = scene_for(scene, request, true);
-    RenderOptions ro = options(mine.get());
+    RenderOptions ro = options(mine.get(), request.coarse);
     ro.planes = FilmPlanes::all();
     ro.coherent = false;
     RenderResult reference = render_view(ref_scene, ro);

@@ -21,6 +21,7 @@ namespace zs {
 /// The live figures of a frame.
 struct ViewFigures {
   double ms = 0;             ///< the pixel loop's wall time
+  double setup_ms = 0;       ///< before it: acceleration structure, coherent restrictions
   double mrays_per_s = 0;    ///< all rays (camera, shadow, reflection) per second, millions
   double evals_per_ray = 0;  ///< field evaluations (point and gradient) per ray
 };
@@ -50,7 +51,7 @@ class ViewRenderer {
   /// The built scene for `request`, rebuilt only when its objects change (parameters,
   /// strategy, shadows); the camera and size are set on it. Call with render_mutex_ held.
   const Scene& scene_for(const ViewScene& scene, const ViewRequest& request, bool reference);
-  RenderOptions options(const std::atomic<bool>* cancel) const;
+  RenderOptions options(const std::atomic<bool>* cancel, bool coarse = false) const;
 
   int threads_;
   Tuning tuning_;

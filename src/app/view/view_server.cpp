@@ -143,6 +143,7 @@ void add_routes(httplib::Server& server, Session& session, ViewRenderer& rendere
     response.set_header("X-Width", std::to_string(frame.width));
     response.set_header("X-Height", std::to_string(frame.height));
     response.set_header("X-Ms", fmt::format("{:.3f}", frame.figures.ms));
+    response.set_header("X-Setup-Ms", fmt::format("{:.3f}", frame.figures.setup_ms));
     response.set_header("X-Mrays", fmt::format("{:.4f}", frame.figures.mrays_per_s));
     response.set_header("X-Evals-Per-Ray", fmt::format("{:.3f}", frame.figures.evals_per_ray));
     response.set_header("X-Camera", fmt::format("{},{},{},{},{},{},{},{},{}", c.eye.x, c.eye.y,

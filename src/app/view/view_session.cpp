@@ -170,6 +170,7 @@ ViewRequest read_view_request(const ViewScene& scene, const ViewQuery& query) {
     else if (key == "height") r.height = whole_in_range(key, value, 1, kMaxViewSide);
     else if (key == "samples") r.samples = whole_in_range(key, value, 1, kMaxViewSamples);
     else if (key == "shadows") r.shadows = flag_of(key, value);
+    else if (key == "coarse") r.coarse = flag_of(key, value);
     else if (key == "strategy") {
       if (!find_strategy(value)) {
         std::vector<std::string> names;

@@ -55,6 +55,10 @@ struct ViewRequest {
   std::optional<std::string> strategy;   ///< every object's strategy; unset: the file's
   std::map<std::string, double> params;  ///< by name, each within its ViewParam range
   Heat heat = Heat::none;
+  /// A preview while input goes on (`coarse=1`): rendered by the fastest path for a small
+  /// image even where its last bits differ from `zeroset render`'s (brick spans off, unless
+  /// --tune says). Saved scenes reproduce the frames without it.
+  bool coarse = false;
 };
 
 /// The request's query parameters, by name (the token is the server's and is not among them).
@@ -66,7 +70,7 @@ inline constexpr int kMaxViewSamples = 64;
 
 /// Reads `query` over the scene's own view: eye, target, up ("x,y,z"), turn ("ax,ay,bx,by",
 /// a trackball drag), zoom (a factor), pan ("dx,dy"), width, height, samples, shadows (0/1),
-/// strategy, heat (none/evals/error) and p.NAME (a parameter). Throws ViewRequestError naming
+/// strategy, heat (none/evals/error), coarse (0/1) and p.NAME (a parameter). Throws ViewRequestError naming
 /// the parameter for an unknown name, a malformed or out-of-range value, or an unknown strategy.
 ViewRequest read_view_request(const ViewScene& scene, const ViewQuery& query);
 

@@ -49,6 +49,7 @@
     q.set("width", coarse ? Math.max(1, Math.round(w / 4)) : w);
     q.set("height", coarse ? Math.max(1, Math.round(h / 4)) : h);
     q.set("samples", coarse ? 1 : full ? s.samples : Math.min(s.samples, 4));
+    if (coarse) q.set("coarse", 1);
     q.set("shadows", state.shadows ? 1 : 0);
     if (state.strategy) q.set("strategy", state.strategy);
     if (!full) q.set("heat", state.heat);

@@ -32,8 +32,10 @@ class ViewServer {
  public:
   explicit ViewServer(const std::string& scene, const fs::path& dir) {
     fs::create_directories(dir);
-    // The shell prints its pid and becomes zeroset (exec), so the pid is zeroset's.
-    const std::string command = "cd '" + dir.string() + "' && sh -c 'echo $$; exec " +
+    // The shell prints its pid and becomes `timeout`, which passes SIGTERM on to zeroset and
+    // exits as it does; a server that will not stop is killed after 120 s instead of hanging
+    // the suite.
+    const std::string command = "cd '" + dir.string() + "' && sh -c 'echo $$; exec timeout -s KILL 120 " +
                                 std::string(ZS_BINARY) + " view " + scene +
                                 " --no-open --port 0 2>view.log'";
     pipe_ = popen(command.c_str(), "r");

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -239,15 +240,21 @@ int run_view(const ViewArgs& args) {
     const int ignored = std::system(fmt::format("xdg-open '{}' >/dev/null 2>&1 &", url).c_str());
     (void)ignored;
   }
-  std::atomic<bool> signalled{false};
+  std::atomic<bool> signalled{false}, listening_done{false};
   std::thread watcher([&] {
     int signal = 0;
     sigwait(&stop_signals, &signal);
     signalled = true;
     renderer.stop();  // a frame or render in flight ends at its next tile
-    server.stop();
+    // stop() does nothing until the listener runs: a signal right after the URL line (before
+    // listen_after_bind got going) once left the server running. Repeat until it has stopped.
+    while (!listening_done) {
+      server.stop();
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
   });
   server.listen_after_bind();
+  listening_done = true;
   // Stopped by a signal, or the listener failed: then wake the watcher with one of its signals.
   if (!signalled) pthread_kill(watcher.native_handle(), SIGTERM);
   watcher.join();

@@ -2,7 +2,8 @@
 """`zeroset view` in a real browser: Debian's headless Chromium driven over the DevTools
 protocol (python3-websocket; no npm, CI has no network but Debian's archive). Loads the page,
 drags across the canvas, moves a slider, switches strategy and turns a heat map on, and asserts
-after each that the frame (the canvas pixels) and the live figures changed. Keeps a screenshot
+after each that the frame (the canvas pixels) and the live figures changed; then Save scene and
+Render write their files, and the catalogue menu switches surfaces. Keeps a screenshot
 in OUTPUT_DIR. Usage: view_browser_test.py ZEROSET OUTPUT_DIR. Exit 77 (skip) when chromium or
 python3-websocket is absent, unless ZS_NO_SKIPS=1 (then 1)."""
 import base64
@@ -179,6 +180,35 @@ def main():
         check(heat != moved, "the heat map changed the frame")
 
         screenshot("view_browser_heat.png")
+
+        def wait_status(prefix, seconds=300):
+            deadline = time.time() + seconds
+            while time.time() < deadline:
+                text = cdp.evaluate("document.getElementById('status').textContent")
+                if text.startswith(prefix):
+                    return text
+                time.sleep(0.2)
+            return cdp.evaluate("document.getElementById('status').textContent")
+
+        # Save scene and Render write their files beside the server (its working directory).
+        cdp.evaluate("document.getElementById('save').click()")
+        text = wait_status("saved: ")
+        check(text == "saved: " + os.path.join(work, "kummer_view.toml") and
+              os.path.exists(os.path.join(work, "kummer_view.toml")), f"Save scene wrote the TOML: {text!r}")
+        cdp.evaluate("document.getElementById('render').click()")
+        text = wait_status("rendered: ")
+        check(text == "rendered: " + os.path.join(work, "kummer_view.png") and
+              os.path.exists(os.path.join(work, "kummer_view.png")), f"Render wrote the image: {text!r}")
+
+        # The catalogue browser switches surfaces.
+        cdp.evaluate("(() => { const s = document.getElementById('catalogue'); s.value = 'torus';"
+                     " s.dispatchEvent(new Event('change')); })()")
+        deadline = time.time() + 60
+        while time.time() < deadline and cdp.evaluate("document.getElementById('label').textContent") != "torus":
+            time.sleep(0.1)
+        state = settled(state["f"])
+        check(cdp.evaluate("document.getElementById('label').textContent") == "torus" and pixels() != heat,
+              "the catalogue menu switched to the torus and its frame")
         exceptions = [e for e in cdp.events if e.get("method") == "Runtime.exceptionThrown"]
         check(not exceptions, f"no uncaught exceptions on the page: {exceptions[:1]}")
     finally:

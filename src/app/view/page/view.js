@@ -206,7 +206,7 @@
   $("heat").addEventListener("change", (e) => { state.heat = e.target.value; changed(); });
   $("reset").addEventListener("click", () => { state.camera = state.scene.camera; changed(); });
   $("catalogue").addEventListener("change", (e) => {
-    if (e.target.value) load(api("/open", new URLSearchParams({ id: e.target.value }), { method: "POST" }));
+    if (e.target.value) api("/open", new URLSearchParams({ id: e.target.value }), { method: "POST" }).then(load);
   });
   async function post(path, what) {
     status(`${what}…`);

@@ -94,9 +94,13 @@ void BrickGrid::classify(const expr::Tape& field, int i, int j, int k, int size,
 
 namespace zs {
 
-int automatic_brick_resolution(const StrategyInfo* strategy, Precision precision) {
+int automatic_brick_resolution(const StrategyInfo* strategy, Precision precision,
+                               size_t instructions) {
   if (precision == Precision::single || !strategy) return 0;
-  return strategy->automatic_bricks;
+  int res = strategy->automatic_bricks;
+  const auto worst = [&](int r) { return 8.0 / 7.0 * r * r * r * static_cast<double>(instructions); };
+  while (res >= 8 && worst(res) > kBrickClassificationBudget) res /= 2;
+  return res >= 8 ? res : 0;
 }
 
 }  // namespace zs

@@ -93,8 +93,14 @@ class BrickGrid {
 /// and adaptive-march (2.8× faster, but one more tangent-contact mismatch against the
 /// long-double reference: --tune bricks=16 turns it on).
 /// Off in float precision: the interval enclosure covers what a double evaluation computes,
-/// not float's coarser rounding of points and values.
-int automatic_brick_resolution(const StrategyInfo* strategy, Precision precision);
+/// not float's coarser rounding of points and values. Coarser for long equations: at worst the
+/// classification evaluates the whole tape (`instructions` long) at every node of the octree,
+/// 8/7·res³ of them, and res halves until that is within kBrickClassificationBudget (the
+/// catalogue's longest tape, 148 instructions, keeps 64³; a 17 KB equation of ~5,000 took 7 s
+/// to classify at 64³ and gets 16³); below 8³ there are no bricks.
+inline constexpr double kBrickClassificationBudget = 1.5e8;
+int automatic_brick_resolution(const StrategyInfo* strategy, Precision precision,
+                               size_t instructions = 0);
 
 template <class Visit>
 bool BrickGrid::for_each_run(const glm::dvec3& o, const glm::dvec3& d, double t0, double t1,

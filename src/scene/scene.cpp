@@ -230,7 +230,8 @@ Scene build_scene(SceneDesc desc, const SceneOverrides& overrides) {
     materials_of(o, object->front_material, object->back_material);
     // Interval culling (geom/bricks): what pays for the strategy unless the command says.
     object->set_bricks(overrides.bricks.value_or(
-        automatic_brick_resolution(object->strategy, object->precision)));
+        automatic_brick_resolution(object->strategy, object->precision,
+                                   object->field().size())));
     scene.objects.push_back(std::move(object));
   }
   scene.volumes = build_volumes(desc.volumes, scene.warnings);

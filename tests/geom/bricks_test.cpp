@@ -123,6 +123,17 @@ TEST(BrickGrid, OnByDefaultOnlyForUniformMarchersInDouble) {
   EXPECT_EQ(automatic_brick_resolution(find_strategy("sphere-trace"), Precision::double_), 0);
 }
 
+TEST(BrickGrid, CoarserForLongEquationsWithinTheClassificationBudget) {
+  const StrategyInfo* march = find_strategy("march-bisect");
+  // The largest res with 8/7·res³·instructions ≤ the budget (1.5e8), none below 8³.
+  EXPECT_EQ(automatic_brick_resolution(march, Precision::double_, 148), 64);   // 4.5e7
+  EXPECT_EQ(automatic_brick_resolution(march, Precision::double_, 500), 64);   // 1.50e8
+  EXPECT_EQ(automatic_brick_resolution(march, Precision::double_, 600), 32);   // 64³: 1.8e8
+  EXPECT_EQ(automatic_brick_resolution(march, Precision::double_, 5000), 16);  // 32³: 1.9e8
+  EXPECT_EQ(automatic_brick_resolution(march, Precision::double_, 250000), 8);
+  EXPECT_EQ(automatic_brick_resolution(march, Precision::double_, 300000), 0);  // 8³: 1.76e8
+}
+
 /// The brick index of p, or false when p is within `margin` (in bricks) of a face or outside.
 bool brick_of(const BrickGrid& grid, const glm::dvec3& lo, const glm::dvec3& hi,
               const glm::dvec3& p, double margin, int* cell) {

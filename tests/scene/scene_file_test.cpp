@@ -10,6 +10,9 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "geom/bricks.h"
+#include "roots/root_finder.h"
+#include "scene/scene.h"
 
 namespace zs {
 namespace {
@@ -479,6 +482,29 @@ TEST(SceneFileRead, ReadsAFileAndLocatesErrorsInIt) {
   }
   EXPECT_EQ(read_scene_file(file.string()).render.width, 320);
   std::filesystem::remove(file);
+}
+
+}  // namespace
+}  // namespace zs
+
+namespace zs {
+namespace {
+
+TEST(SceneBuild, LongEquationsGetCoarserAutomaticBricks) {
+  // A long sum (one add and one mul per term): classified at the resolution the budget allows
+  // (geom/bricks, automatic_brick_resolution), not at march-bisect's 64³.
+  std::string sum = "x^2 + y^2 + z^2 - 1";
+  for (int n = 1; n <= 900; ++n) sum += " + " + std::to_string(n) + "e-9*x*y*z*x";
+  const std::string text = "[render]\nstrategy = \"march-bisect\"\n[[object]]\nequation = \"" +
+                           sum + "\"\nbounds = { sphere = 1.5 }\n";
+  const Scene scene = build_scene(parse_scene_text(text, "long.toml"));
+  const ImplicitObject& object = *scene.objects.at(0);
+  ASSERT_NE(object.bricks(), nullptr);
+  EXPECT_GT(object.field().size(), 2000u);
+  EXPECT_EQ(object.bricks()->resolution(),
+            automatic_brick_resolution(find_strategy("march-bisect"), Precision::double_,
+                                       object.field().size()));
+  EXPECT_LE(object.bricks()->resolution(), 32);
 }
 
 }  // namespace

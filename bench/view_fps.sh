@@ -12,7 +12,9 @@
 # waits for. Also the same at the size of the page's previews (SIZE/4).
 # The server's pixel-loop time (X-Ms) and the render's setup before it (X-Setup-Ms) are shown
 # beside the wall time.
-# Environment: SIZE (512), FRAMES (10), THREADS (all cores), SURFACES (every catalogue id).
+# Environment: SIZE (512), FRAMES (10), THREADS (all cores), SURFACES (every catalogue id),
+# STRATEGY (the scene's own; `sturm` for the issue's "default exact strategy": the strategy
+# menu's choice, which non-polynomial entries refuse with a 400 and are then skipped).
 set -euo pipefail
 ZS=${1:-build/release/zeroset}
 SIZE=${SIZE:-512}
@@ -24,12 +26,14 @@ OUT=$(mktemp -d)
 PID=$!
 trap 'kill -TERM $PID 2>/dev/null; wait $PID 2>/dev/null; rm -rf "$OUT"' EXIT
 for _ in $(seq 100); do [ -s "$OUT/url" ] && break; sleep 0.1; done
-URL=$(sed 's/^zeroset view: //' "$OUT/url") SIZE=$SIZE FRAMES=$FRAMES SURFACES=${SURFACES:-} python3 - <<'PY'
-import json, os, statistics, time, urllib.parse, urllib.request
+URL=$(sed 's/^zeroset view: //' "$OUT/url") SIZE=$SIZE FRAMES=$FRAMES SURFACES=${SURFACES:-} \
+  STRATEGY=${STRATEGY:-} python3 - <<'PY'
+import json, os, statistics, time, urllib.error, urllib.parse, urllib.request
 url = urllib.parse.urlparse(os.environ["URL"])
 base = f"{url.scheme}://{url.netloc}"
 token = urllib.parse.parse_qs(url.query)["token"][0]
 size, frames = int(os.environ["SIZE"]), int(os.environ["FRAMES"])
+strategy = {"strategy": os.environ["STRATEGY"]} if os.environ.get("STRATEGY") else {}
 
 def call(path, query, method="GET"):
     query = dict(query, token=token)
@@ -48,8 +52,12 @@ for surface in surfaces:
     call("/open", {"id": surface}, "POST")
     row = [surface]
     for side in (size, size // 4):
-        coarse = {"coarse": 1}
-        call("/frame", {"width": side, "height": side, "samples": 1})  # builds the scene once
+        coarse = {"coarse": 1, **strategy}
+        try:
+            call("/frame", {"width": side, "height": side, "samples": 1, **strategy})  # builds the scene once
+        except urllib.error.HTTPError as e:
+            row = None
+            break
         walls, loops, setups = [], [], []
         for k in range(frames):
             drag = f"0,0,{0.02 * (k + 1)},{0.01 * (k + 1)}"
@@ -63,5 +71,8 @@ for surface in surfaces:
                     f"{statistics.median(loops):.0f}", f"{statistics.median(setups):.0f}"]
         else:
             row += [f"{fps:.1f}", f"{1e3 * statistics.median(walls):.0f}"]
+    if row is None:
+        print(f"| {surface} | (refused: {strategy.get('strategy')}) |", flush=True)
+        continue
     print("| " + " | ".join(row) + " |", flush=True)
 PY

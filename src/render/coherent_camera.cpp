@@ -32,10 +32,15 @@ CoherentCamera::CoherentCamera(const Scene& scene, const Camera& camera, ObjectS
     for (size_t i = 0; i < scene.objects.size(); ++i) {
       spans_[i] = CameraBrickSpans::build(*scene.objects[i], camera, scene.desc.render.width,
                                           scene.desc.render.height);
-      active_ += spans_[i] != nullptr;
     }
   }
-  if (!enabled) return;
+  if (enabled) build_restrictions(scene, width, height, stats);
+  // The objects served: by spans, a restriction or both.
+  for (size_t i = 0; i < scene.objects.size(); ++i) active_ += spans_[i] || objects_[i];
+}
+
+void CoherentCamera::build_restrictions(const Scene& scene, double width, double height,
+                                        ObjectStats& stats) {
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     const ImplicitObject& object = *scene.objects[i];
     if (!takes_coherent_restriction(object)) continue;
@@ -59,7 +64,6 @@ CoherentCamera::CoherentCamera(const Scene& scene, const Camera& camera, ObjectS
                                                    tau_c, stats[i]);
     if (!r->valid()) continue;
     objects_[i] = std::move(r);
-    active_ += spans_[i] == nullptr;
   }
 }
 

@@ -80,6 +80,9 @@ class CoherentCamera {
   };
 
  private:
+  /// Per object of a polynomial strategy, its coherent restriction (objects_).
+  void build_restrictions(const Scene& scene, double width, double height, ObjectStats& stats);
+
   std::vector<std::unique_ptr<CoherentRestriction>> objects_;  ///< null where none
   std::vector<std::unique_ptr<CameraBrickSpans>> spans_;       ///< null where none
   AffineRays world_;  ///< the camera's rays in world space

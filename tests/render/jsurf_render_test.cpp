@@ -22,6 +22,8 @@
 #include "scene/scene.h"
 #include "scene/scene_file.h"
 
+#include "../support/jsurf_gallery.h"
+
 namespace zs {
 namespace {
 
@@ -196,23 +198,21 @@ TEST(JsurfRender, AFileAsSurferSavesItRendersTheSameView) {
 // tests/scene/jsurf_gallery (its README: where they come from, the licence). Each renders
 // without a warning, and its `zeroset import` TOML renders the same picture.
 TEST(JsurfGallery, EveryRealFileRendersAsItsImportedToml) {
-  const std::filesystem::path dir = std::filesystem::path(ZS_TEST_DIR) / "scene" / "jsurf_gallery";
-  ASSERT_TRUE(std::filesystem::is_directory(dir)) << dir;
+  const auto gallery = testing_support::jsurf_gallery_files();
   int files = 0;
   SceneOverrides small;
   small.width = small.height = 20;
   small.samples = 1;
-  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-    if (entry.path().extension() != ".jsurf") continue;
+  for (const std::filesystem::path& path : gallery) {
     ++files;
-    SCOPED_TRACE(entry.path().string());
+    SCOPED_TRACE(path.string());
     try {
-      const JsurfScene j = read_jsurf(entry.path().string());
+      const JsurfScene j = read_jsurf(path.string());
       for (const JsurfWarning& w : j.warnings) ADD_FAILURE() << w.to_string();
       const Scene scene = build_scene(j.scene, small);
       for (const std::string& w : scene.warnings) ADD_FAILURE() << w;
       const Scene imported =
-          build_scene(parse_scene_text(scene_to_toml(j.scene, entry.path().string()), "t.toml"), small);
+          build_scene(parse_scene_text(scene_to_toml(j.scene, path.string()), "t.toml"), small);
       const RenderResult a = render(scene), b = render(imported);
       int hits = 0;
       for (int y = 0; y < 20; ++y)
@@ -233,18 +233,16 @@ TEST(JsurfGallery, EveryRealFileRendersAsItsImportedToml) {
 // from the sign of f across the surface — gives the 8-bit colours zeroset wrote: the lit colours
 // of any gallery surface are SURFER's, given the same geometry.
 TEST(JsurfGallery, EveryRealFileIsShadedWithSurfersFormula) {
-  const std::filesystem::path dir = std::filesystem::path(ZS_TEST_DIR) / "scene" / "jsurf_gallery";
-  ASSERT_TRUE(std::filesystem::is_directory(dir)) << dir;
+  const auto gallery = testing_support::jsurf_gallery_files();
   constexpr int n = 48;
   SceneOverrides small;
   small.width = small.height = n;
   small.samples = 1;
   int files = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-    if (entry.path().extension() != ".jsurf") continue;
+  for (const std::filesystem::path& path : gallery) {
     ++files;
-    SCOPED_TRACE(entry.path().string());
-    const JsurfScene j = read_jsurf(entry.path().string());
+    SCOPED_TRACE(path.string());
+    const JsurfScene j = read_jsurf(path.string());
     const Scene scene = build_scene(j.scene, small);
     const RenderResult r = render(scene);
     const CameraDesc& c = j.scene.camera;

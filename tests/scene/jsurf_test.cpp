@@ -16,6 +16,8 @@
 #include "expr/expr.h"
 #include "scene/scene_file.h"
 
+#include "../support/jsurf_gallery.h"
+
 namespace zs {
 namespace {
 
@@ -390,15 +392,13 @@ TEST(Jsurf, ImportRoundTripsQuotesAndBackslashesInTheEquation) {
 // The 28 gallery files of IMAGINARY/jsurf's examples/ (Apache-2.0), committed under
 // tests/scene/jsurf_gallery (its README: where they come from, the licence).
 TEST(JsurfGallery, EveryRealFileImportsAndCompiles) {
-  const std::filesystem::path dir = std::filesystem::path(ZS_TEST_DIR) / "scene" / "jsurf_gallery";
-  ASSERT_TRUE(std::filesystem::is_directory(dir)) << dir;
+  const auto gallery = testing_support::jsurf_gallery_files();
   int files = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-    if (entry.path().extension() != ".jsurf") continue;
+  for (const std::filesystem::path& file : gallery) {
     ++files;
-    SCOPED_TRACE(entry.path().string());
+    SCOPED_TRACE(file.string());
     try {
-      const JsurfScene j = read_jsurf(entry.path().string());
+      const JsurfScene j = read_jsurf(file.string());
       // All of them are written by SURFER itself: no key is unknown.
       for (const JsurfWarning& w : j.warnings) ADD_FAILURE() << w.to_string();
       const ObjectDesc& o = j.scene.objects.at(0);

@@ -79,6 +79,20 @@ TEST(Camera, ProjectAgreesWithTheFieldOfView) {
   EXPECT_FALSE(camera.project({1, 0, 5}, px, py));  // beside it
 }
 
+/// Whether the grid walk's run [a, b], without the walk's own padding, lies within one span.
+bool run_within(std::span<const DistanceSpan> spans, double a, double b, double pad) {
+  return std::any_of(spans.begin(), spans.end(), [&](const DistanceSpan& s) {
+    return s.near <= std::min(a + pad, b) && std::max(b - pad, a) <= s.far;
+  });
+}
+
+/// The spans' total length within [lo, hi].
+double length_within(std::span<const DistanceSpan> spans, double lo, double hi) {
+  double length = 0;
+  for (const DistanceSpan& s : spans) length += std::max(0.0, std::min(s.far, hi) - std::max(s.near, lo));
+  return length;
+}
+
 constexpr const char* kTorus = R"toml(
 [render]
 width = 120
@@ -131,17 +145,12 @@ TEST(CameraBrickSpans, HoldEveryOccupiedBrickARayMeets) {
     grid->for_each_run(o, d, clip->first, clip->second, [&](double a, double b) {
       any = true;
       run_length += b - a;
-      // The run without the walk's own padding lies within one span.
-      const bool inside = std::any_of(tile.begin(), tile.end(), [&](const DistanceSpan& s) {
-        return s.near <= std::min(a + pad, b) && std::max(b - pad, a) <= s.far;
-      });
-      EXPECT_TRUE(inside) << "pixel (" << px << ", " << py << ") run [" << a << ", " << b << "]";
+      EXPECT_TRUE(run_within(tile, a, b, pad)) << "pixel (" << px << ", " << py << ") run [" << a << ", " << b << "]";
       return false;
     });
     if (!any) continue;
     ++rays_with_runs;
-    for (const DistanceSpan& s : tile)
-      span_length += std::max(0.0, std::min(s.far, clip->second) - std::max(s.near, clip->first));
+    span_length += length_within(tile, clip->first, clip->second);
   }
   EXPECT_GT(rays_with_runs, 1000);
   // Loose enough to hold every brick of an 8 × 8 tile, tight enough to skip most empty space.
@@ -243,17 +252,13 @@ TEST(LightBrickSpans, HoldEveryOccupiedBrickAShadowRayMeets) {
     grid->for_each_run(o, ld, clip->first, clip->second, [&](double a, double b) {
       any = true;
       run_length += b - a;
-      const bool inside = std::any_of(in_t.begin(), in_t.end(), [&](const DistanceSpan& s) {
-        return s.near <= std::min(a + pad, b) && std::max(b - pad, a) <= s.far;
-      });
-      EXPECT_TRUE(inside) << "from (" << p.x << ", " << p.y << ", " << p.z << ") run [" << a
+      EXPECT_TRUE(run_within(in_t, a, b, pad)) << "from (" << p.x << ", " << p.y << ", " << p.z << ") run [" << a
                           << ", " << b << "]";
       return false;
     });
     if (!any) continue;
     ++rays_with_runs;
-    for (const DistanceSpan& s : in_t)
-      span_length += std::max(0.0, std::min(s.far, clip->second) - std::max(s.near, clip->first));
+    span_length += length_within(in_t, clip->first, clip->second);
   }
   EXPECT_GT(rays_with_runs, 1000);
   EXPECT_LT(span_length, 3 * run_length);  // a bound against spans gone loose

@@ -301,6 +301,8 @@ ZS_ENTRY(EvalF16, float, 16)
 ZS_ENTRY(EvalD4, double, 4)
 ZS_ENTRY(EvalD8, double, 8)
 ZS_ENTRY(EvalD16, double, 16)
+ZS_ENTRY(EvalD32, double, 32)
+ZS_ENTRY(EvalD64, double, 64)
 #undef ZS_ENTRY
 
 }  // namespace HWY_NAMESPACE
@@ -316,6 +318,8 @@ HWY_EXPORT(EvalF16);
 HWY_EXPORT(EvalD4);
 HWY_EXPORT(EvalD8);
 HWY_EXPORT(EvalD16);
+HWY_EXPORT(EvalD32);
+HWY_EXPORT(EvalD64);
 
 namespace {
 
@@ -324,17 +328,17 @@ using EvalFn = void (*)(const TapeProgram&, const T*, const T*, const T*, T*);
 
 struct Entries {
   EvalFn<float> f4, f8, f16;
-  EvalFn<double> d4, d8, d16;
+  EvalFn<double> d4, d8, d16, d32, d64;
   template <class T, int N>
   EvalFn<T> get() const {
     if constexpr (std::is_same_v<T, float>)
       return N == 4 ? f4 : N == 8 ? f8 : f16;
     else
-      return N == 4 ? d4 : N == 8 ? d8 : d16;
+      return N == 4 ? d4 : N == 8 ? d8 : N == 16 ? d16 : N == 32 ? d32 : d64;
   }
 };
 
-#define ZS_ENTRIES(NS) Entries{&NS::EvalF4, &NS::EvalF8, &NS::EvalF16, &NS::EvalD4, &NS::EvalD8, &NS::EvalD16}
+#define ZS_ENTRIES(NS) Entries{&NS::EvalF4, &NS::EvalF8, &NS::EvalF16, &NS::EvalD4, &NS::EvalD8, &NS::EvalD16, &NS::EvalD32, &NS::EvalD64}
 
 /// The compiled code of `isa`, or null where this build has none.
 const Entries* entries(BatchIsa isa) {
@@ -435,6 +439,8 @@ void eval_batch(const TapeProgram& program, const T* x, const T* y, const T* z, 
     if constexpr (N == 4) HWY_DYNAMIC_DISPATCH(EvalD4)(program, x, y, z, out);
     if constexpr (N == 8) HWY_DYNAMIC_DISPATCH(EvalD8)(program, x, y, z, out);
     if constexpr (N == 16) HWY_DYNAMIC_DISPATCH(EvalD16)(program, x, y, z, out);
+    if constexpr (N == 32) HWY_DYNAMIC_DISPATCH(EvalD32)(program, x, y, z, out);
+    if constexpr (N == 64) HWY_DYNAMIC_DISPATCH(EvalD64)(program, x, y, z, out);
   }
 }
 
@@ -457,6 +463,8 @@ ZS_INSTANTIATE(float, 16)
 ZS_INSTANTIATE(double, 4)
 ZS_INSTANTIATE(double, 8)
 ZS_INSTANTIATE(double, 16)
+ZS_INSTANTIATE(double, 32)
+ZS_INSTANTIATE(double, 64)
 #undef ZS_INSTANTIATE
 
 }  // namespace zs::expr

@@ -31,6 +31,7 @@ struct EmbreeScene::Impl {
   /// Whether occluded_packet may flag its packets coherent (faster on triangles, bench/HISTORY.md):
   /// with no implicit object in the Embree scene, whose work the coherent traversal would change.
   bool coherent_occlusion = false;
+  bool wide = true;  ///< packets search the implicit objects together where they can
 };
 
 namespace {
@@ -100,9 +101,10 @@ void set_embree_thread_state() {
 EmbreeScene::EmbreeScene(const std::vector<const ImplicitObject*>& objects,
                          const std::vector<MeshInstance>& meshes,
                          const glm::dvec3& frame_origin, Traversal traversal,
-                         const std::string& device_config)
+                         const std::string& device_config, bool wide)
     : impl_(std::make_unique<Impl>()) {
   impl_->frame_origin = frame_origin;
+  impl_->wide = wide;
   impl_->object_count = objects.size();
   // Pay only for what the scene uses: a few implicit objects need no BVH, and a user-geometry
   // callback per ray and box is pure cost (bench/README.md); without meshes, so are Embree's
@@ -205,6 +207,35 @@ void EmbreeScene::intersect_implicits(const glm::dvec3& o, const glm::dvec3& d, 
   hit.root = *root;
   hit.origin = o;  // the objects were searched on the double ray
   hit.direction = d;
+}
+
+bool EmbreeScene::intersect_implicits_wide(const PacketRay* rays, int count, double t_min,
+                                           double t_max, ObjectStats& object_stats, double spread,
+                                           std::optional<SceneHit>* hits,
+                                           ObjectStats* lane_stats) const {
+  if (!impl_->implicits->wide()) return false;
+  glm::dvec3 o[max_packet_width]{}, d[max_packet_width]{};
+  double ends[max_packet_width]{};
+  EvalStats* stats[max_packet_width]{};
+  const PolynomialSource* const* sources[max_packet_width]{};
+  for (int i = 0; i < count; ++i) {
+    o[i] = rays[i].origin;
+    d[i] = rays[i].direction;
+    ends[i] = hits[i] ? hits[i]->root.t : t_max;
+    stats[i] = (lane_stats ? lane_stats[i] : object_stats).data();
+    sources[i] = rays[i].sources;
+  }
+  std::optional<Root> roots[max_packet_width];
+  impl_->implicits->intersect_wide(o, d, count, t_min, ends, stats, spread, sources, roots);
+  for (int i = 0; i < count; ++i) {
+    if (!roots[i]) continue;
+    SceneHit& hit = hits[i].emplace();
+    hit.object = 0;
+    hit.root = *roots[i];
+    hit.origin = o[i];
+    hit.direction = d[i];
+  }
+  return true;
 }
 
 void EmbreeScene::intersect_embree(const glm::dvec3& o, const glm::dvec3& d, double t_min,
@@ -362,9 +393,32 @@ void EmbreeScene::occluded_packet(const OcclusionRay* rays, int count, int width
     occluded_packet_embree(rays, count, width, object_stats, blocked);
   else
     std::fill(blocked, blocked + count, false);
-  // The implicit objects outside Embree, lane by lane, where no mesh blocks the ray already:
-  // each lane does what occluded() does for its ray.
+  // The implicit objects outside Embree where no mesh blocks the ray already: each lane does
+  // what occluded() does for its ray, the lanes together where the object can.
   if (!impl_->implicits) return;
+  if (impl_->wide && impl_->implicits->wide()) {
+    glm::dvec3 o[max_packet_width]{}, d[max_packet_width]{};
+    double t0[max_packet_width]{}, t1[max_packet_width]{};
+    EvalStats* stats[max_packet_width]{};
+    const PolynomialSource* const* sources[max_packet_width]{};
+    int lane[max_packet_width]{};
+    int n = 0;
+    for (int i = 0; i < count; ++i) {
+      if (blocked[i]) continue;
+      const OcclusionRay& r = rays[i];
+      o[n] = r.origin;
+      d[n] = r.direction;
+      t0[n] = r.t_min;
+      t1[n] = r.t_max;
+      stats[n] = r.object_stats ? r.object_stats : object_stats.data();
+      sources[n] = r.sources;
+      lane[n++] = i;
+    }
+    bool wide_blocked[max_packet_width]{};
+    impl_->implicits->occluded_wide(o, d, n, t0, t1, stats, sources, wide_blocked);
+    for (int k = 0; k < n; ++k) blocked[lane[k]] = wide_blocked[k];
+    return;
+  }
   for (int i = 0; i < count; ++i) {
     const OcclusionRay& r = rays[i];
     if (!blocked[i])
@@ -403,8 +457,12 @@ void EmbreeScene::intersect_packet(const PacketRay* rays, int count, int width, 
                             lane_stats);
   else
     for (int i = 0; i < count; ++i) hits[i].reset();
-  // The implicit objects outside Embree, lane by lane, over what the meshes left of each ray.
+  // The implicit objects outside Embree over what the meshes left of each ray: together where
+  // the object's strategy has a wide path, else lane by lane.
   if (!impl_->implicits) return;
+  if (impl_->wide && intersect_implicits_wide(rays, count, t_min, t_max, object_stats, spread,
+                                              hits, lane_stats))
+    return;
   for (int i = 0; i < count; ++i)
     intersect_implicits(rays[i].origin, rays[i].direction, t_min, t_max,
                         (lane_stats ? lane_stats[i] : object_stats).data(), spread,

@@ -74,14 +74,16 @@ enum class Traversal {
 /// A few implicit objects stay out of Embree (see Traversal): each query asks Embree for the
 /// meshes, then an ObjectList for the implicit objects over what is left of the ray, and the
 /// nearer hit wins; without meshes there is no Embree device or scene at all.
-/// `device_config` goes to rtcNewDevice (empty: Embree's defaults).
+/// `device_config` goes to rtcNewDevice (empty: Embree's defaults). `wide` lets a packet's
+/// camera rays search an object outside Embree together where its strategy has a wide path
+/// (ObjectList::intersect_wide; docs/architecture.md §7) — the same hits and counts either way.
 class EmbreeScene {
  public:
   EmbreeScene(const std::vector<const ImplicitObject*>& objects,
               const std::vector<MeshInstance>& meshes = {},
               const glm::dvec3& frame_origin = glm::dvec3(0),
               Traversal traversal = Traversal::automatic,
-              const std::string& device_config = {});
+              const std::string& device_config = {}, bool wide = true);
   ~EmbreeScene();
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
@@ -142,6 +144,11 @@ class EmbreeScene {
                            EvalStats* object_stats, double spread,
                            const PolynomialSource* const* sources,
                            std::optional<SceneHit>& result) const;
+  /// intersect_packet's implicit half through ObjectList::intersect_wide; false where the
+  /// objects cannot be searched together (nothing done).
+  bool intersect_implicits_wide(const PacketRay* rays, int count, double t_min, double t_max,
+                                ObjectStats& object_stats, double spread,
+                                std::optional<SceneHit>* hits, ObjectStats* lane_stats) const;
   /// The Embree halves of intersect, intersect_packet, occluded and occluded_packet.
   void intersect_embree(const glm::dvec3& o, const glm::dvec3& d, double t_min, double t_max,
                         ObjectStats& object_stats, double spread,

@@ -7,6 +7,7 @@
 #include <glm/geometric.hpp>
 
 #include "core/error.h"
+#include "roots/march_wide.h"
 
 namespace zs {
 namespace {
@@ -95,6 +96,38 @@ std::optional<Root> ObjectList::intersect(const glm::dvec3& o, const glm::dvec3&
   const int n = candidates(o, d, tnear, tfar, order, entry);
   for (int k = 0; k < n && entry[k] <= static_cast<double>(tfar); ++k) try_object(order[k]);
   return closest;
+}
+
+void ObjectList::intersect_wide(const glm::dvec3* o, const glm::dvec3* d, int count,
+                                double t_min, const double* t_max, EvalStats* const* object_stats,
+                                double spread, const PolynomialSource* const* const* sources,
+                                std::optional<Root>* roots) const {
+  // intersect's single-object case, ray by ray: the range in float, a root inside it taken.
+  const float tnear = static_cast<float>(t_min);
+  ImplicitObject::HitQuery queries[max_wide_rays];
+  float tfar[max_wide_rays];
+  for (int i = 0; i < count; ++i) {
+    tfar[i] = float_range_end(t_max[i]);
+    queries[i] = {o[i], d[i], tnear, tfar[i], object_stats[i], sources[i] ? sources[i][0] : nullptr};
+  }
+  objects_[0]->first_hits(queries, count, spread, roots);
+  for (int i = 0; i < count; ++i) {
+    if (!roots[i]) continue;
+    const float t = static_cast<float>(roots[i]->t);
+    if (!(t > tnear && t < tfar[i])) roots[i].reset();
+  }
+}
+
+void ObjectList::occluded_wide(const glm::dvec3* o, const glm::dvec3* d, int count,
+                               const double* t_min, const double* t_max,
+                               EvalStats* const* object_stats,
+                               const PolynomialSource* const* const* sources, bool* blocked) const {
+  // occluded's single-object case, ray by ray: the range in float.
+  ImplicitObject::HitQuery queries[max_wide_rays];
+  for (int i = 0; i < count; ++i)
+    queries[i] = {o[i],           d[i], static_cast<float>(t_min[i]), float_range_end(t_max[i]),
+                  object_stats[i], sources[i] ? sources[i][0] : nullptr};
+  objects_[0]->occluded_many(queries, count, blocked);
 }
 
 bool ObjectList::occluded(const glm::dvec3& o, const glm::dvec3& d, double t_min, double t_max,

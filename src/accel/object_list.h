@@ -40,6 +40,21 @@ class ObjectList {
   std::optional<Root> intersect(const glm::dvec3& o, const glm::dvec3& d, double t_min,
                                 double t_max, EvalStats* object_stats, double spread,
                                 const PolynomialSource* const* sources, int& object) const;
+  /// Whether intersect_wide serves this list: one object, which traces rays together
+  /// (ImplicitObject::wide).
+  bool wide() const { return objects_.size() == 1 && objects_[0]->wide(); }
+  /// intersect for rays[0 .. count) at once (count ≤ max_wide_rays; t_max per ray), where
+  /// wide(): roots[i] and the work counted in object_stats[i] (the ray's own counters) are
+  /// intersect's for ray i, whose hits are on object 0.
+  void intersect_wide(const glm::dvec3* o, const glm::dvec3* d, int count, double t_min,
+                      const double* t_max, EvalStats* const* object_stats, double spread,
+                      const PolynomialSource* const* const* sources,
+                      std::optional<Root>* roots) const;
+  /// occluded for rays[0 .. count) at once where wide(): blocked[i] and the work counted in
+  /// object_stats[i] are occluded's for ray i.
+  void occluded_wide(const glm::dvec3* o, const glm::dvec3* d, int count, const double* t_min,
+                     const double* t_max, EvalStats* const* object_stats,
+                     const PolynomialSource* const* const* sources, bool* blocked) const;
   /// Whether any object blocks o + t·d for t in (t_min, t_max), as EmbreeScene::occluded.
   bool occluded(const glm::dvec3& o, const glm::dvec3& d, double t_min, double t_max,
                 EvalStats* object_stats, const PolynomialSource* const* sources) const;

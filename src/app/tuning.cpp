@@ -77,7 +77,7 @@ const char* on_off(bool on) { return on ? "\"on\"" : "\"off\""; }
 const std::vector<std::string>& tuning_keys() {
   static const std::vector<std::string> keys{"packets",    "packet_shadows", "coherent",
                                              "coherent_shadows", "root_hints", "bricks",
-                                             "brick_spans", "traversal", "embree_config", "catalog_dir"};
+                                             "brick_spans", "wide", "traversal", "embree_config", "catalog_dir"};
   return keys;
 }
 
@@ -89,6 +89,7 @@ void set_tuning(Tuning& t, std::string_view key, std::string_view value, const s
   else if (key == "root_hints") t.root_hints = parse_switch(key, value, where);
   else if (key == "bricks") t.bricks = parse_bricks(key, value, where);
   else if (key == "brick_spans") t.brick_spans = parse_switch(key, value, where);
+  else if (key == "wide") t.wide = parse_switch(key, value, where);
   else if (key == "traversal") {
     if (value != "auto" && value != "embree")
       bad_value(key, value, where, "auto (implicit objects outside Embree where they are few) or embree");
@@ -144,6 +145,7 @@ void apply_tuning(const Tuning& t, RenderOptions& options) {
   if (t.coherent_shadows) options.coherent_shadows = options.coherent_shadows && *t.coherent_shadows;
   if (t.root_hints) options.root_hints = *t.root_hints;
   if (t.brick_spans) options.brick_spans = *t.brick_spans;
+  if (t.wide) options.wide = *t.wide;
   if (t.embree_config) options.embree_config = *t.embree_config;
   if (t.embree_implicits)
     options.traversal = *t.embree_implicits ? Traversal::embree : Traversal::automatic;
@@ -163,11 +165,11 @@ std::string tuning_json(const RenderOptions& o, const SceneOverrides& overrides)
   const std::string bricks = overrides.bricks ? std::to_string(*overrides.bricks) : "\"auto\"";
   return fmt::format(
       "{{\"packets\": {}, \"packet_shadows\": {}, \"coherent\": {}, \"coherent_shadows\": {}, "
-      "\"root_hints\": {}, \"bricks\": {}, \"brick_spans\": {}, \"traversal\": {}, \"embree_config\": {}, "
+      "\"root_hints\": {}, \"bricks\": {}, \"brick_spans\": {}, \"wide\": {}, \"traversal\": {}, \"embree_config\": {}, "
       "\"catalog_dir\": {}}}",
       packets, on_off(o.packet_shadows != PacketShading::off), on_off(o.coherent),
       on_off(o.coherent && o.coherent_shadows), on_off(o.root_hints), bricks,
-      on_off(o.brick_spans), o.traversal == Traversal::embree ? "\"embree\"" : "\"auto\"", json_quote(o.embree_config),
+      on_off(o.brick_spans), on_off(o.wide), o.traversal == Traversal::embree ? "\"embree\"" : "\"auto\"", json_quote(o.embree_config),
       json_quote(catalog_dir()));
 }
 

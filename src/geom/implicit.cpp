@@ -11,6 +11,7 @@
 #include "math/dual.h"
 #include "math/interval.h"
 #include "math/transform.h"
+#include "roots/march_wide.h"
 #include "roots/restrict.h"
 
 namespace zs {
@@ -55,6 +56,7 @@ ImplicitObject::ImplicitObject(std::string name, expr::Tape field, Bounds bounds
   const glm::dmat3 linear(world_from_object_);
   stretch_ = std::sqrt(glm::dot(linear[0], linear[0]) + glm::dot(linear[1], linear[1]) +
                        glm::dot(linear[2], linear[2]));
+  wide_ = finder_ && finder_->has_wide_path() && !field_.empty();
 }
 
 std::optional<RayQuery> ImplicitObject::local_query(const glm::dvec3& o, const glm::dvec3& d,
@@ -119,6 +121,7 @@ void ImplicitObject::set_bricks(int res) {
   bricks_ = std::make_shared<const BrickGrid>(field_, bounds_.lo, bounds_.hi, res);
   derive_polynomial_ = strategy && strategy->polynomial_only &&
                        jet_size_for_degree(field_.degree()) > 0;
+  wide_ = finder_ && finder_->has_wide_path() && !field_.empty() && !derive_polynomial_;
 }
 
 std::optional<Root> ImplicitObject::search_bricks(const RayQuery& q, EvalStats& stats,
@@ -170,6 +173,12 @@ std::optional<Root> ImplicitObject::search_bricks(const RayQuery& q, EvalStats& 
     }
     return found.has_value();
   };
+  for_each_run(q, source, solve_run);
+  return found;
+}
+
+template <class Run>
+void ImplicitObject::for_each_run(const RayQuery& q, const PolynomialSource* source, Run&& run) const {
   // A camera ray's source knows the spans of its tile where the occupied bricks can be, and
   // a shadow ray's the spans of the light's (render/brick_spans): the runs are their parts
   // within the query, with no walk of the grid. A light's spans come farthest from the ray's
@@ -179,12 +188,111 @@ std::optional<Root> ImplicitObject::search_bricks(const RayQuery& q, EvalStats& 
     for (const DistanceSpan& s : candidates->spans) {
       const double near = t0 + dt * s.near, far = t0 + dt * s.far;
       const double a = std::max(q.t0, std::min(near, far)), b = std::min(q.t1, std::max(near, far));
-      if (a <= b && solve_run(a, b)) break;
+      if (a <= b && run(a, b)) return;
     }
-    return found;
+    return;
   }
-  bricks_->for_each_run(q.origin, q.direction, q.t0, q.t1, solve_run);
-  return found;
+  bricks_->for_each_run(q.origin, q.direction, q.t0, q.t1, run);
+}
+
+/// One wide search's rays: each one's query and runs as first_hit or occluded makes them, and
+/// its work counted apart until the ray is settled.
+struct ImplicitObject::WideBatch {
+  RayQuery queries[max_wide_rays];
+  double offsets[max_wide_rays];
+  int index[max_wide_rays];  ///< the caller's ray
+  WideRay rays[max_wide_rays];
+  WideResult results[max_wide_rays];
+  EvalStats work[max_wide_rays];
+  EvalStats* work_of[max_wide_rays];
+  int count = 0;
+
+  /// The run of ray k that its root lies in, as a query.
+  RayQuery run_of(int k) const {
+    RayQuery run = queries[k];
+    run.t0 = rays[k].runs[2 * results[k].run];
+    run.t1 = rays[k].runs[2 * results[k].run + 1];
+    return run;
+  }
+};
+
+void ImplicitObject::prepare_wide(const HitQuery* rays, int count, double spread, bool any,
+                                  WideBatch& batch) const {
+  thread_local std::vector<double> run_store[max_wide_rays];
+  int m = 0;
+  for (int i = 0; i < count; ++i) {
+    const HitQuery& r = rays[i];
+    auto q = local_query(r.origin, r.direction, r.t_min, r.t_max, batch.offsets[m]);
+    if (!q) continue;
+    q->spread = spread;
+    batch.work[m] = {};
+    std::vector<double>& runs = run_store[m];
+    runs.clear();
+    if (bricks_) {
+      for_each_run(*q, r.source, [&](double a, double b) {
+        runs.push_back(a);
+        runs.push_back(b);
+        return false;
+      });
+    } else {
+      // first_hit and occluded ask the source too; the march takes no polynomial.
+      RayPolynomial unused;
+      const bool restricted = r.source && r.source->restrict(*q, unused);
+      if (any && r.source) ++(restricted ? batch.work[m].shadow_restrictions : batch.work[m].shadow_fallbacks);
+      runs = {q->t0, q->t1};
+    }
+    batch.queries[m] = *q;
+    batch.index[m] = i;
+    batch.work_of[m] = &batch.work[m];
+    ++m;
+  }
+  for (int k = 0; k < m; ++k)
+    batch.rays[k] = WideRay{&batch.queries[k], run_store[k].data(), static_cast<int>(run_store[k].size() / 2)};
+  batch.count = m;
+}
+
+void ImplicitObject::first_hits(const HitQuery* rays, int count, double spread,
+                                std::optional<Root>* roots) const {
+  // A ray handed back, or whose root lies past a pole, is searched by first_hit's own path
+  // and counted as that path counts it.
+  for (int i = 0; i < count; ++i) roots[i].reset();
+  WideBatch batch;
+  prepare_wide(rays, count, spread, false, batch);
+  finder_->first_roots(batch.rays, batch.count, batch.results, batch.work_of);
+  for (int k = 0; k < batch.count; ++k) {
+    const HitQuery& r = rays[batch.index[k]];
+    const RayQuery& q = batch.queries[k];
+    std::optional<Root> root;
+    bool settled = batch.results[k].outcome != WideOutcome::scalar;
+    if (settled && batch.results[k].outcome == WideOutcome::root) {
+      root = batch.results[k].root;
+      // search's test, on the run the root lies in: past a pole, first_hit's path looks on.
+      if (!field_.is_polynomial() && encloses_pole(batch.run_of(k), *root, batch.work[k])) settled = false;
+    }
+    if (settled)
+      *r.stats += batch.work[k];
+    else
+      root = bricks_ ? search_bricks(q, *r.stats, r.source, false) : search(q, *r.stats);
+    if (r.source) r.source->found(q, root);
+    if (root) root->t += batch.offsets[k];
+    roots[batch.index[k]] = root;
+  }
+}
+
+void ImplicitObject::occluded_many(const HitQuery* rays, int count, bool* blocked) const {
+  for (int i = 0; i < count; ++i) blocked[i] = false;
+  WideBatch batch;
+  prepare_wide(rays, count, 0, true, batch);
+  finder_->any_roots(batch.rays, batch.count, batch.results, batch.work_of);
+  for (int k = 0; k < batch.count; ++k) {
+    const HitQuery& r = rays[batch.index[k]];
+    if (batch.results[k].outcome == WideOutcome::scalar) {
+      blocked[batch.index[k]] = occluded(r.origin, r.direction, r.t_min, r.t_max, *r.stats, r.source);
+      continue;
+    }
+    *r.stats += batch.work[k];
+    blocked[batch.index[k]] = batch.results[k].outcome == WideOutcome::root;
+  }
 }
 
 bool ImplicitObject::occluded(const glm::dvec3& o, const glm::dvec3& d, double t_min,

@@ -45,6 +45,24 @@ class ImplicitObject {
   std::optional<Root> first_hit(const glm::dvec3& o, const glm::dvec3& d, double t_min,
                                 double t_max, EvalStats& stats, double spread = 0,
                                 const PolynomialSource* source = nullptr) const;
+  /// One ray of first_hits: first_hit's arguments.
+  struct HitQuery {
+    glm::dvec3 origin{0};
+    glm::dvec3 direction{0};
+    double t_min = 0;
+    double t_max = 0;
+    EvalStats* stats = nullptr;
+    const PolynomialSource* source = nullptr;
+  };
+  /// Whether first_hits traces rays together: the strategy has a wide path
+  /// (RootFinder::has_wide_path; docs/architecture.md §7, "Rays in lanes").
+  bool wide() const { return wide_; }
+  /// first_hit for rays[0 .. count) at once (count ≤ max_wide_rays, and wide()): roots[i],
+  /// and the work counted in rays[i].stats, are first_hit's for rays[i] with `spread`.
+  void first_hits(const HitQuery* rays, int count, double spread, std::optional<Root>* roots) const;
+  /// occluded for rays[0 .. count) at once (count ≤ max_wide_rays, and wide()): blocked[i], and
+  /// the work counted in rays[i].stats, are occluded's for rays[i].
+  void occluded_many(const HitQuery* rays, int count, bool* blocked) const;
   /// Whether the surface crosses o + t·d for some t in [t_min, t_max].
   /// `source`, when given, may supply the polynomial restriction of the ray (a shadow ray's
   /// line pencil, roots/pencil); counted in stats.shadow_restrictions or shadow_fallbacks.
@@ -91,6 +109,15 @@ class ImplicitObject {
                                       double t_max, double& offset) const;
   /// The first root of q, looking on past poles (non-polynomial fields).
   std::optional<Root> search(const RayQuery& q, EvalStats& stats) const;
+  struct WideBatch;
+  /// The queries and runs of rays[0 .. count) as first_hit (or, `any`, occluded) makes them,
+  /// for a wide search; rays that miss the bounds are left out.
+  void prepare_wide(const HitQuery* rays, int count, double spread, bool any, WideBatch& batch) const;
+  /// Calls run(a, b) for the runs of q that search_bricks searches, in its order, until run
+  /// returns true: the parts of the tile's candidate spans within q (`source`), or else the
+  /// runs of non-empty bricks of the grid walk.
+  template <class Run>
+  void for_each_run(const RayQuery& q, const PolynomialSource* source, Run&& run) const;
   /// first_hit / occluded through the brick grid: the runs of non-empty bricks of q in order.
   std::optional<Root> search_bricks(const RayQuery& q, EvalStats& stats,
                                     const PolynomialSource* source, bool any) const;
@@ -111,6 +138,7 @@ class ImplicitObject {
   glm::dmat3 normal_to_world_;  ///< (M⁻¹)ᵀ of the linear part
   std::shared_ptr<const BrickGrid> bricks_;
   bool derive_polynomial_ = false;  ///< runs take shifted copies of the whole-span polynomial
+  bool wide_ = false;               ///< first_hits goes through RootFinder::first_roots
   Placement to_object_;  ///< object_from_world_, with the identity's shortcut
   double stretch_;       ///< Frobenius norm of world_from_object_'s linear part
 };

@@ -297,7 +297,7 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
   for (const auto& m : scene.meshes) meshes.push_back({m.mesh.get(), m.world_from_object});
   // Embree's float frame is centred on the camera: a scene far from the origin keeps its digits.
   const EmbreeScene accel(objects, meshes, scene.desc.camera.eye, options.traversal,
-                          options.embree_config);
+                          options.embree_config, options.wide);
   // Pay only for what the scene uses: no image anywhere, no texture system.
   const bool environment_images = scene.desc.environment.kind == EnvironmentDesc::Kind::latlong ||
                                   scene.desc.environment.kind == EnvironmentDesc::Kind::cubemap;

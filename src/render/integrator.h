@@ -41,6 +41,9 @@ struct RenderOptions {
   /// of their tile of the camera's or the light's image (render/brick_spans), not runs of their
   /// own walk of the grid.
   bool brick_spans = true;
+  /// A packet's camera rays search an object together where its strategy has a wide path
+  /// (roots/march_wide: march-bisect in double), with the hits and counts of one by one.
+  bool wide = true;
   /// Embree's device configuration, e.g. "isa=avx2" (empty: Embree's defaults).
   std::string embree_config{};
   /// Implicit objects outside Embree where they are few (accel/object_list; no Embree at all

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "roots/families.h"
+#include "roots/march_wide.h"
 #include "roots/ray_batch.h"
 
 namespace zs {
@@ -193,6 +194,20 @@ std::optional<Root> UniformMarch::first_root(const RayQuery& q, EvalStats& stats
 
 bool UniformMarch::any_root(const RayQuery& q, EvalStats& stats) const {
   return options_.precision == Precision::single ? any<float>(q, stats) : any<double>(q, stats);
+}
+
+bool UniformMarch::has_wide_path() const {
+  return options_.refiner == BracketRefiner::bisection && options_.precision == Precision::double_;
+}
+
+void UniformMarch::first_roots(const WideRay* rays, int count, WideResult* results,
+                               EvalStats* const* stats) const {
+  march_bisect_wide(options_, WideSearch::first, rays, count, results, stats);
+}
+
+void UniformMarch::any_roots(const WideRay* rays, int count, WideResult* results,
+                             EvalStats* const* stats) const {
+  march_bisect_wide(options_, WideSearch::any, rays, count, results, stats);
 }
 
 void append_march_strategies(std::vector<StrategyInfo>& list) {

@@ -26,6 +26,11 @@ class UniformMarch final : public RootFinder {
   explicit UniformMarch(const MarchOptions& options) : options_(options) {}
   std::optional<Root> first_root(const RayQuery& query, EvalStats& stats) const override;
   bool any_root(const RayQuery& query, EvalStats& stats) const override;
+  bool has_wide_path() const override;
+  void first_roots(const WideRay* rays, int count, WideResult* results,
+                   EvalStats* const* stats) const override;
+  void any_roots(const WideRay* rays, int count, WideResult* results,
+                 EvalStats* const* stats) const override;
   const MarchOptions& options() const { return options_; }
 
  private:

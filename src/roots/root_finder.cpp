@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "core/error.h"
+
 #include "roots/families.h"
 
 namespace zs {
@@ -66,6 +68,14 @@ std::vector<std::string> strategy_names() {
   std::vector<std::string> names;
   for (const auto& info : strategies()) names.push_back(info.name);
   return names;
+}
+
+void RootFinder::first_roots(const WideRay*, int, WideResult*, EvalStats* const*) const {
+  throw Error({}, "first_roots: this root finder has no wide path", ErrorKind::runtime);
+}
+
+void RootFinder::any_roots(const WideRay*, int, WideResult*, EvalStats* const*) const {
+  throw Error({}, "any_roots: this root finder has no wide path", ErrorKind::runtime);
 }
 
 }  // namespace zs

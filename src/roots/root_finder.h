@@ -18,6 +18,8 @@
 namespace zs {
 
 struct RayPolynomial;  // roots/restrict.h
+struct WideRay;        // roots/march_wide.h
+struct WideResult;
 
 /// The univariate problem g(t) = f(origin + t·direction) for t in [t0, t1], in the object's own
 /// frame. The origin is already moved close to the bounds, so t0 is usually 0.
@@ -52,6 +54,16 @@ class RootFinder {
   virtual std::optional<Root> first_root(const RayQuery& query, EvalStats& stats) const = 0;
   /// Whether g has any root in [t0, t1] (shadow rays): may stop before refining.
   virtual bool any_root(const RayQuery& query, EvalStats& stats) const = 0;
+  /// Whether first_roots serves this finder (the march with bisection in double,
+  /// roots/march_wide; docs/architecture.md §7).
+  virtual bool has_wide_path() const { return false; }
+  /// first_root for up to max_wide_rays rays at once, each over its runs (roots/march_wide.h);
+  /// called only where has_wide_path() is true.
+  virtual void first_roots(const WideRay* rays, int count, WideResult* results,
+                           EvalStats* const* stats) const;
+  /// any_root for up to max_wide_rays rays at once, each over its runs; where has_wide_path().
+  virtual void any_roots(const WideRay* rays, int count, WideResult* results,
+                         EvalStats* const* stats) const;
 };
 
 /// How an option's default is expressed.

@@ -1,0 +1,301 @@
+#include "roots/march_wide.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+#include "expr/batch_eval.h"
+#include "roots/march.h"
+#include "roots/refine.h"
+
+namespace zs {
+namespace {
+
+/// Samples a ray contributes to each pass: multisection's eight points (roots/ray_batch.h).
+constexpr int K = expr::batch_width_narrow;
+constexpr int max_lanes = K * max_wide_rays;
+
+/// One ray's place in the march: its run, the samples of the run taken so far, and — while a
+/// bracket is being refined — the bracket. The fields mirror UniformBrackets and multisect
+/// (roots/march.cpp, roots/ray_batch.h) so that each step can be checked against them.
+struct Lane {
+  RayIn<double> ray{RayQuery{}};
+  const WideRay* source = nullptr;
+  WideResult* result = nullptr;
+  EvalStats stats;  ///< the ray's work, handed over only when it is settled here
+  int run = -1;     ///< the run being marched
+  long n = 0;       ///< the run's steps: samples 0 … n
+  long next = 0;    ///< the first sample not yet taken
+  double t0 = 0, t1 = 0, h = 0;
+  double ta = 0, ga = 0;  ///< the last sample taken
+  bool refining = false;
+  Bracket<double> br{};
+  double tol = 0;
+  double points[K];  ///< this pass's t values
+  bool done = false;
+
+  double t_at(long i) const { return i == 0 ? t0 : i == n ? t1 : t0 + static_cast<double>(i) * h; }
+};
+
+class WideMarch {
+ public:
+  WideMarch(const MarchOptions& options, WideSearch search, const WideRay* rays, int count,
+            WideResult* results)
+      : options_(options),
+        any_(search == WideSearch::any),
+        refine_{options.tolerance, options.max_iterations},
+        field_(*rays[0].query->field),
+        count_(count) {
+    for (int r = 0; r < count; ++r) {
+      Lane& lane = lanes_[r];
+      lane.ray = RayIn<double>(*rays[r].query);
+      lane.source = &rays[r];
+      lane.result = &results[r];
+      *lane.result = {};
+      next_run(lane);
+    }
+  }
+
+  /// Passes until every ray is settled; then the work of those settled here is handed over.
+  void run(EvalStats* const* stats) {
+    for (;;) {
+      int slots = 0;
+      for (int r = 0; r < count_; ++r) {
+        Lane& lane = lanes_[r];
+        if (!lane.done && prepare(lane)) slot_[slots++] = r;
+      }
+      if (slots == 0) break;
+      evaluate(slots);
+      for (int s = 0; s < slots; ++s) {
+        Lane& lane = lanes_[slot_[s]];
+        const double* g = g_ + s * K;
+        if (lane.refining)
+          refine_step(lane, g);
+        else
+          march_step(lane, g);
+      }
+    }
+    for (int r = 0; r < count_; ++r)
+      if (lanes_[r].result->outcome != WideOutcome::scalar) *stats[r] += lanes_[r].stats;
+  }
+
+ private:
+  /// The next run with a span to march, as UniformBrackets sets one up; done when none is left.
+  void next_run(Lane& lane) {
+    lane.refining = false;
+    while (++lane.run < lane.source->run_count) {
+      const double a = lane.source->runs[2 * lane.run], b = lane.source->runs[2 * lane.run + 1];
+      const double span = b - a;
+      if (!(span > 0)) continue;
+      double steps = std::ceil(span / options_.step);
+      if (steps > static_cast<double>(options_.max_steps)) {
+        steps = static_cast<double>(options_.max_steps);
+        ++lane.stats.budget_exhausted;
+      }
+      lane.t0 = a;
+      lane.t1 = b;
+      lane.n = std::max(1L, static_cast<long>(steps));
+      lane.h = span / static_cast<double>(lane.n);
+      lane.next = 0;
+      return;
+    }
+    lane.done = true;
+  }
+
+  void settle(Lane& lane, const Bracket<double>& br) {
+    lane.result->outcome = WideOutcome::root;
+    lane.result->root = to_root(br);
+    lane.result->run = lane.run;
+    lane.done = true;
+  }
+
+  void hand_back(Lane& lane) {
+    lane.result->outcome = WideOutcome::scalar;
+    lane.done = true;
+  }
+
+  /// This pass's t values of the lane; false when the lane settled without needing any (its
+  /// multisection points no longer distinct, so bisection finished it one point at a time).
+  bool prepare(Lane& lane) {
+    if (lane.refining) {
+      Bracket<double>& br = lane.br;
+      const double h = (br.b - br.a) / (K + 1);
+      for (int l = 0; l < K; ++l) lane.points[l] = br.a + static_cast<double>(l + 1) * h;
+      bool distinct = lane.points[0] > br.a && lane.points[K - 1] < br.b;
+      for (int l = 1; l < K && distinct; ++l) distinct = lane.points[l] > lane.points[l - 1];
+      if (distinct) return true;
+      // As multisect: the last bits by bisection.
+      const RayFunction<double> g(*lane.source->query, lane.stats);
+      const auto refined = bisect(g, br, refine_, lane.stats);
+      if (refined) {
+        settle(lane, *refined);
+        return false;
+      }
+      lane.refining = false;  // a NaN boundary: march on
+      if (lane.next > lane.n) next_run(lane);
+      if (lane.done) return false;
+    }
+    // The run's samples next, next + 1, …; past n the block repeats t1, as UniformBrackets does.
+    if (lane.next > 0 && lane.next + K <= lane.n) {
+      for (int l = 0; l < K; ++l) lane.points[l] = lane.t0 + static_cast<double>(lane.next + l) * lane.h;
+    } else {
+      for (int l = 0; l < K; ++l) lane.points[l] = lane.t_at(std::min(lane.next + l, lane.n));
+    }
+    return true;
+  }
+
+  void evaluate(int slots) {
+    for (int s = 0; s < slots; ++s) {
+      const Lane& lane = lanes_[slot_[s]];
+      const RayIn<double>& r = lane.ray;
+      for (int l = 0; l < K; ++l) {
+        const double t = lane.points[l];
+        x_[s * K + l] = r.ox + t * r.dx;
+        y_[s * K + l] = r.oy + t * r.dy;
+        z_[s * K + l] = r.oz + t * r.dz;
+      }
+    }
+    // The narrowest block that holds every slot; lanes past the last slot repeat its points.
+    const int width = slots <= 1 ? 8 : slots <= 2 ? 16 : slots <= 4 ? 32 : 64;
+    for (int i = slots * K; i < width; ++i) {
+      x_[i] = x_[i - K];
+      y_[i] = y_[i - K];
+      z_[i] = z_[i - K];
+    }
+    switch (width) {
+      case 8: expr::eval_batch<double, 8>(field_, x_, y_, z_, g_); break;
+      case 16: expr::eval_batch<double, 16>(field_, x_, y_, z_, g_); break;
+      case 32: expr::eval_batch<double, 32>(field_, x_, y_, z_, g_); break;
+      default: expr::eval_batch<double, 64>(field_, x_, y_, z_, g_); break;
+    }
+  }
+
+  /// UniformBrackets' loop over the samples of one pass: the first sign change starts the
+  /// refinement; a NaN sample hands the ray back. The samples that keep the last one's sign
+  /// (not NaN, not zero) are found in one mask and counted together, as skip_quiet does.
+  void march_step(Lane& lane, const double* g) {
+    EvalStats& stats = lane.stats;
+    const long first = lane.next;  // the sample in lane 0
+    int l = 0;
+    if (first == 0) {
+      count_evaluation(stats, g[0]);
+      if (std::isnan(g[0])) return hand_back(lane);
+      lane.ta = lane.t0;
+      lane.ga = g[0];
+      l = 1;
+      // An exact zero at the run's start: multisect's exact end.
+      if (lane.ga == 0) return settle(lane, Bracket<double>{lane.t0, lane.t0, 0.0, 0.0});
+    }
+    const int end = static_cast<int>(std::min<long>(K, lane.n - first + 1));
+    // On the bits: with the sign of g(ta) flipped to 0, a quiet sample is 1 … +inf's pattern
+    // (not ±0, not NaN, the same sign), and +inf's pattern itself is an infinity. A few integer
+    // operations a sample, no branch on the data.
+    constexpr uint64_t inf_bits = 0x7ff0000000000000ULL;
+    const uint64_t flip = lane.ga < 0 ? uint64_t{1} << 63 : 0;
+    unsigned loud = 0, infinite = 0;
+    for (int j = 0; j < K; ++j) {
+      const uint64_t u = std::bit_cast<uint64_t>(g[j]) ^ flip;
+      loud |= static_cast<unsigned>(u - 1 >= inf_bits) << j;
+      infinite |= static_cast<unsigned>((u & ~(uint64_t{1} << 63)) == inf_bits) << j;
+    }
+    const unsigned from_l = ~((1u << l) - 1);
+    const unsigned ahead = loud & from_l & ((1u << end) - 1);
+    const int stop = ahead ? std::countr_zero(ahead) : end;
+    if (stop > l) {
+      const unsigned quiet = from_l & ((1u << stop) - 1);
+      stats.evals += static_cast<uint64_t>(stop - l);
+      stats.steps += static_cast<uint64_t>(stop - l);
+      if (infinite & quiet) stats.nonfinite += static_cast<uint64_t>(std::popcount(infinite & quiet));
+      lane.ta = lane.points[stop - 1];
+      lane.ga = g[stop - 1];
+    }
+    lane.next = first + stop;
+    if (stop == end) {
+      if (lane.next > lane.n) next_run(lane);
+      return;
+    }
+    // Not quiet: NaN, an exact zero or the other sign.
+    const double gb = g[stop];
+    count_evaluation(stats, gb);
+    ++stats.steps;
+    if (std::isnan(gb)) return hand_back(lane);
+    const Bracket<double> br{lane.ta, lane.points[stop], lane.ga, gb};
+    lane.ta = br.b;
+    lane.ga = gb;
+    ++stats.brackets;
+    lane.next = first + stop + 1;
+    if (any_) {
+      // any_root_of: a sign change between finite samples is a root, unrefined.
+      lane.result->outcome = WideOutcome::root;
+      lane.result->root = Root{lane.t0, lane.t1 - lane.t0};
+      lane.result->run = lane.run;
+      lane.done = true;
+      return;
+    }
+    start_refinement(lane, br);
+  }
+
+  /// multisect's set-up: an exact end is the root, a bracket already narrow enough is one.
+  void start_refinement(Lane& lane, const Bracket<double>& br) {
+    using namespace refine_detail;
+    if (auto exact = exact_end(br)) return settle(lane, *exact);
+    lane.br = br;
+    lane.tol = stop_width(br, refine_);
+    lane.refining = true;
+    if (!(br.b - br.a > lane.tol)) finish_refinement(lane);
+  }
+
+  /// One of multisect's passes: the first of the nine parts that holds a sign change (or
+  /// reaches a NaN point) is kept.
+  void refine_step(Lane& lane, const double* v) {
+    using namespace refine_detail;
+    EvalStats& stats = lane.stats;
+    Bracket<double>& br = lane.br;
+    int l = 0;
+    for (; l < K; ++l) {
+      count_evaluation(stats, v[l]);
+      ++stats.refine_iterations;
+      if (v[l] == 0) return settle(lane, Bracket<double>{lane.points[l], lane.points[l], v[l], v[l]});
+      if (std::isnan(v[l]) || !same_sign(v[l], br.ga)) break;
+    }
+    if (l < K) {
+      br.b = lane.points[l], br.gb = v[l];
+      if (l > 0) br.a = lane.points[l - 1], br.ga = v[l - 1];
+    } else {
+      br.a = lane.points[K - 1], br.ga = v[K - 1];
+    }
+    if (!(br.b - br.a > lane.tol)) finish_refinement(lane);
+  }
+
+  /// multisect's end: a bracket that converged onto a NaN boundary is no root, and the march
+  /// goes on past it.
+  void finish_refinement(Lane& lane) {
+    lane.refining = false;
+    if (std::isnan(lane.br.gb)) {
+      if (lane.next > lane.n) next_run(lane);
+      return;
+    }
+    lane.br.spans_nonfinite = false;
+    settle(lane, lane.br);
+  }
+
+  const MarchOptions& options_;
+  const bool any_;
+  const RefineOptions refine_;
+  const expr::Tape& field_;
+  int count_;
+  Lane lanes_[max_wide_rays];
+  int slot_[max_wide_rays];
+  alignas(64) double x_[max_lanes], y_[max_lanes], z_[max_lanes], g_[max_lanes];
+};
+
+}  // namespace
+
+void march_bisect_wide(const MarchOptions& options, WideSearch search, const WideRay* rays,
+                       int count, WideResult* results, EvalStats* const* stats) {
+  if (count <= 0) return;
+  WideMarch march(options, search, rays, count, results);
+  march.run(stats);
+}
+
+}  // namespace zs

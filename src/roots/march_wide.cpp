@@ -1,15 +1,35 @@
+// The per-pass lane work (sample points, coordinates, the scan for the first sign change) runs
+// as vectors of a ray's eight samples; this file is compiled once per target by
+// hwy/foreach_target.h and march_bisect_wide calls the best one (HWY_DYNAMIC_DISPATCH), as
+// expr/batch_eval.cpp does. Every vector operation is one IEEE operation per lane (no FMA), so
+// each t and point is the bits the one-ray march computes.
 #include "roots/march_wide.h"
 
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include "expr/batch_eval.h"
 #include "roots/march.h"
 #include "roots/refine.h"
 
+#ifndef HWY_DISABLED_TARGETS
+#define HWY_DISABLED_TARGETS HWY_SSSE3  // as expr/batch_eval.cpp
+#endif
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "roots/march_wide.cpp"
+#include "hwy/foreach_target.h"  // IWYU pragma: keep
+
+#include "hwy/highway.h"
+
+HWY_BEFORE_NAMESPACE();
 namespace zs {
+namespace HWY_NAMESPACE {
 namespace {
+
+namespace hn = hwy::HWY_NAMESPACE;
 
 /// Samples a ray contributes to each pass: multisection's eight points (roots/ray_batch.h).
 constexpr int K = expr::batch_width_narrow;
@@ -137,7 +157,11 @@ class WideMarch {
     }
     // The run's samples next, next + 1, …; past n the block repeats t1, as UniformBrackets does.
     if (lane.next > 0 && lane.next + K <= lane.n) {
-      for (int l = 0; l < K; ++l) lane.points[l] = lane.t0 + static_cast<double>(lane.next + l) * lane.h;
+      // t0 + i·h, the product rounded, then the sum: t_at's arithmetic for 0 < i < n.
+      const auto t0 = hn::Set(d_, lane.t0), h = hn::Set(d_, lane.h);
+      for (int l = 0; l < K; l += L)
+        hn::StoreU(hn::Add(t0, hn::Mul(hn::Iota(d_, static_cast<double>(lane.next + l)), h)), d_,
+                   lane.points + l);
     } else {
       for (int l = 0; l < K; ++l) lane.points[l] = lane.t_at(std::min(lane.next + l, lane.n));
     }
@@ -148,11 +172,14 @@ class WideMarch {
     for (int s = 0; s < slots; ++s) {
       const Lane& lane = lanes_[slot_[s]];
       const RayIn<double>& r = lane.ray;
-      for (int l = 0; l < K; ++l) {
-        const double t = lane.points[l];
-        x_[s * K + l] = r.ox + t * r.dx;
-        y_[s * K + l] = r.oy + t * r.dy;
-        z_[s * K + l] = r.oz + t * r.dz;
+      // o + t·d per coordinate, as RayFunction computes it.
+      const auto ox = hn::Set(d_, r.ox), oy = hn::Set(d_, r.oy), oz = hn::Set(d_, r.oz);
+      const auto dx = hn::Set(d_, r.dx), dy = hn::Set(d_, r.dy), dz = hn::Set(d_, r.dz);
+      for (int l = 0; l < K; l += L) {
+        const auto t = hn::LoadU(d_, lane.points + l);
+        hn::StoreU(hn::Add(ox, hn::Mul(t, dx)), d_, x_ + s * K + l);
+        hn::StoreU(hn::Add(oy, hn::Mul(t, dy)), d_, y_ + s * K + l);
+        hn::StoreU(hn::Add(oz, hn::Mul(t, dz)), d_, z_ + s * K + l);
       }
     }
     // The narrowest block that holds every slot; lanes past the last slot repeat its points.
@@ -187,16 +214,19 @@ class WideMarch {
       if (lane.ga == 0) return settle(lane, Bracket<double>{lane.t0, lane.t0, 0.0, 0.0});
     }
     const int end = static_cast<int>(std::min<long>(K, lane.n - first + 1));
-    // On the bits: with the sign of g(ta) flipped to 0, a quiet sample is 1 … +inf's pattern
-    // (not ±0, not NaN, the same sign), and +inf's pattern itself is an infinity. A few integer
-    // operations a sample, no branch on the data.
-    constexpr uint64_t inf_bits = 0x7ff0000000000000ULL;
-    const uint64_t flip = lane.ga < 0 ? uint64_t{1} << 63 : 0;
+    // A quiet sample has g(ta)'s sign: < 0 or > 0, which NaN and ±0 are not. One mask per
+    // vector, no branch on the data.
     unsigned loud = 0, infinite = 0;
-    for (int j = 0; j < K; ++j) {
-      const uint64_t u = std::bit_cast<uint64_t>(g[j]) ^ flip;
-      loud |= static_cast<unsigned>(u - 1 >= inf_bits) << j;
-      infinite |= static_cast<unsigned>((u & ~(uint64_t{1} << 63)) == inf_bits) << j;
+    const auto zero = hn::Zero(d_);
+    const bool negative = lane.ga < 0;
+    for (int l0 = 0; l0 < K; l0 += L) {
+      const auto v = hn::LoadU(d_, g + l0);
+      const auto quiet = negative ? hn::Lt(v, zero) : hn::Gt(v, zero);
+      uint8_t bits[8] = {}, inf_bits[8] = {};
+      hn::StoreMaskBits(d_, hn::Not(quiet), bits);
+      hn::StoreMaskBits(d_, hn::IsInf(v), inf_bits);
+      loud |= static_cast<unsigned>(bits[0]) << l0;
+      infinite |= static_cast<unsigned>(inf_bits[0]) << l0;
     }
     const unsigned from_l = ~((1u << l) - 1);
     const unsigned ahead = loud & from_l & ((1u << end) - 1);
@@ -279,6 +309,10 @@ class WideMarch {
     settle(lane, lane.br);
   }
 
+  static constexpr hn::CappedTag<double, K> d_{};
+  static constexpr int L = static_cast<int>(hn::MaxLanes(d_));
+  static_assert(K % L == 0 && L <= 8);
+
   const MarchOptions& options_;
   const bool any_;
   const RefineOptions refine_;
@@ -291,11 +325,26 @@ class WideMarch {
 
 }  // namespace
 
-void march_bisect_wide(const MarchOptions& options, WideSearch search, const WideRay* rays,
-                       int count, WideResult* results, EvalStats* const* stats) {
-  if (count <= 0) return;
+void MarchBisectWide(const MarchOptions& options, WideSearch search, const WideRay* rays,
+                     int count, WideResult* results, EvalStats* const* stats) {
   WideMarch march(options, search, rays, count, results);
   march.run(stats);
 }
 
+}  // namespace HWY_NAMESPACE
 }  // namespace zs
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace zs {
+
+HWY_EXPORT(MarchBisectWide);
+
+void march_bisect_wide(const MarchOptions& options, WideSearch search, const WideRay* rays,
+                       int count, WideResult* results, EvalStats* const* stats) {
+  if (count <= 0) return;
+  HWY_DYNAMIC_DISPATCH(MarchBisectWide)(options, search, rays, count, results, stats);
+}
+
+}  // namespace zs
+#endif  // HWY_ONCE

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "hwy/targets.h"
+
 #include "expr/expr.h"
 #include "roots/march.h"
 #include "roots/march_wide.h"
@@ -150,16 +152,31 @@ void check_case(const Case& c, const MarchOptions& opt, int packet, int& handed_
   }
 }
 
+/// The Highway targets this CPU runs, best first: the wide march and the tape are dispatched to
+/// each in turn (hwy::SetSupportedTargetsForTest), so every compiled copy is checked.
+std::vector<int64_t> targets() {
+  std::vector<int64_t> list;
+  for (int64_t t : {int64_t{HWY_AVX3}, int64_t{HWY_AVX2}, int64_t{HWY_SSE4}, int64_t{HWY_SCALAR}})
+    if (hwy::SupportedTargets() & t) list.push_back(t);
+  return list;
+}
+
 TEST(MarchWide, EachRayIsTheOneRayMarchOverItsRuns) {
   MarchOptions opt;
   opt.tolerance = 1e-9;
+  const std::vector<int64_t> list = targets();
+  EXPECT_GE(list.size(), 2u);
+  for (int64_t target : list)
   for (const Case& c : cases) {
+    hwy::SetSupportedTargetsForTest(target);
+    SCOPED_TRACE(hwy::TargetName(target));
     int handed_back = 0, hits = 0;
     // Every packet size: blocks of 8, 16, 32 and 64 lanes, some padded.
     for (int packet = 1; packet <= max_wide_rays; ++packet) {
       opt.step = packet % 2 ? 0.01 : 0.07;
       check_case(c, opt, packet, handed_back, hits);
     }
+    hwy::SetSupportedTargetsForTest(0);
     SCOPED_TRACE(c.name);
     EXPECT_GT(hits, 50);  // the rays do meet the surface
     if (std::string(c.name) == "sqrt_domain")

@@ -168,6 +168,24 @@ class WideMarch {
     return true;
   }
 
+  /// The lanes of g[0 .. K) not of the sign `negative` says (NaN and ±0 included: neither < 0
+  /// nor > 0), as bits; the infinite lanes in `infinite`. One mask per vector, no branch on the
+  /// data.
+  unsigned off_sign(const double* g, bool negative, unsigned& infinite) const {
+    unsigned off = 0;
+    const auto zero = hn::Zero(d_);
+    for (int l0 = 0; l0 < K; l0 += L) {
+      const auto v = hn::LoadU(d_, g + l0);
+      const auto of_sign = negative ? hn::Lt(v, zero) : hn::Gt(v, zero);
+      uint8_t bits[8] = {}, inf_bits[8] = {};
+      hn::StoreMaskBits(d_, hn::Not(of_sign), bits);
+      hn::StoreMaskBits(d_, hn::IsInf(v), inf_bits);
+      off |= static_cast<unsigned>(bits[0]) << l0;
+      infinite |= static_cast<unsigned>(inf_bits[0]) << l0;
+    }
+    return off;
+  }
+
   void evaluate(int slots) {
     for (int s = 0; s < slots; ++s) {
       const Lane& lane = lanes_[slot_[s]];
@@ -214,20 +232,8 @@ class WideMarch {
       if (lane.ga == 0) return settle(lane, Bracket<double>{lane.t0, lane.t0, 0.0, 0.0});
     }
     const int end = static_cast<int>(std::min<long>(K, lane.n - first + 1));
-    // A quiet sample has g(ta)'s sign: < 0 or > 0, which NaN and ±0 are not. One mask per
-    // vector, no branch on the data.
-    unsigned loud = 0, infinite = 0;
-    const auto zero = hn::Zero(d_);
-    const bool negative = lane.ga < 0;
-    for (int l0 = 0; l0 < K; l0 += L) {
-      const auto v = hn::LoadU(d_, g + l0);
-      const auto quiet = negative ? hn::Lt(v, zero) : hn::Gt(v, zero);
-      uint8_t bits[8] = {}, inf_bits[8] = {};
-      hn::StoreMaskBits(d_, hn::Not(quiet), bits);
-      hn::StoreMaskBits(d_, hn::IsInf(v), inf_bits);
-      loud |= static_cast<unsigned>(bits[0]) << l0;
-      infinite |= static_cast<unsigned>(inf_bits[0]) << l0;
-    }
+    unsigned infinite = 0;
+    const unsigned loud = off_sign(g, lane.ga < 0, infinite);
     const unsigned from_l = ~((1u << l) - 1);
     const unsigned ahead = loud & from_l & ((1u << end) - 1);
     const int stop = ahead ? std::countr_zero(ahead) : end;
@@ -281,13 +287,18 @@ class WideMarch {
     using namespace refine_detail;
     EvalStats& stats = lane.stats;
     Bracket<double>& br = lane.br;
-    int l = 0;
-    for (; l < K; ++l) {
-      count_evaluation(stats, v[l]);
-      ++stats.refine_iterations;
-      if (v[l] == 0) return settle(lane, Bracket<double>{lane.points[l], lane.points[l], v[l], v[l]});
-      if (std::isnan(v[l]) || !same_sign(v[l], br.ga)) break;
-    }
+    // The first point off g(a)'s sign (NaN, zero or the other sign) ends the scan; the points
+    // up to it are counted, as multisect counts them.
+    unsigned infinite = 0;
+    const unsigned off = off_sign(v, br.ga < 0, infinite);
+    const int l = off ? std::countr_zero(off) : K;
+    const int counted = std::min(l + 1, K);
+    stats.evals += static_cast<uint64_t>(counted);
+    stats.refine_iterations += static_cast<uint64_t>(counted);
+    const unsigned scanned = (1u << counted) - 1;
+    if (infinite & scanned) stats.nonfinite += static_cast<uint64_t>(std::popcount(infinite & scanned));
+    if (l < K && std::isnan(v[l])) ++stats.nonfinite;
+    if (l < K && v[l] == 0) return settle(lane, Bracket<double>{lane.points[l], lane.points[l], v[l], v[l]});
     if (l < K) {
       br.b = lane.points[l], br.gb = v[l];
       if (l > 0) br.a = lane.points[l - 1], br.ga = v[l - 1];

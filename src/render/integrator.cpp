@@ -11,6 +11,7 @@
 #include <sys/resource.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
 
 #include "accel/embree_scene.h"
@@ -323,11 +324,23 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
     shading.material_texture.push_back(
         m.diffuse_texture ? textures->open(m.diffuse_texture->path.value, m.diffuse_texture->path.loc)
                           : -1);
-  ObjectStats coherent_stats(objects.size());
-  const CoherentCamera coherent(scene, camera, coherent_stats, options.coherent, options.root_hints,
-                                options.brick_spans);
-  const CoherentShadows shadows(scene, coherent_stats, options.coherent && options.coherent_shadows,
-                                options.brick_spans);
+  // The camera's and the lights' restrictions and spans side by side: each build is partly
+  // serial (binning, a restriction per object), and they share nothing but the scene.
+  ObjectStats coherent_stats(objects.size()), shadow_stats(objects.size());
+  std::optional<const CoherentCamera> coherent_built;
+  std::optional<const CoherentShadows> shadows_built;
+  tbb::parallel_invoke(
+      [&] {
+        coherent_built.emplace(scene, camera, coherent_stats, options.coherent, options.root_hints,
+                               options.brick_spans);
+      },
+      [&] {
+        shadows_built.emplace(scene, shadow_stats, options.coherent && options.coherent_shadows,
+                              options.brick_spans);
+      });
+  const CoherentCamera& coherent = *coherent_built;
+  const CoherentShadows& shadows = *shadows_built;
+  for (size_t i = 0; i < objects.size(); ++i) coherent_stats[i] += shadow_stats[i];
   if (shadows.serves_any()) shading.shadows = &shadows;
   const Context context{scene, accel, camera, environment.get(), shading,
                         coherent.empty() ? nullptr : &coherent,

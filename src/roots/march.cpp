@@ -197,7 +197,7 @@ bool UniformMarch::any_root(const RayQuery& q, EvalStats& stats) const {
 }
 
 bool UniformMarch::has_wide_path() const {
-  return options_.refiner == BracketRefiner::bisection && options_.precision == Precision::double_;
+  return options_.refiner == BracketRefiner::bisection;
 }
 
 void UniformMarch::first_roots(const WideRay* rays, int count, WideResult* results,

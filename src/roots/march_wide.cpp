@@ -38,25 +38,27 @@ constexpr int max_lanes = K * max_wide_rays;
 /// One ray's place in the march: its run, the samples of the run taken so far, and — while a
 /// bracket is being refined — the bracket. The fields mirror UniformBrackets and multisect
 /// (roots/march.cpp, roots/ray_batch.h) so that each step can be checked against them.
+template <class T>
 struct Lane {
-  RayIn<double> ray{RayQuery{}};
+  RayIn<T> ray{RayQuery{}};
   const WideRay* source = nullptr;
   WideResult* result = nullptr;
   EvalStats stats;  ///< the ray's work, handed over only when it is settled here
   int run = -1;     ///< the run being marched
   long n = 0;       ///< the run's steps: samples 0 … n
   long next = 0;    ///< the first sample not yet taken
-  double t0 = 0, t1 = 0, h = 0;
-  double ta = 0, ga = 0;  ///< the last sample taken
+  T t0 = 0, t1 = 0, h = 0;
+  T ta = 0, ga = 0;  ///< the last sample taken
   bool refining = false;
-  Bracket<double> br{};
-  double tol = 0;
-  double points[K];  ///< this pass's t values
+  Bracket<T> br{};
+  T tol = 0;
+  T points[K];  ///< this pass's t values
   bool done = false;
 
-  double t_at(long i) const { return i == 0 ? t0 : i == n ? t1 : t0 + static_cast<double>(i) * h; }
+  T t_at(long i) const { return i == 0 ? t0 : i == n ? t1 : t0 + static_cast<T>(i) * h; }
 };
 
+template <class T>
 class WideMarch {
  public:
   WideMarch(const MarchOptions& options, WideSearch search, const WideRay* rays, int count,
@@ -67,8 +69,8 @@ class WideMarch {
         field_(*rays[0].query->field),
         count_(count) {
     for (int r = 0; r < count; ++r) {
-      Lane& lane = lanes_[r];
-      lane.ray = RayIn<double>(*rays[r].query);
+      Lane<T>& lane = lanes_[r];
+      lane.ray = RayIn<T>(*rays[r].query);
       lane.source = &rays[r];
       lane.result = &results[r];
       *lane.result = {};
@@ -81,14 +83,14 @@ class WideMarch {
     for (;;) {
       int slots = 0;
       for (int r = 0; r < count_; ++r) {
-        Lane& lane = lanes_[r];
+        Lane<T>& lane = lanes_[r];
         if (!lane.done && prepare(lane)) slot_[slots++] = r;
       }
       if (slots == 0) break;
       evaluate(slots);
       for (int s = 0; s < slots; ++s) {
-        Lane& lane = lanes_[slot_[s]];
-        const double* g = g_ + s * K;
+        Lane<T>& lane = lanes_[slot_[s]];
+        const T* g = g_ + s * K;
         if (lane.refining)
           refine_step(lane, g);
         else
@@ -101,7 +103,7 @@ class WideMarch {
 
  private:
   /// The next run with a span to march, as UniformBrackets sets one up; done when none is left.
-  void next_run(Lane& lane) {
+  void next_run(Lane<T>& lane) {
     lane.refining = false;
     while (++lane.run < lane.source->run_count) {
       const double a = lane.source->runs[2 * lane.run], b = lane.source->runs[2 * lane.run + 1];
@@ -112,40 +114,40 @@ class WideMarch {
         steps = static_cast<double>(options_.max_steps);
         ++lane.stats.budget_exhausted;
       }
-      lane.t0 = a;
-      lane.t1 = b;
+      lane.t0 = static_cast<T>(a);
+      lane.t1 = static_cast<T>(b);
       lane.n = std::max(1L, static_cast<long>(steps));
-      lane.h = span / static_cast<double>(lane.n);
+      lane.h = static_cast<T>(span / static_cast<double>(lane.n));
       lane.next = 0;
       return;
     }
     lane.done = true;
   }
 
-  void settle(Lane& lane, const Bracket<double>& br) {
+  void settle(Lane<T>& lane, const Bracket<T>& br) {
     lane.result->outcome = WideOutcome::root;
     lane.result->root = to_root(br);
     lane.result->run = lane.run;
     lane.done = true;
   }
 
-  void hand_back(Lane& lane) {
+  void hand_back(Lane<T>& lane) {
     lane.result->outcome = WideOutcome::scalar;
     lane.done = true;
   }
 
   /// This pass's t values of the lane; false when the lane settled without needing any (its
   /// multisection points no longer distinct, so bisection finished it one point at a time).
-  bool prepare(Lane& lane) {
+  bool prepare(Lane<T>& lane) {
     if (lane.refining) {
-      Bracket<double>& br = lane.br;
-      const double h = (br.b - br.a) / (K + 1);
-      for (int l = 0; l < K; ++l) lane.points[l] = br.a + static_cast<double>(l + 1) * h;
+      Bracket<T>& br = lane.br;
+      const T h = (br.b - br.a) / (K + 1);
+      for (int l = 0; l < K; ++l) lane.points[l] = br.a + static_cast<T>(l + 1) * h;
       bool distinct = lane.points[0] > br.a && lane.points[K - 1] < br.b;
       for (int l = 1; l < K && distinct; ++l) distinct = lane.points[l] > lane.points[l - 1];
       if (distinct) return true;
       // As multisect: the last bits by bisection.
-      const RayFunction<double> g(*lane.source->query, lane.stats);
+      const RayFunction<T> g(*lane.source->query, lane.stats);
       const auto refined = bisect(g, br, refine_, lane.stats);
       if (refined) {
         settle(lane, *refined);
@@ -160,7 +162,7 @@ class WideMarch {
       // t0 + i·h, the product rounded, then the sum: t_at's arithmetic for 0 < i < n.
       const auto t0 = hn::Set(d_, lane.t0), h = hn::Set(d_, lane.h);
       for (int l = 0; l < K; l += L)
-        hn::StoreU(hn::Add(t0, hn::Mul(hn::Iota(d_, static_cast<double>(lane.next + l)), h)), d_,
+        hn::StoreU(hn::Add(t0, hn::Mul(hn::Iota(d_, static_cast<T>(lane.next + l)), h)), d_,
                    lane.points + l);
     } else {
       for (int l = 0; l < K; ++l) lane.points[l] = lane.t_at(std::min(lane.next + l, lane.n));
@@ -171,7 +173,7 @@ class WideMarch {
   /// The lanes of g[0 .. K) not of the sign `negative` says (NaN and ±0 included: neither < 0
   /// nor > 0), as bits; the infinite lanes in `infinite`. One mask per vector, no branch on the
   /// data.
-  unsigned off_sign(const double* g, bool negative, unsigned& infinite) const {
+  unsigned off_sign(const T* g, bool negative, unsigned& infinite) const {
     unsigned off = 0;
     const auto zero = hn::Zero(d_);
     for (int l0 = 0; l0 < K; l0 += L) {
@@ -188,8 +190,8 @@ class WideMarch {
 
   void evaluate(int slots) {
     for (int s = 0; s < slots; ++s) {
-      const Lane& lane = lanes_[slot_[s]];
-      const RayIn<double>& r = lane.ray;
+      const Lane<T>& lane = lanes_[slot_[s]];
+      const RayIn<T>& r = lane.ray;
       // o + t·d per coordinate, as RayFunction computes it.
       const auto ox = hn::Set(d_, r.ox), oy = hn::Set(d_, r.oy), oz = hn::Set(d_, r.oz);
       const auto dx = hn::Set(d_, r.dx), dy = hn::Set(d_, r.dy), dz = hn::Set(d_, r.dz);
@@ -208,17 +210,17 @@ class WideMarch {
       z_[i] = z_[i - K];
     }
     switch (width) {
-      case 8: expr::eval_batch<double, 8>(field_, x_, y_, z_, g_); break;
-      case 16: expr::eval_batch<double, 16>(field_, x_, y_, z_, g_); break;
-      case 32: expr::eval_batch<double, 32>(field_, x_, y_, z_, g_); break;
-      default: expr::eval_batch<double, 64>(field_, x_, y_, z_, g_); break;
+      case 8: expr::eval_batch<T, 8>(field_, x_, y_, z_, g_); break;
+      case 16: expr::eval_batch<T, 16>(field_, x_, y_, z_, g_); break;
+      case 32: expr::eval_batch<T, 32>(field_, x_, y_, z_, g_); break;
+      default: expr::eval_batch<T, 64>(field_, x_, y_, z_, g_); break;
     }
   }
 
   /// UniformBrackets' loop over the samples of one pass: the first sign change starts the
   /// refinement; a NaN sample hands the ray back. The samples that keep the last one's sign
   /// (not NaN, not zero) are found in one mask and counted together, as skip_quiet does.
-  void march_step(Lane& lane, const double* g) {
+  void march_step(Lane<T>& lane, const T* g) {
     EvalStats& stats = lane.stats;
     const long first = lane.next;  // the sample in lane 0
     int l = 0;
@@ -229,7 +231,7 @@ class WideMarch {
       lane.ga = g[0];
       l = 1;
       // An exact zero at the run's start: multisect's exact end.
-      if (lane.ga == 0) return settle(lane, Bracket<double>{lane.t0, lane.t0, 0.0, 0.0});
+      if (lane.ga == 0) return settle(lane, Bracket<T>{lane.t0, lane.t0, T(0), T(0)});
     }
     const int end = static_cast<int>(std::min<long>(K, lane.n - first + 1));
     unsigned infinite = 0;
@@ -251,11 +253,11 @@ class WideMarch {
       return;
     }
     // Not quiet: NaN, an exact zero or the other sign.
-    const double gb = g[stop];
+    const T gb = g[stop];
     count_evaluation(stats, gb);
     ++stats.steps;
     if (std::isnan(gb)) return hand_back(lane);
-    const Bracket<double> br{lane.ta, lane.points[stop], lane.ga, gb};
+    const Bracket<T> br{lane.ta, lane.points[stop], lane.ga, gb};
     lane.ta = br.b;
     lane.ga = gb;
     ++stats.brackets;
@@ -272,7 +274,7 @@ class WideMarch {
   }
 
   /// multisect's set-up: an exact end is the root, a bracket already narrow enough is one.
-  void start_refinement(Lane& lane, const Bracket<double>& br) {
+  void start_refinement(Lane<T>& lane, const Bracket<T>& br) {
     using namespace refine_detail;
     if (auto exact = exact_end(br)) return settle(lane, *exact);
     lane.br = br;
@@ -283,10 +285,10 @@ class WideMarch {
 
   /// One of multisect's passes: the first of the nine parts that holds a sign change (or
   /// reaches a NaN point) is kept.
-  void refine_step(Lane& lane, const double* v) {
+  void refine_step(Lane<T>& lane, const T* v) {
     using namespace refine_detail;
     EvalStats& stats = lane.stats;
-    Bracket<double>& br = lane.br;
+    Bracket<T>& br = lane.br;
     // The first point off g(a)'s sign (NaN, zero or the other sign) ends the scan; the points
     // up to it are counted, as multisect counts them.
     unsigned infinite = 0;
@@ -298,7 +300,7 @@ class WideMarch {
     const unsigned scanned = (1u << counted) - 1;
     if (infinite & scanned) stats.nonfinite += static_cast<uint64_t>(std::popcount(infinite & scanned));
     if (l < K && std::isnan(v[l])) ++stats.nonfinite;
-    if (l < K && v[l] == 0) return settle(lane, Bracket<double>{lane.points[l], lane.points[l], v[l], v[l]});
+    if (l < K && v[l] == 0) return settle(lane, Bracket<T>{lane.points[l], lane.points[l], v[l], v[l]});
     if (l < K) {
       br.b = lane.points[l], br.gb = v[l];
       if (l > 0) br.a = lane.points[l - 1], br.ga = v[l - 1];
@@ -310,7 +312,7 @@ class WideMarch {
 
   /// multisect's end: a bracket that converged onto a NaN boundary is no root, and the march
   /// goes on past it.
-  void finish_refinement(Lane& lane) {
+  void finish_refinement(Lane<T>& lane) {
     lane.refining = false;
     if (std::isnan(lane.br.gb)) {
       if (lane.next > lane.n) next_run(lane);
@@ -320,7 +322,7 @@ class WideMarch {
     settle(lane, lane.br);
   }
 
-  static constexpr hn::CappedTag<double, K> d_{};
+  static constexpr hn::CappedTag<T, K> d_{};
   static constexpr int L = static_cast<int>(hn::MaxLanes(d_));
   static_assert(K % L == 0 && L <= 8);
 
@@ -329,16 +331,22 @@ class WideMarch {
   const RefineOptions refine_;
   const expr::Tape& field_;
   int count_;
-  Lane lanes_[max_wide_rays];
+  Lane<T> lanes_[max_wide_rays];
   int slot_[max_wide_rays];
-  alignas(64) double x_[max_lanes], y_[max_lanes], z_[max_lanes], g_[max_lanes];
+  alignas(64) T x_[max_lanes], y_[max_lanes], z_[max_lanes], g_[max_lanes];
 };
 
 }  // namespace
 
-void MarchBisectWide(const MarchOptions& options, WideSearch search, const WideRay* rays,
-                     int count, WideResult* results, EvalStats* const* stats) {
-  WideMarch march(options, search, rays, count, results);
+void MarchBisectWideD(const MarchOptions& options, WideSearch search, const WideRay* rays,
+                      int count, WideResult* results, EvalStats* const* stats) {
+  WideMarch<double> march(options, search, rays, count, results);
+  march.run(stats);
+}
+
+void MarchBisectWideF(const MarchOptions& options, WideSearch search, const WideRay* rays,
+                      int count, WideResult* results, EvalStats* const* stats) {
+  WideMarch<float> march(options, search, rays, count, results);
   march.run(stats);
 }
 
@@ -349,12 +357,16 @@ HWY_AFTER_NAMESPACE();
 #if HWY_ONCE
 namespace zs {
 
-HWY_EXPORT(MarchBisectWide);
+HWY_EXPORT(MarchBisectWideD);
+HWY_EXPORT(MarchBisectWideF);
 
 void march_bisect_wide(const MarchOptions& options, WideSearch search, const WideRay* rays,
                        int count, WideResult* results, EvalStats* const* stats) {
   if (count <= 0) return;
-  HWY_DYNAMIC_DISPATCH(MarchBisectWide)(options, search, rays, count, results, stats);
+  if (options.precision == Precision::single)
+    HWY_DYNAMIC_DISPATCH(MarchBisectWideF)(options, search, rays, count, results, stats);
+  else
+    HWY_DYNAMIC_DISPATCH(MarchBisectWideD)(options, search, rays, count, results, stats);
 }
 
 }  // namespace zs

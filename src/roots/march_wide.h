@@ -50,7 +50,7 @@ enum class WideSearch : uint8_t {
   any,    ///< whether there is one (any_root): the first sign change settles it, unrefined
 };
 
-/// UniformMarch's bisection march (march-bisect) in double over rays[0 .. count), count ≤
+/// UniformMarch's bisection march (march-bisect), in options.precision, over rays[0 .. count), count ≤
 /// max_wide_rays: results[i] and the work counted in stats[i] are those of first_root (or
 /// any_root) over rays[i]'s runs, none counted where the outcome is `scalar`. For `any`, a
 /// root's t and t_err are the run it lies in. All rays share one field.

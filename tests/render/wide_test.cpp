@@ -111,7 +111,7 @@ TEST(WidePackets, BesideMeshesMatchesOneRayAtATime) {
   expect_wide_matches_one_by_one(scene, "beside meshes");
 }
 
-TEST(WidePackets, OnlyTheBisectionMarchInDoubleGoesWide) {
+TEST(WidePackets, OnlyTheBisectionMarchGoesWide) {
   // The other strategies keep the one-ray path (roots/march_wide serves march-bisect alone).
   Scratch s;
   for (const char* strategy : {"sturm", "march-illinois", "sphere-trace"}) {
@@ -123,7 +123,19 @@ TEST(WidePackets, OnlyTheBisectionMarchInDoubleGoesWide) {
   std::string single = kBarth;
   single.replace(single.find("strategy = \"march-bisect\""), 25,
                  "strategy = \"march-bisect\"\nprecision = \"float\"");
-  EXPECT_FALSE(s.scene(single.c_str()).objects[0]->wide()) << "float";
+  const Scene in_float = s.scene(single.c_str());
+  ASSERT_EQ(in_float.objects[0]->precision, Precision::single);
+  EXPECT_TRUE(in_float.objects[0]->wide()) << "float";
+}
+
+TEST(WidePackets, FloatScenesMatchOneRayAtATime) {
+  Scratch s;
+  std::string text = kBarth;
+  text.replace(text.find("strategy = \"march-bisect\""), 25,
+               "strategy = \"march-bisect\"\nprecision = \"float\"");
+  Scene scene = s.scene(text.c_str());
+  scene.objects[0]->set_bricks(0);  // float objects get no bricks by default; none needed here
+  expect_wide_matches_one_by_one(scene, "float");
 }
 
 }  // namespace

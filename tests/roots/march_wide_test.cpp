@@ -171,11 +171,13 @@ TEST(MarchWide, EachRayIsTheOneRayMarchOverItsRuns) {
     hwy::SetSupportedTargetsForTest(target);
     SCOPED_TRACE(hwy::TargetName(target));
     int handed_back = 0, hits = 0;
-    // Every packet size: blocks of 8, 16, 32 and 64 lanes, some padded.
-    for (int packet = 1; packet <= max_wide_rays; ++packet) {
-      opt.step = packet % 2 ? 0.01 : 0.07;
-      check_case(c, opt, packet, handed_back, hits);
-    }
+    // Every packet size: blocks of 8, 16, 32 and 64 lanes, some padded; double and float.
+    for (Precision precision : {Precision::double_, Precision::single})
+      for (int packet = 1; packet <= max_wide_rays; ++packet) {
+        opt.precision = precision;
+        opt.step = packet % 2 ? 0.01 : 0.07;
+        check_case(c, opt, packet, handed_back, hits);
+      }
     hwy::SetSupportedTargetsForTest(0);
     SCOPED_TRACE(c.name);
     EXPECT_GT(hits, 50);  // the rays do meet the surface

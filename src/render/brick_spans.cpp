@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <vector>
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
@@ -132,8 +133,20 @@ std::unique_ptr<CameraBrickSpans> CameraBrickSpans::build(const ImplicitObject& 
     ranges[b] = {tile_of(f.x0, spans->columns_), tile_of(f.y0, spans->rows_),
                  tile_of(f.x1, spans->columns_), tile_of(f.y1, spans->rows_)};
   }
-  // Binned per tile in the grid's order, then sorted and merged per tile: the same spans for
-  // any thread count.
+  // The bricks in the image, nearest span first (ties by far end, then by brick: a total
+  // order, so the same for any thread count). Binned in that order, each tile's spans arrive
+  // sorted and merge as they come: a span that starts before the tile's last one ends extends
+  // it. That is what sorting and merging each tile's spans gave, without the sorts.
+  std::vector<uint32_t> order;
+  order.reserve(footprints.size());
+  for (size_t b = 0; b < footprints.size(); ++b)
+    if (footprints[b].x1 >= footprints[b].x0) order.push_back(static_cast<uint32_t>(b));
+  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+    const DistanceSpan &sa = footprints[a].span, &sb = footprints[b].span;
+    if (sa.near != sb.near) return sa.near < sb.near;
+    if (sa.far != sb.far) return sa.far < sb.far;
+    return a < b;
+  });
   const size_t tiles = static_cast<size_t>(spans->columns_) * spans->rows_;
   PageVector<uint32_t> count(tiles + 1, 0);
   for (const Range& r : ranges)
@@ -143,27 +156,20 @@ std::unique_ptr<CameraBrickSpans> CameraBrickSpans::build(const ImplicitObject& 
   for (size_t t = 0; t < tiles; ++t) start[t + 1] = start[t] + count[t];
   PageVector<DistanceSpan> binned(start[tiles]);
   PageVector<uint32_t> fill(start.begin(), start.end() - 1);
-  for (size_t b = 0; b < footprints.size(); ++b)
+  for (const uint32_t b : order) {
+    const DistanceSpan& span = footprints[b].span;
     for (int y = ranges[b].y0; y <= ranges[b].y1; ++y)
-      for (int x = ranges[b].x0; x <= ranges[b].x1; ++x)
-        binned[fill[static_cast<size_t>(y) * spans->columns_ + x]++] = footprints[b].span;
-  PageVector<uint32_t> merged(tiles, 0);
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, tiles), [&](const tbb::blocked_range<size_t>& ts) {
-    for (size_t t = ts.begin(); t != ts.end(); ++t) {
-      auto first = binned.begin() + start[t], last = binned.begin() + start[t + 1];
-      std::sort(first, last, [](const DistanceSpan& a, const DistanceSpan& b) {
-        return a.near < b.near || (a.near == b.near && a.far < b.far);
-      });
-      auto out = first;
-      for (auto s = first; s != last; ++s) {
-        if (out != first && s->near <= (out - 1)->far)
-          (out - 1)->far = std::max((out - 1)->far, s->far);
+      for (int x = ranges[b].x0; x <= ranges[b].x1; ++x) {
+        const size_t t = static_cast<size_t>(y) * spans->columns_ + x;
+        uint32_t& f = fill[t];
+        if (f > start[t] && span.near <= binned[f - 1].far)
+          binned[f - 1].far = std::max(binned[f - 1].far, span.far);
         else
-          *out++ = *s;
+          binned[f++] = span;
       }
-      merged[t] = static_cast<uint32_t>(out - first);
-    }
-  });
+  }
+  PageVector<uint32_t> merged(tiles, 0);
+  for (size_t t = 0; t < tiles; ++t) merged[t] = fill[t] - start[t];
   spans->first_.assign(tiles + 1, 0);
   for (size_t t = 0; t < tiles; ++t) spans->first_[t + 1] = spans->first_[t] + merged[t];
   spans->spans_.resize(spans->first_[tiles]);

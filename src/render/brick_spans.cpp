@@ -84,10 +84,12 @@ std::unique_ptr<CameraBrickSpans> CameraBrickSpans::build(const ImplicitObject& 
       constexpr double inf = std::numeric_limits<double>::infinity();
       double px0 = inf, py0 = inf, px1 = -inf, py1 = -inf;
       bool in_front = true;
-      double radius = 0, far = 0;
+      // The largest squares, then one root each: the same bits as the largest of the lengths
+      // (glm::length is the root of the dot product, and the root is monotonic).
+      double radius2 = 0, far2 = 0;
       for (const glm::dvec3& corner : corners) {
-        radius = std::max(radius, glm::length(corner - centre));
-        far = std::max(far, glm::length(corner - eye));  // convex: largest at a corner
+        radius2 = std::max(radius2, glm::dot(corner - centre, corner - centre));
+        far2 = std::max(far2, glm::dot(corner - eye, corner - eye));  // convex: largest at a corner
         double px, py;
         if (!camera.project(corner, px, py)) {
           in_front = false;
@@ -96,6 +98,7 @@ std::unique_ptr<CameraBrickSpans> CameraBrickSpans::build(const ImplicitObject& 
         px0 = std::min(px0, px), px1 = std::max(px1, px);
         py0 = std::min(py0, py), py1 = std::max(py1, py);
       }
+      const double radius = std::sqrt(radius2), far = std::sqrt(far2);
       if (!in_front) px0 = 0, py0 = 0, px1 = width, py1 = height;
       if (px1 < -0.5 || py1 < -0.5 || px0 > width + 0.5 || py0 > height + 0.5) continue;  // unseen
       // Half a pixel more each way against the rounding of projection and ray.

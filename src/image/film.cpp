@@ -22,6 +22,7 @@ Film::Film(int width, int height, FilmPlanes planes, Fill fill)
     if (planes.normal) normal_.resize(n);
     if (planes.evals) evals_.resize(n);
     if (planes.unresolved) unresolved_.resize(n);
+    if (planes.steps) steps_.resize(n);
     return;
   }
   // A fresh film reads as "every ray missed": transparent black, depth +inf, no normal.
@@ -30,6 +31,7 @@ Film::Film(int width, int height, FilmPlanes planes, Fill fill)
   if (planes.normal) normal_.assign(n, {0.0f, 0.0f, 0.0f});
   if (planes.evals) evals_.assign(n, 0.0f);
   if (planes.unresolved) unresolved_.assign(n, 0.0f);
+  if (planes.steps) steps_.assign(n, 0.0f);
 }
 
 }  // namespace zs

@@ -20,9 +20,12 @@ struct FilmPlanes {
   bool normal = true;
   bool evals = true;
   bool unresolved = true;
+  bool steps = true;
 
   static FilmPlanes all() { return {}; }
-  static FilmPlanes colour_only() { return {false, false, false, false}; }
+  static FilmPlanes colour_only() { return {false, false, false, false, false}; }
+  /// Whether the pixel loop counts each pixel's work (evaluations, unresolved spans, steps).
+  bool work() const { return evals || unresolved || steps; }
   bool operator==(const FilmPlanes&) const = default;
 };
 
@@ -64,6 +67,9 @@ class Film {
   float unresolved(int x, int y) const {
     return planes_.unresolved ? unresolved_[index(x, y)] : 0.0f;
   }
+  /// Strategy steps spent on the pixel (all its rays), as EvalStats::steps counts them.
+  float& steps(int x, int y) { return steps_[index(x, y)]; }
+  float steps(int x, int y) const { return planes_.steps ? steps_[index(x, y)] : 0.0f; }
 
  private:
   size_t index(int x, int y) const { return static_cast<size_t>(y) * width_ + x; }
@@ -81,6 +87,7 @@ class Film {
   Plane<std::array<float, 3>> normal_;
   Plane<float> evals_;
   Plane<float> unresolved_;
+  Plane<float> steps_;
 };
 
 }  // namespace zs

@@ -119,7 +119,7 @@ struct PixelSum {
   glm::dvec3 color{0}, normal{0};
   double depth = std::numeric_limits<double>::infinity();
   int hits = 0;
-  uint64_t evals = 0, unresolved = 0;  ///< the pixel's work, when the film keeps it
+  uint64_t evals = 0, unresolved = 0, steps = 0;  ///< the pixel's work, when the film keeps it
 };
 
 /// Adds one camera sample, its hit already found, to `pixel`: shading (unless `shaded` gives
@@ -181,6 +181,7 @@ void write_pixel(Film& film, int x, int y, const PixelSum& p, int samples, bool 
   }
   if (planes.evals) film.evals(x, y) = static_cast<float>(p.evals);
   if (planes.unresolved) film.unresolved(x, y) = static_cast<float>(p.unresolved);
+  if (planes.steps) film.steps(x, y) = static_cast<float>(p.steps);
 }
 
 /// Work counters summed over the tile's objects (for the film's per-pixel work planes).
@@ -200,11 +201,12 @@ void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, T
   // Work per pixel: the counters' growth while the pixel is traced (only for a film that
   // keeps it).
   const FilmPlanes planes = film.planes();
-  const bool count_work = planes.evals || planes.unresolved;
+  const bool count_work = planes.work();
   auto evals = [&stats] {
     return tile_work(stats, &EvalStats::evals) + tile_work(stats, &EvalStats::gradient_evals);
   };
   auto unresolved = [&stats] { return tile_work(stats, &EvalStats::unresolved); };
+  auto steps = [&stats] { return tile_work(stats, &EvalStats::steps); };
   std::optional<CoherentCamera::Tile> coherent;
   if (c.coherent) coherent.emplace(*c.coherent, std::max(c.packets.lanes(), 1));
   if (c.packets.on()) {
@@ -228,15 +230,18 @@ void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, T
           for (int lane = 0; lane < packet.count(); ++lane) {
             const uint64_t evals_before = count_work ? evals() : 0;
             const uint64_t unresolved_before = count_work ? unresolved() : 0;
+            const uint64_t steps_before = count_work ? steps() : 0;
             add_sample(c, packet.ray(lane), packet.hit(lane), sums[lane], stats,
                        shader && packet.hit(lane) ? &shader->sample(lane) : nullptr);
             if (!count_work) continue;
             sums[lane].evals += evals() - evals_before + packet.lane_work(lane).evals;
             sums[lane].unresolved +=
                 unresolved() - unresolved_before + packet.lane_work(lane).unresolved;
+            sums[lane].steps += steps() - steps_before + packet.lane_work(lane).steps;
             if (!shader) continue;
             sums[lane].evals += shader->lane_work(lane).evals;
             sums[lane].unresolved += shader->lane_work(lane).unresolved;
+            sums[lane].steps += shader->lane_work(lane).steps;
           }
         }
         for (int lane = 0; lane < packet.count(); ++lane)
@@ -249,6 +254,7 @@ void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, T
     for (int x = x0; x < x1; ++x) {
       const uint64_t evals_before = count_work ? evals() : 0;
       const uint64_t unresolved_before = count_work ? unresolved() : 0;
+      const uint64_t steps_before = count_work ? steps() : 0;
       PixelSum pixel;
       for (int k = 0; k < samples; ++k) {
         double sx, sy;
@@ -264,6 +270,7 @@ void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, T
       if (count_work) {
         pixel.evals = evals() - evals_before;
         pixel.unresolved = unresolved() - unresolved_before;
+        pixel.steps = steps() - steps_before;
       }
       write_pixel(film, x, y, pixel, samples, c.display, stats.render.clamped_radiance);
     }

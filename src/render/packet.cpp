@@ -51,6 +51,7 @@ CameraPacket::Work CameraPacket::move_work(ObjectStats& lane, ObjectStats& total
     EvalStats& s = lane[o];
     w.evals += s.evals + s.gradient_evals;
     w.unresolved += s.unresolved;
+    w.steps += s.steps;
     total[o] += s;
     s = {};
   }

@@ -48,10 +48,11 @@ class CameraPacket {
   const std::optional<SceneHit>& hit(int lane) const { return hits_[lane]; }
 
   /// What lane's intersection cost (with count_work): evaluations (point and gradient), and
-  /// spans left unresolved, as the film's work planes count them.
+  /// spans left unresolved and strategy steps, as the film's work planes count them.
   struct Work {
     uint64_t evals = 0;
     uint64_t unresolved = 0;
+    uint64_t steps = 0;
   };
   const Work& lane_work(int lane) const { return work_[lane]; }
   /// Moves a lane's counters into `total` (entry by entry) and returns what they sum to.

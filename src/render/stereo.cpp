@@ -32,6 +32,7 @@ void copy_pixel(const Film& from, int x, int y, Film& to, int to_x) {
   if (planes.normal) to.normal(to_x, y) = from.normal(x, y);
   if (planes.evals) to.evals(to_x, y) = from.evals(x, y);
   if (planes.unresolved) to.unresolved(to_x, y) = from.unresolved(x, y);
+  if (planes.steps) to.steps(to_x, y) = from.steps(x, y);
 }
 
 }  // namespace

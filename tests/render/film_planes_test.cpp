@@ -100,6 +100,7 @@ TEST(FilmPlanes, ColourOnlyKeepsEveryColourBitAndReadsAsMisses) {
       EXPECT_EQ(colour.film.normal(x, y), (std::array<float, 3>{0, 0, 0}));
       EXPECT_EQ(colour.film.evals(x, y), 0.0f);
       EXPECT_EQ(colour.film.unresolved(x, y), 0.0f);
+      EXPECT_EQ(colour.film.steps(x, y), 0.0f);
     }
   }
   EXPECT_EQ(differing, 0);

@@ -258,7 +258,8 @@ inline int differing_pixels(const Film& a, const Film& b) {
       for (int c = 0; c < 3; ++c) same = same && same_bits(a.normal(x, y)[c], b.normal(x, y)[c]);
       same = same && same_bits(a.depth(x, y), b.depth(x, y)) &&
              same_bits(a.evals(x, y), b.evals(x, y)) &&
-             same_bits(a.unresolved(x, y), b.unresolved(x, y));
+             same_bits(a.unresolved(x, y), b.unresolved(x, y)) &&
+             same_bits(a.steps(x, y), b.steps(x, y));
       if (!same) ++n;
     }
   return n;

@@ -24,7 +24,7 @@ using namespace packet_testing;
 TEST(Packets, PacketShadowsMatchSingleRays) {
   Scratch s;
   FilmPlanes no_work = FilmPlanes::all();
-  no_work.evals = no_work.unresolved = false;
+  no_work.evals = no_work.unresolved = no_work.steps = false;
   for (const char* text : {kShadows, kMixed, kImplicit, kAlone, kMeshesAlone}) {
     const Scene scene = s.scene(text);
     for (const FilmPlanes& planes : {FilmPlanes::all(), no_work}) {

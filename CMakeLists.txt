@@ -122,8 +122,8 @@ zs_module(render SOURCES src/render/camera.cpp src/render/phong.cpp src/render/i
 target_sources(zs_render PRIVATE src/render/packet.cpp)  # camera rays by Embree packets
 target_sources(zs_render PRIVATE src/render/packet_shade.cpp)  # packets shaded together, packet shadow rays
 
-zs_module(app    SOURCES src/app/render_command.cpp src/app/info_command.cpp
-                 src/app/compare_command.cpp src/app/compare_report.cpp src/app/compare_pareto.cpp
+zs_module(app    SOURCES src/app/render_command.cpp src/app/render_run.cpp src/app/info_command.cpp
+                 src/app/compare_command.cpp src/app/compare_run.cpp src/app/compare_report.cpp src/app/compare_pareto.cpp
                  src/app/gallery_command.cpp src/app/gallery_page.cpp
                  src/app/import_command.cpp src/app/frames.cpp
                  src/app/batch_command.cpp src/app/batch_worker.cpp src/app/batch_manifest.cpp src/app/batch_results.cpp

@@ -195,13 +195,23 @@ std::string html(const std::string& dir, const CompareSetup& setup,
   return out + "</div></body></html>\n";
 }
 
-}  // namespace
-
-void write_compare_report(const std::string& dir, const CompareSetup& setup,
-                          const std::vector<CompareRun>& runs) {
+/// The tangent-contact pixels the runs set aside (the same for every run: the reference's).
+long tangent_pixels_of(const std::vector<CompareRun>& runs) {
   long tangent = 0;
   for (const auto& r : runs)
     if (r.error.empty()) tangent = r.metrics.tangent_pixels;
+  return tangent;
+}
+
+}  // namespace
+
+std::string compare_report_json(const CompareSetup& setup, const std::vector<CompareRun>& runs) {
+  return json(setup, runs, tangent_pixels_of(runs));
+}
+
+void write_compare_report(const std::string& dir, const CompareSetup& setup,
+                          const std::vector<CompareRun>& runs) {
+  const long tangent = tangent_pixels_of(runs);
   const fs::path d(dir);
   write_file_atomically((d / "report.md").string(), markdown(setup, runs, tangent));
   write_file_atomically((d / "report.csv").string(), csv(runs));

@@ -39,6 +39,10 @@ struct CompareSetup {
 /// and against the maximum depth error, on logarithmic axes (a band under each for 0).
 std::string pareto_svg(const std::vector<CompareRun>& runs);
 
+/// report.json's text: the setup and, per run, its figures (time, rays, evaluations, hit
+/// mismatches, depth and normal error, PSNR).
+std::string compare_report_json(const CompareSetup& setup, const std::vector<CompareRun>& runs);
+
 /// Writes report.md, report.csv, report.json, pareto.svg and report.html into `dir`.
 void write_compare_report(const std::string& dir, const CompareSetup& setup,
                           const std::vector<CompareRun>& runs);

@@ -37,6 +37,28 @@ ParamSweep parse_param_sweep(const std::string& text) {
   return sweep;
 }
 
+bool set_parameter(SceneDesc& scene, const std::string& name, const Located<double>& value) {
+  bool used = false;
+  for (ObjectDesc& o : scene.objects) {
+    if (!o.surface.empty()) {
+      // Catalogue surfaces: re-resolve from the entry, so derived values follow the new value and
+      // the entry's range applies.
+      const CatalogEntry entry = load_catalog_entry(o.surface, o.loc);
+      if (!entry.params.count(name)) continue;
+      std::map<std::string, Located<double>> overrides;
+      for (const auto& [param, v] : o.params)
+        if (entry.params.count(param)) overrides[param] = v;
+      overrides[name] = value;
+      o.params = resolve_located_params(entry, overrides);
+      used = true;
+    } else if (o.params.count(name)) {
+      o.params[name] = value;
+      used = true;
+    }
+  }
+  return used;
+}
+
 std::vector<SceneDesc> sweep_frames(const SceneDesc& scene, const ParamSweep& sweep) {
   std::vector<SceneDesc> frames;
   bool used = false;
@@ -44,24 +66,7 @@ std::vector<SceneDesc> sweep_frames(const SceneDesc& scene, const ParamSweep& sw
     const double value = sweep.count == 1 ? sweep.from
                                           : sweep.from + (sweep.to - sweep.from) * k / (sweep.count - 1);
     SceneDesc frame = scene;
-    for (ObjectDesc& o : frame.objects) {
-      const Located<double> swept{value, SourceLoc{"--param"}};
-      if (!o.surface.empty()) {
-        // Catalogue surfaces: re-resolve from the entry, so derived values follow the sweep and
-        // the entry's range applies.
-        const CatalogEntry entry = load_catalog_entry(o.surface, o.loc);
-        if (!entry.params.count(sweep.name)) continue;
-        std::map<std::string, Located<double>> overrides;
-        for (const auto& [name, v] : o.params)
-          if (entry.params.count(name)) overrides[name] = v;
-        overrides[sweep.name] = swept;
-        o.params = resolve_located_params(entry, overrides);
-        used = true;
-      } else if (o.params.count(sweep.name)) {
-        o.params[sweep.name] = swept;
-        used = true;
-      }
-    }
+    used = set_parameter(frame, sweep.name, {value, SourceLoc{"--param"}}) || used;
     frames.push_back(std::move(frame));
   }
   if (!used)

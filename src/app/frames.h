@@ -19,6 +19,11 @@ struct ParamSweep {
 /// Parses "a=0:1:30"; throws an input zs::Error at "--param" when malformed.
 ParamSweep parse_param_sweep(const std::string& text);
 
+/// Sets parameter `name` to `value` on every object of `scene` that has it, range-checked as a
+/// scene file's value would be (catalogue surfaces recompute their derived values); false when
+/// no object has it. `zeroset render --param` and the Python module's render(params=…).
+bool set_parameter(SceneDesc& scene, const std::string& name, const Located<double>& value);
+
 /// The scene of each frame: `sweep.name` set to the frame's value on every object that has the
 /// parameter (catalogue surfaces recompute their derived values), range-checked as a scene
 /// file's value would be. Throws when no object has the parameter.

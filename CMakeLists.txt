@@ -7,6 +7,8 @@ option(ZS_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(ZS_NATIVE "Tune for this CPU (-march=native)" OFF)
 option(ZS_TSAN "Build with ThreadSanitizer (the tsan preset)" OFF)
 option(ZS_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; ASan+UBSan)" OFF)
+# ZS_PYTHON (the Python module `zeroset`, src/python/) is decided in cmake/dependencies.cmake:
+# ON when pybind11 and Debian's python3-dev are found, never under a sanitizer.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -17,6 +19,13 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 include(cmake/dependencies.cmake)
+if(ZS_PYTHON)
+  # The Python module is a shared object, which the static module libraries go into: they are
+  # compiled position independent (Debian's GCC defaults to -fPIE, which a shared object cannot
+  # take). -fno-semantic-interposition keeps -fPIE's inlining and direct calls between our own
+  # functions: nothing interposes zeroset's symbols.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 # Warnings and flags shared by every zeroset target (not by the dependencies).
 add_library(zs_options INTERFACE)
@@ -26,6 +35,9 @@ target_compile_options(zs_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -W
   # (also under ZS_NATIVE on a CPU with FMA), and the batched tapes' exact ops as it does; where
   # expr/batch_eval fuses (LENGTH2/3) it says so with hn::MulAdd.
   -ffp-contract=off)
+if(ZS_PYTHON)
+  target_compile_options(zs_options INTERFACE -fno-semantic-interposition)
+endif()
 if(ZS_NATIVE)
   target_compile_options(zs_options INTERFACE -march=native)
 endif()
@@ -154,6 +166,11 @@ target_link_libraries(zeroset PRIVATE zs_image_module)
 add_dependencies(zeroset zeroset-oiio)  # building zeroset alone builds its image module too
 install(TARGETS zeroset RUNTIME DESTINATION bin)
 install(TARGETS zeroset-oiio LIBRARY DESTINATION lib/zeroset)  # where image_module.cpp looks
+
+# The Python module `zeroset` (docs/python.md): the top layer beside app, on every module.
+if(ZS_PYTHON)
+  add_subdirectory(src/python)
+endif()
 
 if(ZS_BUILD_TESTS)
   enable_testing()

@@ -17,6 +17,26 @@ find_package(hwy 1.0 CONFIG REQUIRED)               # hwy::hwy (Google Highway 1
 # whose Cflags carry the defines the library was built with (docs/view.md says why this library).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib>=0.11)
+# The Python module (src/python/, docs/python.md): pybind11 2.10 (pybind11-dev) against Debian's
+# python3 (python3-dev, python3-numpy), never a python3 earlier on PATH (pyenv: other headers,
+# no numpy). Off under the sanitizers: an ASan module loads into python only with the runtime
+# LD_PRELOADed, so the asan, tsan and fuzz builds leave it out. ZS_PYTHON=OFF skips it anywhere.
+find_program(ZS_PYTHON_EXECUTABLE python3 PATHS /usr/bin NO_DEFAULT_PATH)
+set(zs_python_default OFF)
+if(ZS_PYTHON_EXECUTABLE AND NOT ZS_SANITIZE AND NOT ZS_TSAN AND NOT ZS_FUZZ)
+  set(Python3_EXECUTABLE ${ZS_PYTHON_EXECUTABLE})
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  if(Python3_FOUND)
+    find_package(pybind11 2.10 CONFIG)
+    if(pybind11_FOUND)
+      set(zs_python_default ON)
+    endif()
+  endif()
+endif()
+option(ZS_PYTHON "Build the Python module zeroset (pybind11)" ${zs_python_default})
+if(ZS_PYTHON AND NOT zs_python_default)
+  message(FATAL_ERROR "ZS_PYTHON needs pybind11-dev and python3-dev (scripts/setup) and no sanitizer")
+endif()
 if(ZS_BUILD_TESTS)
   find_package(GTest CONFIG REQUIRED)
 endif()

@@ -87,3 +87,25 @@ add_test(NAME view_browser
   COMMAND ${ZS_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/app/view_browser_test.py $<TARGET_FILE:zeroset>
           ${CMAKE_CURRENT_BINARY_DIR}/view_browser)
 set_tests_properties(view_browser PROPERTIES LABELS app TIMEOUT 300 SKIP_RETURN_CODE 77)
+# The Python module (src/python/, docs/python.md): pytest files tests/python/test_*.py, one ctest
+# each, label "python", with Debian's python3 (ZS_PYTHON_EXECUTABLE) importing the module from
+# build/<preset>/python. run_pytest.py exits 77, a skip, when pytest or numpy is missing or a test
+# skipped for a tool (a failure under ZS_NO_SKIPS=1). Without the module (no pybind11-dev) one
+# test says so and skips, so that --no-skips fails; the sanitizer builds leave the module out
+# on purpose (cmake/dependencies.cmake) and register nothing.
+if(ZS_PYTHON)
+  file(GLOB zs_python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(test_file ${zs_python_tests})
+    get_filename_component(test_name ${test_file} NAME_WE)
+    add_test(NAME python_${test_name}
+      COMMAND ${ZS_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/run_pytest.py ${test_file}
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(python_${test_name} PROPERTIES LABELS python TIMEOUT 120
+      SKIP_RETURN_CODE 77
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;ZS_BINARY=$<TARGET_FILE:zeroset>;ZS_SOURCE_DIR=${PROJECT_SOURCE_DIR};ZS_BUILD_DIR=${PROJECT_BINARY_DIR};ZS_CMAKE=${CMAKE_COMMAND}")
+  endforeach()
+elseif(NOT ZS_SANITIZE AND NOT ZS_TSAN AND NOT ZS_FUZZ)
+  add_test(NAME python_module
+    COMMAND sh -c "echo 'skipped: ZS_PYTHON is off: pybind11-dev or python3-dev is missing (scripts/setup)'; exit 77")
+  set_tests_properties(python_module PROPERTIES LABELS python SKIP_RETURN_CODE 77)
+endif()

@@ -10,7 +10,8 @@ py::array film_array(const std::shared_ptr<const Film>& owner, const float* data
   auto* keep = new std::shared_ptr<const Film>(owner);
   py::capsule base(keep, [](void* p) { delete static_cast<std::shared_ptr<const Film>*>(p); });
   py::array view(py::dtype::of<float>(), std::move(shape), std::move(strides), data, base);
-  view.attr("setflags")(py::arg("write") = false);  // the film is a render's result: read it, copy to edit
+  // The film is a render's result: read it, copy() to edit.
+  view.attr("setflags")(py::arg("write") = false);
   return view;
 }
 

@@ -56,7 +56,8 @@ py::dict compare_scene(const PyScene& scene, const std::vector<std::string>& str
     py::dict pixels;
     pixels["agreement"] = plane(agreement, w, h);
     pixels["depth_error"] = plane(run.metrics.depth_error, w, h);
-    for (const char* name : {"depth", "normal", "evaluations", "steps"}) pixels[name] = arrays[name];
+    for (const char* name : {"depth", "normal", "evaluations", "steps"})
+      pixels[name] = arrays[name];
     runs[i]["pixels"] = pixels;
   }
   py::dict codes;
@@ -70,7 +71,8 @@ py::dict compare_scene(const PyScene& scene, const std::vector<std::string>& str
   if (outcome.reference.planes() == FilmPlanes::all()) {
     py::dict arrays = film_arrays(std::make_shared<Film>(std::move(outcome.reference)));
     py::dict pixels;
-    for (const char* name : {"depth", "normal", "evaluations", "steps"}) pixels[name] = arrays[name];
+    for (const char* name : {"depth", "normal", "evaluations", "steps"})
+      pixels[name] = arrays[name];
     report["reference_pixels"] = pixels;
   }
   return report;
@@ -86,7 +88,8 @@ void bind_compare(py::module_& m) {
         "The comparison `zeroset compare` makes: report.json's figures as a dict (per run: time, "
         "rays, evaluations, hit mismatches, depth and normal error, PSNR), each run with "
         "`pixels`: agreement (codes in agreement_codes), depth_error, depth, normal, evaluations "
-        "and steps as H×W arrays; reference_pixels likewise. reference: \"\" (sturm for polynomials, else interval), a strategy, "
+        "and steps as H×W arrays; reference_pixels likewise. reference: \"\" (sturm for "
+        "polynomials, else interval), a strategy, "
         "or \"long-double\". GIL released; Ctrl-C raises KeyboardInterrupt.");
 }
 

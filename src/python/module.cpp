@@ -46,12 +46,15 @@ void bind_errors(py::module_& m) {
     m.attr(name) = t;
     return t.release();
   };
-  error_type = make("Error", py::make_tuple(py::handle(PyExc_Exception)),
-                    "A zeroset error; str() is the command line's message (file:line:col: error: …).");
-  input_error_type = make("InputError", py::make_tuple(error_type, py::handle(PyExc_ValueError)),
-                          "Bad input (a scene, an equation, an option): the command line's exit code 2.");
-  render_error_type = make("RenderError", py::make_tuple(error_type, py::handle(PyExc_RuntimeError)),
-                           "A failure while running (I/O, memory): the command line's exit code 1.");
+  error_type =
+      make("Error", py::make_tuple(py::handle(PyExc_Exception)),
+           "A zeroset error; str() is the command line's message (file:line:col: error: …).");
+  input_error_type =
+      make("InputError", py::make_tuple(error_type, py::handle(PyExc_ValueError)),
+           "Bad input (a scene, an equation, an option): the command line's exit code 2.");
+  render_error_type =
+      make("RenderError", py::make_tuple(error_type, py::handle(PyExc_RuntimeError)),
+           "A failure while running (I/O, memory): the command line's exit code 1.");
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
@@ -71,8 +74,9 @@ void locate_image_module() {
   if (!dladdr(reinterpret_cast<void*>(&locate_image_module), &info) || !info.dli_fname) return;
   const fs::path here = fs::path(info.dli_fname).parent_path();
   std::error_code ec;
-  for (const fs::path& candidate : {here / "zeroset-oiio.so", here.parent_path() / "zeroset-oiio.so",
-                                    here / ZS_INSTALLED_IMAGE_MODULE})
+  for (const fs::path& candidate :
+       {here / "zeroset-oiio.so", here.parent_path() / "zeroset-oiio.so",
+        here / ZS_INSTALLED_IMAGE_MODULE})
     if (fs::is_regular_file(candidate, ec)) {
       setenv("ZEROSET_IMAGE_MODULE", candidate.c_str(), 0);
       return;
@@ -164,8 +168,9 @@ Tuning tuning_argument(const py::object& tune) {
 
 PYBIND11_MODULE(zeroset, m) {
   using namespace zs::python;
-  m.doc() = "zeroset: ray tracing of implicit surfaces, its renders and strategy comparisons as "
-            "NumPy arrays (docs/python.md).";
+  m.doc() =
+      "zeroset: ray tracing of implicit surfaces, its renders and strategy comparisons as "
+      "NumPy arrays (docs/python.md).";
   m.attr("__version__") = ZS_VERSION;
   bind_errors(m);
   locate_image_module();

@@ -126,21 +126,29 @@ void bind_render(py::module_& m) {
   py::class_<PyResult>(m, "Result",
                        "A render: the film's planes as read-only NumPy views (no copy), row y from "
                        "the top, column x from the left, and the --stats figures.")
-      .def_property_readonly("rgb", [](const PyResult& r) { return r.arrays["rgb"]; },
-                             "H×W×3 float32, linear colour as the film holds it (before sRGB)")
-      .def_property_readonly("alpha", [](const PyResult& r) { return r.arrays["alpha"]; },
-                             "H×W float32, the fraction of the pixel's samples that hit")
-      .def_property_readonly("depth", [](const PyResult& r) { return r.arrays["depth"]; },
-                             "H×W float32, distance from the eye (ray t, unit direction); +inf on a miss")
-      .def_property_readonly("normal", [](const PyResult& r) { return r.arrays["normal"]; },
-                             "H×W×3 float32, world shading normal facing the viewer; 0 on a miss")
-      .def_property_readonly("evaluations", [](const PyResult& r) { return r.arrays["evaluations"]; },
-                             "H×W float32, field evaluations (point and gradient) of all the pixel's rays")
-      .def_property_readonly("steps", [](const PyResult& r) { return r.arrays["steps"]; },
-                             "H×W float32, strategy steps of all the pixel's rays")
-      .def_property_readonly("unresolved", [](const PyResult& r) { return r.arrays["unresolved"]; },
-                             "H×W float32, spans left undecided (tangent contacts)")
-      .def_readonly("stats", &PyResult::stats, "the `zeroset render --stats` JSON object, as a dict")
+      .def_property_readonly(
+          "rgb", [](const PyResult& r) { return r.arrays["rgb"]; },
+          "H×W×3 float32, linear colour as the film holds it (before sRGB)")
+      .def_property_readonly(
+          "alpha", [](const PyResult& r) { return r.arrays["alpha"]; },
+          "H×W float32, the fraction of the pixel's samples that hit")
+      .def_property_readonly(
+          "depth", [](const PyResult& r) { return r.arrays["depth"]; },
+          "H×W float32, distance from the eye (ray t, unit direction); +inf on a miss")
+      .def_property_readonly(
+          "normal", [](const PyResult& r) { return r.arrays["normal"]; },
+          "H×W×3 float32, world shading normal facing the viewer; 0 on a miss")
+      .def_property_readonly(
+          "evaluations", [](const PyResult& r) { return r.arrays["evaluations"]; },
+          "H×W float32, field evaluations (point and gradient) of all the pixel's rays")
+      .def_property_readonly(
+          "steps", [](const PyResult& r) { return r.arrays["steps"]; },
+          "H×W float32, strategy steps of all the pixel's rays")
+      .def_property_readonly(
+          "unresolved", [](const PyResult& r) { return r.arrays["unresolved"]; },
+          "H×W float32, spans left undecided (tangent contacts)")
+      .def_readonly("stats", &PyResult::stats,
+                    "the `zeroset render --stats` JSON object, as a dict")
       .def_readonly("warnings", &PyResult::warnings, "what `zeroset render` prints as warnings")
       .def_readonly("width", &PyResult::width)
       .def_readonly("height", &PyResult::height)

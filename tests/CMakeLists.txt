@@ -106,6 +106,6 @@ if(ZS_PYTHON)
   endforeach()
 elseif(NOT ZS_SANITIZE AND NOT ZS_TSAN AND NOT ZS_FUZZ)
   add_test(NAME python_module
-    COMMAND sh -c "echo 'skipped: ZS_PYTHON is off: pybind11-dev or python3-dev is missing (scripts/setup)'; exit 77")
+    COMMAND sh -c "echo 'skipped: ZS_PYTHON is off: -DZS_PYTHON=OFF, or pybind11-dev or python3-dev was missing at configure time (scripts/setup)'; exit 77")
   set_tests_properties(python_module PROPERTIES LABELS python SKIP_RETURN_CODE 77)
 endif()

@@ -10,6 +10,13 @@
 
 namespace zs {
 
+/// The ranges of the flags render and compare share (main.cpp checks them with CLI11; the Python
+/// module checks its keyword arguments against the same).
+inline constexpr int kMaxImageSide = 16384;  ///< --width, --height
+inline constexpr int kMaxSamples = 1024;     ///< --samples
+inline constexpr int kMaxThreads = 1024;     ///< --threads (of every command)
+inline constexpr int kMaxRepeat = 100;       ///< compare --repeat
+
 /// `zeroset render SCENE [-o OUT] [--width W] ...`
 struct RenderArgs {
   std::string scene;

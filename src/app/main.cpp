@@ -43,13 +43,13 @@ void add_render(CLI::App& app, zs::RenderArgs& args) {
   CLI::App* render = app.add_subcommand("render", "render a scene file to an image");
   render->add_option("scene", args.scene, "scene file (.toml)")->required();
   render->add_option("-o,--output", args.output, "output image: .png, .jpg or .exr (EXR keeps depth and normal AOVs)")->check(non_empty_path);
-  render->add_option("--width", args.width, "image width in pixels")->check(CLI::Range(1, 16384));
-  render->add_option("--height", args.height, "image height in pixels")->check(CLI::Range(1, 16384));
-  render->add_option("--samples", args.samples, "samples per pixel")->check(CLI::Range(1, 1024));
+  render->add_option("--width", args.width, "image width in pixels")->check(CLI::Range(1, zs::kMaxImageSide));
+  render->add_option("--height", args.height, "image height in pixels")->check(CLI::Range(1, zs::kMaxImageSide));
+  render->add_option("--samples", args.samples, "samples per pixel")->check(CLI::Range(1, zs::kMaxSamples));
   render->add_option("--strategy", args.strategy, "root finder for every implicit object");
   render->add_option("--precision", args.precision, "arithmetic of the root finders")
       ->check(CLI::IsMember({"float", "double"}));
-  render->add_option("--threads", args.threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  render->add_option("--threads", args.threads, "worker threads (default: all cores)")->check(CLI::Range(1, zs::kMaxThreads));
   render->add_option("--param", args.param_sweep,
                      "render frames over a parameter: NAME=FROM:TO:COUNT (files name_0001.png …)");
   render->add_option("--orbit", args.orbit, "render N frames turning around the camera target")
@@ -74,12 +74,12 @@ void add_compare(CLI::App& app, zs::CompareArgs& args) {
   compare->add_option("--reference", args.reference,
                       "reference strategy, or long-double for the extremes suite's independent long-double tracer (default: sturm for polynomials, interval otherwise)");
   compare->add_option("--sweep", args.sweep, "one option over several values, e.g. step=0.1,0.03,0.01");
-  compare->add_option("--repeat", args.repeat, "renders per run (median time)")->check(CLI::Range(1, 100));
+  compare->add_option("--repeat", args.repeat, "renders per run (median time)")->check(CLI::Range(1, zs::kMaxRepeat));
   compare->add_option("-o,--output", args.output, "directory for the report and images")->check(non_empty_path);
-  compare->add_option("--width", args.width, "image width")->check(CLI::Range(1, 16384));
-  compare->add_option("--height", args.height, "image height")->check(CLI::Range(1, 16384));
-  compare->add_option("--samples", args.samples, "samples per pixel (default 1)")->check(CLI::Range(1, 1024));
-  compare->add_option("--threads", args.threads, "worker threads")->check(CLI::Range(1, 1024));
+  compare->add_option("--width", args.width, "image width")->check(CLI::Range(1, zs::kMaxImageSide));
+  compare->add_option("--height", args.height, "image height")->check(CLI::Range(1, zs::kMaxImageSide));
+  compare->add_option("--samples", args.samples, "samples per pixel (default 1)")->check(CLI::Range(1, zs::kMaxSamples));
+  compare->add_option("--threads", args.threads, "worker threads")->check(CLI::Range(1, zs::kMaxThreads));
   compare->add_option("--precision", args.precision, "arithmetic of the root finders")
       ->check(CLI::IsMember({"float", "double"}));
   add_tune(compare);
@@ -92,7 +92,7 @@ void add_gallery(CLI::App& app, zs::GalleryArgs& args) {
   gallery->add_option("-o,--output", args.output, "output directory")->check(non_empty_path);
   gallery->add_option("--size", args.size, "image size in pixels")->check(CLI::Range(16, 4096));
   gallery->add_option("--strategy", args.strategy, "root finder for every surface");
-  gallery->add_option("--threads", args.threads, "worker threads")->check(CLI::Range(1, 1024));
+  gallery->add_option("--threads", args.threads, "worker threads")->check(CLI::Range(1, zs::kMaxThreads));
   add_tune(gallery);
 }
 
@@ -113,7 +113,7 @@ CLI::App* add_batch(CLI::App& app, zs::BatchArgs& args, zs::BatchMergeArgs& merg
   batch->add_option("--jobs", args.jobs, "scenes rendered at a time (the threads are shared out)")
       ->check(CLI::Range(1, 1024));
   batch->add_option("--threads", args.threads, "threads for all scenes together (default: all cores)")
-      ->check(CLI::Range(1, 1024));
+      ->check(CLI::Range(1, zs::kMaxThreads));
   batch->add_option("--shard", args.shard, "render only shard I of N (0 <= I < N), e.g. 0/4");
   batch->add_option("--junit", args.junit, "JUnit XML file (default: OUT/junit.xml)")->check(non_empty_path);
   batch->add_option("--fail", args.fail, "a pixel fails when a channel differs by more (default 2.5/255)")
@@ -151,7 +151,7 @@ void add_stress(CLI::App& app, zs::StressArgs& args) {
   stress->add_option("--case", args.cases, "case ids (default: all)")->delimiter(',')->check(list_name);
   stress->add_option("--strategies", args.strategies, "strategies (default: all)")->delimiter(',')->check(list_name);
   stress->add_option("--size", args.size, "image edge in pixels")->check(CLI::Range(9, 1024));
-  stress->add_option("--threads", args.threads, "worker threads")->check(CLI::Range(1, 1024));
+  stress->add_option("--threads", args.threads, "worker threads")->check(CLI::Range(1, zs::kMaxThreads));
   add_tune(stress);
 }
 
@@ -169,7 +169,7 @@ void add_view(CLI::App& app, zs::ViewArgs& args) {
   view->add_option("--port", args.port, "port to listen on (0: a free one)")->check(CLI::Range(0, 65535));
   view->add_option("--host", args.host, "address to listen on (default loopback; others warn)");
   view->add_flag("!--no-open", args.open, "do not start the browser");
-  view->add_option("--threads", args.threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  view->add_option("--threads", args.threads, "worker threads (default: all cores)")->check(CLI::Range(1, zs::kMaxThreads));
   add_tune(view);
 }
 

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <pybind11/numpy.h>
@@ -28,6 +29,13 @@ struct PyScene {
 /// The tuning switches of a `tune` argument (None, "key=value,…" as --tune, or a dict), laid
 /// over the ZS_* environment variables as the command line does; catalog_dir applies at once.
 Tuning tuning_argument(const py::object& tune);
+
+/// The checks main.cpp's flags make (app/commands.h's ranges), as input errors at the keyword:
+/// width and height in [1, kMaxImageSide], samples in [1, kMaxSamples], threads in [1,
+/// kMaxThreads], precision "float" or "double".
+void check_render_keywords(std::optional<int> width, std::optional<int> height,
+                           std::optional<int> samples, std::optional<int> threads,
+                           const std::optional<std::string>& precision);
 
 /// `json.loads(text)`: the figures the command line prints, as Python objects.
 py::object json_value(const std::string& text);

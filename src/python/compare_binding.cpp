@@ -2,6 +2,7 @@
 // as report.json's figures with each run's per-pixel arrays beside them.
 #include <optional>
 
+#include <fmt/format.h>
 #include <pybind11/stl.h>
 
 #include "app/compare_report.h"
@@ -24,6 +25,9 @@ py::dict compare_scene(const PyScene& scene, const std::vector<std::string>& str
                        std::optional<int> height, std::optional<int> samples,
                        std::optional<int> threads, int repeat, const std::string& sweep,
                        std::optional<std::string> precision, const py::object& tune) {
+  check_render_keywords(width, height, samples, threads, precision);
+  if (repeat < 1 || repeat > kMaxRepeat)
+    fail(SourceLoc{"repeat"}, fmt::format("repeat must be in [1, {}], got {}", kMaxRepeat, repeat));
   CompareArgs args;
   args.scene = scene.source;
   args.strategies = strategies;
@@ -36,7 +40,6 @@ py::dict compare_scene(const PyScene& scene, const std::vector<std::string>& str
   args.threads = threads;
   args.precision = precision;
   args.tuning = tuning_argument(tune);
-  if (repeat < 1) fail(SourceLoc{"repeat"}, "repeat must be at least 1");
   check_compare_args(args);  // bad names fail before any render
   CompareOutcome outcome;
   run_interruptible([&](const std::atomic<bool>* cancel) {

@@ -6,8 +6,10 @@
 #include <filesystem>
 #include <system_error>
 
+#include <fmt/format.h>
 #include <pybind11/stl.h>
 
+#include "app/commands.h"
 #include "core/error.h"
 #include "python/bindings.h"
 #include "roots/root_finder.h"
@@ -138,6 +140,22 @@ py::list catalogue_list() {
 }
 
 }  // namespace
+
+void check_render_keywords(std::optional<int> width, std::optional<int> height,
+                           std::optional<int> samples, std::optional<int> threads,
+                           const std::optional<std::string>& precision) {
+  const auto check = [](const char* name, std::optional<int> value, int hi) {
+    if (value && (*value < 1 || *value > hi))
+      fail(SourceLoc{name}, fmt::format("{} must be in [1, {}], got {}", name, hi, *value));
+  };
+  check("width", width, kMaxImageSide);
+  check("height", height, kMaxImageSide);
+  check("samples", samples, kMaxSamples);
+  check("threads", threads, kMaxThreads);
+  if (precision && *precision != "float" && *precision != "double")
+    fail(SourceLoc{"precision"}, fmt::format("precision is \"float\" or \"double\", got \"{}\"",
+                                             *precision));
+}
 
 py::object json_value(const std::string& text) {
   return py::module_::import("json").attr("loads")(text);

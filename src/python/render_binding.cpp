@@ -51,6 +51,7 @@ PyResult render_scene(const PyScene& scene, std::optional<int> width, std::optio
                       const py::object& tune, std::optional<std::string> precision) {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
+  check_render_keywords(width, height, samples, threads, precision);
   RenderArgs args;
   args.scene = scene.source;
   args.width = width;

@@ -51,3 +51,23 @@ def test_bad_options_raise_as_the_flags_do(zeroset):
         zeroset.compare(scene, strategies=["nope"])
     with pytest.raises(zeroset.InputError, match="--sweep: error"):
         zeroset.compare(scene, strategies=["march-bisect"], sweep="step=")
+
+
+@pytest.mark.parametrize("keyword, value, message", [
+    ("width", 0, "width: error: width must be in [1, 16384], got 0"),
+    ("height", 16385, "height: error: height must be in [1, 16384], got 16385"),
+    ("samples", 0, "samples: error: samples must be in [1, 1024], got 0"),
+    ("threads", -1, "threads: error: threads must be in [1, 1024], got -1"),
+    ("precision", "quad", 'precision: error: precision is "float" or "double", got "quad"'),
+])
+def test_keywords_are_checked_as_the_flags_are(zeroset, keyword, value, message):
+    # The command line's ranges (app/commands.h): a width of 0 once gave an empty image.
+    scene = zeroset.load(BAD_EQUATION.replace("y^^2", "y^2"))
+    with pytest.raises(zeroset.InputError) as render_error:
+        scene.render(**{keyword: value})
+    assert str(render_error.value) == message
+    with pytest.raises(zeroset.InputError) as compare_error:
+        zeroset.compare(scene, strategies=["sturm"], **{keyword: value})
+    assert str(compare_error.value) == message
+    with pytest.raises(zeroset.InputError, match=r"^repeat: error: repeat must be in \[1, 100\], got 0$"):
+        zeroset.compare(scene, strategies=["sturm"], repeat=0)

@@ -74,3 +74,15 @@ def test_a_run_that_cannot_serve_the_scene_says_why(zeroset):
     ok, refused = report["runs"]
     assert ok["error"] == "" and "pixels" in ok
     assert "polynomial" in refused["error"] and "pixels" not in refused
+
+
+def test_a_sweep_runs_each_value_where_the_option_exists(zeroset):
+    scene = zeroset.load(f"{SOURCE_DIR}/examples/kummer.toml")
+    report = zeroset.compare(scene, strategies=["march-bisect", "sturm"], sweep="step=0.05,0.02",
+                             width=16, height=12, repeat=1)
+    assert [r["run"] for r in report["runs"]] == ["march-bisect step=0.05", "march-bisect step=0.02",
+                                                  "sturm"]
+    coarse, fine, _ = report["runs"]
+    # A finer step costs more evaluations along each ray.
+    assert fine["evaluations_per_ray"] > 1.5 * coarse["evaluations_per_ray"]
+    assert "step=0.05" in coarse["strategy"] and "step=0.02" in fine["strategy"]

@@ -42,7 +42,6 @@ struct PyResult {
   py::object stats;
   std::vector<std::string> warnings;
   int width = 0, height = 0;
-  bool cancelled = false;
 };
 
 PyResult render_scene(const PyScene& scene, std::optional<int> width, std::optional<int> height,
@@ -90,7 +89,6 @@ PyResult render_scene(const PyScene& scene, std::optional<int> width, std::optio
   out.warnings = render_warnings(*built, stats);
   out.width = film->width();
   out.height = film->height();
-  out.cancelled = stats.cancelled;
   return out;
 }
 

@@ -151,5 +151,33 @@ TEST(FilmPlanes, StereoPairKeepsThePlanesOfItsEyes) {
   EXPECT_GT(hits, 0);
 }
 
+/// With a strategy that restricts nothing once per image (march-bisect: no coherent camera
+/// restriction, no shadow pencils), every evaluation and step belongs to some pixel's rays, so
+/// the work planes add up to the render's counters — packets or single rays, and with the steps
+/// plane alone (FilmPlanes::work(): a film with any work plane counts the work).
+TEST(FilmPlanes, WorkPlanesAddUpToTheCounters) {
+  SceneOverrides march;
+  march.strategy = "march-bisect";
+  const Scene scene = build_scene(parse_scene_text(kScene, "planes.toml"), march);
+  FilmPlanes steps_only = FilmPlanes::colour_only();
+  steps_only.steps = true;
+  for (const PacketShape packets : {PacketShape{8, 1}, PacketShape{0, 0}})
+    for (const FilmPlanes& planes : {FilmPlanes::all(), steps_only}) {
+      SCOPED_TRACE(std::to_string(packets.width) + (planes.evals ? " all planes" : " steps only"));
+      const RenderResult r =
+          render(scene, RenderOptions{.threads = 2, .planes = planes, .packets = packets});
+      double evals = 0, steps = 0;
+      for (int y = 0; y < r.film.height(); ++y)
+        for (int x = 0; x < r.film.width(); ++x) {
+          evals += r.film.evals(x, y);
+          steps += r.film.steps(x, y);
+        }
+      EXPECT_GT(r.stats.eval.steps, 0u);
+      EXPECT_EQ(steps, static_cast<double>(r.stats.eval.steps));
+      if (planes.evals)
+        EXPECT_EQ(evals, static_cast<double>(r.stats.eval.evals + r.stats.eval.gradient_evals));
+    }
+}
+
 }  // namespace
 }  // namespace zs

@@ -174,8 +174,9 @@ TEST(FilmPlanes, WorkPlanesAddUpToTheCounters) {
         }
       EXPECT_GT(r.stats.eval.steps, 0u);
       EXPECT_EQ(steps, static_cast<double>(r.stats.eval.steps));
-      if (planes.evals)
+      if (planes.evals) {
         EXPECT_EQ(evals, static_cast<double>(r.stats.eval.evals + r.stats.eval.gradient_evals));
+      }
     }
 }
 

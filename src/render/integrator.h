@@ -42,7 +42,7 @@ struct RenderOptions {
   /// own walk of the grid.
   bool brick_spans = true;
   /// A packet's camera rays search an object together where its strategy has a wide path
-  /// (roots/march_wide: march-bisect), with the hits and counts of one by one.
+  /// (roots/march_wide: the march-* strategies), with the hits and counts of one by one.
   bool wide = true;
   /// Embree's device configuration, e.g. "isa=avx2" (empty: Embree's defaults).
   std::string embree_config{};

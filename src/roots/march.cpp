@@ -196,18 +196,16 @@ bool UniformMarch::any_root(const RayQuery& q, EvalStats& stats) const {
   return options_.precision == Precision::single ? any<float>(q, stats) : any<double>(q, stats);
 }
 
-bool UniformMarch::has_wide_path() const {
-  return options_.refiner == BracketRefiner::bisection;
-}
+bool UniformMarch::has_wide_path() const { return true; }
 
 void UniformMarch::first_roots(const WideRay* rays, int count, WideResult* results,
                                EvalStats* const* stats) const {
-  march_bisect_wide(options_, WideSearch::first, rays, count, results, stats);
+  march_wide(options_, WideSearch::first, rays, count, results, stats);
 }
 
 void UniformMarch::any_roots(const WideRay* rays, int count, WideResult* results,
                              EvalStats* const* stats) const {
-  march_bisect_wide(options_, WideSearch::any, rays, count, results, stats);
+  march_wide(options_, WideSearch::any, rays, count, results, stats);
 }
 
 void append_march_strategies(std::vector<StrategyInfo>& list) {

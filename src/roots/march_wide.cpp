@@ -1,6 +1,6 @@
 // The per-pass lane work (sample points, coordinates, the scan for the first sign change) runs
 // as vectors of a ray's eight samples; this file is compiled once per target by
-// hwy/foreach_target.h and march_bisect_wide calls the best one (HWY_DYNAMIC_DISPATCH), as
+// hwy/foreach_target.h and march_wide calls the best one (HWY_DYNAMIC_DISPATCH), as
 // expr/batch_eval.cpp does. Every vector operation is one IEEE operation per lane (no FMA), so
 // each t and point is the bits the one-ray march computes.
 #include "roots/march_wide.h"
@@ -276,6 +276,21 @@ class WideMarch {
   /// multisect's set-up: an exact end is the root, a bracket already narrow enough is one.
   void start_refinement(Lane<T>& lane, const Bracket<T>& br) {
     using namespace refine_detail;
+    if (options_.refiner != BracketRefiner::bisection) {
+      // Illinois, TOMS 748 and Newton refine one point at a time: the ray's own, as
+      // UniformMarch::first calls them; a bracket they reject lets the march go on.
+      const RayFunction<T> g(*lane.source->query, lane.stats);
+      std::optional<Bracket<T>> refined;
+      switch (options_.refiner) {
+        case BracketRefiner::illinois: refined = illinois(g, br, refine_, lane.stats); break;
+        case BracketRefiner::toms748: refined = toms748(g, br, refine_, lane.stats); break;
+        case BracketRefiner::newton: refined = newton(g, br, refine_, lane.stats); break;
+        case BracketRefiner::bisection: break;
+      }
+      if (refined) return settle(lane, *refined);
+      if (lane.next > lane.n) next_run(lane);
+      return;
+    }
     if (auto exact = exact_end(br)) return settle(lane, *exact);
     lane.br = br;
     lane.tol = stop_width(br, refine_);
@@ -338,13 +353,13 @@ class WideMarch {
 
 }  // namespace
 
-void MarchBisectWideD(const MarchOptions& options, WideSearch search, const WideRay* rays,
+void MarchWideD(const MarchOptions& options, WideSearch search, const WideRay* rays,
                       int count, WideResult* results, EvalStats* const* stats) {
   WideMarch<double> march(options, search, rays, count, results);
   march.run(stats);
 }
 
-void MarchBisectWideF(const MarchOptions& options, WideSearch search, const WideRay* rays,
+void MarchWideF(const MarchOptions& options, WideSearch search, const WideRay* rays,
                       int count, WideResult* results, EvalStats* const* stats) {
   WideMarch<float> march(options, search, rays, count, results);
   march.run(stats);
@@ -357,16 +372,16 @@ HWY_AFTER_NAMESPACE();
 #if HWY_ONCE
 namespace zs {
 
-HWY_EXPORT(MarchBisectWideD);
-HWY_EXPORT(MarchBisectWideF);
+HWY_EXPORT(MarchWideD);
+HWY_EXPORT(MarchWideF);
 
-void march_bisect_wide(const MarchOptions& options, WideSearch search, const WideRay* rays,
+void march_wide(const MarchOptions& options, WideSearch search, const WideRay* rays,
                        int count, WideResult* results, EvalStats* const* stats) {
   if (count <= 0) return;
   if (options.precision == Precision::single)
-    HWY_DYNAMIC_DISPATCH(MarchBisectWideF)(options, search, rays, count, results, stats);
+    HWY_DYNAMIC_DISPATCH(MarchWideF)(options, search, rays, count, results, stats);
   else
-    HWY_DYNAMIC_DISPATCH(MarchBisectWideD)(options, search, rays, count, results, stats);
+    HWY_DYNAMIC_DISPATCH(MarchWideD)(options, search, rays, count, results, stats);
 }
 
 }  // namespace zs

@@ -1,7 +1,8 @@
-// roots/march_wide: the uniform march with bisection for up to eight rays at once — each pass
-// over the tape evaluates eight samples of every ray still searching (march samples or
-// multisection points, whichever each ray is at) as one block of up to 64 lanes
-// (expr/batch_eval). One ray's eight lanes instead of sixteen of one ray: the block is four
+// roots/march_wide: the uniform march (UniformMarch, every refiner) for up to eight rays at
+// once — each pass over the tape evaluates eight samples of every ray still searching (march
+// samples, or march-bisect's multisection points, whichever each ray is at) as one block of up
+// to 64 lanes (expr/batch_eval); Illinois, TOMS 748 and Newton refine a ray's bracket one point
+// at a time, as they do for one ray. One ray's eight lanes instead of sixteen of one ray: the block is four
 // times wider, so the interpreter's cost per instruction is shared by four times more samples
 // (docs/architecture.md §7, "Rays in lanes").
 //
@@ -50,11 +51,11 @@ enum class WideSearch : uint8_t {
   any,    ///< whether there is one (any_root): the first sign change settles it, unrefined
 };
 
-/// UniformMarch's bisection march (march-bisect), in options.precision, over rays[0 .. count), count ≤
+/// UniformMarch's march with options.refiner, in options.precision, over rays[0 .. count), count ≤
 /// max_wide_rays: results[i] and the work counted in stats[i] are those of first_root (or
 /// any_root) over rays[i]'s runs, none counted where the outcome is `scalar`. For `any`, a
 /// root's t and t_err are the run it lies in. All rays share one field.
-void march_bisect_wide(const MarchOptions& options, WideSearch search, const WideRay* rays,
+void march_wide(const MarchOptions& options, WideSearch search, const WideRay* rays,
                        int count, WideResult* results, EvalStats* const* stats);
 
 }  // namespace zs

@@ -54,7 +54,7 @@ class RootFinder {
   virtual std::optional<Root> first_root(const RayQuery& query, EvalStats& stats) const = 0;
   /// Whether g has any root in [t0, t1] (shadow rays): may stop before refining.
   virtual bool any_root(const RayQuery& query, EvalStats& stats) const = 0;
-  /// Whether first_roots serves this finder (the march with bisection, float or double,
+  /// Whether first_roots serves this finder (the uniform march, any refiner and precision,
   /// roots/march_wide; docs/architecture.md §7).
   virtual bool has_wide_path() const { return false; }
   /// first_root for up to max_wide_rays rays at once, each over its runs (roots/march_wide.h);

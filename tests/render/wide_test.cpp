@@ -111,14 +111,13 @@ TEST(WidePackets, BesideMeshesMatchesOneRayAtATime) {
   expect_wide_matches_one_by_one(scene, "beside meshes");
 }
 
-TEST(WidePackets, OnlyTheBisectionMarchGoesWide) {
-  // The other strategies keep the one-ray path (roots/march_wide serves march-bisect alone).
+TEST(WidePackets, TheUniformMarchesGoWide) {
+  // The march-* strategies go wide (roots/march_wide); the others keep the one-ray path.
   Scratch s;
-  for (const char* strategy : {"sturm", "march-illinois", "sphere-trace"}) {
+  for (const char* strategy : {"sturm", "sphere-trace", "interval"}) {
     std::string text = kBarth;
     text.replace(text.find("march-bisect"), 12, strategy);
-    const Scene scene = s.scene(text.c_str());
-    EXPECT_FALSE(scene.objects[0]->wide()) << strategy;
+    EXPECT_FALSE(s.scene(text.c_str()).objects[0]->wide()) << strategy;
   }
   std::string single = kBarth;
   single.replace(single.find("strategy = \"march-bisect\""), 25,
@@ -126,6 +125,17 @@ TEST(WidePackets, OnlyTheBisectionMarchGoesWide) {
   const Scene in_float = s.scene(single.c_str());
   ASSERT_EQ(in_float.objects[0]->precision, Precision::single);
   EXPECT_TRUE(in_float.objects[0]->wide()) << "float";
+}
+
+TEST(WidePackets, TheOtherRefinersMatchOneRayAtATime) {
+  Scratch s;
+  for (const char* strategy : {"march-illinois", "march-toms748", "march-newton"}) {
+    std::string text = kBarth;
+    text.replace(text.find("march-bisect"), 12, strategy);
+    const Scene scene = s.scene(text.c_str());
+    ASSERT_TRUE(scene.objects[0]->wide()) << strategy;
+    expect_wide_matches_one_by_one(scene, strategy);
+  }
 }
 
 TEST(WidePackets, FloatScenesMatchOneRayAtATime) {

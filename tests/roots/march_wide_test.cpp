@@ -1,6 +1,6 @@
 // The wide march (roots/march_wide) searches up to eight rays in one block of lanes; each ray's
 // answer and work must be those of UniformMarch::first_root (any_root) over its runs in turn:
-// the same root to the bit, the same counts — or, where a ray meets a NaN sample, the ray handed
+// the same root to the bit, the same counts, for every refiner — or, where a ray meets a NaN sample, the ray handed
 // back with nothing counted. Checked on polynomial, trigonometric and distance fields, rays cut
 // into runs with gaps, every packet size (block widths 8 to 64), a step budget, and against the
 // closed-form roots of a sphere.
@@ -121,7 +121,7 @@ void check_case(const Case& c, const MarchOptions& opt, int packet, int& handed_
       EvalStats work[max_wide_rays];
       EvalStats* work_of[max_wide_rays];
       for (int i = 0; i < packet; ++i) work_of[i] = &work[i];
-      march_bisect_wide(opt, search, rays, packet, results, work_of);
+      march_wide(opt, search, rays, packet, results, work_of);
       for (int i = 0; i < packet; ++i) {
         const std::string what = std::string(c.name) + " batch " + std::to_string(batch) + " ray " +
                                  std::to_string(i) + (search == WideSearch::any ? " any" : " first");
@@ -171,11 +171,13 @@ TEST(MarchWide, EachRayIsTheOneRayMarchOverItsRuns) {
     hwy::SetSupportedTargetsForTest(target);
     SCOPED_TRACE(hwy::TargetName(target));
     int handed_back = 0, hits = 0;
-    // Every packet size: blocks of 8, 16, 32 and 64 lanes, some padded; double and float.
+    // Every packet size: blocks of 8, 16, 32 and 64 lanes, some padded; double and float;
+    // every refiner (bisection in the lanes, the others one point at a time).
     for (Precision precision : {Precision::double_, Precision::single})
       for (int packet = 1; packet <= max_wide_rays; ++packet) {
         opt.precision = precision;
         opt.step = packet % 2 ? 0.01 : 0.07;
+        opt.refiner = static_cast<BracketRefiner>(packet % 4);
         check_case(c, opt, packet, handed_back, hits);
       }
     hwy::SetSupportedTargetsForTest(0);
@@ -222,7 +224,7 @@ TEST(MarchWide, SphereRootsAreTheClosedForm) {
   EvalStats work[max_wide_rays];
   EvalStats* work_of[max_wide_rays];
   for (int i = 0; i < max_wide_rays; ++i) work_of[i] = &work[i];
-  march_bisect_wide(opt, WideSearch::first, rays, max_wide_rays, results, work_of);
+  march_wide(opt, WideSearch::first, rays, max_wide_rays, results, work_of);
   for (int i = 0; i < 7; ++i) {
     ASSERT_EQ(results[i].outcome, WideOutcome::root) << i;
     EXPECT_LE(results[i].root.t, closed_form[i] + 1e-14) << i;

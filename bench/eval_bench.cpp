@@ -174,7 +174,6 @@ void register_batched() {
       {"batch4", eval_batched<double, 4>},
       {"batch8", eval_batched<double, 8>},
       {"batch16", eval_batched<double, 16>},
-      {"batch32", eval_batched<double, 32>},
       {"batch64", eval_batched<double, 64>},
   };
   const std::vector<std::pair<std::string, BatchRunner>> float_kinds = {

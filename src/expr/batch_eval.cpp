@@ -298,12 +298,10 @@ HWY_INLINE void run_buffered(const TapeProgram& program, const T* x, const T* y,
 ZS_ENTRY(EvalF4, float, 4)
 ZS_ENTRY(EvalF8, float, 8)
 ZS_ENTRY(EvalF16, float, 16)
-ZS_ENTRY(EvalF32, float, 32)
 ZS_ENTRY(EvalF64, float, 64)
 ZS_ENTRY(EvalD4, double, 4)
 ZS_ENTRY(EvalD8, double, 8)
 ZS_ENTRY(EvalD16, double, 16)
-ZS_ENTRY(EvalD32, double, 32)
 ZS_ENTRY(EvalD64, double, 64)
 #undef ZS_ENTRY
 
@@ -317,12 +315,10 @@ namespace zs::expr {
 HWY_EXPORT(EvalF4);
 HWY_EXPORT(EvalF8);
 HWY_EXPORT(EvalF16);
-HWY_EXPORT(EvalF32);
 HWY_EXPORT(EvalF64);
 HWY_EXPORT(EvalD4);
 HWY_EXPORT(EvalD8);
 HWY_EXPORT(EvalD16);
-HWY_EXPORT(EvalD32);
 HWY_EXPORT(EvalD64);
 
 namespace {
@@ -331,18 +327,18 @@ template <class T>
 using EvalFn = void (*)(const TapeProgram&, const T*, const T*, const T*, T*);
 
 struct Entries {
-  EvalFn<float> f4, f8, f16, f32, f64;
-  EvalFn<double> d4, d8, d16, d32, d64;
+  EvalFn<float> f4, f8, f16, f64;
+  EvalFn<double> d4, d8, d16, d64;
   template <class T, int N>
   EvalFn<T> get() const {
     if constexpr (std::is_same_v<T, float>)
-      return N == 4 ? f4 : N == 8 ? f8 : N == 16 ? f16 : N == 32 ? f32 : f64;
+      return N == 4 ? f4 : N == 8 ? f8 : N == 16 ? f16 : f64;
     else
-      return N == 4 ? d4 : N == 8 ? d8 : N == 16 ? d16 : N == 32 ? d32 : d64;
+      return N == 4 ? d4 : N == 8 ? d8 : N == 16 ? d16 : d64;
   }
 };
 
-#define ZS_ENTRIES(NS) Entries{&NS::EvalF4, &NS::EvalF8, &NS::EvalF16, &NS::EvalF32, &NS::EvalF64, &NS::EvalD4, &NS::EvalD8, &NS::EvalD16, &NS::EvalD32, &NS::EvalD64}
+#define ZS_ENTRIES(NS) Entries{&NS::EvalF4, &NS::EvalF8, &NS::EvalF16, &NS::EvalF64, &NS::EvalD4, &NS::EvalD8, &NS::EvalD16, &NS::EvalD64}
 
 /// The compiled code of `isa`, or null where this build has none.
 const Entries* entries(BatchIsa isa) {
@@ -439,13 +435,11 @@ void eval_batch(const TapeProgram& program, const T* x, const T* y, const T* z, 
     if constexpr (N == 4) HWY_DYNAMIC_DISPATCH(EvalF4)(program, x, y, z, out);
     if constexpr (N == 8) HWY_DYNAMIC_DISPATCH(EvalF8)(program, x, y, z, out);
     if constexpr (N == 16) HWY_DYNAMIC_DISPATCH(EvalF16)(program, x, y, z, out);
-    if constexpr (N == 32) HWY_DYNAMIC_DISPATCH(EvalF32)(program, x, y, z, out);
     if constexpr (N == 64) HWY_DYNAMIC_DISPATCH(EvalF64)(program, x, y, z, out);
   } else {
     if constexpr (N == 4) HWY_DYNAMIC_DISPATCH(EvalD4)(program, x, y, z, out);
     if constexpr (N == 8) HWY_DYNAMIC_DISPATCH(EvalD8)(program, x, y, z, out);
     if constexpr (N == 16) HWY_DYNAMIC_DISPATCH(EvalD16)(program, x, y, z, out);
-    if constexpr (N == 32) HWY_DYNAMIC_DISPATCH(EvalD32)(program, x, y, z, out);
     if constexpr (N == 64) HWY_DYNAMIC_DISPATCH(EvalD64)(program, x, y, z, out);
   }
 }
@@ -466,12 +460,10 @@ void eval_batch(const Tape& tape, const T* x, const T* y, const T* z, T* out) {
 ZS_INSTANTIATE(float, 4)
 ZS_INSTANTIATE(float, 8)
 ZS_INSTANTIATE(float, 16)
-ZS_INSTANTIATE(float, 32)
 ZS_INSTANTIATE(float, 64)
 ZS_INSTANTIATE(double, 4)
 ZS_INSTANTIATE(double, 8)
 ZS_INSTANTIATE(double, 16)
-ZS_INSTANTIATE(double, 32)
 ZS_INSTANTIATE(double, 64)
 #undef ZS_INSTANTIATE
 

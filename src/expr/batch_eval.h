@@ -1,5 +1,5 @@
 // expr/batch_eval: the tape run once for N points at a time (float, double; N = 4, 8, 16 lanes,
-// and 32 and 64 for the blocks of the wide march) on Google Highway, dispatched at run time to the
+// and 64 for the blocks of the wide march) on Google Highway, dispatched at run time to the
 // best instruction set of the CPU. Each lane is TapeProgram::eval<T> at the same point to within
 // the tolerances stated in batch_eval.cpp (the arithmetic is exact, the vector transcendentals
 // are a few ulp). Used by the uniform march.
@@ -45,8 +45,9 @@ const char* to_string(BatchIsa isa);
 /// vector code in the best target of the CPU (HWY_DYNAMIC_DISPATCH) except pow and atan2,
 /// which call libm lane by lane; sin, cos, tan, asin, acos, atan, exp and log are Highway's vector
 /// versions inside their accurate ranges and libm outside them. Defined for T in {float, double}
-/// and N in {4, 8, 16, 32, 64} (32 and 64: roots/march_wide's eight rays of eight samples); x, y,
-/// z and out need no alignment and may not overlap out.
+/// and N in {4, 8, 16, 64} (64: roots/march_wide's eight rays of eight samples; each width is
+/// another copy of the interpreter per target, so only the widths in use); x, y, z and out need
+/// no alignment and may not overlap out.
 template <class T, int N>
 void eval_batch(const TapeProgram& program, const T* x, const T* y, const T* z, T* out);
 

@@ -202,8 +202,9 @@ class WideMarch {
         hn::StoreU(hn::Add(oz, hn::Mul(t, dz)), d_, z_ + s * K + l);
       }
     }
-    // The narrowest block that holds every slot; lanes past the last slot repeat its points.
-    const int width = slots <= 1 ? 8 : slots <= 2 ? 16 : slots <= 4 ? 32 : 64;
+    // The narrowest block that holds every slot (8, 16 or 64 lanes: most passes have 7 or 8
+    // rays); lanes past the last slot repeat its points.
+    const int width = slots <= 1 ? 8 : slots <= 2 ? 16 : 64;
     for (int i = slots * K; i < width; ++i) {
       x_[i] = x_[i - K];
       y_[i] = y_[i - K];
@@ -212,7 +213,6 @@ class WideMarch {
     switch (width) {
       case 8: expr::eval_batch<T, 8>(field_, x_, y_, z_, g_); break;
       case 16: expr::eval_batch<T, 16>(field_, x_, y_, z_, g_); break;
-      case 32: expr::eval_batch<T, 32>(field_, x_, y_, z_, g_); break;
       default: expr::eval_batch<T, 64>(field_, x_, y_, z_, g_); break;
     }
   }

@@ -221,8 +221,7 @@ void check_every_width(const TapeProgram& program, const std::string& what, uint
   EXPECT_EQ((mismatches<T, 4>(program, x, y, z, what, single)), 0);
   EXPECT_EQ((mismatches<T, 8>(program, x, y, z, what, single)), 0);
   EXPECT_EQ((mismatches<T, 16>(program, x, y, z, what, single)), 0);
-  // The blocks of the wide march (roots/march_wide): eight rays' samples at once.
-  EXPECT_EQ((mismatches<T, 32>(program, x, y, z, what, single)), 0);
+  // The block of the wide march (roots/march_wide): eight rays' samples at once.
   EXPECT_EQ((mismatches<T, 64>(program, x, y, z, what, single)), 0);
 }
 

@@ -1,9 +1,10 @@
 // The wide march (roots/march_wide) searches up to eight rays in one block of lanes; each ray's
 // answer and work must be those of UniformMarch::first_root (any_root) over its runs in turn:
-// the same root to the bit, the same counts, for every refiner — or, where a ray meets a NaN sample, the ray handed
-// back with nothing counted. Checked on polynomial, trigonometric and distance fields, rays cut
-// into runs with gaps, every packet size (block widths 8 to 64), a step budget, and against the
-// closed-form roots of a sphere.
+// the same root to the bit, the same counts, for every refiner — or, where a ray meets a NaN
+// sample, the ray handed back with nothing counted. Checked on polynomial, trigonometric and
+// distance fields, rays cut into runs with gaps, every packet size (blocks of 8, 16 and 64
+// lanes), float and double, every Highway target, a step budget, and against the closed-form
+// roots of a sphere.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -171,7 +172,7 @@ TEST(MarchWide, EachRayIsTheOneRayMarchOverItsRuns) {
     hwy::SetSupportedTargetsForTest(target);
     SCOPED_TRACE(hwy::TargetName(target));
     int handed_back = 0, hits = 0;
-    // Every packet size: blocks of 8, 16, 32 and 64 lanes, some padded; double and float;
+    // Every packet size: blocks of 8, 16 and 64 lanes, some padded; double and float;
     // every refiner (bisection in the lanes, the others one point at a time).
     for (Precision precision : {Precision::double_, Precision::single})
       for (int packet = 1; packet <= max_wide_rays; ++packet) {

@@ -40,9 +40,9 @@ class ObjectList {
   std::optional<Root> intersect(const glm::dvec3& o, const glm::dvec3& d, double t_min,
                                 double t_max, EvalStats* object_stats, double spread,
                                 const PolynomialSource* const* sources, int& object) const;
-  /// Whether intersect_wide serves this list: one object, which traces rays together
-  /// (ImplicitObject::wide).
-  bool wide() const { return objects_.size() == 1 && objects_[0]->wide(); }
+  /// Whether intersect_wide and occluded_wide serve this list: one object (whose strategy then
+  /// searches the rays together, or one by one after clipping them together).
+  bool wide() const { return objects_.size() == 1; }
   /// intersect for rays[0 .. count) at once (count ≤ max_wide_rays; t_max per ray), where
   /// wide(): roots[i] and the work counted in object_stats[i] (the ray's own counters) are
   /// intersect's for ray i, whose hits are on object 0.

@@ -87,18 +87,57 @@ std::optional<Root> ImplicitObject::first_hit(const glm::dvec3& o, const glm::dv
   auto q = local_query(o, d, t_min, t_max, offset);
   if (!q) return std::nullopt;
   q->spread = spread;
+  return first_in(*q, offset, stats, source);
+}
+
+std::optional<Root> ImplicitObject::first_in(RayQuery& q, double offset, EvalStats& stats,
+                                             const PolynomialSource* source) const {
   std::optional<Root> root;
+  RayPolynomial coherent;
   if (bricks_) {
-    root = search_bricks(*q, stats, source, false);
+    root = search_bricks(q, stats, source, false);
   } else {
-    RayPolynomial coherent;
-    if (source && source->restrict(*q, coherent)) q->polynomial = &coherent;
-    root = search(*q, stats);
+    if (source && source->restrict(q, coherent)) q.polynomial = &coherent;
+    root = search(q, stats);
   }
-  if (source) source->found(*q, root);
+  if (source) source->found(q, root);
+  q.polynomial = nullptr;  // `coherent` ends here
   if (!root) return std::nullopt;
   root->t += offset;
   return root;
+}
+
+unsigned ImplicitObject::local_queries(const HitQuery* rays, int count, RayQuery* queries,
+                                       double* offsets) const {
+  // local_query's steps, the clip for all rays at once (geom/bounds_wide): the same bits.
+  ClipRays8 in;
+  glm::dvec3 lo[max_wide_rays], ld[max_wide_rays];
+  for (int i = 0; i < Bounds::max_clip_rays; ++i) {
+    const HitQuery& r = rays[i < count ? i : 0];  // lanes past count repeat the first ray
+    lo[i] = to_object_.point(r.origin);
+    ld[i] = to_object_.vector(r.direction);
+    in.ox[i] = lo[i].x, in.oy[i] = lo[i].y, in.oz[i] = lo[i].z;
+    in.dx[i] = ld[i].x, in.dy[i] = ld[i].y, in.dz[i] = ld[i].z;
+    in.t_min[i] = r.t_min;
+    in.t_max[i] = r.t_max;
+  }
+  ClipRanges8 out;
+  bounds_.clip_rays(in, out);
+  const unsigned inside = out.inside & ((1u << count) - 1);
+  for (int i = 0; i < count; ++i) {
+    if (!((inside >> i) & 1u)) continue;
+    const double offset = out.t0[i];
+    RayQuery& q = queries[i];
+    q = RayQuery{};
+    q.field = &field_;
+    q.origin = lo[i] + offset * ld[i];
+    q.direction = ld[i];
+    q.t0 = 0;
+    q.t1 = out.t1[i] - offset;
+    q.t_offset = offset;
+    offsets[i] = offset;
+  }
+  return inside;
 }
 
 std::optional<Root> ImplicitObject::search(const RayQuery& q, EvalStats& stats) const {
@@ -219,11 +258,15 @@ struct ImplicitObject::WideBatch {
 void ImplicitObject::prepare_wide(const HitQuery* rays, int count, double spread, bool any,
                                   WideBatch& batch) const {
   thread_local std::vector<double> run_store[max_wide_rays];
+  RayQuery local[max_wide_rays];
+  double offsets[max_wide_rays];
+  const unsigned inside = local_queries(rays, count, local, offsets);
   int m = 0;
   for (int i = 0; i < count; ++i) {
+    if (!((inside >> i) & 1u)) continue;
     const HitQuery& r = rays[i];
-    auto q = local_query(r.origin, r.direction, r.t_min, r.t_max, batch.offsets[m]);
-    if (!q) continue;
+    RayQuery* q = &local[i];
+    batch.offsets[m] = offsets[i];
     q->spread = spread;
     batch.work[m] = {};
     std::vector<double>& runs = run_store[m];
@@ -256,6 +299,18 @@ void ImplicitObject::first_hits(const HitQuery* rays, int count, double spread,
   // A ray handed back, or whose root lies past a pole, is searched by first_hit's own path
   // and counted as that path counts it.
   for (int i = 0; i < count; ++i) roots[i].reset();
+  if (!wide_) {
+    // The strategy searches one ray at a time; the rays' clips are still done together.
+    RayQuery queries[max_wide_rays];
+    double offsets[max_wide_rays];
+    const unsigned inside = local_queries(rays, count, queries, offsets);
+    for (int i = 0; i < count; ++i) {
+      if (!((inside >> i) & 1u)) continue;
+      queries[i].spread = spread;
+      roots[i] = first_in(queries[i], offsets[i], *rays[i].stats, rays[i].source);
+    }
+    return;
+  }
   WideBatch batch;
   prepare_wide(rays, count, spread, false, batch);
   finder_->first_roots(batch.rays, batch.count, batch.results, batch.work_of);
@@ -281,6 +336,14 @@ void ImplicitObject::first_hits(const HitQuery* rays, int count, double spread,
 
 void ImplicitObject::occluded_many(const HitQuery* rays, int count, bool* blocked) const {
   for (int i = 0; i < count; ++i) blocked[i] = false;
+  if (!wide_) {
+    RayQuery queries[max_wide_rays];
+    double offsets[max_wide_rays];
+    const unsigned inside = local_queries(rays, count, queries, offsets);
+    for (int i = 0; i < count; ++i)
+      if ((inside >> i) & 1u) blocked[i] = occluded_in(queries[i], *rays[i].stats, rays[i].source);
+    return;
+  }
   WideBatch batch;
   prepare_wide(rays, count, 0, true, batch);
   finder_->any_roots(batch.rays, batch.count, batch.results, batch.work_of);
@@ -301,17 +364,24 @@ bool ImplicitObject::occluded(const glm::dvec3& o, const glm::dvec3& d, double t
   double offset = 0;
   auto q = local_query(o, d, t_min, t_max, offset);
   if (!q) return false;
-  if (bricks_) return search_bricks(*q, stats, source, true).has_value();
+  return occluded_in(*q, stats, source);
+}
+
+bool ImplicitObject::occluded_in(RayQuery& q, EvalStats& stats,
+                                 const PolynomialSource* source) const {
+  if (bricks_) return search_bricks(q, stats, source, true).has_value();
   RayPolynomial restricted;
   if (source) {
-    if (source->restrict(*q, restricted)) {
-      q->polynomial = &restricted;
+    if (source->restrict(q, restricted)) {
+      q.polynomial = &restricted;
       ++stats.shadow_restrictions;
     } else {
       ++stats.shadow_fallbacks;
     }
   }
-  return finder_->any_root(*q, stats);
+  const bool any = finder_->any_root(q, stats);
+  q.polynomial = nullptr;  // `restricted` ends here
+  return any;
 }
 
 glm::dvec3 ImplicitObject::object_gradient(const glm::dvec3& p, EvalStats& stats,

@@ -54,14 +54,15 @@ class ImplicitObject {
     EvalStats* stats = nullptr;
     const PolynomialSource* source = nullptr;
   };
-  /// Whether first_hits traces rays together: the strategy has a wide path
-  /// (RootFinder::has_wide_path; docs/architecture.md §7, "Rays in lanes").
+  /// Whether first_hits searches the rays together: the strategy has a wide path
+  /// (RootFinder::has_wide_path; docs/architecture.md §7, "Rays in lanes"). Otherwise it clips
+  /// them together and searches them one by one.
   bool wide() const { return wide_; }
-  /// first_hit for rays[0 .. count) at once (count ≤ max_wide_rays, and wide()): roots[i],
-  /// and the work counted in rays[i].stats, are first_hit's for rays[i] with `spread`.
+  /// first_hit for rays[0 .. count) at once (count ≤ max_wide_rays): roots[i], and the work
+  /// counted in rays[i].stats, are first_hit's for rays[i] with `spread`.
   void first_hits(const HitQuery* rays, int count, double spread, std::optional<Root>* roots) const;
-  /// occluded for rays[0 .. count) at once (count ≤ max_wide_rays, and wide()): blocked[i], and
-  /// the work counted in rays[i].stats, are occluded's for rays[i].
+  /// occluded for rays[0 .. count) at once (count ≤ max_wide_rays): blocked[i], and the work
+  /// counted in rays[i].stats, are occluded's for rays[i].
   void occluded_many(const HitQuery* rays, int count, bool* blocked) const;
   /// Whether the surface crosses o + t·d for some t in [t_min, t_max].
   /// `source`, when given, may supply the polynomial restriction of the ray (a shadow ray's
@@ -107,6 +108,15 @@ class ImplicitObject {
   /// point; `offset` is the t of that new origin. Nothing when the ray misses the bounds.
   std::optional<RayQuery> local_query(const glm::dvec3& o, const glm::dvec3& d, double t_min,
                                       double t_max, double& offset) const;
+  /// local_query for rays[0 .. count) at once, their clips as one (Bounds::clip_rays): bit i
+  /// of the result says whether ray i meets the bounds, and then queries[i] and offsets[i] are
+  /// local_query's.
+  unsigned local_queries(const HitQuery* rays, int count, RayQuery* queries, double* offsets) const;
+  /// first_hit from its local query on (t in the query's frame, `offset` added at the end).
+  std::optional<Root> first_in(RayQuery& q, double offset, EvalStats& stats,
+                               const PolynomialSource* source) const;
+  /// occluded from its local query on.
+  bool occluded_in(RayQuery& q, EvalStats& stats, const PolynomialSource* source) const;
   /// The first root of q, looking on past poles (non-polynomial fields).
   std::optional<Root> search(const RayQuery& q, EvalStats& stats) const;
   struct WideBatch;

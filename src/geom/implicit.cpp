@@ -316,7 +316,7 @@ void ImplicitObject::first_hits(const HitQuery* rays, int count, double spread,
   finder_->first_roots(batch.rays, batch.count, batch.results, batch.work_of);
   for (int k = 0; k < batch.count; ++k) {
     const HitQuery& r = rays[batch.index[k]];
-    const RayQuery& q = batch.queries[k];
+    RayQuery& q = batch.queries[k];
     std::optional<Root> root;
     bool settled = batch.results[k].outcome != WideOutcome::scalar;
     if (settled && batch.results[k].outcome == WideOutcome::root) {
@@ -324,10 +324,11 @@ void ImplicitObject::first_hits(const HitQuery* rays, int count, double spread,
       // search's test, on the run the root lies in: past a pole, first_hit's path looks on.
       if (!field_.is_polynomial() && encloses_pole(batch.run_of(k), *root, batch.work[k])) settled = false;
     }
-    if (settled)
-      *r.stats += batch.work[k];
-    else
-      root = bricks_ ? search_bricks(q, *r.stats, r.source, false) : search(q, *r.stats);
+    if (!settled) {
+      roots[batch.index[k]] = first_in(q, batch.offsets[k], *r.stats, r.source);
+      continue;
+    }
+    *r.stats += batch.work[k];
     if (r.source) r.source->found(q, root);
     if (root) root->t += batch.offsets[k];
     roots[batch.index[k]] = root;
@@ -350,7 +351,7 @@ void ImplicitObject::occluded_many(const HitQuery* rays, int count, bool* blocke
   for (int k = 0; k < batch.count; ++k) {
     const HitQuery& r = rays[batch.index[k]];
     if (batch.results[k].outcome == WideOutcome::scalar) {
-      blocked[batch.index[k]] = occluded(r.origin, r.direction, r.t_min, r.t_max, *r.stats, r.source);
+      blocked[batch.index[k]] = occluded_in(batch.queries[k], *r.stats, r.source);
       continue;
     }
     *r.stats += batch.work[k];

@@ -60,6 +60,25 @@ mesh = "floor.off"
 transform = [{ translate = [0, -1.05, 0] }]
 )toml";
 
+// NaN where x < −0.2 (sqrt): rays that sample there are handed back to the one-ray path. The
+// eye is on the NaN side, so camera rays enter f's domain and find their roots past its edge.
+constexpr const char* kDomain = R"toml(
+[render]
+width = 40
+height = 30
+samples = 4
+strategy = "march-bisect"
+[camera]
+eye = [-3.5, 1, 1.5]
+target = [0.2, 0, 0]
+fov = 45
+[[light]]
+position = [-4, 5, 3]
+[[object]]
+equation = "sqrt(x + 0.2) - 0.6 + 0.3*y*y + 0.2*z*z"
+bounds = { sphere = 1.5 }
+)toml";
+
 RenderResult render_wide(const Scene& scene, bool wide, PacketShape shape, int threads) {
   RenderOptions options;
   options.threads = threads;
@@ -109,6 +128,14 @@ TEST(WidePackets, BesideMeshesMatchesOneRayAtATime) {
   const Scene scene = s.scene(kBesideMesh);
   ASSERT_EQ(scene.meshes.size(), 2u);
   expect_wide_matches_one_by_one(scene, "beside meshes");
+}
+
+TEST(WidePackets, RaysHandedBackAtNaNSamplesMatchOneRayAtATime) {
+  Scratch s;
+  const Scene scene = s.scene(kDomain);
+  const RenderResult alone = render_wide(scene, false, {8, 1}, 1);
+  EXPECT_GT(alone.stats.eval.nonfinite, 1000u);  // the NaN samples are there
+  expect_wide_matches_one_by_one(scene, "NaN domain");
 }
 
 TEST(WidePackets, TheUniformMarchesGoWide) {

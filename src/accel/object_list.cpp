@@ -80,9 +80,9 @@ std::optional<Root> ObjectList::intersect(const glm::dvec3& o, const glm::dvec3&
     auto root = obj.first_hit(o, d, tnear, tfar, object_stats[i], spread,
                               sources ? sources[i] : nullptr);
     if (!root) return;
-    const float t = static_cast<float>(root->t);
-    if (!(t > tnear && t < tfar)) return;
-    tfar = t;
+    const std::optional<float> t = accepted_t(*root, tnear, tfar);
+    if (!t) return;
+    tfar = *t;
     closest = root;
     object = i;
   };
@@ -112,9 +112,7 @@ void ObjectList::intersect_wide(const glm::dvec3* o, const glm::dvec3* d, int co
   }
   objects_[0]->first_hits(queries, count, spread, roots);
   for (int i = 0; i < count; ++i) {
-    if (!roots[i]) continue;
-    const float t = static_cast<float>(roots[i]->t);
-    if (!(t > tnear && t < tfar[i])) roots[i].reset();
+    if (roots[i] && !accepted_t(*roots[i], tnear, tfar[i])) roots[i].reset();
   }
 }
 

@@ -22,6 +22,14 @@ inline float float_range_end(double t) {
              : static_cast<float>(t);
 }
 
+/// A root's t as Embree holds a ray's range, in float, when it lies strictly inside (t_near,
+/// t_far); nothing otherwise. Both traversals accept a root, and shorten the ray to it, by this.
+inline std::optional<float> accepted_t(const Root& root, float t_near, float t_far) {
+  const float t = static_cast<float>(root.t);
+  if (!(t > t_near && t < t_far)) return std::nullopt;
+  return t;
+}
+
 /// The implicit objects of a scene (not owned) and their world boxes. Its queries accept a
 /// root as Embree's traversal of the same objects does (accel/user_geometry): the ray range in
 /// float, a root taken when its float t lies inside it, the range then shortened to it. So a

@@ -7,6 +7,8 @@
 #include <embree3/rtcore_ray.h>
 #include <glm/geometric.hpp>
 
+#include "accel/object_list.h"
+
 namespace zs {
 namespace {
 
@@ -105,9 +107,9 @@ void implicit_intersect(const RTCIntersectFunctionNArguments* args) {
                         if (!root) return;
                         // Embree keeps t in float: accept only if the rounded t is still inside
                         // (tnear, tfar).
-                        const float t = static_cast<float>(root->t);
-                        if (!(t > tnear && t < tfar)) return;
-                        tfar = t;
+                        const std::optional<float> t = accepted_t(*root, tnear, tfar);
+                        if (!t) return;
+                        tfar = *t;
                         (lane ? lane->root : context->root) = *root;
                         set_implicit_hit(args, hit, n, i);
                       });

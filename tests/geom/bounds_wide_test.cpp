@@ -14,18 +14,12 @@
 
 #include "geom/bounds.h"
 #include "hwy/targets.h"
+#include "../support/hwy_targets.h"
 
 namespace zs {
 namespace {
 
 bool same_bits(double a, double b) { return std::bit_cast<uint64_t>(a) == std::bit_cast<uint64_t>(b); }
-
-std::vector<int64_t> targets() {
-  std::vector<int64_t> list;
-  for (int64_t t : {int64_t{HWY_AVX3}, int64_t{HWY_AVX2}, int64_t{HWY_SSE4}, int64_t{HWY_SCALAR}})
-    if (hwy::SupportedTargets() & t) list.push_back(t);
-  return list;
-}
 
 TEST(BoundsWide, EachRayIsClipsRangeToTheBit) {
   const Bounds all[] = {Bounds::box(glm::dvec3(-1.2, -0.4, -0.9), glm::dvec3(1.1, 0.6, 0.9)),
@@ -34,7 +28,7 @@ TEST(BoundsWide, EachRayIsClipsRangeToTheBit) {
   std::normal_distribution<double> normal;
   std::uniform_int_distribution<int> kind(0, 5);
   int inside = 0, outside = 0;
-  for (int64_t target : targets()) {
+  for (int64_t target : testing_support::hwy_targets()) {
     hwy::SetSupportedTargetsForTest(target);
     SCOPED_TRACE(hwy::TargetName(target));
     for (const Bounds& bounds : all) {

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "hwy/targets.h"
+#include "../support/hwy_targets.h"
 
 #include "expr/expr.h"
 #include "roots/march.h"
@@ -153,19 +154,10 @@ void check_case(const Case& c, const MarchOptions& opt, int packet, int& handed_
   }
 }
 
-/// The Highway targets this CPU runs, best first: the wide march and the tape are dispatched to
-/// each in turn (hwy::SetSupportedTargetsForTest), so every compiled copy is checked.
-std::vector<int64_t> targets() {
-  std::vector<int64_t> list;
-  for (int64_t t : {int64_t{HWY_AVX3}, int64_t{HWY_AVX2}, int64_t{HWY_SSE4}, int64_t{HWY_SCALAR}})
-    if (hwy::SupportedTargets() & t) list.push_back(t);
-  return list;
-}
-
 TEST(MarchWide, EachRayIsTheOneRayMarchOverItsRuns) {
   MarchOptions opt;
   opt.tolerance = 1e-9;
-  const std::vector<int64_t> list = targets();
+  const std::vector<int64_t> list = testing_support::hwy_targets();
   EXPECT_GE(list.size(), 2u);
   for (int64_t target : list)
   for (const Case& c : cases) {

@@ -45,6 +45,19 @@ def run_zeroset(*args, cwd=None):
     return done.stdout
 
 
+def write_textured_scene(directory):
+    """The textured sphere of scenes.py in `directory`, its texture (any image will do) the plain
+    sphere rendered by zeroset; returns the scene file's path."""
+    from scenes import SPHERE, textured_sphere
+    plain = directory / "plain.toml"
+    plain.write_text(SPHERE)
+    texture = directory / "texture.png"
+    run_zeroset("render", plain, "-o", texture, "--width", 16, "--height", 16)
+    scene = directory / "textured.toml"
+    scene.write_text(textured_sphere(texture))
+    return scene
+
+
 def oiiotool():
     """OpenImageIO's oiiotool (Debian openimageio-tools, which scripts/setup installs)."""
     return shutil.which("oiiotool")

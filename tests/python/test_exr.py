@@ -5,8 +5,8 @@ import subprocess
 
 import numpy as np
 
-from conftest import oiiotool, require, run_zeroset
-from scenes import SPHERE, textured_sphere
+from conftest import oiiotool, require, run_zeroset, write_textured_scene
+from scenes import SPHERE
 
 
 def read_exr(path):
@@ -46,13 +46,7 @@ def test_arrays_equal_the_command_lines_exr(zeroset, tmp_path):
 
 def test_a_textured_scene_loads_the_image_module(zeroset, tmp_path):
     require(oiiotool(), "oiiotool is not installed (Debian openimageio-tools: scripts/setup)")
-    # Any image will do as the texture: the sphere itself, rendered by zeroset.
-    plain_file = tmp_path / "plain.toml"
-    plain_file.write_text(SPHERE)
-    texture = tmp_path / "texture.png"
-    run_zeroset("render", plain_file, "-o", texture, "--width", 16, "--height", 16)
-    scene_file = tmp_path / "textured.toml"
-    scene_file.write_text(textured_sphere(texture))
+    scene_file = write_textured_scene(tmp_path)
     exr = tmp_path / "textured.exr"
     run_zeroset("render", scene_file, "-o", exr, "--threads", 2)
     result = zeroset.load(str(scene_file)).render(threads=2)

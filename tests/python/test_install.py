@@ -4,8 +4,7 @@ import os
 import subprocess
 import sys
 
-from conftest import run_zeroset
-from scenes import SPHERE, textured_sphere
+from conftest import write_textured_scene
 
 CHILD = """
 import sys
@@ -25,12 +24,7 @@ def test_the_installed_module_renders_a_textured_scene(tmp_path):
     assert len(modules) == 1, modules
     site = os.path.dirname(modules[0])
     assert os.path.isfile(prefix / "lib" / "zeroset" / "zeroset-oiio.so")
-    plain = tmp_path / "plain.toml"
-    plain.write_text(SPHERE)
-    texture = tmp_path / "texture.png"
-    run_zeroset("render", plain, "-o", texture, "--width", 16, "--height", 16)
-    scene = tmp_path / "textured.toml"
-    scene.write_text(textured_sphere(texture))
+    scene = write_textured_scene(tmp_path)
     env = {k: v for k, v in os.environ.items() if k != "ZEROSET_IMAGE_MODULE"}
     env["PYTHONPATH"] = site  # the installed module only, not the build tree's
     done = subprocess.run([sys.executable, "-c", CHILD, str(prefix), str(scene)], env=env,

@@ -300,14 +300,39 @@ void ImplicitObject::first_hits(const HitQuery* rays, int count, double spread,
   // and counted as that path counts it.
   for (int i = 0; i < count; ++i) roots[i].reset();
   if (!wide_) {
-    // The strategy searches one ray at a time; the rays' clips are still done together.
+    // The rays' clips are done together; the rays a source restricts (a camera packet's
+    // coherent polynomials) go to the strategy together, as first_in would search each one
+    // (RootFinder::first_roots_restricted); the others one by one.
     RayQuery queries[max_wide_rays];
     double offsets[max_wide_rays];
     const unsigned inside = local_queries(rays, count, queries, offsets);
+    RayPolynomial restricted[max_wide_rays];
+    const RayQuery* batch[max_wide_rays];
+    EvalStats* batch_stats[max_wide_rays];
+    int index[max_wide_rays];
+    int m = 0;
     for (int i = 0; i < count; ++i) {
       if (!((inside >> i) & 1u)) continue;
-      queries[i].spread = spread;
-      roots[i] = first_in(queries[i], offsets[i], *rays[i].stats, rays[i].source);
+      RayQuery& q = queries[i];
+      q.spread = spread;
+      const PolynomialSource* source = rays[i].source;
+      if (!bricks_ && source && field_.is_polynomial() && source->restrict(q, restricted[m])) {
+        q.polynomial = &restricted[m];
+        batch[m] = &q;
+        batch_stats[m] = rays[i].stats;
+        index[m++] = i;
+      } else {
+        roots[i] = first_in(q, offsets[i], *rays[i].stats, source);
+      }
+    }
+    std::optional<Root> found[max_wide_rays];
+    finder_->first_roots_restricted(batch, m, found, batch_stats);
+    for (int k = 0; k < m; ++k) {
+      const int i = index[k];
+      rays[i].source->found(queries[i], found[k]);
+      queries[i].polynomial = nullptr;
+      if (found[k]) found[k]->t += offsets[i];
+      roots[i] = found[k];
     }
     return;
   }

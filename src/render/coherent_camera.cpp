@@ -1,6 +1,7 @@
 #include "render/coherent_camera.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
@@ -11,6 +12,10 @@ namespace {
 /// Rows cached per object and tile: enough for the distinct sub-pixel rows of a tile row with
 /// several samples per pixel.
 constexpr size_t cached_rows = 8;
+
+/// Root hints kept per object: one per pixel column of a tile (scene_file caps tiles at 256
+/// pixels a side), the column's pixel x modulo this.
+constexpr size_t hint_columns = 256;
 
 
 }  // namespace
@@ -73,7 +78,7 @@ CoherentCamera::Tile::Tile(const CoherentCamera& camera, int lanes)
       pixels_(objects_ * static_cast<size_t>(lanes)),
       pointers_(objects_ * static_cast<size_t>(lanes), nullptr),
       rows_(objects_),
-      last_roots_(objects_, std::numeric_limits<double>::quiet_NaN()) {
+      last_roots_(objects_ * hint_columns, std::numeric_limits<double>::quiet_NaN()) {
   // Each lane's row must survive the other lanes' misses (below): more rows than lanes.
   const size_t capacity = std::max(cached_rows, static_cast<size_t>(lanes) + 1);
   for (size_t i = 0; i < objects_; ++i) {
@@ -86,7 +91,6 @@ CoherentCamera::Tile::Tile(const CoherentCamera& camera, int lanes)
       Pixel& pixel = pixels_[lane * objects_ + i];
       pixel.restriction = camera.objects_[i].get();
       pixel.spans = camera.spans_[i].get();
-      pixel.last_root = camera.hints_ && pixel.restriction ? &last_roots_[i] : nullptr;
       pointers_[lane * objects_ + i] = &pixel;
     }
   }
@@ -122,6 +126,11 @@ const PolynomialSource* const* CoherentCamera::Tile::sources(double px, double p
       pixel.restriction->row(py, *row);
     }
     pixel.row = row;
+    if (camera_.hints_) {
+      const auto column = static_cast<size_t>(std::max(0.0, std::floor(px))) % hint_columns;
+      pixel.last_root = &last_roots_[i * hint_columns + column];
+      pixel.hint = *pixel.last_root;
+    }
     pixel.u = px;
     pixel.length = length;
   }
@@ -137,7 +146,7 @@ bool CoherentCamera::Tile::Pixel::restrict(const RayQuery& q, RayPolynomial& p) 
   if (!restriction->restrict(*row, u, (q.t_offset + q.t0) * inv, span * inv, span, p))
     return false;
   p.t0 = q.t0;
-  if (last_root) p.hint = (*last_root - q.t_offset - q.t0) / span;  // NaN stays NaN
+  if (last_root) p.hint = (hint - q.t_offset - q.t0) / span;  // NaN stays NaN
   return true;
 }
 

@@ -54,11 +54,15 @@ class CoherentCamera {
       const CoherentRestriction::Row* row = nullptr;
       double u = 0;
       double length = 1;  ///< world |direction(px, py)|: world t = τ·length
-      /// World t of the first root on this object of the ray traced before, in the tile's
-      /// order (NaN after a miss): the hint for this ray's root. Shared by the lanes of a
-      /// packet, which are traced in turn; per tile, so the same for any thread count. Null
-      /// when hints are off.
+      /// Where this ray's root on this object is kept (world t; NaN after a miss): the hint
+      /// of the next ray in its pixel column of the tile. Null when hints are off.
       double* last_root = nullptr;
+      /// The hint for this ray's root, read when the packet's sources are made: the root of the
+      /// ray traced before the packet in this column — the pixel above, or the sample before
+      /// in the same pixel (NaN: none). Read once per packet, so no lane waits on another's
+      /// root and the lanes can be searched together (or one by one, to the same bits); per
+      /// tile, so the same for any thread count.
+      double hint = std::numeric_limits<double>::quiet_NaN();
       bool restrict(const RayQuery& query, RayPolynomial& p) const override;
       std::optional<CandidateSpans> candidate_spans(const RayQuery& /*query*/) const override {
         if (!spans) return std::nullopt;
@@ -76,7 +80,7 @@ class CoherentCamera {
     std::vector<Pixel> pixels_;      ///< lane-major: pixels_[lane · objects_ + object]
     std::vector<const PolynomialSource*> pointers_;
     std::vector<Rows> rows_;
-    std::vector<double> last_roots_;  ///< per object, see Pixel::last_root
+    std::vector<double> last_roots_;  ///< per object and tile column, see Pixel::last_root
   };
 
  private:

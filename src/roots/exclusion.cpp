@@ -49,6 +49,10 @@ double convert(const RayPolynomial& p, double* b) {
 
 }  // namespace
 
+const double* bernstein_weights(int n, int i) {
+  return ratio_table[static_cast<size_t>(n)][static_cast<size_t>(i)].data();
+}
+
 BernsteinForm bernstein_form(const RayPolynomial& p) {
   BernsteinForm f;
   f.degree = p.degree;

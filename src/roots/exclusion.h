@@ -20,6 +20,9 @@ struct BernsteinForm {
   int degree = 0;
 };
 BernsteinForm bernstein_form(const RayPolynomial& p);
+/// Row i of bernstein_form's weights for degree n: w[j] = C(i, j)/C(n, j), j ≤ i, for kernels
+/// that convert several polynomials at once (roots/polynomial_wide) with the same products.
+const double* bernstein_weights(int n, int i);
 
 /// True only when P certainly has no root on [0, 1]: every Bernstein coefficient has the sign
 /// of the others and exceeds `margin`·max|b| (b_0 = P(0), exact: nonzero) — a margin far above rounding (~n·ε·Σ|c|) and

@@ -63,6 +63,20 @@ int sign_variations(const double* b, int n);
 /// (double) root is returned rather than lost.
 std::vector<double> closed_form_roots(const RayPolynomial& p, int polish);
 
+/// How far past a hint hinted_first_root's certificate reaches, and the half-width of the
+/// bracket it tries around the hint, as fractions of the span.
+inline constexpr double hint_reach = 1.0 / 128;
+inline constexpr double hint_half_width = 1.0 / 1024;
+
+/// The first root of P when the neighbouring pixel's root (p.hint) proves where it is: P has
+/// exactly one root in (0, b], b = hint + reach — the Bernstein coefficients of P(b·u) have one
+/// sign variation by a clear margin (Descartes: exactly one root), and P(0), P(b) differ in sign
+/// beyond their rounding — so the one of [0, h−w], [h−w, h+w], [h+w, b] that changes sign holds
+/// it, and no Sturm sequence is needed; refined by Illinois to `tolerance` (in s). Empty when a
+/// certificate fails: the full search decides. SturmFinder's first step for a hinted ray, and
+/// the reference of roots/polynomial_wide, which takes it for eight rays at once.
+std::optional<Root> hinted_first_root(const RayPolynomial& p, double tolerance, EvalStats& stats);
+
 // ---- the strategies ----
 
 /// Sturm sequence: counts distinct roots in (t0, t1], bisects on counts to isolate the first one,
@@ -74,6 +88,10 @@ class SturmFinder final : public RootFinder {
   explicit SturmFinder(const PolynomialOptions& options) : options_(options) {}
   std::optional<Root> first_root(const RayQuery& query, EvalStats& stats) const override;
   bool any_root(const RayQuery& query, EvalStats& stats) const override;
+  /// The hinted rays of one degree take hinted_first_root together (roots/polynomial_wide);
+  /// each other ray, and each the hint does not settle, goes on as first_root does.
+  void first_roots_restricted(const RayQuery* const* queries, int count,
+                              std::optional<Root>* roots, EvalStats* const* stats) const override;
 
  private:
   std::optional<Root> solve(const RayQuery& query, EvalStats& stats, bool any) const;

@@ -78,4 +78,9 @@ void RootFinder::any_roots(const WideRay*, int, WideResult*, EvalStats* const*) 
   throw Error({}, "any_roots: this root finder has no wide path", ErrorKind::runtime);
 }
 
+void RootFinder::first_roots_restricted(const RayQuery* const* queries, int count,
+                                        std::optional<Root>* roots, EvalStats* const* stats) const {
+  for (int i = 0; i < count; ++i) roots[i] = first_root(*queries[i], *stats[i]);
+}
+
 }  // namespace zs

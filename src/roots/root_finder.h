@@ -64,6 +64,12 @@ class RootFinder {
   /// any_root for up to max_wide_rays rays at once, each over its runs; where has_wide_path().
   virtual void any_roots(const WideRay* rays, int count, WideResult* results,
                          EvalStats* const* stats) const;
+  /// first_root for queries[0 .. count) (count ≤ 8) whose restrictions are known
+  /// (query.polynomial: a camera packet's coherent polynomials): roots[i], and the work counted
+  /// in *stats[i], are first_root's for *queries[i]. A strategy may settle them together
+  /// (sturm, roots/polynomial_wide); this default asks first_root query by query.
+  virtual void first_roots_restricted(const RayQuery* const* queries, int count,
+                                      std::optional<Root>* roots, EvalStats* const* stats) const;
 };
 
 /// How an option's default is expressed.

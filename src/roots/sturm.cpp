@@ -2,9 +2,11 @@
 // distinct-root counts by sign variations, bisection on counts, Illinois refinement.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "roots/exclusion.h"
 #include "roots/polynomial.h"
+#include "roots/polynomial_wide.h"
 
 namespace zs {
 namespace {
@@ -40,19 +42,11 @@ bool nearly_vanishes(const RayPolynomial& p, double s) {
   return std::abs(p(s)) <= 1e-8 * magnitude;
 }
 
-/// How far past a hint the certificate below reaches, and the half-width of the bracket tried
-/// around it, as fractions of the span.
-constexpr double hint_reach = 1.0 / 128;
-constexpr double hint_half_width = 1.0 / 1024;
-
 /// Halvings of [0, 1] the Bernstein isolation tries before the Sturm sequence decides.
 constexpr int isolation_depth = 4;
 
-/// The first root of P when the neighbouring pixel's root (p.hint) proves where it is: P has
-/// exactly one root in (0, b], b = hint + reach — the Bernstein coefficients of P(b·u) have one
-/// sign variation by a clear margin (Descartes: exactly one root), and P(0), P(b) differ in sign
-/// beyond their rounding — so the one of [0, h−w], [h−w, h+w], [h+w, b] that changes sign holds
-/// it, and no Sturm sequence is needed. Empty when a certificate fails: the full search decides.
+}  // namespace
+
 std::optional<Root> hinted_first_root(const RayPolynomial& p, double tolerance, EvalStats& stats) {
   const double h = p.hint;
   if (!(h > 0 && h < 1)) return std::nullopt;  // also NaN: no hint
@@ -86,8 +80,6 @@ std::optional<Root> hinted_first_root(const RayPolynomial& p, double tolerance, 
   if (p_hi == 0) return Root{p.t_of(hi), 0};
   return p.root_of(refine_sign_change(p, lo, hi, p_lo, p_hi, tolerance, stats));
 }
-
-}  // namespace
 
 SturmSequence::SturmSequence(const RayPolynomial& poly) {
   const int n = poly.degree;
@@ -251,6 +243,48 @@ std::optional<Root> SturmFinder::solve(const RayQuery& q, EvalStats& stats, bool
     return Root{p.t_of(lo), (hi - lo) * p.span};
   }
   return std::nullopt;
+}
+
+void SturmFinder::first_roots_restricted(const RayQuery* const* queries, int count,
+                                         std::optional<Root>* roots,
+                                         EvalStats* const* stats) const {
+  // The lanes: hinted polynomials of the first such ray's degree that solve would take to
+  // hinted_first_root (P(0) ≠ 0, degree ≥ 1).
+  PolynomialLanes lanes{};
+  const RayPolynomial* polys[PolynomialLanes::lanes] = {};
+  for (int i = 0; i < count && i < PolynomialLanes::lanes; ++i) {
+    const RayPolynomial* p = queries[i]->polynomial;
+    if (!p || p->c[0] == 0 || p->degree < 1 || !(p->hint > 0 && p->hint < 1)) continue;
+    if (lanes.active == 0) lanes.degree = p->degree;
+    if (p->degree != lanes.degree) continue;
+    for (int k = 0; k <= p->degree; ++k) lanes.c[k][i] = p->c[static_cast<size_t>(k)];
+    lanes.hint[i] = p->hint;
+    lanes.tolerance[i] = options_.tolerance / p->span;
+    lanes.active |= 1u << i;
+    polys[i] = p;
+  }
+  HintedLanes hinted;
+  hinted_first_roots(lanes, hinted);
+  for (int i = 0; i < count; ++i) {
+    EvalStats& s = *stats[i];
+    if (!polys[i] || hinted.outcome[i] == HintedOutcome::scalar) {
+      roots[i] = solve(*queries[i], s, false);
+      continue;
+    }
+    if (hinted.outcome[i] == HintedOutcome::root) {
+      ++s.coherent;  // restrict_to_ray's count
+      ++s.brackets;
+      s.refine_iterations += static_cast<uint64_t>(hinted.refine_iterations[i]);
+      roots[i] = polys[i]->root_of(hinted.bracket[i]);
+      continue;
+    }
+    // The certificate failed: solve goes on past it, which the hint would only repeat.
+    RayPolynomial unhinted = *polys[i];
+    unhinted.hint = std::numeric_limits<double>::quiet_NaN();
+    RayQuery q = *queries[i];
+    q.polynomial = &unhinted;
+    roots[i] = solve(q, s, false);
+  }
 }
 
 std::optional<Root> SturmFinder::first_root(const RayQuery& q, EvalStats& stats) const {

@@ -1,5 +1,5 @@
 // A packet's camera and shadow rays searched together (roots/march_wide, through
-// ImplicitObject::first_hits and occluded_many) against the same render with each ray searched
+// ImplicitObject::first_hits and occluded_many; sturm's hinted camera rays, roots/polynomial_wide) against the same render with each ray searched
 // alone (RenderOptions::wide = false): every film plane the same bits and the same work, with
 // bricks and their spans, without bricks, beside a mesh, for any packet shape and thread count.
 #include <gtest/gtest.h>
@@ -162,6 +162,31 @@ TEST(WidePackets, TheOtherRefinersMatchOneRayAtATime) {
     const Scene scene = s.scene(text.c_str());
     ASSERT_TRUE(scene.objects[0]->wide()) << strategy;
     expect_wide_matches_one_by_one(scene, strategy);
+  }
+}
+
+TEST(WidePackets, SturmPacketsMatchOneRayAtATime) {
+  // sturm's camera rays: a packet's coherent polynomials settled together where their hints
+  // prove the root (roots/polynomial_wide), the rest one by one; the same film, and the same
+  // work, as each ray of the same packets searched alone, since a lane's hint never comes from
+  // another lane of its packet. (The hints follow the packet shape, so shapes are compared
+  // with themselves.)
+  Scratch s;
+  std::string text = kBarth;
+  text.replace(text.find("march-bisect"), 12, "sturm");
+  const Scene scene = s.scene(text.c_str());
+  ASSERT_FALSE(scene.objects[0]->wide());  // not the march's wide path
+  for (const PacketShape& shape : {PacketShape{8, 1}, PacketShape{4, 2}, PacketShape{2, 1}}) {
+    const std::string name = std::to_string(shape.width) + "x" + std::to_string(shape.height);
+    const RenderResult alone = render_wide(scene, false, shape, 1);
+    EXPECT_GT(alone.stats.eval.coherent, 1000u) << name;  // the coherent camera serves the rays
+    EXPECT_GT(alone.stats.eval.refine_iterations, 1000u) << name;
+    for (int threads : {1, 2}) {
+      const RenderResult wide = render_wide(scene, true, shape, threads);
+      expect_same_render(alone, wide, name + ", " + std::to_string(threads) + " threads");
+      EXPECT_EQ(wide.stats.eval.refine_iterations, alone.stats.eval.refine_iterations) << name;
+      EXPECT_EQ(wide.stats.eval.brackets, alone.stats.eval.brackets) << name;
+    }
   }
 }
 

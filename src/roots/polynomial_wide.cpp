@@ -1,0 +1,283 @@
+// hinted_first_root (roots/sturm.cpp) lane by lane in vectors: the certificate (the scaled
+// polynomial's Bernstein signs, the end values against their rounding bounds), the two samples
+// around the hint, and Illinois with a mask of the lanes still refining. This file is compiled
+// once per target by hwy/foreach_target.h and hinted_first_roots calls the best one
+// (HWY_DYNAMIC_DISPATCH), as roots/march_wide.cpp does. The comments name the scalar step each
+// block mirrors; the two must change together (tests/roots/polynomial_wide_test.cpp).
+#include "roots/polynomial_wide.h"
+
+#include <cmath>
+#include <limits>
+
+#include "roots/exclusion.h"
+#include "roots/polynomial.h"
+
+#ifndef HWY_DISABLED_TARGETS
+#define HWY_DISABLED_TARGETS HWY_SSSE3  // as expr/batch_eval.cpp
+#endif
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "roots/polynomial_wide.cpp"
+#include "hwy/foreach_target.h"  // IWYU pragma: keep
+
+#include "hwy/highway.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace zs {
+namespace HWY_NAMESPACE {
+namespace {
+
+namespace hn = hwy::HWY_NAMESPACE;
+using D = hn::CappedTag<double, PolynomialLanes::lanes>;
+using V = hn::Vec<D>;
+using M = hn::Mask<D>;
+
+constexpr int cap = RayPolynomial::max_degree + 1;
+
+/// One vector of lanes [l0, l0 + Lanes(d)) of a PolynomialLanes.
+class Chunk {
+ public:
+  Chunk(const PolynomialLanes& p, size_t l0) : n_(p.degree), l0_(l0) {
+    for (int k = 0; k <= n_; ++k) c_[k] = hn::LoadU(d_, &p.c[k][l0]);
+  }
+
+  /// RayPolynomial::operator(): Horner's rule.
+  V operator()(V s) const {
+    V r = c_[n_];
+    for (int k = n_ - 1; k >= 0; --k) r = hn::Add(hn::Mul(r, s), c_[k]);
+    return r;
+  }
+
+  /// RayPolynomial::error_bound.
+  V error_bound(V s) const {
+    const V as = hn::Abs(s);
+    V m = hn::Abs(c_[n_]);
+    for (int k = n_ - 1; k >= 0; --k) m = hn::Add(hn::Mul(m, as), hn::Abs(c_[k]));
+    constexpr double u = std::numeric_limits<double>::epsilon() / 2;
+    const double n = 2.0 * n_ + 1;
+    const double gamma = n * u / (1 - n * u);
+    return hn::Add(hn::Mul(hn::Set(d_, 2 * gamma), m),
+                   hn::Set(d_, std::numeric_limits<double>::min()));
+  }
+
+  /// certain_bernstein_variations(P(b·u)) == 1: the coefficients scaled by b^k, converted as
+  /// bernstein_form does, every one beyond the margin (b_0 beyond 0) and one sign change.
+  M one_certain_variation(V b) const {
+    V scaled[cap];
+    scaled[0] = c_[0];
+    V power = hn::Set(d_, 1.0);
+    for (int k = 1; k <= n_; ++k) {
+      power = hn::Mul(power, b);
+      scaled[k] = hn::Mul(c_[k], power);
+    }
+    V bern[cap];
+    V largest = hn::Zero(d_);
+    for (int i = 0; i <= n_; ++i) {
+      const double* w = bernstein_weights(n_, i);
+      V s = hn::Zero(d_);
+      for (int j = 0; j <= i; ++j) s = hn::Add(s, hn::Mul(hn::Set(d_, w[j]), scaled[j]));
+      bern[i] = s;
+      largest = hn::Max(largest, hn::Abs(s));
+    }
+    const V clear = hn::Mul(hn::Set(d_, 1e-6), largest);  // certain_variations' default margin
+    M certain = hn::Gt(hn::Abs(bern[0]), hn::Zero(d_));
+    V changes = hn::Zero(d_);
+    const V zero = hn::Zero(d_), one = hn::Set(d_, 1.0);
+    for (int i = 1; i <= n_; ++i) {
+      certain = hn::And(certain, hn::Gt(hn::Abs(bern[i]), clear));
+      const M flip = hn::Xor(hn::Lt(bern[i], zero), hn::Lt(bern[i - 1], zero));
+      changes = hn::Add(changes, hn::IfThenElseZero(flip, one));
+    }
+    return hn::And(certain, hn::Eq(changes, one));
+  }
+
+  size_t lanes() const { return hn::Lanes(d_); }
+  size_t first() const { return l0_; }
+  const D& tag() const { return d_; }
+  V c0() const { return c_[0]; }
+
+ private:
+  D d_;
+  int n_;
+  size_t l0_;
+  V c_[cap];
+};
+
+/// refine_detail::same_sign, per lane.
+M same_sign(V g, V reference) {
+  const D d;
+  return hn::Not(hn::Xor(hn::Lt(g, hn::Zero(d)), hn::Lt(reference, hn::Zero(d))));
+}
+
+/// What a chunk's lanes end with.
+struct ChunkResult {
+  V a, b, ga, gb;
+  V iterations;
+  M root, scalar;  ///< `root`: a, b, ga, gb are the bracket; `scalar`: hand the lane back
+};
+
+/// illinois (roots/refine.h) on the lanes of `live`, each from its own bracket, with
+/// options {tolerance, sign_change_refine_budget}.
+void refine(const Chunk& p, M live, V tolerance, ChunkResult& r) {
+  const D& d = p.tag();
+  const V zero = hn::Zero(d);
+  // settle_before_interpolating: an exact end is the root; a non-finite end the scalar path's.
+  const M exact_a = hn::And(live, hn::Eq(r.ga, zero));
+  r.b = hn::IfThenElse(exact_a, r.a, r.b);
+  r.gb = hn::IfThenElse(exact_a, r.ga, r.gb);
+  const M exact_b = hn::AndNot(exact_a, hn::And(live, hn::Eq(r.gb, zero)));
+  r.a = hn::IfThenElse(exact_b, r.b, r.a);
+  r.ga = hn::IfThenElse(exact_b, r.gb, r.ga);
+  live = hn::AndNot(hn::Or(exact_a, exact_b), live);
+  const M nonfinite = hn::And(live, hn::Not(hn::And(hn::IsFinite(r.ga), hn::IsFinite(r.gb))));
+  r.scalar = hn::Or(r.scalar, nonfinite);
+  live = hn::AndNot(nonfinite, live);
+  // stop_width: max(tolerance, resolution(a, b)).
+  const V resolution = hn::Mul(hn::Set(d, 2 * std::numeric_limits<double>::epsilon()),
+                               hn::Max(hn::Abs(r.a), hn::Abs(r.b)));
+  const V tol = hn::IfThenElse(hn::Lt(tolerance, resolution), resolution, tolerance);
+  const V margin = hn::Div(tol, hn::Set(d, 2.0));
+  V fa = r.ga, fb = r.gb;
+  M moved_a = hn::FirstN(d, 0), moved_b = hn::FirstN(d, 0);
+  for (long iterations = 0;; ++iterations) {
+    live = hn::And(live, hn::Gt(hn::Sub(r.b, r.a), tol));
+    if (hn::AllFalse(d, live)) break;
+    if (iterations == sign_change_refine_budget) {
+      r.scalar = hn::Or(r.scalar, live);  // the scalar path counts the budget used up
+      break;
+    }
+    const V width = hn::Sub(r.b, r.a);
+    V c = hn::Add(r.a, hn::Mul(width, hn::Div(fa, hn::Sub(fa, fb))));
+    const V midpoint = hn::Add(r.a, hn::Div(width, hn::Set(d, 2.0)));
+    c = hn::IfThenElse(hn::IsFinite(c), c, midpoint);
+    // std::clamp(c, a + margin, b − margin).
+    const V low = hn::Add(r.a, margin), high = hn::Sub(r.b, margin);
+    c = hn::IfThenElse(hn::Lt(c, low), low, hn::IfThenElse(hn::Lt(high, c), high, c));
+    const M inside = hn::And(hn::Gt(c, r.a), hn::Lt(c, r.b));
+    c = hn::IfThenElse(inside, c, midpoint);
+    const M stuck = hn::And(live, hn::Not(hn::And(hn::Gt(c, r.a), hn::Lt(c, r.b))));
+    live = hn::AndNot(stuck, live);  // the scalar loop's break: the bracket stands
+    const V gc = p(c);
+    r.iterations = hn::Add(r.iterations, hn::IfThenElseZero(live, hn::Set(d, 1.0)));
+    const M hit = hn::And(live, hn::Eq(gc, zero));
+    r.a = hn::IfThenElse(hit, c, r.a);
+    r.b = hn::IfThenElse(hit, c, r.b);
+    r.ga = hn::IfThenElse(hit, gc, r.ga);
+    r.gb = hn::IfThenElse(hit, gc, r.gb);
+    live = hn::AndNot(hit, live);
+    const M bad = hn::And(live, hn::Not(hn::IsFinite(gc)));
+    r.scalar = hn::Or(r.scalar, bad);
+    live = hn::AndNot(bad, live);
+    const M keep_b = hn::And(live, same_sign(gc, r.ga));  // a moves
+    const M keep_a = hn::AndNot(keep_b, live);            // b moves
+    r.a = hn::IfThenElse(keep_b, c, r.a);
+    r.ga = hn::IfThenElse(keep_b, gc, r.ga);
+    fa = hn::IfThenElse(keep_b, gc, fa);
+    fb = hn::IfThenElse(hn::And(keep_b, moved_a), hn::Div(fb, hn::Set(d, 2.0)), fb);
+    r.b = hn::IfThenElse(keep_a, c, r.b);
+    r.gb = hn::IfThenElse(keep_a, gc, r.gb);
+    fb = hn::IfThenElse(keep_a, gc, fb);
+    fa = hn::IfThenElse(hn::And(keep_a, moved_b), hn::Div(fa, hn::Set(d, 2.0)), fa);
+    moved_a = hn::Or(keep_b, hn::AndNot(keep_a, moved_a));
+    moved_b = hn::Or(keep_a, hn::AndNot(keep_b, moved_b));
+  }
+}
+
+void solve_chunk(const PolynomialLanes& lanes, size_t l0, HintedLanes& out) {
+  const Chunk p(lanes, l0);
+  const D& d = p.tag();
+  const V zero = hn::Zero(d), one = hn::Set(d, 1.0);
+  const V h = hn::LoadU(d, &lanes.hint[l0]);
+  // The lanes the caller filled.
+  const uint8_t active[8] = {static_cast<uint8_t>(lanes.active >> l0)};
+  M valid = hn::LoadMaskBits(d, active);
+  // if (!(h > 0 && h < 1)) no hint.
+  valid = hn::And(valid, hn::And(hn::Gt(h, zero), hn::Lt(h, one)));
+  // b = min(1, h + reach), and P(b·u)'s Bernstein form has one certain variation.
+  const V reach = hn::Add(h, hn::Set(d, hint_reach));
+  const V b = hn::IfThenElse(hn::Lt(reach, one), reach, one);
+  valid = hn::And(valid, p.one_certain_variation(b));
+  // P(0) and P(b) differ in sign beyond their rounding.
+  const V p0 = p.c0(), pb = p(b);
+  const M negative = hn::Lt(p0, zero);
+  valid = hn::And(valid, hn::Xor(negative, hn::Lt(pb, zero)));
+  valid = hn::And(valid, hn::Gt(hn::Abs(p0), p.error_bound(zero)));
+  valid = hn::And(valid, hn::Gt(hn::Abs(pb), p.error_bound(b)));
+  // The single root lies past s where P(s) has left P(0)'s sign (or vanishes).
+  auto past_root = [&](V v) { return hn::Or(hn::Eq(v, zero), hn::Xor(hn::Lt(v, zero), negative)); };
+  ChunkResult r;
+  r.a = zero, r.ga = p0, r.b = b, r.gb = pb;
+  r.iterations = zero;
+  r.root = valid;
+  r.scalar = hn::FirstN(d, 0);
+  const V left = hn::Sub(h, hn::Set(d, hint_half_width));
+  const V right = hn::Add(h, hn::Set(d, hint_half_width));
+  {
+    const M take = hn::And(valid, hn::Gt(left, zero));
+    const V v = p(left);
+    const M past = hn::And(take, past_root(v));
+    const M before = hn::AndNot(past, take);
+    r.b = hn::IfThenElse(past, left, r.b), r.gb = hn::IfThenElse(past, v, r.gb);
+    r.a = hn::IfThenElse(before, left, r.a), r.ga = hn::IfThenElse(before, v, r.ga);
+  }
+  {
+    const M take = hn::And(valid, hn::And(hn::Eq(r.b, b), hn::Lt(right, b)));
+    const V v = p(right);
+    const M past = hn::And(take, past_root(v));
+    const M before = hn::AndNot(past, take);
+    r.b = hn::IfThenElse(past, right, r.b), r.gb = hn::IfThenElse(past, v, r.gb);
+    r.a = hn::IfThenElse(before, right, r.a), r.ga = hn::IfThenElse(before, v, r.ga);
+  }
+  // if (p_hi == 0) the root is hi, exactly.
+  const M exact = hn::And(valid, hn::Eq(r.gb, zero));
+  r.a = hn::IfThenElse(exact, r.b, r.a);
+  r.ga = hn::IfThenElse(exact, r.gb, r.ga);
+  refine(p, hn::AndNot(exact, valid), hn::LoadU(d, &lanes.tolerance[l0]), r);
+  r.root = hn::AndNot(r.scalar, r.root);
+
+  constexpr size_t n = PolynomialLanes::lanes;
+  alignas(64) double a[n], bb[n], ga[n], gb[n], iterations[n];
+  hn::StoreU(r.a, d, a);
+  hn::StoreU(r.b, d, bb);
+  hn::StoreU(r.ga, d, ga);
+  hn::StoreU(r.gb, d, gb);
+  hn::StoreU(r.iterations, d, iterations);
+  uint8_t root[8] = {}, scalar[8] = {};
+  hn::StoreMaskBits(d, r.root, root);
+  hn::StoreMaskBits(d, r.scalar, scalar);
+  for (size_t l = 0; l < p.lanes(); ++l) {
+    if (!((active[0] >> l) & 1u)) continue;
+    const size_t lane = l0 + l;
+    out.outcome[lane] = (scalar[0] >> l) & 1u ? HintedOutcome::scalar
+                        : (root[0] >> l) & 1u ? HintedOutcome::root
+                                              : HintedOutcome::uncertified;
+    out.bracket[lane] = Bracket<double>{a[l], bb[l], ga[l], gb[l]};
+    out.refine_iterations[lane] = static_cast<long>(iterations[l]);
+  }
+}
+
+}  // namespace
+
+void HintedFirstRoots(const PolynomialLanes& p, HintedLanes& out) {
+  const D d;
+  for (size_t l0 = 0; l0 < PolynomialLanes::lanes; l0 += hn::Lanes(d))
+    if ((p.active >> l0) & ((1u << hn::Lanes(d)) - 1)) solve_chunk(p, l0, out);
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace zs
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace zs {
+
+HWY_EXPORT(HintedFirstRoots);
+
+void hinted_first_roots(const PolynomialLanes& p, HintedLanes& out) {
+  for (int l = 0; l < PolynomialLanes::lanes; ++l) out.outcome[l] = HintedOutcome::uncertified;
+  if (p.active == 0 || p.degree < 1) return;
+  HWY_DYNAMIC_DISPATCH(HintedFirstRoots)(p, out);
+}
+
+}  // namespace zs
+#endif  // HWY_ONCE

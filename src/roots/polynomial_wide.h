@@ -1,0 +1,47 @@
+// roots/polynomial_wide: the sturm strategy's hinted first root (SturmFinder; its certificate
+// is hinted_first_root in roots/polynomial.h) for up to eight camera rays at once, as vectors of
+// their coefficients with a mask of the lanes still refining (docs/architecture.md §7, "Rays in
+// lanes"). Compiled once per Highway target and dispatched at run time, as roots/march_wide is.
+//
+// Each lane's bracket and counts are the ones hinted_first_root computes for its polynomial
+// alone: every vector operation is one IEEE operation per lane in the scalar code's order (no
+// FMA), so the wide path changes the order of work, not its result. A lane the certificate does
+// not settle is left to the full search; a lane that meets what only the scalar code handles (a
+// non-finite value, the refinement's budget) is handed back with nothing counted.
+#pragma once
+
+#include <cstdint>
+
+#include "roots/refine.h"
+#include "roots/restrict.h"
+
+namespace zs {
+
+/// Up to eight rays' polynomials, coefficient-major: c[k][lane] is lane's c_k. Every lane has
+/// `degree` (the caller groups them: a trimmed restriction of lower degree stays scalar).
+struct PolynomialLanes {
+  static constexpr int lanes = 8;
+  alignas(64) double c[RayPolynomial::max_degree + 1][lanes];
+  alignas(64) double hint[lanes];       ///< RayPolynomial::hint; NaN: none
+  alignas(64) double tolerance[lanes];  ///< the final bracket width, in s
+  int degree = 0;                        ///< 1 … max_degree
+  unsigned active = 0;                   ///< bit l: lane l holds a polynomial
+};
+
+/// What hinted_first_roots decided for a lane.
+enum class HintedOutcome : uint8_t {
+  uncertified,  ///< the hint proves nothing (or there is none): the full search decides
+  root,         ///< `bracket` holds the first root, refined: hinted_first_root's
+  scalar,       ///< certified, but the refinement needs the scalar path: nothing counted
+};
+
+struct HintedLanes {
+  HintedOutcome outcome[PolynomialLanes::lanes];
+  Bracket<double> bracket[PolynomialLanes::lanes];  ///< in s, for `root`
+  long refine_iterations[PolynomialLanes::lanes];   ///< counted for `root`
+};
+
+/// hinted_first_root for each active lane of `p` (its brackets: +1 where `root`).
+void hinted_first_roots(const PolynomialLanes& p, HintedLanes& out);
+
+}  // namespace zs

@@ -1,0 +1,176 @@
+// The sturm strategy's hinted first root for eight rays at once (roots/polynomial_wide) against
+// hinted_first_root lane by lane: the same bracket to the bit and the same counts, or the same
+// verdict that the hint proves nothing — on polynomials of every degree built from known roots,
+// with hints near, past and far from the first root, on every Highway target; and against the
+// closed-form roots of the polynomials themselves.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "../support/hwy_targets.h"
+#include "../support/random.h"
+#include "hwy/targets.h"
+
+#include "roots/polynomial.h"
+#include "roots/polynomial_wide.h"
+
+namespace zs {
+namespace {
+
+using testing_support::Random;
+
+/// scale·Π(s − r_i) over `roots`, times (s² + q) for each q in `complex` (no real roots there).
+RayPolynomial from_roots(const std::vector<double>& roots, const std::vector<double>& complex,
+                         double scale) {
+  RayPolynomial p;
+  p.c[0] = scale;
+  int n = 0;
+  auto multiply = [&](double c0, double c1, double c2) {  // by c0 + c1·s + c2·s²
+    std::array<double, RayPolynomial::max_degree + 1> r{};
+    for (int k = 0; k <= n; ++k) {
+      r[static_cast<size_t>(k)] += c0 * p.c[static_cast<size_t>(k)];
+      r[static_cast<size_t>(k + 1)] += c1 * p.c[static_cast<size_t>(k)];
+      if (c2 != 0) r[static_cast<size_t>(k + 2)] += c2 * p.c[static_cast<size_t>(k)];
+    }
+    p.c = r;
+    n += c2 != 0 ? 2 : 1;
+  };
+  for (double r : roots) multiply(-r, 1, 0);
+  for (double q : complex) multiply(q, 0, 1);
+  p.degree = n;
+  p.t0 = 0.25;
+  p.span = 3;
+  return p;
+}
+
+/// A random polynomial of `degree` whose first root in (0, 1) is `first` (or none when first ≥ 1),
+/// with the other real roots past it or outside [0, 1], and complex pairs to fill the degree.
+RayPolynomial random_polynomial(Random& rng, int degree, double first) {
+  std::vector<double> roots, complex;
+  if (first < 1) roots.push_back(first);
+  while (static_cast<int>(roots.size() + 2 * complex.size()) < degree) {
+    const int left = degree - static_cast<int>(roots.size() + 2 * complex.size());
+    const double kind = rng.uniform();
+    if (left >= 2 && kind < 0.4) {
+      complex.push_back(rng.uniform(0.01, 2));
+    } else if (kind < 0.7) {
+      roots.push_back(first + rng.uniform(0.001, 1.5));  // past the first
+    } else {
+      roots.push_back(rng.uniform(-2, -0.01));  // behind the ray
+    }
+  }
+  return from_roots(roots, complex, (rng.uniform() < 0.5 ? -1 : 1) * std::pow(10.0, rng.uniform(-6, 6)));
+}
+
+struct Reference {
+  std::optional<Root> root;
+  EvalStats stats;
+};
+
+/// Eight lanes of one degree: some hinted near their first root, some a little off, some
+/// without a hint or past the root, two roots within reach, a root exactly on a sample.
+void check_batch(Random& rng, int degree, int count, int& certified, int& uncertified) {
+  RayPolynomial polys[PolynomialLanes::lanes];
+  PolynomialLanes lanes{};
+  lanes.degree = degree;
+  for (int i = 0; i < count; ++i) {
+    const double first = rng.uniform() < 0.1 ? 1.5 : rng.uniform(0.002, 0.998);
+    RayPolynomial& p = polys[i];
+    p = random_polynomial(rng, degree, first);
+    const double kind = rng.uniform();
+    if (kind < 0.5) p.hint = first + rng.uniform(-1, 1) * hint_half_width;  // near: the usual case
+    else if (kind < 0.7) p.hint = first + rng.uniform(-1, 1) * hint_reach;  // off by a pixel or so
+    else if (kind < 0.8) p.hint = std::numeric_limits<double>::quiet_NaN();
+    else if (kind < 0.9) p.hint = rng.uniform(-0.5, 1.5);  // anywhere, out of range too
+    else p.hint = first + hint_half_width;  // the left sample, h − w, on the root itself
+    if (!(p.hint > 0 && p.hint < 1) && rng.uniform() < 0.5) p.hint = 0.5;
+    if (p.c[0] == 0) continue;
+    for (int k = 0; k <= degree; ++k) lanes.c[k][i] = p.c[static_cast<size_t>(k)];
+    lanes.hint[i] = p.hint;
+    lanes.tolerance[i] = rng.uniform() < 0.5 ? 1e-9 : 1e-13;
+    lanes.active |= 1u << i;
+  }
+  HintedLanes got;
+  hinted_first_roots(lanes, got);
+  for (int i = 0; i < count; ++i) {
+    if (!((lanes.active >> i) & 1u)) continue;
+    const std::string what = "degree " + std::to_string(degree) + " lane " + std::to_string(i) +
+                             " hint " + std::to_string(polys[i].hint);
+    Reference want;
+    want.root = hinted_first_root(polys[i], lanes.tolerance[i], want.stats);
+    ASSERT_NE(got.outcome[i], HintedOutcome::scalar) << what;  // finite, within budget here
+    ASSERT_EQ(got.outcome[i] == HintedOutcome::root, want.root.has_value()) << what;
+    if (!want.root) {
+      ++uncertified;
+      EXPECT_EQ(want.stats.brackets, 0u) << what;
+      continue;
+    }
+    ++certified;
+    const Root root = polys[i].root_of(got.bracket[i]);
+    EXPECT_EQ(root.t, want.root->t) << what;  // to the bit
+    EXPECT_EQ(root.t_err, want.root->t_err) << what;
+    EXPECT_EQ(static_cast<uint64_t>(got.refine_iterations[i]), want.stats.refine_iterations) << what;
+    EXPECT_EQ(want.stats.brackets, 1u) << what;
+  }
+}
+
+TEST(PolynomialWide, EveryLaneIsHintedFirstRootsToTheBit) {
+  const auto targets = testing_support::hwy_targets();
+  EXPECT_GE(targets.size(), 2u);
+  for (int64_t target : targets) {
+    hwy::SetSupportedTargetsForTest(target);
+    SCOPED_TRACE(hwy::TargetName(target));
+    Random rng(20261224);
+    int certified = 0, uncertified = 0;
+    for (int degree = 1; degree <= RayPolynomial::max_degree; ++degree)
+      for (int batch = 0; batch < 60; ++batch)
+        check_batch(rng, degree, 1 + batch % PolynomialLanes::lanes, certified, uncertified);
+    // Both verdicts are exercised, and the hint settles most rays it is near.
+    EXPECT_GT(certified, 2000);
+    EXPECT_GT(uncertified, 1000);
+  }
+  hwy::SetSupportedTargetsForTest(0);
+}
+
+TEST(PolynomialWide, TheRootIsTheFirstRootOfThePolynomial) {
+  // Independent of hinted_first_root: the bracket holds the smallest root in (0, 1) of a
+  // polynomial built from its roots, to the tolerance asked for.
+  Random rng(7);
+  int checked = 0;
+  for (int degree : {2, 4, 6, 8, 12, 16})
+    for (int batch = 0; batch < 40; ++batch) {
+      PolynomialLanes lanes{};
+      lanes.degree = degree;
+      double first[PolynomialLanes::lanes];
+      for (int i = 0; i < PolynomialLanes::lanes; ++i) {
+        first[i] = rng.uniform(0.05, 0.95);
+        std::vector<double> roots{first[i]}, complex;
+        while (static_cast<int>(roots.size() + 2 * complex.size()) + 2 <= degree)
+          complex.push_back(rng.uniform(0.5, 2));
+        if (static_cast<int>(roots.size() + 2 * complex.size()) < degree) roots.push_back(-0.5);
+        const RayPolynomial p = from_roots(roots, complex, 1);
+        for (int k = 0; k <= degree; ++k) lanes.c[k][i] = p.c[static_cast<size_t>(k)];
+        lanes.hint[i] = first[i] + rng.uniform(-1, 1) * hint_half_width;
+        lanes.tolerance[i] = 1e-12;
+        lanes.active |= 1u << i;
+      }
+      HintedLanes got;
+      hinted_first_roots(lanes, got);
+      for (int i = 0; i < PolynomialLanes::lanes; ++i) {
+        ASSERT_EQ(got.outcome[i], HintedOutcome::root) << degree << " " << i;
+        const Bracket<double>& br = got.bracket[i];
+        EXPECT_LE(br.a, first[i] + 1e-12) << degree;
+        EXPECT_GE(br.b, first[i] - 1e-12) << degree;
+        EXPECT_LE(br.b - br.a, 1e-12) << degree;
+        ++checked;
+      }
+    }
+  EXPECT_EQ(checked, 6 * 40 * PolynomialLanes::lanes);
+}
+
+}  // namespace
+}  // namespace zs

@@ -363,11 +363,33 @@ void ImplicitObject::first_hits(const HitQuery* rays, int count, double spread,
 void ImplicitObject::occluded_many(const HitQuery* rays, int count, bool* blocked) const {
   for (int i = 0; i < count; ++i) blocked[i] = false;
   if (!wide_) {
+    // As first_hits: the rays a source restricts (a light's pencil) go to the strategy
+    // together (RootFinder::any_roots_restricted), the others one by one.
     RayQuery queries[max_wide_rays];
     double offsets[max_wide_rays];
     const unsigned inside = local_queries(rays, count, queries, offsets);
-    for (int i = 0; i < count; ++i)
-      if ((inside >> i) & 1u) blocked[i] = occluded_in(queries[i], *rays[i].stats, rays[i].source);
+    RayPolynomial restricted[max_wide_rays];
+    const RayQuery* batch[max_wide_rays];
+    EvalStats* batch_stats[max_wide_rays];
+    int index[max_wide_rays];
+    int m = 0;
+    for (int i = 0; i < count; ++i) {
+      if (!((inside >> i) & 1u)) continue;
+      RayQuery& q = queries[i];
+      const PolynomialSource* source = rays[i].source;
+      if (!bricks_ && source && field_.is_polynomial() && source->restrict(q, restricted[m])) {
+        ++rays[i].stats->shadow_restrictions;
+        q.polynomial = &restricted[m];
+        batch[m] = &q;
+        batch_stats[m] = rays[i].stats;
+        index[m++] = i;
+      } else {
+        blocked[i] = occluded_in(q, *rays[i].stats, source);
+      }
+    }
+    bool any[max_wide_rays];
+    finder_->any_roots_restricted(batch, m, any, batch_stats);
+    for (int k = 0; k < m; ++k) blocked[index[k]] = any[k];
     return;
   }
   WideBatch batch;

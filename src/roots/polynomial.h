@@ -92,6 +92,10 @@ class SturmFinder final : public RootFinder {
   /// each other ray, and each the hint does not settle, goes on as first_root does.
   void first_roots_restricted(const RayQuery* const* queries, int count,
                               std::optional<Root>* roots, EvalStats* const* stats) const override;
+  /// The first certificates of any_root for the rays of one degree together
+  /// (roots/polynomial_wide); each ray they do not decide goes on as any_root does.
+  void any_roots_restricted(const RayQuery* const* queries, int count, bool* any,
+                            EvalStats* const* stats) const override;
 
  private:
   std::optional<Root> solve(const RayQuery& query, EvalStats& stats, bool any) const;

@@ -70,25 +70,47 @@ class Chunk {
       power = hn::Mul(power, b);
       scaled[k] = hn::Mul(c_[k], power);
     }
+    M certain;
+    const V changes = certain_variations(scaled, certain);
+    return hn::And(certain, hn::Eq(changes, hn::Set(d_, 1.0)));
+  }
+
+  /// certain_variations(bernstein_form(P)) of the coefficients c[0..n] per lane: the sign
+  /// changes, and in `certain` whether every coefficient is beyond the margin (b_0 beyond 0).
+  V certain_variations(const V* c, M& certain) const {
     V bern[cap];
     V largest = hn::Zero(d_);
     for (int i = 0; i <= n_; ++i) {
       const double* w = bernstein_weights(n_, i);
       V s = hn::Zero(d_);
-      for (int j = 0; j <= i; ++j) s = hn::Add(s, hn::Mul(hn::Set(d_, w[j]), scaled[j]));
+      for (int j = 0; j <= i; ++j) s = hn::Add(s, hn::Mul(hn::Set(d_, w[j]), c[j]));
       bern[i] = s;
       largest = hn::Max(largest, hn::Abs(s));
     }
     const V clear = hn::Mul(hn::Set(d_, 1e-6), largest);  // certain_variations' default margin
-    M certain = hn::Gt(hn::Abs(bern[0]), hn::Zero(d_));
-    V changes = hn::Zero(d_);
     const V zero = hn::Zero(d_), one = hn::Set(d_, 1.0);
+    certain = hn::Gt(hn::Abs(bern[0]), zero);
+    V changes = zero;
     for (int i = 1; i <= n_; ++i) {
       certain = hn::And(certain, hn::Gt(hn::Abs(bern[i]), clear));
       const M flip = hn::Xor(hn::Lt(bern[i], zero), hn::Lt(bern[i - 1], zero));
       changes = hn::Add(changes, hn::IfThenElseZero(flip, one));
     }
-    return hn::And(certain, hn::Eq(changes, one));
+    return changes;
+  }
+
+  /// SturmFinder::solve's certificates for a shadow ray (any root): none when the Bernstein
+  /// coefficients certainly share a sign; a root when P(0) and P(1) certainly differ in sign.
+  void any_root(M& none, M& root) const {
+    const V zero = hn::Zero(d_), one = hn::Set(d_, 1.0);
+    M certain;
+    const V changes = certain_variations(c_, certain);
+    none = hn::And(certain, hn::Eq(changes, zero));
+    const V p_end = (*this)(one);
+    root = hn::AndNot(none, hn::Xor(hn::Lt(c_[0], zero), hn::Lt(p_end, zero)));
+    root = hn::AndNot(hn::Eq(p_end, zero), root);
+    root = hn::And(root, hn::Gt(hn::Abs(c_[0]), error_bound(zero)));
+    root = hn::And(root, hn::Gt(hn::Abs(p_end), error_bound(one)));
   }
 
   size_t lanes() const { return hn::Lanes(d_); }
@@ -256,7 +278,30 @@ void solve_chunk(const PolynomialLanes& lanes, size_t l0, HintedLanes& out) {
   }
 }
 
+void any_chunk(const PolynomialLanes& lanes, size_t l0, AnyLanes& out) {
+  const Chunk p(lanes, l0);
+  const D& d = p.tag();
+  M none, root;
+  p.any_root(none, root);
+  uint8_t none_bits[8] = {}, root_bits[8] = {};
+  hn::StoreMaskBits(d, none, none_bits);
+  hn::StoreMaskBits(d, root, root_bits);
+  const unsigned active = lanes.active >> l0;
+  for (size_t l = 0; l < p.lanes(); ++l) {
+    if (!((active >> l) & 1u)) continue;
+    out.outcome[l0 + l] = (none_bits[0] >> l) & 1u   ? AnyOutcome::none
+                          : (root_bits[0] >> l) & 1u ? AnyOutcome::root
+                                                     : AnyOutcome::undecided;
+  }
+}
+
 }  // namespace
+
+void CertainAnyRoots(const PolynomialLanes& p, AnyLanes& out) {
+  const D d;
+  for (size_t l0 = 0; l0 < PolynomialLanes::lanes; l0 += hn::Lanes(d))
+    if ((p.active >> l0) & ((1u << hn::Lanes(d)) - 1)) any_chunk(p, l0, out);
+}
 
 void HintedFirstRoots(const PolynomialLanes& p, HintedLanes& out) {
   const D d;
@@ -272,6 +317,13 @@ HWY_AFTER_NAMESPACE();
 namespace zs {
 
 HWY_EXPORT(HintedFirstRoots);
+HWY_EXPORT(CertainAnyRoots);
+
+void certain_any_roots(const PolynomialLanes& p, AnyLanes& out) {
+  for (int l = 0; l < PolynomialLanes::lanes; ++l) out.outcome[l] = AnyOutcome::undecided;
+  if (p.active == 0 || p.degree < 1) return;
+  HWY_DYNAMIC_DISPATCH(CertainAnyRoots)(p, out);
+}
 
 void hinted_first_roots(const PolynomialLanes& p, HintedLanes& out) {
   for (int l = 0; l < PolynomialLanes::lanes; ++l) out.outcome[l] = HintedOutcome::uncertified;

@@ -1,7 +1,7 @@
 // roots/polynomial_wide: the sturm strategy's hinted first root (SturmFinder; its certificate
-// is hinted_first_root in roots/polynomial.h) for up to eight camera rays at once, as vectors of
-// their coefficients with a mask of the lanes still refining (docs/architecture.md §7, "Rays in
-// lanes"). Compiled once per Highway target and dispatched at run time, as roots/march_wide is.
+// is hinted_first_root in roots/polynomial.h) for up to eight camera rays at once, and its first
+// certificates for up to eight shadow rays, as vectors of their coefficients with a mask of the
+// lanes still refining (docs/architecture.md §7, "Rays in lanes"). Compiled once per Highway target and dispatched at run time, as roots/march_wide is.
 //
 // Each lane's bracket and counts are the ones hinted_first_root computes for its polynomial
 // alone: every vector operation is one IEEE operation per lane in the scalar code's order (no
@@ -43,5 +43,21 @@ struct HintedLanes {
 
 /// hinted_first_root for each active lane of `p` (its brackets: +1 where `root`).
 void hinted_first_roots(const PolynomialLanes& p, HintedLanes& out);
+
+/// What certain_any_roots decided for a lane.
+enum class AnyOutcome : uint8_t {
+  none,       ///< the Bernstein coefficients certainly share a sign: no root in [0, 1]
+  root,       ///< P(0) and P(1) certainly differ in sign: a root (its brackets: +1)
+  undecided,  ///< the full search decides
+};
+
+struct AnyLanes {
+  AnyOutcome outcome[PolynomialLanes::lanes];
+};
+
+/// SturmFinder::any_root's first certificates (certain_variations of the Bernstein form on
+/// [0, 1], then certain_sign_change) for each active lane of `p`; hints and tolerances unused.
+/// Lanes with P(0) = 0 are the caller's (a root at once).
+void certain_any_roots(const PolynomialLanes& p, AnyLanes& out);
 
 }  // namespace zs

@@ -83,4 +83,9 @@ void RootFinder::first_roots_restricted(const RayQuery* const* queries, int coun
   for (int i = 0; i < count; ++i) roots[i] = first_root(*queries[i], *stats[i]);
 }
 
+void RootFinder::any_roots_restricted(const RayQuery* const* queries, int count, bool* any,
+                                      EvalStats* const* stats) const {
+  for (int i = 0; i < count; ++i) any[i] = any_root(*queries[i], *stats[i]);
+}
+
 }  // namespace zs

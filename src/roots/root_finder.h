@@ -70,6 +70,10 @@ class RootFinder {
   /// (sturm, roots/polynomial_wide); this default asks first_root query by query.
   virtual void first_roots_restricted(const RayQuery* const* queries, int count,
                                       std::optional<Root>* roots, EvalStats* const* stats) const;
+  /// any_root for queries[0 .. count) (count ≤ 8) whose restrictions are known (a light's
+  /// shadow rays of a packet, through its line pencil): any[i] and *stats[i] are any_root's.
+  virtual void any_roots_restricted(const RayQuery* const* queries, int count, bool* any,
+                                    EvalStats* const* stats) const;
 };
 
 /// How an option's default is expressed.

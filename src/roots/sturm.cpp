@@ -245,24 +245,36 @@ std::optional<Root> SturmFinder::solve(const RayQuery& q, EvalStats& stats, bool
   return std::nullopt;
 }
 
-void SturmFinder::first_roots_restricted(const RayQuery* const* queries, int count,
-                                         std::optional<Root>* roots,
-                                         EvalStats* const* stats) const {
-  // The lanes: hinted polynomials of the first such ray's degree that solve would take to
-  // hinted_first_root (P(0) ≠ 0, degree ≥ 1).
-  PolynomialLanes lanes{};
-  const RayPolynomial* polys[PolynomialLanes::lanes] = {};
+namespace {
+
+/// The lanes a wide certificate takes: the queries' polynomials with P(0) ≠ 0 of the first such
+/// one's degree (≥ 1) — and, with `hinted`, a hint in (0, 1) — as solve would take them to it.
+/// polys[i] is set for the lanes taken.
+void fill_lanes(const RayQuery* const* queries, int count, bool hinted, double tolerance,
+                PolynomialLanes& lanes, const RayPolynomial** polys) {
   for (int i = 0; i < count && i < PolynomialLanes::lanes; ++i) {
+    polys[i] = nullptr;
     const RayPolynomial* p = queries[i]->polynomial;
-    if (!p || p->c[0] == 0 || p->degree < 1 || !(p->hint > 0 && p->hint < 1)) continue;
+    if (!p || p->c[0] == 0 || p->degree < 1) continue;
+    if (hinted && !(p->hint > 0 && p->hint < 1)) continue;
     if (lanes.active == 0) lanes.degree = p->degree;
     if (p->degree != lanes.degree) continue;
     for (int k = 0; k <= p->degree; ++k) lanes.c[k][i] = p->c[static_cast<size_t>(k)];
     lanes.hint[i] = p->hint;
-    lanes.tolerance[i] = options_.tolerance / p->span;
+    lanes.tolerance[i] = tolerance / p->span;
     lanes.active |= 1u << i;
     polys[i] = p;
   }
+}
+
+}  // namespace
+
+void SturmFinder::first_roots_restricted(const RayQuery* const* queries, int count,
+                                         std::optional<Root>* roots,
+                                         EvalStats* const* stats) const {
+  PolynomialLanes lanes{};
+  const RayPolynomial* polys[PolynomialLanes::lanes] = {};
+  fill_lanes(queries, count, true, options_.tolerance, lanes, polys);
   HintedLanes hinted;
   hinted_first_roots(lanes, hinted);
   for (int i = 0; i < count; ++i) {
@@ -284,6 +296,25 @@ void SturmFinder::first_roots_restricted(const RayQuery* const* queries, int cou
     RayQuery q = *queries[i];
     q.polynomial = &unhinted;
     roots[i] = solve(q, s, false);
+  }
+}
+
+void SturmFinder::any_roots_restricted(const RayQuery* const* queries, int count, bool* any,
+                                       EvalStats* const* stats) const {
+  PolynomialLanes lanes{};
+  const RayPolynomial* polys[PolynomialLanes::lanes] = {};
+  fill_lanes(queries, count, false, options_.tolerance, lanes, polys);
+  AnyLanes decided;
+  certain_any_roots(lanes, decided);
+  for (int i = 0; i < count; ++i) {
+    EvalStats& s = *stats[i];
+    if (!polys[i] || decided.outcome[i] == AnyOutcome::undecided) {
+      any[i] = solve(*queries[i], s, true).has_value();
+      continue;
+    }
+    ++s.coherent;  // restrict_to_ray's count
+    any[i] = decided.outcome[i] == AnyOutcome::root;
+    if (any[i]) ++s.brackets;
   }
 }
 

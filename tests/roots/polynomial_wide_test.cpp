@@ -15,6 +15,7 @@
 #include "../support/random.h"
 #include "hwy/targets.h"
 
+#include "roots/exclusion.h"
 #include "roots/polynomial.h"
 #include "roots/polynomial_wide.h"
 
@@ -170,6 +171,70 @@ TEST(PolynomialWide, TheRootIsTheFirstRootOfThePolynomial) {
       }
     }
   EXPECT_EQ(checked, 6 * 40 * PolynomialLanes::lanes);
+}
+
+TEST(PolynomialWide, ShadowLanesTakeAnyRootsCertificates) {
+  // Each lane's verdict is the scalar certificates' (certain_variations of the Bernstein form,
+  // then certain_sign_change), and agrees with the roots the polynomial was built from: none
+  // means no root in [0, 1], a root means an odd number of them in (0, 1).
+  const auto targets = testing_support::hwy_targets();
+  for (int64_t target : targets) {
+    hwy::SetSupportedTargetsForTest(target);
+    SCOPED_TRACE(hwy::TargetName(target));
+    Random rng(99);
+    int none = 0, root = 0, undecided = 0;
+    for (int degree = 1; degree <= RayPolynomial::max_degree; ++degree)
+      for (int batch = 0; batch < 40; ++batch) {
+        PolynomialLanes lanes{};
+        lanes.degree = degree;
+        RayPolynomial polys[PolynomialLanes::lanes];
+        int inside[PolynomialLanes::lanes] = {};
+        for (int i = 0; i < PolynomialLanes::lanes; ++i) {
+          // Roots anywhere in [−1, 2]: none, one or several in (0, 1).
+          std::vector<double> roots, complex;
+          while (static_cast<int>(roots.size() + 2 * complex.size()) < degree) {
+            if (degree - static_cast<int>(roots.size() + 2 * complex.size()) >= 2 && rng.uniform() < 0.5)
+              complex.push_back(rng.uniform(0.01, 1));
+            else
+              roots.push_back(rng.uniform(-1, 2));
+          }
+          for (double r : roots) inside[i] += r > 0 && r < 1;
+          polys[i] = from_roots(roots, complex, rng.uniform() < 0.5 ? -2.5 : 0.75);
+          for (int k = 0; k <= degree; ++k) lanes.c[k][i] = polys[i].c[static_cast<size_t>(k)];
+          lanes.active |= 1u << i;
+        }
+        AnyLanes got;
+        certain_any_roots(lanes, got);
+        for (int i = 0; i < PolynomialLanes::lanes; ++i) {
+          const RayPolynomial& p = polys[i];
+          const int variations = certain_variations(bernstein_form(p));
+          const double end = p(1.0);
+          const bool certain_root = variations != 0 && end != 0 && certain_sign_change(p);
+          const std::string what = "degree " + std::to_string(degree) + " lane " + std::to_string(i);
+          switch (got.outcome[i]) {
+            case AnyOutcome::none:
+              ++none;
+              EXPECT_EQ(variations, 0) << what;
+              EXPECT_EQ(inside[i], 0) << what;
+              break;
+            case AnyOutcome::root:
+              ++root;
+              EXPECT_TRUE(certain_root) << what;
+              EXPECT_EQ(inside[i] % 2, 1) << what;
+              break;
+            case AnyOutcome::undecided:
+              ++undecided;
+              EXPECT_NE(variations, 0) << what;
+              EXPECT_FALSE(certain_root) << what;
+              break;
+          }
+        }
+      }
+    EXPECT_GT(none, 300);
+    EXPECT_GT(root, 1000);
+    EXPECT_GT(undecided, 300);
+  }
+  hwy::SetSupportedTargetsForTest(0);
 }
 
 }  // namespace

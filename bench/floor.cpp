@@ -13,7 +13,9 @@
 //           Nothing else: no root finding, no normals, no shading, no film.
 //           With --direct, the floor of today's default design instead (accel/object_list): no
 //           Embree, each camera ray and shadow ray made in double and clipped against every
-//           object's bounds.
+//           object's bounds. With --wide, today's packets: the camera rays of each 8×1 block,
+//           and each light's shadow rays of the block, clipped as one vector pass
+//           (Bounds::clip_rays) — the floor of the rays-in-lanes design.
 //   zeroset zs::render() of the same scene, colour only, as `zeroset render -o x.png`.
 //
 // It prints both CPU times (medians of --repeat), the rays each traced, and the throughput the
@@ -21,6 +23,7 @@
 // callback for every ray (or, with --direct, that makes and clips every ray one by one).
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -34,6 +37,7 @@
 #include "accel/embree_scene.h"
 #include "app/tuning.h"
 #include "bare_loop.h"
+#include "geom/bounds.h"
 #include "geom/implicit.h"
 #include "render/camera.h"
 #include "render/integrator.h"
@@ -261,10 +265,66 @@ long tile_direct(const zs::Scene& scene, const zs::Camera& camera, const zs::Fil
   return n + (met < 0);
 }
 
+/// A tile's rays as today's packets send them (`--wide`, the rays-in-lanes design): each 8×1
+/// block's camera rays clipped against every object's bounds as one vector pass
+/// (Bounds::clip_rays), then per light the block's shadow rays from the pixels' answers, clipped
+/// the same way. Returns the rays traced plus the clips that met a box.
+long tile_wide(const zs::Scene& scene, const zs::Camera& camera, const zs::Film& answers, int x0,
+               int y0, int x1, int y1) {
+  constexpr int lanes = zs::Bounds::max_clip_rays;
+  long n = 0, met = 0;
+  auto clip_all = [&](const zs::ClipRays8& in, int count) {
+    zs::ClipRanges8 out;
+    for (const auto& object : scene.objects) {
+      object->bounds().clip_rays(in, out);
+      met += std::popcount(out.inside & ((1u << count) - 1));
+    }
+  };
+  auto set = [](zs::ClipRays8& in, int l, const glm::dvec3& o, const glm::dvec3& d, double t1) {
+    in.ox[l] = o.x, in.oy[l] = o.y, in.oz[l] = o.z;
+    in.dx[l] = d.x, in.dy[l] = d.y, in.dz[l] = d.z;
+    in.t_min[l] = 0, in.t_max[l] = t1;
+  };
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; x += lanes) {
+      const int count = std::min(lanes, x1 - x);
+      zs::ClipRays8 camera_rays{};
+      zs::CameraRay rays[lanes];
+      for (int l = 0; l < lanes; ++l) {
+        rays[l] = camera.ray(x + std::min(l, count - 1) + 0.5, y + 0.5);
+        set(camera_rays, l, rays[l].origin, rays[l].direction, std::numeric_limits<double>::infinity());
+      }
+      n += count;
+      clip_all(camera_rays, count);
+      for (const zs::Light& light : scene.lights) {
+        zs::ClipRays8 shadow{};
+        int m = 0;
+        for (int l = 0; l < count; ++l) {
+          const double t = answers.depth(x + l, y);
+          if (!std::isfinite(t)) continue;
+          const std::array<float, 3>& normal = answers.normal(x + l, y);
+          glm::dvec3 ng(normal[0], normal[1], normal[2]);
+          if (glm::dot(ng, rays[l].direction) > 0) ng = -ng;
+          const glm::dvec3 p = rays[l].origin + t * rays[l].direction + 1e-6 * ng;
+          const glm::dvec3 to = light.directional ? -light.direction : light.position - p;
+          if (glm::dot(ng, to) <= 0) continue;
+          set(shadow, m++, p, glm::normalize(to), light.directional ? INFINITY : glm::length(to));
+        }
+        if (m == 0) continue;
+        for (int l = m; l < lanes; ++l) set(shadow, l, {shadow.ox[0], shadow.oy[0], shadow.oz[0]},
+                                             {shadow.dx[0], shadow.dy[0], shadow.dz[0]}, shadow.t_max[0]);
+        n += m;
+        clip_all(shadow, m);
+      }
+    }
+  return n + (met < 0);
+}
+
 /// One frame of the floor loop over the renderer's tiles; returns the rays traced.
 long trace_floor(const Floor& f, const zs::Scene& scene, const zs::Camera& camera, const zs::Film& answers,
-                 int threads, bool packets, bool direct) {
+                 int threads, bool packets, bool direct, bool wide) {
   return zs_bench::over_tiles<FloorContext>(scene, threads, [&](int x0, int y0, int x1, int y1, FloorContext& fc) {
+    if (wide) return tile_wide(scene, camera, answers, x0, y0, x1, y1);
     if (direct) return tile_direct(scene, camera, answers, x0, y0, x1, y1);
     return packets ? tile_packets(f, scene, camera, answers, x0, y0, x1, y1, fc)
                    : tile_single(f, scene, camera, answers, x0, y0, x1, y1, fc);
@@ -276,7 +336,7 @@ long trace_floor(const Floor& f, const zs::Scene& scene, const zs::Camera& camer
 int main(int argc, char** argv) {
   std::string path = ZS_SOURCE_DIR "/bench/scenes/kummer.toml";
   int threads = 2, repeat = 7;
-  bool packets = false, direct = false;
+  bool packets = false, direct = false, wide = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
@@ -284,9 +344,10 @@ int main(int argc, char** argv) {
     else if (a == "--repeat") repeat = std::stoi(next());
     else if (a == "--packets") packets = true;
     else if (a == "--direct") direct = true;
+    else if (a == "--wide") wide = true;
     else if (a[0] != '-') path = a;
     else {
-      std::fprintf(stderr, "usage: zs_bench_floor [SCENE.toml] [--threads T] [--repeat N] [--packets | --direct]\n");
+      std::fprintf(stderr, "usage: zs_bench_floor [SCENE.toml] [--threads T] [--repeat N] [--packets | --direct | --wide]\n");
       return 2;
     }
   }
@@ -316,7 +377,7 @@ int main(int argc, char** argv) {
   uint64_t ours_rays = 0;
   for (int k = 0; k < repeat; ++k) {
     const double cpu0 = zs_bench::process_cpu_seconds();
-    floor_rays = trace_floor(floor, scene, camera, answers.film, threads, packets, direct);
+    floor_rays = trace_floor(floor, scene, camera, answers.film, threads, packets, direct, wide);
     floor_cpu.push_back(zs_bench::process_cpu_seconds() - cpu0);
     const zs::RenderResult r = zs::render(scene, options);
     ours_cpu.push_back(r.stats.cpu_seconds);
@@ -325,7 +386,8 @@ int main(int argc, char** argv) {
   const double fc = zs_bench::median(floor_cpu), oc = zs_bench::median(ours_cpu);
   fmt::print("scene {} ({}x{}, 1 spp, {} threads, {} repetitions, floor by {})\n", path,
              scene.desc.render.width, scene.desc.render.height, threads, repeat,
-             direct    ? "double clips against every object's bounds, no Embree (the direct traversal)"
+             wide      ? "8-ray packets' vector clips against every object's bounds (rays in lanes)"
+             : direct  ? "double clips against every object's bounds, no Embree (the direct traversal)"
              : packets ? "rtcIntersect8 + rtcOccluded8"
                        : "rtcIntersect1 + rtcOccluded1");
   fmt::print("floor   median {:7.1f} CPU-ms  rays {}  {:5.1f} ns/ray  ceiling {:5.1f} Mrays/s on {} threads\n",

@@ -248,15 +248,14 @@ std::optional<Root> SturmFinder::solve(const RayQuery& q, EvalStats& stats, bool
 namespace {
 
 /// The lanes a wide certificate takes: the queries' polynomials with P(0) ≠ 0 of the first such
-/// one's degree (≥ 1) — and, with `hinted`, a hint in (0, 1) — as solve would take them to it.
-/// polys[i] is set for the lanes taken.
-void fill_lanes(const RayQuery* const* queries, int count, bool hinted, double tolerance,
+/// one's degree (≥ 1), as solve would take them to its certificates. polys[i] is set for the
+/// lanes taken.
+void fill_lanes(const RayQuery* const* queries, int count, double tolerance,
                 PolynomialLanes& lanes, const RayPolynomial** polys) {
   for (int i = 0; i < count && i < PolynomialLanes::lanes; ++i) {
     polys[i] = nullptr;
     const RayPolynomial* p = queries[i]->polynomial;
     if (!p || p->c[0] == 0 || p->degree < 1) continue;
-    if (hinted && !(p->hint > 0 && p->hint < 1)) continue;
     if (lanes.active == 0) lanes.degree = p->degree;
     if (p->degree != lanes.degree) continue;
     for (int k = 0; k <= p->degree; ++k) lanes.c[k][i] = p->c[static_cast<size_t>(k)];
@@ -274,23 +273,42 @@ void SturmFinder::first_roots_restricted(const RayQuery* const* queries, int cou
                                          EvalStats* const* stats) const {
   PolynomialLanes lanes{};
   const RayPolynomial* polys[PolynomialLanes::lanes] = {};
-  fill_lanes(queries, count, true, options_.tolerance, lanes, polys);
+  fill_lanes(queries, count, options_.tolerance, lanes, polys);
+  // solve's steps in lanes: the hinted root; for the rays it leaves, no root by the Bernstein
+  // certificate.
+  const unsigned all = lanes.active;
+  unsigned hinted_lanes = 0;
+  for (int i = 0; i < count; ++i)
+    if (polys[i] && polys[i]->hint > 0 && polys[i]->hint < 1) hinted_lanes |= 1u << i;
+  lanes.active = all & hinted_lanes;
   HintedLanes hinted;
   hinted_first_roots(lanes, hinted);
+  unsigned open = all;
+  for (int i = 0; i < count; ++i)
+    if ((lanes.active >> i) & 1u && hinted.outcome[i] != HintedOutcome::uncertified) open &= ~(1u << i);
+  lanes.active = open;
+  AnyLanes decided;
+  certain_any_roots(lanes, decided);
   for (int i = 0; i < count; ++i) {
     EvalStats& s = *stats[i];
-    if (!polys[i] || hinted.outcome[i] == HintedOutcome::scalar) {
+    const bool was_hinted = (hinted_lanes >> i) & 1u;
+    if (!polys[i] || (was_hinted && hinted.outcome[i] == HintedOutcome::scalar)) {
       roots[i] = solve(*queries[i], s, false);
       continue;
     }
-    if (hinted.outcome[i] == HintedOutcome::root) {
+    if (was_hinted && hinted.outcome[i] == HintedOutcome::root) {
       ++s.coherent;  // restrict_to_ray's count
       ++s.brackets;
       s.refine_iterations += static_cast<uint64_t>(hinted.refine_iterations[i]);
       roots[i] = polys[i]->root_of(hinted.bracket[i]);
       continue;
     }
-    // The certificate failed: solve goes on past it, which the hint would only repeat.
+    if (decided.outcome[i] == AnyOutcome::none) {
+      ++s.coherent;
+      roots[i] = std::nullopt;
+      continue;
+    }
+    // solve goes on past the certificates above, which the hint would only repeat.
     RayPolynomial unhinted = *polys[i];
     unhinted.hint = std::numeric_limits<double>::quiet_NaN();
     RayQuery q = *queries[i];
@@ -303,7 +321,7 @@ void SturmFinder::any_roots_restricted(const RayQuery* const* queries, int count
                                        EvalStats* const* stats) const {
   PolynomialLanes lanes{};
   const RayPolynomial* polys[PolynomialLanes::lanes] = {};
-  fill_lanes(queries, count, false, options_.tolerance, lanes, polys);
+  fill_lanes(queries, count, options_.tolerance, lanes, polys);
   AnyLanes decided;
   certain_any_roots(lanes, decided);
   for (int i = 0; i < count; ++i) {

@@ -99,18 +99,21 @@ class Chunk {
     return changes;
   }
 
-  /// SturmFinder::solve's certificates for a shadow ray (any root): none when the Bernstein
-  /// coefficients certainly share a sign; a root when P(0) and P(1) certainly differ in sign.
-  void any_root(M& none, M& root) const {
-    const V zero = hn::Zero(d_), one = hn::Set(d_, 1.0);
+  /// SturmFinder::solve's certificates on [0, 1]: `none` when the Bernstein coefficients
+  /// certainly share a sign; `crossing` when P(0) and P(1) certainly differ in sign (a root,
+  /// for a shadow ray), and `one` when moreover the coefficients certainly change sign once (the
+  /// only root, for a camera ray). P(1) in `p_end`.
+  void certificates(M& none, M& crossing, M& one, V& p_end) const {
+    const V zero = hn::Zero(d_), unit = hn::Set(d_, 1.0);
     M certain;
     const V changes = certain_variations(c_, certain);
     none = hn::And(certain, hn::Eq(changes, zero));
-    const V p_end = (*this)(one);
-    root = hn::AndNot(none, hn::Xor(hn::Lt(c_[0], zero), hn::Lt(p_end, zero)));
-    root = hn::AndNot(hn::Eq(p_end, zero), root);
-    root = hn::And(root, hn::Gt(hn::Abs(c_[0]), error_bound(zero)));
-    root = hn::And(root, hn::Gt(hn::Abs(p_end), error_bound(one)));
+    p_end = (*this)(unit);
+    crossing = hn::AndNot(none, hn::Xor(hn::Lt(c_[0], zero), hn::Lt(p_end, zero)));
+    crossing = hn::AndNot(hn::Eq(p_end, zero), crossing);
+    crossing = hn::And(crossing, hn::Gt(hn::Abs(c_[0]), error_bound(zero)));
+    crossing = hn::And(crossing, hn::Gt(hn::Abs(p_end), error_bound(unit)));
+    one = hn::And(crossing, hn::And(certain, hn::Eq(changes, unit)));
   }
 
   size_t lanes() const { return hn::Lanes(d_); }
@@ -205,6 +208,29 @@ void refine(const Chunk& p, M live, V tolerance, ChunkResult& r) {
   }
 }
 
+/// A chunk's brackets and outcomes into `out`, for the lanes of `active`.
+void store(const D& d, const ChunkResult& r, unsigned active, size_t l0, size_t lanes, HintedLanes& out) {
+  constexpr size_t n = PolynomialLanes::lanes;
+  alignas(64) double a[n], b[n], ga[n], gb[n], iterations[n];
+  hn::StoreU(r.a, d, a);
+  hn::StoreU(r.b, d, b);
+  hn::StoreU(r.ga, d, ga);
+  hn::StoreU(r.gb, d, gb);
+  hn::StoreU(r.iterations, d, iterations);
+  uint8_t root[8] = {}, scalar[8] = {};
+  hn::StoreMaskBits(d, r.root, root);
+  hn::StoreMaskBits(d, r.scalar, scalar);
+  for (size_t l = 0; l < lanes; ++l) {
+    if (!((active >> l) & 1u)) continue;
+    const size_t lane = l0 + l;
+    out.outcome[lane] = (scalar[0] >> l) & 1u ? HintedOutcome::scalar
+                        : (root[0] >> l) & 1u ? HintedOutcome::root
+                                              : HintedOutcome::uncertified;
+    out.bracket[lane] = Bracket<double>{a[l], b[l], ga[l], gb[l]};
+    out.refine_iterations[lane] = static_cast<long>(iterations[l]);
+  }
+}
+
 void solve_chunk(const PolynomialLanes& lanes, size_t l0, HintedLanes& out) {
   const Chunk p(lanes, l0);
   const D& d = p.tag();
@@ -257,32 +283,15 @@ void solve_chunk(const PolynomialLanes& lanes, size_t l0, HintedLanes& out) {
   refine(p, hn::AndNot(exact, valid), hn::LoadU(d, &lanes.tolerance[l0]), r);
   r.root = hn::AndNot(r.scalar, r.root);
 
-  constexpr size_t n = PolynomialLanes::lanes;
-  alignas(64) double a[n], bb[n], ga[n], gb[n], iterations[n];
-  hn::StoreU(r.a, d, a);
-  hn::StoreU(r.b, d, bb);
-  hn::StoreU(r.ga, d, ga);
-  hn::StoreU(r.gb, d, gb);
-  hn::StoreU(r.iterations, d, iterations);
-  uint8_t root[8] = {}, scalar[8] = {};
-  hn::StoreMaskBits(d, r.root, root);
-  hn::StoreMaskBits(d, r.scalar, scalar);
-  for (size_t l = 0; l < p.lanes(); ++l) {
-    if (!((active[0] >> l) & 1u)) continue;
-    const size_t lane = l0 + l;
-    out.outcome[lane] = (scalar[0] >> l) & 1u ? HintedOutcome::scalar
-                        : (root[0] >> l) & 1u ? HintedOutcome::root
-                                              : HintedOutcome::uncertified;
-    out.bracket[lane] = Bracket<double>{a[l], bb[l], ga[l], gb[l]};
-    out.refine_iterations[lane] = static_cast<long>(iterations[l]);
-  }
+  store(d, r, active[0], l0, p.lanes(), out);
 }
 
 void any_chunk(const PolynomialLanes& lanes, size_t l0, AnyLanes& out) {
   const Chunk p(lanes, l0);
   const D& d = p.tag();
-  M none, root;
-  p.any_root(none, root);
+  M none, root, one;
+  V p_end;
+  p.certificates(none, root, one, p_end);
   uint8_t none_bits[8] = {}, root_bits[8] = {};
   hn::StoreMaskBits(d, none, none_bits);
   hn::StoreMaskBits(d, root, root_bits);
@@ -295,7 +304,35 @@ void any_chunk(const PolynomialLanes& lanes, size_t l0, AnyLanes& out) {
   }
 }
 
+void first_chunk(const PolynomialLanes& lanes, size_t l0, FirstLanes& out) {
+  const Chunk p(lanes, l0);
+  const D& d = p.tag();
+  M none, crossing, one;
+  V p_end;
+  p.certificates(none, crossing, one, p_end);
+  // The one root: Illinois on [0, 1] from P(0), P(1).
+  ChunkResult r;
+  r.a = hn::Zero(d), r.ga = p.c0(), r.b = hn::Set(d, 1.0), r.gb = p_end;
+  r.iterations = hn::Zero(d);
+  r.root = one;
+  r.scalar = hn::FirstN(d, 0);
+  refine(p, one, hn::LoadU(d, &lanes.tolerance[l0]), r);
+  r.root = hn::AndNot(r.scalar, r.root);
+  const unsigned active = (lanes.active >> l0) & ((1u << p.lanes()) - 1);
+  store(d, r, active, l0, p.lanes(), out.refined);
+  uint8_t none_bits[8] = {};
+  hn::StoreMaskBits(d, none, none_bits);
+  for (size_t l = 0; l < p.lanes(); ++l)
+    if ((active >> l) & (none_bits[0] >> l) & 1u) out.none |= 1u << (l0 + l);
+}
+
 }  // namespace
+
+void CertainFirstRoots(const PolynomialLanes& p, FirstLanes& out) {
+  const D d;
+  for (size_t l0 = 0; l0 < PolynomialLanes::lanes; l0 += hn::Lanes(d))
+    if ((p.active >> l0) & ((1u << hn::Lanes(d)) - 1)) first_chunk(p, l0, out);
+}
 
 void CertainAnyRoots(const PolynomialLanes& p, AnyLanes& out) {
   const D d;
@@ -318,6 +355,14 @@ namespace zs {
 
 HWY_EXPORT(HintedFirstRoots);
 HWY_EXPORT(CertainAnyRoots);
+HWY_EXPORT(CertainFirstRoots);
+
+void certain_first_roots(const PolynomialLanes& p, FirstLanes& out) {
+  out.none = 0;
+  for (int l = 0; l < PolynomialLanes::lanes; ++l) out.refined.outcome[l] = HintedOutcome::uncertified;
+  if (p.active == 0 || p.degree < 1) return;
+  HWY_DYNAMIC_DISPATCH(CertainFirstRoots)(p, out);
+}
 
 void certain_any_roots(const PolynomialLanes& p, AnyLanes& out) {
   for (int l = 0; l < PolynomialLanes::lanes; ++l) out.outcome[l] = AnyOutcome::undecided;

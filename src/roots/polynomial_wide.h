@@ -55,6 +55,19 @@ struct AnyLanes {
   AnyOutcome outcome[PolynomialLanes::lanes];
 };
 
+/// What certain_first_roots decided: `none` (bit l: lane l certainly has no root in [0, 1]),
+/// and in `refined` the lanes whose one root was refined (`root`, from [0, 1]: its brackets
+/// +1), handed back (`scalar`), or left to the full search (`uncertified`, also `none`'s).
+struct FirstLanes {
+  unsigned none = 0;
+  HintedLanes refined;
+};
+
+/// SturmFinder::first_root's certificates after the hint, for each active lane of `p`: no
+/// root (certain_variations of the Bernstein form on [0, 1] is 0), or exactly one with a sign
+/// change (it is 1 and certain_sign_change holds), refined from [0, 1] by Illinois.
+void certain_first_roots(const PolynomialLanes& p, FirstLanes& out);
+
 /// SturmFinder::any_root's first certificates (certain_variations of the Bernstein form on
 /// [0, 1], then certain_sign_change) for each active lane of `p`; hints and tolerances unused.
 /// Lanes with P(0) = 0 are the caller's (a root at once).

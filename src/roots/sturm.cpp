@@ -274,8 +274,8 @@ void SturmFinder::first_roots_restricted(const RayQuery* const* queries, int cou
   PolynomialLanes lanes{};
   const RayPolynomial* polys[PolynomialLanes::lanes] = {};
   fill_lanes(queries, count, options_.tolerance, lanes, polys);
-  // solve's steps in lanes: the hinted root; for the rays it leaves, no root by the Bernstein
-  // certificate.
+  // solve's steps in lanes: the hinted root; for the rays it leaves, no root, or one root with
+  // a sign change refined from [0, 1], by the Bernstein certificate.
   const unsigned all = lanes.active;
   unsigned hinted_lanes = 0;
   for (int i = 0; i < count; ++i)
@@ -287,8 +287,8 @@ void SturmFinder::first_roots_restricted(const RayQuery* const* queries, int cou
   for (int i = 0; i < count; ++i)
     if ((lanes.active >> i) & 1u && hinted.outcome[i] != HintedOutcome::uncertified) open &= ~(1u << i);
   lanes.active = open;
-  AnyLanes decided;
-  certain_any_roots(lanes, decided);
+  FirstLanes decided;
+  certain_first_roots(lanes, decided);
   for (int i = 0; i < count; ++i) {
     EvalStats& s = *stats[i];
     const bool was_hinted = (hinted_lanes >> i) & 1u;
@@ -303,9 +303,16 @@ void SturmFinder::first_roots_restricted(const RayQuery* const* queries, int cou
       roots[i] = polys[i]->root_of(hinted.bracket[i]);
       continue;
     }
-    if (decided.outcome[i] == AnyOutcome::none) {
+    if ((decided.none >> i) & 1u) {
       ++s.coherent;
       roots[i] = std::nullopt;
+      continue;
+    }
+    if (decided.refined.outcome[i] == HintedOutcome::root) {
+      ++s.coherent;
+      ++s.brackets;
+      s.refine_iterations += static_cast<uint64_t>(decided.refined.refine_iterations[i]);
+      roots[i] = polys[i]->root_of(decided.refined.bracket[i]);
       continue;
     }
     // solve goes on past the certificates above, which the hint would only repeat.

@@ -237,5 +237,55 @@ TEST(PolynomialWide, ShadowLanesTakeAnyRootsCertificates) {
   hwy::SetSupportedTargetsForTest(0);
 }
 
+TEST(PolynomialWide, UnhintedCameraLanesTakeFirstRootsCertificates) {
+  // After the hint, solve's next steps: no root when the Bernstein form certainly has no sign
+  // change; with exactly one and a certain sign change between the ends, Illinois from [0, 1] —
+  // each lane the scalar certificates' verdict and refine_sign_change's bracket to the bit.
+  for (int64_t target : testing_support::hwy_targets()) {
+    hwy::SetSupportedTargetsForTest(target);
+    SCOPED_TRACE(hwy::TargetName(target));
+    Random rng(5);
+    int none = 0, refined = 0, open = 0;
+    for (int degree = 1; degree <= RayPolynomial::max_degree; ++degree)
+      for (int batch = 0; batch < 40; ++batch) {
+        PolynomialLanes lanes{};
+        lanes.degree = degree;
+        RayPolynomial polys[PolynomialLanes::lanes];
+        for (int i = 0; i < PolynomialLanes::lanes; ++i) {
+          const double first = rng.uniform() < 0.3 ? 1.5 : rng.uniform(0.01, 0.99);
+          polys[i] = random_polynomial(rng, degree, first);
+          for (int k = 0; k <= degree; ++k) lanes.c[k][i] = polys[i].c[static_cast<size_t>(k)];
+          lanes.tolerance[i] = 1e-10;
+          lanes.active |= 1u << i;
+        }
+        FirstLanes got;
+        certain_first_roots(lanes, got);
+        for (int i = 0; i < PolynomialLanes::lanes; ++i) {
+          const RayPolynomial& p = polys[i];
+          const std::string what = "degree " + std::to_string(degree) + " lane " + std::to_string(i);
+          const int variations = certain_variations(bernstein_form(p));
+          const double end = p(1.0);
+          const bool one = variations == 1 && (p.c[0] < 0) != (end < 0) && end != 0 && certain_sign_change(p);
+          EXPECT_EQ((got.none >> i) & 1u, variations == 0 ? 1u : 0u) << what;
+          ASSERT_NE(got.refined.outcome[i], HintedOutcome::scalar) << what;
+          ASSERT_EQ(got.refined.outcome[i] == HintedOutcome::root, one) << what;
+          none += variations == 0;
+          open += variations != 0 && !one;
+          if (!one) continue;
+          ++refined;
+          EvalStats stats;
+          const Bracket<double> want = refine_sign_change(p, 0.0, 1.0, p.c[0], end, 1e-10, stats);
+          EXPECT_EQ(got.refined.bracket[i].a, want.a) << what;
+          EXPECT_EQ(got.refined.bracket[i].b, want.b) << what;
+          EXPECT_EQ(static_cast<uint64_t>(got.refined.refine_iterations[i]), stats.refine_iterations) << what;
+        }
+      }
+    EXPECT_GT(none, 300);
+    EXPECT_GT(refined, 300);
+    EXPECT_GT(open, 300);
+  }
+  hwy::SetSupportedTargetsForTest(0);
+}
+
 }  // namespace
 }  // namespace zs

@@ -22,9 +22,10 @@
 # OUT (a temporary directory).
 # FLOOR=path/to/zs_bench_floor (cmake --preset bench) adds two columns: the 10× bar (POV-Ray's
 # CPU s / 10) and the floor, the CPU s of the same rays with no root finding, normals or shading
-# (median of $REPEAT): FLOOR_MODE=--direct (the default) makes and clips every ray in double as
-# the direct traversal does, today's design; FLOOR_MODE=--packets sends them through Embree user
-# geometry by packets of 8, the design before it.
+# (median of $REPEAT): FLOOR_MODE=--wide (the default) makes them by 8×1 packets and clips each
+# packet's camera rays, and each light's shadow rays of it, as one vector pass, today's design;
+# FLOOR_MODE=--direct makes and clips every ray alone in double, the design before it;
+# FLOOR_MODE=--packets sends them through Embree user geometry by packets of 8, the one before.
 # Installs POV-Ray (Debian package povray) when it is missing.
 set -euo pipefail
 
@@ -100,7 +101,7 @@ TOML
   row=$(printf '| %s | %s | %.3f | %.3f | %s | %.3f | %.3f | %s | %s |' "$s" "$degree" "$pov" "$zs" \
     "$ratio" "$pov_cpu" "$zs_cpu" "$cpu_ratio" "$mismatch")
   if [ -n "${FLOOR:-}" ]; then
-    floor=$("$FLOOR" "$scene" "${FLOOR_MODE:---direct}" --repeat "$REPEAT" --threads "$THREADS" |
+    floor=$("$FLOOR" "$scene" "${FLOOR_MODE:---wide}" --repeat "$REPEAT" --threads "$THREADS" |
             sed -n 's/^floor *median *\([0-9.]*\) CPU-ms.*/\1/p')
     row+=$(awk -v p="$pov_cpu" -v f="$floor" 'BEGIN { printf " %.3f | %.3f |", p / 10, f / 1000 }')
   fi

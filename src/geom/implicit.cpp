@@ -294,6 +294,39 @@ void ImplicitObject::prepare_wide(const HitQuery* rays, int count, double spread
   batch.count = m;
 }
 
+/// A packet's rays in the bounds, by the caller's index, and those a source restricted.
+struct ImplicitObject::RestrictedBatch {
+  RayQuery queries[max_wide_rays];
+  double offsets[max_wide_rays];
+  RayPolynomial restricted[max_wide_rays];
+  const RayQuery* batch[max_wide_rays];  ///< the restricted rays' queries, in order
+  EvalStats* stats[max_wide_rays];
+  int index[max_wide_rays];
+  int count = 0;
+};
+
+template <class Alone>
+void ImplicitObject::restrict_batch(const HitQuery* rays, int count, double spread, bool shadow,
+                                    RestrictedBatch& b, Alone&& alone) const {
+  const unsigned inside = local_queries(rays, count, b.queries, b.offsets);
+  for (int i = 0; i < count; ++i) {
+    if (!((inside >> i) & 1u)) continue;
+    RayQuery& q = b.queries[i];
+    q.spread = spread;
+    const PolynomialSource* source = rays[i].source;
+    RayPolynomial& p = b.restricted[b.count];
+    if (!bricks_ && source && field_.is_polynomial() && source->restrict(q, p)) {
+      if (shadow) ++rays[i].stats->shadow_restrictions;  // as occluded_in counts it
+      q.polynomial = &p;
+      b.batch[b.count] = &q;
+      b.stats[b.count] = rays[i].stats;
+      b.index[b.count++] = i;
+    } else {
+      alone(i, q, b.offsets[i]);
+    }
+  }
+}
+
 void ImplicitObject::first_hits(const HitQuery* rays, int count, double spread,
                                 std::optional<Root>* roots) const {
   // A ray handed back, or whose root lies past a pole, is searched by first_hit's own path
@@ -303,35 +336,17 @@ void ImplicitObject::first_hits(const HitQuery* rays, int count, double spread,
     // The rays' clips are done together; the rays a source restricts (a camera packet's
     // coherent polynomials) go to the strategy together, as first_in would search each one
     // (RootFinder::first_roots_restricted); the others one by one.
-    RayQuery queries[max_wide_rays];
-    double offsets[max_wide_rays];
-    const unsigned inside = local_queries(rays, count, queries, offsets);
-    RayPolynomial restricted[max_wide_rays];
-    const RayQuery* batch[max_wide_rays];
-    EvalStats* batch_stats[max_wide_rays];
-    int index[max_wide_rays];
-    int m = 0;
-    for (int i = 0; i < count; ++i) {
-      if (!((inside >> i) & 1u)) continue;
-      RayQuery& q = queries[i];
-      q.spread = spread;
-      const PolynomialSource* source = rays[i].source;
-      if (!bricks_ && source && field_.is_polynomial() && source->restrict(q, restricted[m])) {
-        q.polynomial = &restricted[m];
-        batch[m] = &q;
-        batch_stats[m] = rays[i].stats;
-        index[m++] = i;
-      } else {
-        roots[i] = first_in(q, offsets[i], *rays[i].stats, source);
-      }
-    }
+    RestrictedBatch b;
+    restrict_batch(rays, count, spread, false, b, [&](int i, RayQuery& q, double offset) {
+      roots[i] = first_in(q, offset, *rays[i].stats, rays[i].source);
+    });
     std::optional<Root> found[max_wide_rays];
-    finder_->first_roots_restricted(batch, m, found, batch_stats);
-    for (int k = 0; k < m; ++k) {
-      const int i = index[k];
-      rays[i].source->found(queries[i], found[k]);
-      queries[i].polynomial = nullptr;
-      if (found[k]) found[k]->t += offsets[i];
+    finder_->first_roots_restricted(b.batch, b.count, found, b.stats);
+    for (int k = 0; k < b.count; ++k) {
+      const int i = b.index[k];
+      rays[i].source->found(b.queries[i], found[k]);
+      b.queries[i].polynomial = nullptr;
+      if (found[k]) found[k]->t += b.offsets[i];
       roots[i] = found[k];
     }
     return;
@@ -365,31 +380,13 @@ void ImplicitObject::occluded_many(const HitQuery* rays, int count, bool* blocke
   if (!wide_) {
     // As first_hits: the rays a source restricts (a light's pencil) go to the strategy
     // together (RootFinder::any_roots_restricted), the others one by one.
-    RayQuery queries[max_wide_rays];
-    double offsets[max_wide_rays];
-    const unsigned inside = local_queries(rays, count, queries, offsets);
-    RayPolynomial restricted[max_wide_rays];
-    const RayQuery* batch[max_wide_rays];
-    EvalStats* batch_stats[max_wide_rays];
-    int index[max_wide_rays];
-    int m = 0;
-    for (int i = 0; i < count; ++i) {
-      if (!((inside >> i) & 1u)) continue;
-      RayQuery& q = queries[i];
-      const PolynomialSource* source = rays[i].source;
-      if (!bricks_ && source && field_.is_polynomial() && source->restrict(q, restricted[m])) {
-        ++rays[i].stats->shadow_restrictions;
-        q.polynomial = &restricted[m];
-        batch[m] = &q;
-        batch_stats[m] = rays[i].stats;
-        index[m++] = i;
-      } else {
-        blocked[i] = occluded_in(q, *rays[i].stats, source);
-      }
-    }
+    RestrictedBatch b;
+    restrict_batch(rays, count, 0, true, b, [&](int i, RayQuery& q, double /*offset*/) {
+      blocked[i] = occluded_in(q, *rays[i].stats, rays[i].source);
+    });
     bool any[max_wide_rays];
-    finder_->any_roots_restricted(batch, m, any, batch_stats);
-    for (int k = 0; k < m; ++k) blocked[index[k]] = any[k];
+    finder_->any_roots_restricted(b.batch, b.count, any, b.stats);
+    for (int k = 0; k < b.count; ++k) blocked[b.index[k]] = any[k];
     return;
   }
   WideBatch batch;

@@ -119,6 +119,13 @@ class ImplicitObject {
   bool occluded_in(RayQuery& q, EvalStats& stats, const PolynomialSource* source) const;
   /// The first root of q, looking on past poles (non-polynomial fields).
   std::optional<Root> search(const RayQuery& q, EvalStats& stats) const;
+  struct RestrictedBatch;
+  /// local_query for rays[0 .. count), then each ray in the bounds whose source restricts it
+  /// (not through bricks) into `batch`, for the strategy's *_restricted calls; each other ray
+  /// in the bounds to alone(i, query, offset). `shadow`: counted as occluded_in counts a pencil.
+  template <class Alone>
+  void restrict_batch(const HitQuery* rays, int count, double spread, bool shadow,
+                      RestrictedBatch& batch, Alone&& alone) const;
   struct WideBatch;
   /// The queries and runs of rays[0 .. count) as first_hit (or, `any`, occluded) makes them,
   /// for a wide search; rays that miss the bounds are left out.

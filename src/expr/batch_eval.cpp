@@ -209,17 +209,13 @@ HWY_INLINE V pow_int(D d, V a, double k) {
   return n < 0 ? hn::Set(d, T(1)) / r : r;
 }
 
-template <class T, int N>
-HWY_INLINE void run(const Instruction* code, size_t n, uint32_t result, T* HWY_RESTRICT s,
-                    const T* x, const T* y, const T* z, T* out) {
+/// Instructions 3 … n − 1 over slots whose x, y and z (slots 0, 1, 2) are filled; with
+/// `constants` false the CONST slots are taken as already holding their values (BatchFrame).
+template <class T, int N, bool constants>
+HWY_INLINE void run_code(const Instruction* code, size_t n, T* HWY_RESTRICT s) {
   using Ln = Lanes<T, N>;
   const typename Ln::D d;
   constexpr int L = Ln::L;
-  for (int l = 0; l < N; l += L) {
-    hn::StoreU(hn::LoadU(d, x + l), d, s + l);
-    hn::StoreU(hn::LoadU(d, y + l), d, s + N + l);
-    hn::StoreU(hn::LoadU(d, z + l), d, s + 2 * N + l);
-  }
   for (size_t i = 3; i < n; ++i) {
     const Instruction& in = code[i];
     T* r = s + i * N;
@@ -231,10 +227,12 @@ HWY_INLINE void run(const Instruction* code, size_t n, uint32_t result, T* HWY_R
   case Op::ID:         \
     break;  // only in slots 0..2, filled above
 #define ZS_BATCH_K(ID)                                                      \
-  case Op::ID: {                                                            \
-    const auto value = hn::Set(d, op_##ID<T>(in.k));                        \
-    for (int l = 0; l < N; l += L) hn::StoreU(value, d, r + l);             \
-  } break;
+  case Op::ID:                                                              \
+    if constexpr (constants) {                                              \
+      const auto value = hn::Set(d, op_##ID<T>(in.k));                      \
+      for (int l = 0; l < N; l += L) hn::StoreU(value, d, r + l);           \
+    }                                                                       \
+    break;
 #define ZS_BATCH_AK(ID)                                                     \
   case Op::ID:                                                              \
     for (int l = 0; l < N; l += L)                                          \
@@ -268,6 +266,20 @@ HWY_INLINE void run(const Instruction* code, size_t n, uint32_t result, T* HWY_R
 #undef ZS_BATCH_ABC
     }
   }
+}
+
+template <class T, int N>
+HWY_INLINE void run(const Instruction* code, size_t n, uint32_t result, T* HWY_RESTRICT s,
+                    const T* x, const T* y, const T* z, T* out) {
+  using Ln = Lanes<T, N>;
+  const typename Ln::D d;
+  constexpr int L = Ln::L;
+  for (int l = 0; l < N; l += L) {
+    hn::StoreU(hn::LoadU(d, x + l), d, s + l);
+    hn::StoreU(hn::LoadU(d, y + l), d, s + N + l);
+    hn::StoreU(hn::LoadU(d, z + l), d, s + 2 * N + l);
+  }
+  run_code<T, N, true>(code, n, s);
   const T* f = s + size_t{result} * N;
   for (int l = 0; l < N; l += L) hn::StoreU(hn::LoadU(d, f + l), d, out + l);
 }
@@ -305,6 +317,29 @@ ZS_ENTRY(EvalD16, double, 16)
 ZS_ENTRY(EvalD64, double, 64)
 #undef ZS_ENTRY
 
+/// The constants' slots of a BatchFrame, as run_code fills them.
+template <class T, int N>
+HWY_INLINE void fill_constants(const TapeProgram& program, T* HWY_RESTRICT s) {
+  using Ln = Lanes<T, N>;
+  const typename Ln::D d;
+  const std::vector<Instruction>& code = program.code();
+  for (size_t i = 3; i < code.size(); ++i) {
+    if (code[i].op != Op::CONST) continue;
+    const auto value = hn::Set(d, op_CONST<T>(code[i].k));
+    for (int l = 0; l < N; l += Ln::L) hn::StoreU(value, d, s + i * N + l);
+  }
+}
+
+// BatchFrame's: its constants, once; the tape over slots already holding x, y, z and them.
+void FrameFillF64(const TapeProgram& program, float* slots) { fill_constants<float, 64>(program, slots); }
+void FrameFillD64(const TapeProgram& program, double* slots) { fill_constants<double, 64>(program, slots); }
+void FrameF64(const TapeProgram& program, float* slots) {
+  run_code<float, 64, false>(program.code().data(), program.code().size(), slots);
+}
+void FrameD64(const TapeProgram& program, double* slots) {
+  run_code<double, 64, false>(program.code().data(), program.code().size(), slots);
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace zs::expr
 HWY_AFTER_NAMESPACE();
@@ -320,15 +355,31 @@ HWY_EXPORT(EvalD4);
 HWY_EXPORT(EvalD8);
 HWY_EXPORT(EvalD16);
 HWY_EXPORT(EvalD64);
+HWY_EXPORT(FrameF64);
+HWY_EXPORT(FrameD64);
+HWY_EXPORT(FrameFillF64);
+HWY_EXPORT(FrameFillD64);
 
 namespace {
 
 template <class T>
 using EvalFn = void (*)(const TapeProgram&, const T*, const T*, const T*, T*);
 
+template <class T>
+using FrameFn = void (*)(const TapeProgram&, T*);
+
 struct Entries {
   EvalFn<float> f4, f8, f16, f64;
   EvalFn<double> d4, d8, d16, d64;
+  FrameFn<float> frame_f64;
+  FrameFn<double> frame_d64;
+  template <class T>
+  FrameFn<T> frame() const {
+    if constexpr (std::is_same_v<T, float>)
+      return frame_f64;
+    else
+      return frame_d64;
+  }
   template <class T, int N>
   EvalFn<T> get() const {
     if constexpr (std::is_same_v<T, float>)
@@ -338,7 +389,7 @@ struct Entries {
   }
 };
 
-#define ZS_ENTRIES(NS) Entries{&NS::EvalF4, &NS::EvalF8, &NS::EvalF16, &NS::EvalF64, &NS::EvalD4, &NS::EvalD8, &NS::EvalD16, &NS::EvalD64}
+#define ZS_ENTRIES(NS) Entries{&NS::EvalF4, &NS::EvalF8, &NS::EvalF16, &NS::EvalF64, &NS::EvalD4, &NS::EvalD8, &NS::EvalD16, &NS::EvalD64, &NS::FrameF64, &NS::FrameD64}
 
 /// The compiled code of `isa`, or null where this build has none.
 const Entries* entries(BatchIsa isa) {
@@ -452,6 +503,38 @@ void eval_batch(const Tape& tape, const T* x, const T* y, const T* z, T* out) {
   }
   eval_batch<T, N>(tape.program(), x, y, z, out);
 }
+
+template <class T, int N>
+BatchFrame<T, N>::BatchFrame(const TapeProgram& program) : program_(program), slots_(inline_) {
+  const std::vector<Instruction>& code = program.code();
+  if (code.size() > inline_slots) {
+    heap_ = std::make_unique_for_overwrite<T[]>(code.size() * N);
+    slots_ = heap_.get();
+  }
+  static_assert(N == 64);
+  if constexpr (std::is_same_v<T, float>)
+    HWY_DYNAMIC_DISPATCH(FrameFillF64)(program, slots_);
+  else
+    HWY_DYNAMIC_DISPATCH(FrameFillD64)(program, slots_);
+}
+
+template <class T, int N>
+const T* BatchFrame<T, N>::run() {
+  if constexpr (std::is_same_v<T, float>)
+    HWY_DYNAMIC_DISPATCH(FrameF64)(program_, slots_);
+  else
+    HWY_DYNAMIC_DISPATCH(FrameD64)(program_, slots_);
+  return slots_ + size_t{program_.result()} * N;
+}
+
+template <class T, int N>
+const T* BatchFrame<T, N>::run(BatchIsa isa) {
+  entries(usable(isa))->frame<T>()(program_, slots_);
+  return slots_ + size_t{program_.result()} * N;
+}
+
+template class BatchFrame<float, 64>;
+template class BatchFrame<double, 64>;
 
 #define ZS_INSTANTIATE(T, N)                                                                      \
   template void eval_batch<T, N>(BatchIsa, const TapeProgram&, const T*, const T*, const T*, T*); \

@@ -5,6 +5,7 @@
 // are a few ulp). Used by the uniform march.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "expr/expr.h"
@@ -60,5 +61,40 @@ void eval_batch(BatchIsa isa, const TapeProgram& program, const T* x, const T* y
 /// Through a Tape; an empty tape gives NaN in every lane, as Tape::eval does.
 template <class T, int N>
 void eval_batch(const Tape& tape, const T* x, const T* y, const T* z, T* out);
+
+/// One tape's slots for blocks of N lanes, kept from block to block: the constants are written
+/// once, when the frame is made, and a caller writes a block's coordinates straight into the
+/// slots of x, y and z and reads f from its slot. eval_batch copies the coordinates in, the
+/// constants and f out for every block; on a short tape those stores are a third of the
+/// interpreter's (Barth's sextic: 25 instructions, four of them constants). Each lane is
+/// eval_batch's value at the same point, bit for bit. Defined for T in {float, double} and
+/// N = 64 (roots/march_wide's blocks); the tape must outlive the frame.
+template <class T, int N>
+class BatchFrame {
+ public:
+  explicit BatchFrame(const TapeProgram& program);
+
+  /// Where a block's coordinates go: N lanes each.
+  T* x() { return slots_; }
+  T* y() { return slots_ + N; }
+  T* z() { return slots_ + 2 * N; }
+
+  /// f at the block's points, N lanes (valid until the next run or the frame's end), on the
+  /// best target of the CPU.
+  const T* run();
+  /// The same on a chosen target (tests).
+  const T* run(BatchIsa isa);
+
+ private:
+  // Slots on the frame itself up to this many bytes (a short tape: 28 slots of 64 doubles),
+  // on the heap beyond.
+  static constexpr size_t inline_bytes = 14336;
+  static constexpr size_t inline_slots = inline_bytes / (sizeof(T) * N);
+
+  const TapeProgram& program_;
+  std::unique_ptr<T[]> heap_;
+  T* slots_;
+  alignas(64) T inline_[inline_slots * N];
+};
 
 }  // namespace zs::expr

@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -367,6 +368,54 @@ TEST(BatchEval, LargeTapesUseTheHeapFallback) {
   for (int repeat = 0; repeat < 2; ++repeat) {
     check_every_width<double>(tape.program(), "sum of sines", 7);
     check_every_width<float>(tape.program(), "sum of sines", 8);
+  }
+}
+
+/// A frame run block after block on each target gives eval_batch's 64 lanes bit for bit: the
+/// constants written once stay, and each block's coordinates replace the last's.
+template <class T>
+void check_frame(const TapeProgram& program, const std::string& name, uint64_t seed) {
+  constexpr int N = 64;
+  const std::vector<T> x = lane_inputs<T>(4 * N, seed), y = lane_inputs<T>(4 * N, seed + 1),
+                       z = lane_inputs<T>(4 * N, seed + 2);
+  for (BatchIsa isa : batch_isas()) {
+    BatchFrame<T, N> frame(program);
+    for (int block = 0; block < 4; ++block) {
+      const size_t i = static_cast<size_t>(block) * N;
+      std::copy_n(&x[i], N, frame.x());
+      std::copy_n(&y[i], N, frame.y());
+      std::copy_n(&z[i], N, frame.z());
+      const T* got = frame.run(isa);
+      T want[N];
+      eval_batch<T, N>(isa, program, &x[i], &y[i], &z[i], want);
+      for (int l = 0; l < N; ++l)
+        ASSERT_TRUE(same(got[l], want[l]))
+            << name << " " << to_string(isa) << " block " << block << " lane " << l << ": "
+            << got[l] << " against " << want[l];
+    }
+  }
+}
+
+TEST(BatchEval, AFrameGivesEvalBatchsBitsBlockAfterBlock) {
+  // Constants on both sides of every op, f = x itself, and a tape past the frame's own slots.
+  std::string long_text = "0";
+  for (int k = 1; k <= 40; ++k) long_text += " + " + std::to_string(k) + "*x*y - z/" + std::to_string(k + 1);
+  const char* texts[] = {
+      "(1 + 2*1.618)*(x^2 + y^2 + z^2 - 1)^2 - 4*(2.618*x^2 - y^2)*(2.618*y^2 - z^2)*(2.618*z^2 - x^2)",
+      "x", "3", "sin(x) + exp(y - 2) * 0.5 + atan2(z, 1.5)", long_text.c_str()};
+  for (const char* text : texts) {
+    const Tape tape = compile(text, SourceLoc{});
+    check_frame<double>(tape.program(), text, 11);
+    check_frame<float>(tape.program(), text, 12);
+  }
+  for (const CatalogueEquation& e : catalogue_equations()) {
+    Tape tape;
+    try {
+      tape = compile(e.text, SourceLoc{}, e.params);
+    } catch (const Error&) {
+      continue;
+    }
+    check_frame<double>(tape.program(), e.name, 13);
   }
 }
 

@@ -52,8 +52,13 @@ struct Lane {
   bool refining = false;
   Bracket<T> br{};
   T tol = 0;
-  T points[K];  ///< this pass's t values
+  /// This pass's t values in [1, K]; while refining, the bracket's ends at 0 and K + 1 (so
+  /// that one comparison of shifted vectors tells whether the points are distinct).
+  T ends_and_points[K + 2];
   bool done = false;
+
+  T* points() { return ends_and_points + 1; }
+  const T* points() const { return ends_and_points + 1; }
 
   T t_at(long i) const { return i == 0 ? t0 : i == n ? t1 : t0 + static_cast<T>(i) * h; }
 };
@@ -67,6 +72,7 @@ class WideMarch {
         any_(search == WideSearch::any),
         refine_{options.tolerance, options.max_iterations},
         field_(*rays[0].query->field),
+        frame_(field_.program()),
         count_(count) {
     for (int r = 0; r < count; ++r) {
       Lane<T>& lane = lanes_[r];
@@ -87,10 +93,10 @@ class WideMarch {
         if (!lane.done && prepare(lane)) slot_[slots++] = r;
       }
       if (slots == 0) break;
-      evaluate(slots);
+      const T* values = evaluate(slots);
       for (int s = 0; s < slots; ++s) {
         Lane<T>& lane = lanes_[slot_[s]];
-        const T* g = g_ + s * K;
+        const T* g = values + s * K;
         if (lane.refining)
           refine_step(lane, g);
         else
@@ -141,10 +147,18 @@ class WideMarch {
   bool prepare(Lane<T>& lane) {
     if (lane.refining) {
       Bracket<T>& br = lane.br;
+      // multisect's points a + (l + 1)·h, the product rounded, then the sum; distinct when
+      // each exceeds the one before it, a before the first and b after the last.
       const T h = (br.b - br.a) / (K + 1);
-      for (int l = 0; l < K; ++l) lane.points[l] = br.a + static_cast<T>(l + 1) * h;
-      bool distinct = lane.points[0] > br.a && lane.points[K - 1] < br.b;
-      for (int l = 1; l < K && distinct; ++l) distinct = lane.points[l] > lane.points[l - 1];
+      const auto a = hn::Set(d_, br.a), step = hn::Set(d_, h);
+      T* ends = lane.ends_and_points;
+      ends[0] = br.a;
+      ends[K + 1] = br.b;
+      for (int l = 0; l < K; l += L)
+        hn::StoreU(hn::Add(a, hn::Mul(hn::Iota(d_, static_cast<T>(l + 1)), step)), d_, ends + 1 + l);
+      bool distinct = ends[K + 1] > ends[K];
+      for (int l = 0; l < K; l += L)
+        distinct = distinct && hn::AllTrue(d_, hn::Gt(hn::LoadU(d_, ends + 1 + l), hn::LoadU(d_, ends + l)));
       if (distinct) return true;
       // As multisect: the last bits by bisection.
       const RayFunction<T> g(*lane.source->query, lane.stats);
@@ -163,9 +177,9 @@ class WideMarch {
       const auto t0 = hn::Set(d_, lane.t0), h = hn::Set(d_, lane.h);
       for (int l = 0; l < K; l += L)
         hn::StoreU(hn::Add(t0, hn::Mul(hn::Iota(d_, static_cast<T>(lane.next + l)), h)), d_,
-                   lane.points + l);
+                   lane.points() + l);
     } else {
-      for (int l = 0; l < K; ++l) lane.points[l] = lane.t_at(std::min(lane.next + l, lane.n));
+      for (int l = 0; l < K; ++l) lane.points()[l] = lane.t_at(std::min(lane.next + l, lane.n));
     }
     return true;
   }
@@ -188,7 +202,15 @@ class WideMarch {
     return off;
   }
 
-  void evaluate(int slots) {
+  /// g at every slot's points: slot s's in lanes [s·K, s·K + K) of the result.
+  const T* evaluate(int slots) {
+    // The narrowest block that holds every slot (8, 16 or 64 lanes: most passes have 7 or 8
+    // rays); lanes past the last slot repeat its points. The 64-lane block is written straight
+    // into the frame's slots (expr::BatchFrame).
+    const int width = slots <= 1 ? 8 : slots <= 2 ? 16 : 64;
+    T* x = width == 64 ? frame_.x() : x_;
+    T* y = width == 64 ? frame_.y() : y_;
+    T* z = width == 64 ? frame_.z() : z_;
     for (int s = 0; s < slots; ++s) {
       const Lane<T>& lane = lanes_[slot_[s]];
       const RayIn<T>& r = lane.ray;
@@ -196,24 +218,21 @@ class WideMarch {
       const auto ox = hn::Set(d_, r.ox), oy = hn::Set(d_, r.oy), oz = hn::Set(d_, r.oz);
       const auto dx = hn::Set(d_, r.dx), dy = hn::Set(d_, r.dy), dz = hn::Set(d_, r.dz);
       for (int l = 0; l < K; l += L) {
-        const auto t = hn::LoadU(d_, lane.points + l);
-        hn::StoreU(hn::Add(ox, hn::Mul(t, dx)), d_, x_ + s * K + l);
-        hn::StoreU(hn::Add(oy, hn::Mul(t, dy)), d_, y_ + s * K + l);
-        hn::StoreU(hn::Add(oz, hn::Mul(t, dz)), d_, z_ + s * K + l);
+        const auto t = hn::LoadU(d_, lane.points() + l);
+        hn::StoreU(hn::Add(ox, hn::Mul(t, dx)), d_, x + s * K + l);
+        hn::StoreU(hn::Add(oy, hn::Mul(t, dy)), d_, y + s * K + l);
+        hn::StoreU(hn::Add(oz, hn::Mul(t, dz)), d_, z + s * K + l);
       }
     }
-    // The narrowest block that holds every slot (8, 16 or 64 lanes: most passes have 7 or 8
-    // rays); lanes past the last slot repeat its points.
-    const int width = slots <= 1 ? 8 : slots <= 2 ? 16 : 64;
     for (int i = slots * K; i < width; ++i) {
-      x_[i] = x_[i - K];
-      y_[i] = y_[i - K];
-      z_[i] = z_[i - K];
+      x[i] = x[i - K];
+      y[i] = y[i - K];
+      z[i] = z[i - K];
     }
     switch (width) {
-      case 8: expr::eval_batch<T, 8>(field_, x_, y_, z_, g_); break;
-      case 16: expr::eval_batch<T, 16>(field_, x_, y_, z_, g_); break;
-      default: expr::eval_batch<T, 64>(field_, x_, y_, z_, g_); break;
+      case 8: expr::eval_batch<T, 8>(field_, x_, y_, z_, g_); return g_;
+      case 16: expr::eval_batch<T, 16>(field_, x_, y_, z_, g_); return g_;
+      default: return frame_.run();
     }
   }
 
@@ -244,7 +263,7 @@ class WideMarch {
       stats.evals += static_cast<uint64_t>(stop - l);
       stats.steps += static_cast<uint64_t>(stop - l);
       if (infinite & quiet) stats.nonfinite += static_cast<uint64_t>(std::popcount(infinite & quiet));
-      lane.ta = lane.points[stop - 1];
+      lane.ta = lane.points()[stop - 1];
       lane.ga = g[stop - 1];
     }
     lane.next = first + stop;
@@ -257,7 +276,7 @@ class WideMarch {
     count_evaluation(stats, gb);
     ++stats.steps;
     if (std::isnan(gb)) return hand_back(lane);
-    const Bracket<T> br{lane.ta, lane.points[stop], lane.ga, gb};
+    const Bracket<T> br{lane.ta, lane.points()[stop], lane.ga, gb};
     lane.ta = br.b;
     lane.ga = gb;
     ++stats.brackets;
@@ -315,12 +334,12 @@ class WideMarch {
     const unsigned scanned = (1u << counted) - 1;
     if (infinite & scanned) stats.nonfinite += static_cast<uint64_t>(std::popcount(infinite & scanned));
     if (l < K && std::isnan(v[l])) ++stats.nonfinite;
-    if (l < K && v[l] == 0) return settle(lane, Bracket<T>{lane.points[l], lane.points[l], v[l], v[l]});
+    if (l < K && v[l] == 0) return settle(lane, Bracket<T>{lane.points()[l], lane.points()[l], v[l], v[l]});
     if (l < K) {
-      br.b = lane.points[l], br.gb = v[l];
-      if (l > 0) br.a = lane.points[l - 1], br.ga = v[l - 1];
+      br.b = lane.points()[l], br.gb = v[l];
+      if (l > 0) br.a = lane.points()[l - 1], br.ga = v[l - 1];
     } else {
-      br.a = lane.points[K - 1], br.ga = v[K - 1];
+      br.a = lane.points()[K - 1], br.ga = v[K - 1];
     }
     if (!(br.b - br.a > lane.tol)) finish_refinement(lane);
   }
@@ -345,10 +364,12 @@ class WideMarch {
   const bool any_;
   const RefineOptions refine_;
   const expr::Tape& field_;
+  expr::BatchFrame<T, max_lanes> frame_;
   int count_;
   Lane<T> lanes_[max_wide_rays];
   int slot_[max_wide_rays];
-  alignas(64) T x_[max_lanes], y_[max_lanes], z_[max_lanes], g_[max_lanes];
+  // The 8- and 16-lane blocks' coordinates and values (eval_batch).
+  alignas(64) T x_[2 * K], y_[2 * K], z_[2 * K], g_[2 * K];
 };
 
 }  // namespace

@@ -52,13 +52,8 @@ struct Lane {
   bool refining = false;
   Bracket<T> br{};
   T tol = 0;
-  /// This pass's t values in [1, K]; while refining, the bracket's ends at 0 and K + 1 (so
-  /// that one comparison of shifted vectors tells whether the points are distinct).
-  T ends_and_points[K + 2];
+  T points[K];  ///< this pass's t values
   bool done = false;
-
-  T* points() { return ends_and_points + 1; }
-  const T* points() const { return ends_and_points + 1; }
 
   T t_at(long i) const { return i == 0 ? t0 : i == n ? t1 : t0 + static_cast<T>(i) * h; }
 };
@@ -148,17 +143,18 @@ class WideMarch {
     if (lane.refining) {
       Bracket<T>& br = lane.br;
       // multisect's points a + (l + 1)·h, the product rounded, then the sum; distinct when
-      // each exceeds the one before it, a before the first and b after the last.
+      // each exceeds the one before it (a + l·h, computed alike: a itself for the first) and b
+      // the last. In registers: reading back the stored points shifted by one lane would wait
+      // for the stores.
       const T h = (br.b - br.a) / (K + 1);
       const auto a = hn::Set(d_, br.a), step = hn::Set(d_, h);
-      T* ends = lane.ends_and_points;
-      ends[0] = br.a;
-      ends[K + 1] = br.b;
-      for (int l = 0; l < K; l += L)
-        hn::StoreU(hn::Add(a, hn::Mul(hn::Iota(d_, static_cast<T>(l + 1)), step)), d_, ends + 1 + l);
-      bool distinct = ends[K + 1] > ends[K];
-      for (int l = 0; l < K; l += L)
-        distinct = distinct && hn::AllTrue(d_, hn::Gt(hn::LoadU(d_, ends + 1 + l), hn::LoadU(d_, ends + l)));
+      bool distinct = br.a + static_cast<T>(K) * h < br.b;
+      for (int l = 0; l < K; l += L) {
+        const auto before = hn::Add(a, hn::Mul(hn::Iota(d_, static_cast<T>(l)), step));
+        const auto point = hn::Add(a, hn::Mul(hn::Iota(d_, static_cast<T>(l + 1)), step));
+        hn::StoreU(point, d_, lane.points + l);
+        distinct = distinct && hn::AllTrue(d_, hn::Gt(point, before));
+      }
       if (distinct) return true;
       // As multisect: the last bits by bisection.
       const RayFunction<T> g(*lane.source->query, lane.stats);
@@ -177,9 +173,9 @@ class WideMarch {
       const auto t0 = hn::Set(d_, lane.t0), h = hn::Set(d_, lane.h);
       for (int l = 0; l < K; l += L)
         hn::StoreU(hn::Add(t0, hn::Mul(hn::Iota(d_, static_cast<T>(lane.next + l)), h)), d_,
-                   lane.points() + l);
+                   lane.points + l);
     } else {
-      for (int l = 0; l < K; ++l) lane.points()[l] = lane.t_at(std::min(lane.next + l, lane.n));
+      for (int l = 0; l < K; ++l) lane.points[l] = lane.t_at(std::min(lane.next + l, lane.n));
     }
     return true;
   }
@@ -218,7 +214,7 @@ class WideMarch {
       const auto ox = hn::Set(d_, r.ox), oy = hn::Set(d_, r.oy), oz = hn::Set(d_, r.oz);
       const auto dx = hn::Set(d_, r.dx), dy = hn::Set(d_, r.dy), dz = hn::Set(d_, r.dz);
       for (int l = 0; l < K; l += L) {
-        const auto t = hn::LoadU(d_, lane.points() + l);
+        const auto t = hn::LoadU(d_, lane.points + l);
         hn::StoreU(hn::Add(ox, hn::Mul(t, dx)), d_, x + s * K + l);
         hn::StoreU(hn::Add(oy, hn::Mul(t, dy)), d_, y + s * K + l);
         hn::StoreU(hn::Add(oz, hn::Mul(t, dz)), d_, z + s * K + l);
@@ -263,7 +259,7 @@ class WideMarch {
       stats.evals += static_cast<uint64_t>(stop - l);
       stats.steps += static_cast<uint64_t>(stop - l);
       if (infinite & quiet) stats.nonfinite += static_cast<uint64_t>(std::popcount(infinite & quiet));
-      lane.ta = lane.points()[stop - 1];
+      lane.ta = lane.points[stop - 1];
       lane.ga = g[stop - 1];
     }
     lane.next = first + stop;
@@ -276,7 +272,7 @@ class WideMarch {
     count_evaluation(stats, gb);
     ++stats.steps;
     if (std::isnan(gb)) return hand_back(lane);
-    const Bracket<T> br{lane.ta, lane.points()[stop], lane.ga, gb};
+    const Bracket<T> br{lane.ta, lane.points[stop], lane.ga, gb};
     lane.ta = br.b;
     lane.ga = gb;
     ++stats.brackets;
@@ -334,12 +330,12 @@ class WideMarch {
     const unsigned scanned = (1u << counted) - 1;
     if (infinite & scanned) stats.nonfinite += static_cast<uint64_t>(std::popcount(infinite & scanned));
     if (l < K && std::isnan(v[l])) ++stats.nonfinite;
-    if (l < K && v[l] == 0) return settle(lane, Bracket<T>{lane.points()[l], lane.points()[l], v[l], v[l]});
+    if (l < K && v[l] == 0) return settle(lane, Bracket<T>{lane.points[l], lane.points[l], v[l], v[l]});
     if (l < K) {
-      br.b = lane.points()[l], br.gb = v[l];
-      if (l > 0) br.a = lane.points()[l - 1], br.ga = v[l - 1];
+      br.b = lane.points[l], br.gb = v[l];
+      if (l > 0) br.a = lane.points[l - 1], br.ga = v[l - 1];
     } else {
-      br.a = lane.points()[K - 1], br.ga = v[K - 1];
+      br.a = lane.points[K - 1], br.ga = v[K - 1];
     }
     if (!(br.b - br.a > lane.tol)) finish_refinement(lane);
   }

@@ -235,8 +235,15 @@ HWY_INLINE void run_code(const Instruction* code, size_t n, T* HWY_RESTRICT s) {
     break;
 #define ZS_BATCH_AK(ID)                                                     \
   case Op::ID:                                                              \
-    for (int l = 0; l < N; l += L)                                          \
-      hn::StoreU(pow_int(d, hn::LoadU(d, a + l), in.k), d, r + l);          \
+    if (in.k == 2) { /* the common square, decided once for all N lanes */  \
+      for (int l = 0; l < N; l += L) {                                      \
+        const auto v = hn::LoadU(d, a + l);                                 \
+        hn::StoreU(v * v, d, r + l);                                        \
+      }                                                                     \
+    } else {                                                                \
+      for (int l = 0; l < N; l += L)                                        \
+        hn::StoreU(pow_int(d, hn::LoadU(d, a + l), in.k), d, r + l);        \
+    }                                                                       \
     break;
 #define ZS_BATCH_ANY(ID)                                                                  \
   case Op::ID:                                                                            \

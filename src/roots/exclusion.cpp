@@ -6,10 +6,21 @@
 
 #include "roots/fixed_degree.h"
 
+// GCC's vectoriser turns de Casteljau's in-place halving into 16-byte loads that straddle the
+// previous level's two stores, which the CPU cannot forward (measured: 2.4× slower than scalar
+// code at degree 12, 5× slower than the unrolled triangle kept in registers): the isolation is
+// compiled without it. Same arithmetic either way.
+#if defined(__GNUC__) && !defined(__clang__)
+#define ZS_SCALAR_LOOPS __attribute__((optimize("no-tree-vectorize")))
+#else
+#define ZS_SCALAR_LOOPS
+#endif
+
 namespace zs {
 namespace {
 
 constexpr int cap = RayPolynomial::max_degree + 1;
+static_assert(every_degree_max == RayPolynomial::max_degree);
 
 /// ratio[n][i][j] = C(i, j) / C(n, j): b_i = Σ_{j ≤ i} ratio[n][i][j]·a_j. Computed at compile
 /// time (IEEE division either way), so a fixed-degree conversion reads constants.
@@ -53,7 +64,14 @@ BernsteinForm bernstein_form(const RayPolynomial& p) {
   BernsteinForm f;
   f.degree = p.degree;
   double* b = f.b.data();
-  f.largest = with_fixed_degree(p.degree, [&](auto n) { return convert<n()>(p, b); });
+  f.largest = with_every_degree(p.degree, [&](auto n) { return convert<n()>(p, b); });
+  return f;
+}
+
+BernsteinForm generic_kernels::bernstein_form(const RayPolynomial& p) {
+  BernsteinForm f;
+  f.degree = p.degree;
+  f.largest = convert<0>(p, f.b.data());
   return f;
 }
 
@@ -77,10 +95,39 @@ int certain_bernstein_variations(const RayPolynomial& p, double margin) {
 
 namespace {
 
+/// De Casteljau's halving at 1/2 of b[0..n] for degree N = n (N > 0: the loops unrolled, the
+/// triangle in registers) or any n (N = 0): left[0..n] gets the left half's coefficients, the
+/// first entries of the triangle's levels, and b the right half's, the last ones.
+template <int N>
+ZS_SCALAR_LOOPS inline void halve(double* b, double* left, int n_any) {
+  constexpr int size = N > 0 ? N + 1 : cap;
+  const int n = N > 0 ? N : n_any;
+  double w[size];  // a local copy: b and left may be anywhere
+  w[0] = b[0];
+  for (int i = 1; i <= n; ++i) w[i] = b[i];
+  left[0] = w[0];
+#pragma GCC unroll 16
+  for (int level = 1; level <= n; ++level) {
+#pragma GCC unroll 16
+    for (int i = 0; i <= n - level; ++i) w[i] = 0.5 * (w[i] + w[i + 1]);
+    left[level] = w[0];
+  }
+  // w[n − level] was last set at `level`: the right half.
+  for (int i = 0; i <= n; ++i) b[i] = w[i];
+}
+
+template <int N>
+ZS_SCALAR_LOOPS void halves_of(const BernsteinForm& f, BernsteinForm& left, BernsteinForm& right) {
+  left.degree = right.degree = f.degree;
+  right.b = f.b;
+  halve<N>(right.b.data(), left.b.data(), f.degree);
+  left.largest = right.largest = f.largest;
+}
+
 /// certain_first_isolation for degree N = n (N > 0: fixed, the loops unrolled) or any n ≤
 /// RayPolynomial::max_degree (N = 0).
 template <int N>
-BernsteinIsolation isolate(const BernsteinForm& f, int max_depth, double margin) {
+ZS_SCALAR_LOOPS BernsteinIsolation isolate(const BernsteinForm& f, int max_depth, double margin) {
   constexpr int size = N > 0 ? N + 1 : cap;
   const int n = N > 0 ? N : f.degree;
   constexpr int max_levels = 16;
@@ -116,16 +163,9 @@ BernsteinIsolation isolate(const BernsteinForm& f, int max_depth, double margin)
     }
     if (leaf->depth == max_depth) return {BernsteinIsolation::Kind::undecided, 0, 1, halvings};
     ++halvings;
-    // Halve: the left half's coefficients are the first entries of de Casteljau's triangle
-    // (kept here), the right half's the last (moved down a slot; the left one goes on top).
     Leaf& right = *leaf;
     Leaf& left = *(leaf + 1);
-    left.b[0] = b[0];
-    for (int level = 1; level <= n; ++level) {
-      for (int i = 0; i <= n - level; ++i) b[i] = 0.5 * (b[i] + b[i + 1]);
-      left.b[level] = b[0];
-    }
-    // b now holds the right half's coefficients: b[n − level] was set at `level`.
+    halve<N>(b, left.b, n);  // b becomes the right half; the left one goes on top
     left.lo = right.lo;
     right.lo += 0.5 * width;
     left.depth = ++right.depth;
@@ -135,8 +175,22 @@ BernsteinIsolation isolate(const BernsteinForm& f, int max_depth, double margin)
 
 }  // namespace
 
+void bernstein_halves(const BernsteinForm& f, BernsteinForm& left, BernsteinForm& right) {
+  with_every_degree(f.degree, [&](auto n) { halves_of<n()>(f, left, right); });
+}
+
+void generic_kernels::bernstein_halves(const BernsteinForm& f, BernsteinForm& left,
+                                       BernsteinForm& right) {
+  halves_of<0>(f, left, right);
+}
+
 BernsteinIsolation certain_first_isolation(const BernsteinForm& p, int max_depth, double margin) {
-  return with_fixed_degree(p.degree, [&](auto n) { return isolate<n()>(p, max_depth, margin); });
+  return with_every_degree(p.degree, [&](auto n) { return isolate<n()>(p, max_depth, margin); });
+}
+
+BernsteinIsolation generic_kernels::certain_first_isolation(const BernsteinForm& f, int max_depth,
+                                                            double margin) {
+  return isolate<0>(f, max_depth, margin);
 }
 
 BernsteinIsolation certain_first_isolation(const RayPolynomial& p, int max_depth, double margin) {

@@ -13,7 +13,8 @@ namespace zs {
 
 /// P's Bernstein coefficients on [0, 1], b_i = Σ_{j ≤ i} C(i, j)/C(n, j)·c_j (Farouki & Rajan
 /// 1987), and their largest magnitude: computed once per ray and shared by the certificates
-/// below. Degrees 2…8 by unrolled fixed-degree loops, the same sums in the same order.
+/// below. Degrees 2…16 by unrolled loops per degree (roots/fixed_degree), the generic loop's sums
+/// in its order.
 struct BernsteinForm {
   std::array<double, RayPolynomial::max_degree + 1> b;  ///< b[0..degree]
   double largest = 0;                                    ///< max |b_i|
@@ -55,6 +56,19 @@ BernsteinIsolation certain_first_isolation(const RayPolynomial& p, int max_depth
                                            double margin = 1e-6);
 BernsteinIsolation certain_first_isolation(const BernsteinForm& f, int max_depth,
                                            double margin = 1e-6);
+
+/// De Casteljau's halving of f at 1/2: the Bernstein forms of P on [0, ½] and [½, 1], each as
+/// a polynomial in its own [0, 1] (largest: f's, the bound the isolation judges leaves by).
+void bernstein_halves(const BernsteinForm& f, BernsteinForm& left, BernsteinForm& right);
+
+/// The generic loops over a run-time degree, which the kernels per degree above reproduce bit
+/// for bit (tests/roots/isolation_test).
+namespace generic_kernels {
+BernsteinForm bernstein_form(const RayPolynomial& p);
+void bernstein_halves(const BernsteinForm& f, BernsteinForm& left, BernsteinForm& right);
+BernsteinIsolation certain_first_isolation(const BernsteinForm& f, int max_depth,
+                                           double margin = 1e-6);
+}  // namespace generic_kernels
 
 /// True only when P(0) and P(1) have opposite signs, each beyond its rounding bound: a root of
 /// odd multiplicity lies in (0, 1).

@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <complex>
 #include <random>
 #include <vector>
@@ -99,6 +101,58 @@ TEST(BernsteinIsolation, AShadowRayLeavingItsSurfaceThroughAnotherSheet) {
               Kind::none)
         << delta;
   }
+}
+
+/// A polynomial of `degree` from random real roots (some in [0, 1]) and complex pairs.
+RayPolynomial random_polynomial(std::mt19937& random, int degree) {
+  std::uniform_real_distribution<double> real(-0.5, 1.5), im(0.0, 0.3), unit(0, 1);
+  std::vector<double> roots;
+  std::vector<std::complex<double>> pairs;
+  while (static_cast<int>(roots.size() + 2 * pairs.size()) < degree) {
+    if (degree - static_cast<int>(roots.size() + 2 * pairs.size()) >= 2 && unit(random) < 0.4)
+      pairs.emplace_back(real(random), im(random));
+    else
+      roots.push_back(real(random));
+  }
+  return from_roots(roots, pairs, unit(random) < 0.5 ? 1 : -2);
+}
+
+void expect_same_bits(const BernsteinForm& a, const BernsteinForm& b, int degree) {
+  ASSERT_EQ(a.degree, b.degree);
+  EXPECT_EQ(std::bit_cast<uint64_t>(a.largest), std::bit_cast<uint64_t>(b.largest)) << degree;
+  for (int i = 0; i <= a.degree; ++i)
+    EXPECT_EQ(std::bit_cast<uint64_t>(a.b[static_cast<size_t>(i)]),
+              std::bit_cast<uint64_t>(b.b[static_cast<size_t>(i)]))
+        << "degree " << degree << " b_" << i;
+}
+
+// The kernels per degree (roots/fixed_degree: 2…16) are the generic loops unrolled: the same
+// sums in the same order, so the same bits; and de Casteljau's halves are P on each half.
+TEST(BernsteinKernels, EveryDegreeGivesTheGenericLoopsBits) {
+  std::mt19937 random(5);
+  for (int degree = 1; degree <= RayPolynomial::max_degree; ++degree)
+    for (int trial = 0; trial < 50; ++trial) {
+      const RayPolynomial p = random_polynomial(random, degree);
+      const BernsteinForm f = bernstein_form(p);
+      expect_same_bits(f, generic_kernels::bernstein_form(p), degree);
+      BernsteinForm left, right, generic_left, generic_right;
+      bernstein_halves(f, left, right);
+      generic_kernels::bernstein_halves(f, generic_left, generic_right);
+      expect_same_bits(left, generic_left, degree);
+      expect_same_bits(right, generic_right, degree);
+      for (double s : {0.0, 0.3, 0.5, 0.9, 1.0}) {
+        EXPECT_NEAR(bernstein_sum(left, s), p(0.5 * s), 1e-12 * (1 + f.largest)) << degree;
+        EXPECT_NEAR(bernstein_sum(right, s), p(0.5 + 0.5 * s), 1e-12 * (1 + f.largest)) << degree;
+      }
+      for (int depth : {0, 2, 4, 8}) {
+        const BernsteinIsolation a = certain_first_isolation(f, depth);
+        const BernsteinIsolation b = generic_kernels::certain_first_isolation(f, depth);
+        EXPECT_EQ(a.kind, b.kind) << degree;
+        EXPECT_EQ(a.lo, b.lo) << degree;
+        EXPECT_EQ(a.hi, b.hi) << degree;
+        EXPECT_EQ(a.halvings, b.halvings) << degree;
+      }
+    }
 }
 
 // Random polynomials of degree 2…12 from real roots and complex pairs: whatever the isolation

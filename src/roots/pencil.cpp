@@ -6,7 +6,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "roots/fixed_degree.h"
+#include "roots/pencil_sum.h"
 
 namespace zs {
 namespace {
@@ -26,42 +26,19 @@ double nearest_centre(double u, double v, double e_length) {
   return -w / (e_length * e_length + w);
 }
 
-/// q_k = Σ_{i + j ≤ limit(k)} t_kij·T_i(û)·T_j(v̂) for k = 0 … n, from a tile's packed fit t:
-/// for degree N (N > 0: the loops unrolled, chosen once per pencil by degree) or n (N = 0), the
-/// same sums in the same order either way.
-template <int N, LinePencil::Kind K>
-bool fit_sum_of(int n_any, const double* t, double uh, double vh, double shift, double span,
-                double* c) {
+/// The fit's q_k at (û, v̂) (roots/pencil_sum: every k at once), shifted and scaled
+/// (shift_and_scale) to the query's span. Each q_k is the sum over j, then over i, in that
+/// order, of the terms a loop over one k would add, plus terms of zero past limit(k), which
+/// change nothing but perhaps the sign of a zero.
+bool fit_sum(int n, const double* t, double uh, double vh, double shift, double span, double* c) {
   constexpr int cap = RayPolynomial::max_degree + 1;
-  const int n = N > 0 ? N : n_any;
   double tu[cap], tv[cap];
   chebyshev_values(uh, n, tu);
   chebyshev_values(vh, n, tv);
-  for (int k = 0; k <= n; ++k) {
-    const int top = limit(K, n, k);
-    double s = 0;
-    for (int i = 0; i <= top; ++i) {
-      double row = 0;
-      for (int j = 0; j <= top - i; ++j) row += *t++ * tv[j];
-      s += row * tu[i];
-    }
-    c[k] = s;
-  }
+  alignas(64) double sums[pencil_lanes(RayPolynomial::max_degree)];
+  pencil_sums(t, n, tu, tv, sums);
+  std::copy(sums, sums + n + 1, c);
   return shift_and_scale(c, n, shift, span);
-}
-
-template <LinePencil::Kind K>
-bool fit_sum_kind(int n, const double* t, double uh, double vh, double shift, double span,
-                  double* c) {
-  return with_fixed_degree(n, [&](auto k) { return fit_sum_of<k(), K>(n, t, uh, vh, shift, span, c); });
-}
-
-/// The fit's q_k at (û, v̂), shifted and scaled (shift_and_scale) to the query's span.
-bool fit_sum(int n, LinePencil::Kind kind, const double* t, double uh, double vh, double shift,
-             double span, double* c) {
-  if (kind == LinePencil::Kind::point)
-    return fit_sum_kind<LinePencil::Kind::point>(n, t, uh, vh, shift, span, c);
-  return fit_sum_kind<LinePencil::Kind::direction>(n, t, uh, vh, shift, span, c);
 }
 
 }  // namespace
@@ -170,11 +147,11 @@ LinePencil::LinePencil(const expr::Tape& field, const glm::dvec3& lo, const glm:
       tile.u_scale = 2 / (t_u_hi - t_u_lo);
       tile.v0 = t_v_lo;
       tile.v_scale = 2 / (t_v_hi - t_v_lo);
-      for (int k = 0; k <= n_; ++k) {
-        const int top = limit(kind_, n_, k);
-        for (int i = 0; i <= top; ++i)
-          for (int j = 0; j <= top - i; ++j) tile.t.push_back(fit.chebyshev(k, i, j));
-      }
+      const int lanes = pencil_lanes(n_);
+      for (int i = 0; i <= n_; ++i)
+        for (int j = 0; j <= n_ - i; ++j)
+          for (int k = 0; k < lanes; ++k)
+            tile.t.push_back(k <= n_ && i + j <= limit(kind_, n_, k) ? fit.chebyshev(k, i, j) : 0.0);
     }
   tiles_ = tiles;
   valid_ = true;
@@ -231,7 +208,7 @@ bool LinePencil::restrict(const RayQuery& q, RayPolynomial& p) const {
   // σ = σ0 + t·(d·ê)/|e| along the query, and the tile's fit is in σ − σc; the solvers want
   // s ∈ [0, 1] over [t0, t1].
   const double rate = dn / e_length_;
-  if (!fit_sum(n_, kind_, tile.t.data(), uh, vh, sigma0 - tile.sigma_c + q.t0 * rate, span * rate,
+  if (!fit_sum(n_, tile.t.data(), uh, vh, sigma0 - tile.sigma_c + q.t0 * rate, span * rate,
                p.c.data()))
     return false;
   p.t0 = q.t0;

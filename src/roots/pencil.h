@@ -92,7 +92,8 @@ class LinePencil final : public PolynomialSource {
   struct Tile {
     double u0 = 0, u_scale = 1, v0 = 0, v_scale = 1;  ///< û = (u − u0)·u_scale − 1
     double sigma_c = 0;
-    /// Per k, per i, the coefficients of T_i(û)·T_j(v̂) for j = 0 … limit(k) − i, packed.
+    /// Per i, per j ≤ n − i, the coefficients of T_i(û)·T_j(v̂) in q_0 … q_n side by side
+    /// (zero where i + j > limit(k), and in the lanes past n: pencil_lanes(n), roots/pencil_sum).
     std::vector<double> t;
   };
   int tiles_ = 0;                                   ///< per side

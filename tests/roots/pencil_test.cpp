@@ -6,10 +6,14 @@
 // radii away; the Jet's own error is ≤ 1e-14), and the same any-root answers from the Sturm
 // strategy. Lights 1.05 … 1.5 radii away get tiled pencils (2×2 … 4×4 fits) held to the same
 // bound (measured: ≤ 5e-12 on the octic, ≤ 3e-13 up to degree 7). And what the pencil refuses
-// to serve.
+// to serve. The pencil's sums in vector lanes (roots/pencil_sum) against the same sums one
+// coefficient at a time, to the bit, on every Highway target this CPU runs.
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -17,8 +21,11 @@
 #include <gtest/gtest.h>
 
 #include "roots/pencil.h"
+#include "roots/pencil_sum.h"
 #include "roots/polynomial.h"
 #include "expr/expand.h"
+#include "hwy/targets.h"
+#include "../support/hwy_targets.h"
 
 namespace zs {
 namespace {
@@ -201,6 +208,39 @@ INSTANTIATE_TEST_SUITE_P(SurfacesAndLights, Pencil,
                            return std::string(std::get<0>(test.param).name) + "_" +
                                   std::get<1>(test.param).name;
                          });
+
+TEST(PencilSums, EveryCoefficientInLanesGivesTheOneAtATimeBits) {
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> coefficient(-3, 3), chebyshev(-1, 1);
+  for (int64_t target : testing_support::hwy_targets()) {
+    hwy::SetSupportedTargetsForTest(target);
+    SCOPED_TRACE(hwy::TargetName(target));
+    for (int n = 1; n <= RayPolynomial::max_degree; ++n)
+      for (int trial = 0; trial < 20; ++trial) {
+        const int lanes = pencil_lanes(n);
+        ASSERT_GE(lanes, n + 1);
+        ASSERT_EQ(lanes % 8, 0);
+        std::vector<double> t(static_cast<size_t>((n + 1) * (n + 2) / 2 * lanes));
+        for (double& v : t) v = coefficient(rng);
+        double tu[RayPolynomial::max_degree + 1], tv[RayPolynomial::max_degree + 1];
+        for (int i = 0; i <= n; ++i) tu[i] = chebyshev(rng), tv[i] = chebyshev(rng);
+        std::vector<double> sums(static_cast<size_t>(lanes));
+        pencil_sums(t.data(), n, tu, tv, sums.data());
+        for (int k = 0; k < lanes; ++k) {
+          double s = 0;
+          size_t term = 0;
+          for (int i = 0; i <= n; ++i) {
+            double row = 0;
+            for (int j = 0; j <= n - i; ++j, ++term) row += t[term * static_cast<size_t>(lanes) + static_cast<size_t>(k)] * tv[j];
+            s += row * tu[i];
+          }
+          EXPECT_EQ(std::bit_cast<uint64_t>(sums[static_cast<size_t>(k)]), std::bit_cast<uint64_t>(s))
+              << "n " << n << " k " << k;
+        }
+      }
+  }
+  hwy::SetSupportedTargetsForTest(0);
+}
 
 TEST(Pencil, RefusesWhatItCannotServe) {
   EvalStats s;

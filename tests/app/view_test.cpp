@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../support/run_command.h"
+#include "app/view/view_frames.h"
 #include "image/image_io.h"
 
 namespace zs {
@@ -273,6 +274,19 @@ TEST(View, HeatMapsColourByCostAndByErrorClass) {
   const auto centre = pixel(error->body, 20, 20);
   for (const auto& mask : {both_miss, false_miss, false_hit, tangent}) EXPECT_NE(centre, mask);
   EXPECT_NE(centre, pixel(shaded->body, 20, 20));
+}
+
+TEST(View, CoarseFramesUseBrickSpansFrom448SquaredSamples) {
+  // bench/README.md's measurement: below 448² camera samples a coarse frame is faster without
+  // the spans' fixed projection cost, from 512² faster with it; the page's previews (a quarter
+  // of the canvas each way, 1 sample) are well below.
+  EXPECT_FALSE(coarse_frame_brick_spans(128, 128, 1));
+  EXPECT_FALSE(coarse_frame_brick_spans(447, 448, 1));
+  EXPECT_TRUE(coarse_frame_brick_spans(448, 448, 1));
+  EXPECT_TRUE(coarse_frame_brick_spans(512, 512, 1));
+  EXPECT_TRUE(coarse_frame_brick_spans(256, 256, 4));  // samples count as rays do
+  EXPECT_FALSE(coarse_frame_brick_spans(1, 4096, 1));
+  EXPECT_TRUE(coarse_frame_brick_spans(4096, 4096, 64));  // no overflow
 }
 
 TEST(View, SigtermStopsCleanly) {

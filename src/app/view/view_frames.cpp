@@ -73,6 +73,10 @@ ViewFigures figures_of(const RenderStats& s) {
 
 }  // namespace
 
+bool coarse_frame_brick_spans(int width, int height, int samples) {
+  return static_cast<long>(width) * height * samples >= kCoarseBrickSpansMinSamples;
+}
+
 std::vector<uint8_t> film_rgba(const Film& film) {
   std::vector<uint8_t> out(4 * film.pixel_count());
   for (int y = 0; y < film.height(); ++y)
@@ -83,14 +87,15 @@ std::vector<uint8_t> film_rgba(const Film& film) {
   return out;
 }
 
-RenderOptions ViewRenderer::options(const std::atomic<bool>* cancel, bool coarse) const {
+RenderOptions ViewRenderer::options(const std::atomic<bool>* cancel, const ViewRequest* coarse) const {
   RenderOptions o;
   o.threads = threads_;
   o.progress = false;
   o.planes = FilmPlanes::colour_only();
-  // Brick spans project every occupied brick into the image once per render: on a coarse
-  // frame that costs more than it saves (bench/view_fps.sh, kummer 128²: 82 → 51 ms a frame).
-  if (coarse) o.brick_spans = false;
+  // Brick spans project every occupied brick into the image once per render: on a small
+  // coarse frame that costs more than it saves (--tune brick_spans decides over this).
+  if (coarse && !coarse_frame_brick_spans(coarse->width, coarse->height, coarse->samples))
+    o.brick_spans = false;
   apply_tuning(tuning_, o);
   o.cancel = cancel;
   return o;
@@ -142,7 +147,8 @@ ViewFrame ViewRenderer::frame(const ViewScene& scene, const ViewRequest& request
     return frame;
   }
   const Scene& run_scene = scene_for(scene, request, false);
-  RenderOptions o = options(mine.get(), request.coarse);
+  const ViewRequest* coarse = request.coarse ? &request : nullptr;
+  RenderOptions o = options(mine.get(), coarse);
   if (request.heat == Heat::evals) o.planes.evals = true;
   if (request.heat == Heat::error) o.planes = FilmPlanes::all();
   RenderResult run = render_view(run_scene, o);
@@ -160,7 +166,7 @@ ViewFrame ViewRenderer::frame(const ViewScene& scene, const ViewRequest& request
   } else {
     // The reference as compare renders it: one Jet restriction per ray.
     const Scene& ref_scene = scene_for(scene, request, true);
-    RenderOptions ro = options(mine.get(), request.coarse);
+    RenderOptions ro = options(mine.get(), coarse);
     ro.planes = FilmPlanes::all();
     ro.coherent = false;
     RenderResult reference = render_view(ref_scene, ro);

@@ -51,7 +51,9 @@ class ViewRenderer {
   /// The built scene for `request`, rebuilt only when its objects change (parameters,
   /// strategy, shadows); the camera and size are set on it. Call with render_mutex_ held.
   const Scene& scene_for(const ViewScene& scene, const ViewRequest& request, bool reference);
-  RenderOptions options(const std::atomic<bool>* cancel, bool coarse = false) const;
+  /// The options of a frame; `coarse`: the request of a coarse frame (brick spans by
+  /// coarse_frame_brick_spans).
+  RenderOptions options(const std::atomic<bool>* cancel, const ViewRequest* coarse = nullptr) const;
 
   int threads_;
   Tuning tuning_;
@@ -65,6 +67,15 @@ class ViewRenderer {
   };
   Cached run_, reference_;
 };
+
+/// Whether a coarse frame of width × height pixels at `samples` uses brick spans (refined frames
+/// always do, as `zeroset render`): their cost is about fixed per render — every occupied brick
+/// projected into the camera's image and into each point light's 512² one, 45–110 ms here — and
+/// what they save grows with the camera samples. Measured (march-bisect, 2 threads, seven
+/// catalogue surfaces, bench/README.md): off is faster up to 320², mixed at 448², on is faster
+/// at 512² on every surface (kummer 216 against 267 ms); so on from 448² samples.
+inline constexpr long kCoarseBrickSpansMinSamples = 448L * 448;
+bool coarse_frame_brick_spans(int width, int height, int samples);
 
 /// Linear colour to the 8-bit sRGB RGBA a canvas shows.
 std::vector<uint8_t> film_rgba(const Film& film);

@@ -55,9 +55,10 @@ struct ViewRequest {
   std::optional<std::string> strategy;   ///< every object's strategy; unset: the file's
   std::map<std::string, double> params;  ///< by name, each within its ViewParam range
   Heat heat = Heat::none;
-  /// A preview while input goes on (`coarse=1`): rendered by the fastest path for a small
-  /// image even where its last bits differ from `zeroset render`'s (brick spans off, unless
-  /// --tune says). Saved scenes reproduce the frames without it.
+  /// A preview while input goes on (`coarse=1`): rendered by the fastest path for its size
+  /// even where its last bits differ from `zeroset render`'s (brick spans off below 448²
+  /// samples, coarse_frame_brick_spans, unless --tune says). Saved scenes reproduce the frames
+  /// without it.
   bool coarse = false;
 };
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "roots/exclusion.h"
 #include "roots/polynomial.h"
 
 namespace zs {
@@ -12,24 +13,11 @@ namespace {
 constexpr int cap = RayPolynomial::max_degree + 1;
 using Coefficients = std::array<double, cap>;
 
-/// C(n, k) for n ≤ 16, exact in double.
-double binomial(int n, int k) {
-  double r = 1;
-  for (int i = 1; i <= k; ++i) r = r * (n - k + i) / i;
-  return r;
-}
-
-/// Splits b (on [lo, hi]) at the midpoint: `left` and `right` get the halves' coefficients.
+/// Splits b (on [lo, hi]) at the midpoint: `left` and `right` get the halves' coefficients
+/// (roots/exclusion's kernels per degree).
 void de_casteljau_half(const Coefficients& b, int n, Coefficients& left, Coefficients& right) {
-  Coefficients w = b;
-  left[0] = w[0];
-  right[static_cast<size_t>(n)] = w[static_cast<size_t>(n)];
-  for (int level = 1; level <= n; ++level) {
-    for (int i = 0; i <= n - level; ++i)
-      w[static_cast<size_t>(i)] = 0.5 * (w[static_cast<size_t>(i)] + w[static_cast<size_t>(i + 1)]);
-    left[static_cast<size_t>(level)] = w[0];
-    right[static_cast<size_t>(n - level)] = w[static_cast<size_t>(n - level)];
-  }
+  right = b;
+  bernstein_halves(right.data(), left.data(), n);
 }
 
 /// P′ on [lo, hi] has Bernstein coefficients proportional to b[i+1] − b[i].
@@ -53,14 +41,10 @@ struct Derivative {
 }  // namespace
 
 std::array<double, RayPolynomial::max_degree + 1> bernstein_coefficients(const RayPolynomial& p) {
-  // b_i = Σ_{j ≤ i} C(i, j)/C(n, j) · a_j (Farouki & Rajan 1987).
-  const int n = p.degree;
+  // b_i = Σ_{j ≤ i} C(i, j)/C(n, j) · a_j (Farouki & Rajan 1987), by roots/exclusion's kernels.
+  const BernsteinForm f = bernstein_form(p);
   Coefficients b{};
-  for (int i = 0; i <= n; ++i) {
-    double s = 0;
-    for (int j = 0; j <= i; ++j) s += binomial(i, j) / binomial(n, j) * p.c[static_cast<size_t>(j)];
-    b[static_cast<size_t>(i)] = s;
-  }
+  std::copy(f.b.begin(), f.b.begin() + p.degree + 1, b.begin());
   return b;
 }
 

@@ -179,6 +179,10 @@ void bernstein_halves(const BernsteinForm& f, BernsteinForm& left, BernsteinForm
   with_every_degree(f.degree, [&](auto n) { halves_of<n()>(f, left, right); });
 }
 
+void bernstein_halves(double* b, double* left, int n) {
+  with_every_degree(n, [&](auto k) { halve<k()>(b, left, n); });
+}
+
 void generic_kernels::bernstein_halves(const BernsteinForm& f, BernsteinForm& left,
                                        BernsteinForm& right) {
   halves_of<0>(f, left, right);

@@ -60,6 +60,9 @@ BernsteinIsolation certain_first_isolation(const BernsteinForm& f, int max_depth
 /// De Casteljau's halving of f at 1/2: the Bernstein forms of P on [0, ½] and [½, 1], each as
 /// a polynomial in its own [0, 1] (largest: f's, the bound the isolation judges leaves by).
 void bernstein_halves(const BernsteinForm& f, BernsteinForm& left, BernsteinForm& right);
+/// The same on coefficients b[0..n], n ≤ RayPolynomial::max_degree: left[0..n] gets the left
+/// half's, b the right half's (the Descartes strategy's halvings).
+void bernstein_halves(double* b, double* left, int n);
 
 /// The generic loops over a run-time degree, which the kernels per degree above reproduce bit
 /// for bit (tests/roots/isolation_test).

@@ -97,9 +97,11 @@ namespace {
 
 /// De Casteljau's halving at 1/2 of b[0..n] for degree N = n (N > 0: the loops unrolled, the
 /// triangle in registers) or any n (N = 0): left[0..n] gets the left half's coefficients, the
-/// first entries of the triangle's levels, and b the right half's, the last ones.
+/// first entries of the triangle's levels, and b the right half's, the last ones. Not inlined:
+/// three inlined copies per degree took the ASan build's compile of this file from 7 to 22 s,
+/// and the call costs nothing measurable.
 template <int N>
-ZS_SCALAR_LOOPS inline void halve(double* b, double* left, int n_any) {
+ZS_SCALAR_LOOPS [[gnu::noinline]] void halve(double* b, double* left, int n_any) {
   constexpr int size = N > 0 ? N + 1 : cap;
   const int n = N > 0 ? N : n_any;
   double w[size];  // a local copy: b and left may be anywhere

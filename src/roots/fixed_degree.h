@@ -32,9 +32,9 @@ inline constexpr int every_degree_max = 16;
 
 /// kernel(std::integral_constant<int, N>{}) for n = N in 2…every_degree_max, else the generic
 /// kernel(std::integral_constant<int, 0>{}): for kernels small enough that fifteen copies
-/// compile in about a second (measured: roots/exclusion.cpp 1.3 → 2.0 s, 3.6 → 7.0 s in the ASan build), whose generic loop
-/// costs several times the unrolled one (de Casteljau's halving: its triangle in registers
-/// instead of memory, 4× at degree 12).
+/// compile in seconds (measured: roots/exclusion.cpp 1.3 → 2.0 s, and 3.6 → 7.0 s in the ASan
+/// build) and whose generic loop costs several times the unrolled one (de Casteljau's halving:
+/// its triangle in registers instead of memory, 4× at degree 12).
 template <class Kernel>
 decltype(auto) with_every_degree(int n, Kernel&& kernel) {
   switch (n) {

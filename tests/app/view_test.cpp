@@ -276,17 +276,35 @@ TEST(View, HeatMapsColourByCostAndByErrorClass) {
   EXPECT_NE(centre, pixel(shaded->body, 20, 20));
 }
 
-TEST(View, CoarseFramesUseBrickSpansFrom448SquaredSamples) {
-  // bench/README.md's measurement: below 448² camera samples a coarse frame is faster without
-  // the spans' fixed projection cost, from 512² faster with it; the page's previews (a quarter
-  // of the canvas each way, 1 sample) are well below.
-  EXPECT_FALSE(coarse_frame_brick_spans(128, 128, 1));
-  EXPECT_FALSE(coarse_frame_brick_spans(447, 448, 1));
-  EXPECT_TRUE(coarse_frame_brick_spans(448, 448, 1));
-  EXPECT_TRUE(coarse_frame_brick_spans(512, 512, 1));
-  EXPECT_TRUE(coarse_frame_brick_spans(256, 256, 4));  // samples count as rays do
-  EXPECT_FALSE(coarse_frame_brick_spans(1, 4096, 1));
-  EXPECT_TRUE(coarse_frame_brick_spans(4096, 4096, 64));  // no overflow
+TEST(View, CoarseFramesTakeTheFasterWayOfBrickSpans) {
+  const long small = 128 * 128, large = 512 * 512;
+  CoarseSpansChoice choice;
+  // Below 320² samples never: their fixed cost exceeds what a small frame's rays save.
+  EXPECT_FALSE(choice.next(small));
+  EXPECT_FALSE(choice.next(CoarseSpansChoice::kMinSamples - 1));
+  // From there each way once, spans first.
+  ASSERT_TRUE(choice.next(large));
+  choice.record(true, 114);
+  ASSERT_FALSE(choice.next(large));
+  choice.record(false, 181);
+  // Then the faster one, the other tried again after probe_every − 1 frames.
+  int with = 0;
+  for (int frame = 1; frame < CoarseSpansChoice::probe_every; ++frame) {
+    with += choice.next(large);
+    choice.record(true, 110 + frame % 3);
+  }
+  EXPECT_EQ(with, CoarseSpansChoice::probe_every - 1);
+  ASSERT_FALSE(choice.next(large));  // the probe
+  choice.record(false, 90);          // now faster: the load or the view changed
+  EXPECT_FALSE(choice.next(large));
+  choice.record(false, 92);
+  EXPECT_FALSE(choice.next(large));
+  EXPECT_FALSE(choice.next(small));
+  // A surface whose spans cost more than they save (clebsch_cubic at 512²).
+  CoarseSpansChoice other;
+  other.record(other.next(large), 285);
+  other.record(other.next(large), 127);
+  EXPECT_FALSE(other.next(large));
 }
 
 TEST(View, SigtermStopsCleanly) {

@@ -73,8 +73,19 @@ ViewFigures figures_of(const RenderStats& s) {
 
 }  // namespace
 
-bool coarse_frame_brick_spans(int width, int height, int samples) {
-  return static_cast<long>(width) * height * samples >= kCoarseBrickSpansMinSamples;
+bool CoarseSpansChoice::next(long samples) const {
+  if (samples < kMinSamples) return false;
+  if (ms_[1] < 0) return true;
+  if (ms_[0] < 0) return false;
+  const bool faster = ms_[1] < ms_[0];
+  return since_probe_ + 1 >= probe_every ? !faster : faster;
+}
+
+void CoarseSpansChoice::record(bool spans, double ms) {
+  // The first try of each way counts as a probe, as does a try of the slower way.
+  const bool probe = ms_[0] < 0 || ms_[1] < 0 || spans != (ms_[1] < ms_[0]);
+  ms_[spans ? 1 : 0] = ms;
+  since_probe_ = probe ? 0 : since_probe_ + 1;
 }
 
 std::vector<uint8_t> film_rgba(const Film& film) {
@@ -92,10 +103,11 @@ RenderOptions ViewRenderer::options(const std::atomic<bool>* cancel, const ViewR
   o.threads = threads_;
   o.progress = false;
   o.planes = FilmPlanes::colour_only();
-  // Brick spans project every occupied brick into the image once per render: on a small
-  // coarse frame that costs more than it saves (--tune brick_spans decides over this).
-  if (coarse && !coarse_frame_brick_spans(coarse->width, coarse->height, coarse->samples))
-    o.brick_spans = false;
+  // Brick spans project every occupied brick into the image once per render: on a coarse
+  // frame that may cost more than it saves (--tune brick_spans decides over this).
+  if (coarse)
+    o.brick_spans = spans_choice_.next(static_cast<long>(coarse->width) * coarse->height *
+                                       coarse->samples);
   apply_tuning(tuning_, o);
   o.cancel = cancel;
   return o;
@@ -148,6 +160,10 @@ ViewFrame ViewRenderer::frame(const ViewScene& scene, const ViewRequest& request
   }
   const Scene& run_scene = scene_for(scene, request, false);
   const ViewRequest* coarse = request.coarse ? &request : nullptr;
+  if (coarse) {
+    const std::string key = fmt::format("{}{}x{}x{}", run_.key, request.width, request.height, request.samples);
+    if (key != spans_key_) spans_choice_ = {}, spans_key_ = key;
+  }
   RenderOptions o = options(mine.get(), coarse);
   if (request.heat == Heat::evals) o.planes.evals = true;
   if (request.heat == Heat::error) o.planes = FilmPlanes::all();
@@ -156,6 +172,7 @@ ViewFrame ViewRenderer::frame(const ViewScene& scene, const ViewRequest& request
     frame.superseded = true;
     return frame;
   }
+  if (coarse) spans_choice_.record(o.brick_spans, 1e3 * (run.stats.seconds + run.stats.setup_seconds));
   frame.width = run.film.width();
   frame.height = run.film.height();
   frame.figures = figures_of(run.stats);

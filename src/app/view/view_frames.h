@@ -33,6 +33,31 @@ struct ViewFrame {
   ViewFigures figures;
 };
 
+/// Whether coarse frames use brick spans (refined frames always do, as `zeroset render`). Their
+/// cost is about fixed per render — every occupied brick projected into the camera's image and
+/// into each point light's 512² one: 30–170 ms here, by surface — and what they save grows with
+/// the camera samples and differs by surface too. Measured (bench/README.md, march-bisect, two
+/// threads, seven catalogue surfaces): without them every surface was faster up to 256² samples
+/// and most at 320²; at 512² kummer, barth_sextic and endrass_octic were faster with them
+/// (kummer 114 against 181 ms a frame), clebsch_cubic, sphere and chmutov_octic without (clebsch
+/// 285 against 127). So: never below kMinSamples; from there, measured per scene and frame size —
+/// each way once, then the faster one, the other tried again every probe_every frames (the view
+/// changes as the user drags; so may the machine's load).
+class CoarseSpansChoice {
+ public:
+  static constexpr long kMinSamples = 320L * 320;
+  static constexpr int probe_every = 32;
+
+  /// Whether the next coarse frame of `samples` (width · height · samples) uses the spans.
+  bool next(long samples) const;
+  /// A coarse frame's cost (setup and pixel loop, ms) with or without the spans.
+  void record(bool spans, double ms);
+
+ private:
+  double ms_[2] = {-1, -1};  ///< the latest frame's cost without [0] and with [1] the spans
+  int since_probe_ = 0;      ///< frames since the slower way was last tried
+};
+
 class ViewRenderer {
  public:
   ViewRenderer(int threads, Tuning tuning) : threads_(threads), tuning_(std::move(tuning)) {}
@@ -52,7 +77,7 @@ class ViewRenderer {
   /// strategy, shadows); the camera and size are set on it. Call with render_mutex_ held.
   const Scene& scene_for(const ViewScene& scene, const ViewRequest& request, bool reference);
   /// The options of a frame; `coarse`: the request of a coarse frame (brick spans by
-  /// coarse_frame_brick_spans).
+  /// spans_choice_).
   RenderOptions options(const std::atomic<bool>* cancel, const ViewRequest* coarse = nullptr) const;
 
   int threads_;
@@ -66,16 +91,10 @@ class ViewRenderer {
     std::optional<Scene> scene;
   };
   Cached run_, reference_;
+  /// Coarse frames' brick spans for run_'s scene at spans_key_'s size and samples.
+  CoarseSpansChoice spans_choice_;
+  std::string spans_key_;
 };
-
-/// Whether a coarse frame of width × height pixels at `samples` uses brick spans (refined frames
-/// always do, as `zeroset render`): their cost is about fixed per render — every occupied brick
-/// projected into the camera's image and into each point light's 512² one, 45–110 ms here — and
-/// what they save grows with the camera samples. Measured (march-bisect, 2 threads, seven
-/// catalogue surfaces, bench/README.md): off is faster up to 320², mixed at 448², on is faster
-/// at 512² on every surface (kummer 216 against 267 ms); so on from 448² samples.
-inline constexpr long kCoarseBrickSpansMinSamples = 448L * 448;
-bool coarse_frame_brick_spans(int width, int height, int samples);
 
 /// Linear colour to the 8-bit sRGB RGBA a canvas shows.
 std::vector<uint8_t> film_rgba(const Film& film);

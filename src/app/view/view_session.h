@@ -56,9 +56,9 @@ struct ViewRequest {
   std::map<std::string, double> params;  ///< by name, each within its ViewParam range
   Heat heat = Heat::none;
   /// A preview while input goes on (`coarse=1`): rendered by the fastest path for its size
-  /// even where its last bits differ from `zeroset render`'s (brick spans off below 448²
-  /// samples, coarse_frame_brick_spans, unless --tune says). Saved scenes reproduce the frames
-  /// without it.
+  /// even where its last bits differ from `zeroset render`'s (brick spans off below 320²
+  /// samples and otherwise whichever was faster, CoarseSpansChoice, unless --tune says). Saved
+  /// scenes reproduce the frames without it.
   bool coarse = false;
 };
 

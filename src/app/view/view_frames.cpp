@@ -161,7 +161,9 @@ ViewFrame ViewRenderer::frame(const ViewScene& scene, const ViewRequest& request
   const Scene& run_scene = scene_for(scene, request, false);
   const ViewRequest* coarse = request.coarse ? &request : nullptr;
   if (coarse) {
-    const std::string key = fmt::format("{}{}x{}x{}", run_.key, request.width, request.height, request.samples);
+    // Measured per scene, size, samples and heat map (the planes cost too); not per camera.
+    const std::string key = fmt::format("{}{}x{}x{} {}", run_.key, request.width, request.height,
+                                        request.samples, static_cast<int>(request.heat));
     if (key != spans_key_) spans_choice_ = {}, spans_key_ = key;
   }
   RenderOptions o = options(mine.get(), coarse);
@@ -172,7 +174,8 @@ ViewFrame ViewRenderer::frame(const ViewScene& scene, const ViewRequest& request
     frame.superseded = true;
     return frame;
   }
-  if (coarse) spans_choice_.record(o.brick_spans, 1e3 * (run.stats.seconds + run.stats.setup_seconds));
+  if (coarse)
+    spans_choice_.record(o.brick_spans, 1e3 * (run.stats.seconds + run.stats.setup_seconds));
   frame.width = run.film.width();
   frame.height = run.film.height();
   frame.figures = figures_of(run.stats);

@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../support/run_command.h"
+#include "app/view/view_frames.h"
 #include "image/image_io.h"
 
 namespace zs {
@@ -273,6 +274,37 @@ TEST(View, HeatMapsColourByCostAndByErrorClass) {
   const auto centre = pixel(error->body, 20, 20);
   for (const auto& mask : {both_miss, false_miss, false_hit, tangent}) EXPECT_NE(centre, mask);
   EXPECT_NE(centre, pixel(shaded->body, 20, 20));
+}
+
+TEST(View, CoarseFramesTakeTheFasterWayOfBrickSpans) {
+  const long small = 128 * 128, large = 512 * 512;
+  CoarseSpansChoice choice;
+  // Below 320² samples never: their fixed cost exceeds what a small frame's rays save.
+  EXPECT_FALSE(choice.next(small));
+  EXPECT_FALSE(choice.next(CoarseSpansChoice::kMinSamples - 1));
+  // From there each way once, spans first.
+  ASSERT_TRUE(choice.next(large));
+  choice.record(true, 114);
+  ASSERT_FALSE(choice.next(large));
+  choice.record(false, 181);
+  // Then the faster one, the other tried again after probe_every − 1 frames.
+  int with = 0;
+  for (int frame = 1; frame < CoarseSpansChoice::probe_every; ++frame) {
+    with += choice.next(large);
+    choice.record(true, 110 + frame % 3);
+  }
+  EXPECT_EQ(with, CoarseSpansChoice::probe_every - 1);
+  ASSERT_FALSE(choice.next(large));  // the probe
+  choice.record(false, 90);          // now faster: the load or the view changed
+  EXPECT_FALSE(choice.next(large));
+  choice.record(false, 92);
+  EXPECT_FALSE(choice.next(large));
+  EXPECT_FALSE(choice.next(small));
+  // A surface whose spans cost more than they save (clebsch_cubic at 512²).
+  CoarseSpansChoice other;
+  other.record(other.next(large), 285);
+  other.record(other.next(large), 127);
+  EXPECT_FALSE(other.next(large));
 }
 
 TEST(View, SigtermStopsCleanly) {

@@ -73,6 +73,21 @@ ViewFigures figures_of(const RenderStats& s) {
 
 }  // namespace
 
+bool CoarseSpansChoice::next(long samples) const {
+  if (samples < kMinSamples) return false;
+  if (ms_[1] < 0) return true;
+  if (ms_[0] < 0) return false;
+  const bool faster = ms_[1] < ms_[0];
+  return since_probe_ + 1 >= probe_every ? !faster : faster;
+}
+
+void CoarseSpansChoice::record(bool spans, double ms) {
+  // The first try of each way counts as a probe, as does a try of the slower way.
+  const bool probe = ms_[0] < 0 || ms_[1] < 0 || spans != (ms_[1] < ms_[0]);
+  ms_[spans ? 1 : 0] = ms;
+  since_probe_ = probe ? 0 : since_probe_ + 1;
+}
+
 std::vector<uint8_t> film_rgba(const Film& film) {
   std::vector<uint8_t> out(4 * film.pixel_count());
   for (int y = 0; y < film.height(); ++y)
@@ -83,14 +98,16 @@ std::vector<uint8_t> film_rgba(const Film& film) {
   return out;
 }
 
-RenderOptions ViewRenderer::options(const std::atomic<bool>* cancel, bool coarse) const {
+RenderOptions ViewRenderer::options(const std::atomic<bool>* cancel, const ViewRequest* coarse) const {
   RenderOptions o;
   o.threads = threads_;
   o.progress = false;
   o.planes = FilmPlanes::colour_only();
   // Brick spans project every occupied brick into the image once per render: on a coarse
-  // frame that costs more than it saves (bench/view_fps.sh, kummer 128²: 82 → 51 ms a frame).
-  if (coarse) o.brick_spans = false;
+  // frame that may cost more than it saves (--tune brick_spans decides over this).
+  if (coarse)
+    o.brick_spans = spans_choice_.next(static_cast<long>(coarse->width) * coarse->height *
+                                       coarse->samples);
   apply_tuning(tuning_, o);
   o.cancel = cancel;
   return o;
@@ -142,7 +159,14 @@ ViewFrame ViewRenderer::frame(const ViewScene& scene, const ViewRequest& request
     return frame;
   }
   const Scene& run_scene = scene_for(scene, request, false);
-  RenderOptions o = options(mine.get(), request.coarse);
+  const ViewRequest* coarse = request.coarse ? &request : nullptr;
+  if (coarse) {
+    // Measured per scene, size, samples and heat map (the planes cost too); not per camera.
+    const std::string key = fmt::format("{}{}x{}x{} {}", run_.key, request.width, request.height,
+                                        request.samples, static_cast<int>(request.heat));
+    if (key != spans_key_) spans_choice_ = {}, spans_key_ = key;
+  }
+  RenderOptions o = options(mine.get(), coarse);
   if (request.heat == Heat::evals) o.planes.evals = true;
   if (request.heat == Heat::error) o.planes = FilmPlanes::all();
   RenderResult run = render_view(run_scene, o);
@@ -150,6 +174,8 @@ ViewFrame ViewRenderer::frame(const ViewScene& scene, const ViewRequest& request
     frame.superseded = true;
     return frame;
   }
+  if (coarse)
+    spans_choice_.record(o.brick_spans, 1e3 * (run.stats.seconds + run.stats.setup_seconds));
   frame.width = run.film.width();
   frame.height = run.film.height();
   frame.figures = figures_of(run.stats);
@@ -160,7 +186,7 @@ ViewFrame ViewRenderer::frame(const ViewScene& scene, const ViewRequest& request
   } else {
     // The reference as compare renders it: one Jet restriction per ray.
     const Scene& ref_scene = scene_for(scene, request, true);
-    RenderOptions ro = options(mine.get(), request.coarse);
+    RenderOptions ro = options(mine.get(), coarse);
     ro.planes = FilmPlanes::all();
     ro.coherent = false;
     RenderResult reference = render_view(ref_scene, ro);

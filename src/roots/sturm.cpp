@@ -43,7 +43,7 @@ bool nearly_vanishes(const RayPolynomial& p, double s) {
 }
 
 /// Halvings of [0, 1] the Bernstein isolation tries before the Sturm sequence decides.
-constexpr int isolation_depth = 4;
+constexpr int isolation_depth = 6;
 
 }  // namespace
 

@@ -1,7 +1,8 @@
-// hinted_first_root (roots/sturm.cpp) lane by lane in vectors: the certificate (the scaled
-// polynomial's Bernstein signs, the end values against their rounding bounds), the two samples
-// around the hint, and Illinois with a mask of the lanes still refining. This file is compiled
-// once per target by hwy/foreach_target.h and hinted_first_roots calls the best one
+// SturmFinder's first steps lane by lane in vectors: hinted_first_root (the certificate — the
+// scaled polynomial's Bernstein signs, the end values against their rounding bounds — the two
+// samples around the hint, and Illinois with a mask of the lanes still refining), and solve's
+// certificates on [0, 1] for the rays the hint leaves and for shadow rays. This file is compiled
+// once per target by hwy/foreach_target.h and the entries below call the best one
 // (HWY_DYNAMIC_DISPATCH), as roots/march_wide.cpp does. The comments name the scalar step each
 // block mirrors; the two must change together (tests/roots/polynomial_wide_test.cpp).
 #include "roots/polynomial_wide.h"
@@ -37,7 +38,7 @@ constexpr int cap = RayPolynomial::max_degree + 1;
 /// One vector of lanes [l0, l0 + Lanes(d)) of a PolynomialLanes.
 class Chunk {
  public:
-  Chunk(const PolynomialLanes& p, size_t l0) : n_(p.degree), l0_(l0) {
+  Chunk(const PolynomialLanes& p, size_t l0) : n_(p.degree) {
     for (int k = 0; k <= n_; ++k) c_[k] = hn::LoadU(d_, &p.c[k][l0]);
   }
 
@@ -117,14 +118,12 @@ class Chunk {
   }
 
   size_t lanes() const { return hn::Lanes(d_); }
-  size_t first() const { return l0_; }
   const D& tag() const { return d_; }
   V c0() const { return c_[0]; }
 
  private:
   D d_;
   int n_;
-  size_t l0_;
   V c_[cap];
 };
 
@@ -209,7 +208,8 @@ void refine(const Chunk& p, M live, V tolerance, ChunkResult& r) {
 }
 
 /// A chunk's brackets and outcomes into `out`, for the lanes of `active`.
-void store(const D& d, const ChunkResult& r, unsigned active, size_t l0, size_t lanes, HintedLanes& out) {
+void store(const D& d, const ChunkResult& r, unsigned active, size_t l0, size_t lanes,
+           HintedLanes& out) {
   constexpr size_t n = PolynomialLanes::lanes;
   alignas(64) double a[n], b[n], ga[n], gb[n], iterations[n];
   hn::StoreU(r.a, d, a);
@@ -231,7 +231,7 @@ void store(const D& d, const ChunkResult& r, unsigned active, size_t l0, size_t 
   }
 }
 
-void solve_chunk(const PolynomialLanes& lanes, size_t l0, HintedLanes& out) {
+void hinted_chunk(const PolynomialLanes& lanes, size_t l0, HintedLanes& out) {
   const Chunk p(lanes, l0);
   const D& d = p.tag();
   const V zero = hn::Zero(d), one = hn::Set(d, 1.0);
@@ -260,22 +260,16 @@ void solve_chunk(const PolynomialLanes& lanes, size_t l0, HintedLanes& out) {
   r.scalar = hn::FirstN(d, 0);
   const V left = hn::Sub(h, hn::Set(d, hint_half_width));
   const V right = hn::Add(h, hn::Set(d, hint_half_width));
-  {
-    const M take = hn::And(valid, hn::Gt(left, zero));
-    const V v = p(left);
+  // The sample at s, where `take`: the bracket's end on its side of the root moves to it.
+  auto sample = [&](M take, V s) {
+    const V v = p(s);
     const M past = hn::And(take, past_root(v));
     const M before = hn::AndNot(past, take);
-    r.b = hn::IfThenElse(past, left, r.b), r.gb = hn::IfThenElse(past, v, r.gb);
-    r.a = hn::IfThenElse(before, left, r.a), r.ga = hn::IfThenElse(before, v, r.ga);
-  }
-  {
-    const M take = hn::And(valid, hn::And(hn::Eq(r.b, b), hn::Lt(right, b)));
-    const V v = p(right);
-    const M past = hn::And(take, past_root(v));
-    const M before = hn::AndNot(past, take);
-    r.b = hn::IfThenElse(past, right, r.b), r.gb = hn::IfThenElse(past, v, r.gb);
-    r.a = hn::IfThenElse(before, right, r.a), r.ga = hn::IfThenElse(before, v, r.ga);
-  }
+    r.b = hn::IfThenElse(past, s, r.b), r.gb = hn::IfThenElse(past, v, r.gb);
+    r.a = hn::IfThenElse(before, s, r.a), r.ga = hn::IfThenElse(before, v, r.ga);
+  };
+  sample(hn::And(valid, hn::Gt(left, zero)), left);
+  sample(hn::And(valid, hn::And(hn::Eq(r.b, b), hn::Lt(right, b))), right);
   // if (p_hi == 0) the root is hi, exactly.
   const M exact = hn::And(valid, hn::Eq(r.gb, zero));
   r.a = hn::IfThenElse(exact, r.b, r.a);
@@ -326,24 +320,27 @@ void first_chunk(const PolynomialLanes& lanes, size_t l0, FirstLanes& out) {
     if ((active >> l) & (none_bits[0] >> l) & 1u) out.none |= 1u << (l0 + l);
 }
 
+/// chunk(p, l0, out) for each vector of lanes [l0, l0 + Lanes) holding an active lane.
+template <class Out>
+void for_each_chunk(const PolynomialLanes& p, Out& out,
+                    void (*chunk)(const PolynomialLanes&, size_t, Out&)) {
+  const D d;
+  for (size_t l0 = 0; l0 < PolynomialLanes::lanes; l0 += hn::Lanes(d))
+    if ((p.active >> l0) & ((1u << hn::Lanes(d)) - 1)) chunk(p, l0, out);
+}
+
 }  // namespace
 
 void CertainFirstRoots(const PolynomialLanes& p, FirstLanes& out) {
-  const D d;
-  for (size_t l0 = 0; l0 < PolynomialLanes::lanes; l0 += hn::Lanes(d))
-    if ((p.active >> l0) & ((1u << hn::Lanes(d)) - 1)) first_chunk(p, l0, out);
+  for_each_chunk(p, out, first_chunk);
 }
 
 void CertainAnyRoots(const PolynomialLanes& p, AnyLanes& out) {
-  const D d;
-  for (size_t l0 = 0; l0 < PolynomialLanes::lanes; l0 += hn::Lanes(d))
-    if ((p.active >> l0) & ((1u << hn::Lanes(d)) - 1)) any_chunk(p, l0, out);
+  for_each_chunk(p, out, any_chunk);
 }
 
 void HintedFirstRoots(const PolynomialLanes& p, HintedLanes& out) {
-  const D d;
-  for (size_t l0 = 0; l0 < PolynomialLanes::lanes; l0 += hn::Lanes(d))
-    if ((p.active >> l0) & ((1u << hn::Lanes(d)) - 1)) solve_chunk(p, l0, out);
+  for_each_chunk(p, out, hinted_chunk);
 }
 
 }  // namespace HWY_NAMESPACE
@@ -359,7 +356,8 @@ HWY_EXPORT(CertainFirstRoots);
 
 void certain_first_roots(const PolynomialLanes& p, FirstLanes& out) {
   out.none = 0;
-  for (int l = 0; l < PolynomialLanes::lanes; ++l) out.refined.outcome[l] = HintedOutcome::uncertified;
+  for (int l = 0; l < PolynomialLanes::lanes; ++l)
+    out.refined.outcome[l] = HintedOutcome::uncertified;
   if (p.active == 0 || p.degree < 1) return;
   HWY_DYNAMIC_DISPATCH(CertainFirstRoots)(p, out);
 }

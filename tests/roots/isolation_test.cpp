@@ -103,17 +103,24 @@ TEST(BernsteinIsolation, AShadowRayLeavingItsSurfaceThroughAnotherSheet) {
   }
 }
 
-/// A polynomial of `degree` from random real roots (some in [0, 1]) and complex pairs.
-RayPolynomial random_polynomial(std::mt19937& random, int degree) {
+/// Random real roots in [−0.5, 1.5] (some in [0, 1]) and complex pairs, `degree` in all.
+void random_roots(std::mt19937& random, int degree, std::vector<double>& roots,
+                  std::vector<std::complex<double>>& pairs) {
   std::uniform_real_distribution<double> real(-0.5, 1.5), im(0.0, 0.3), unit(0, 1);
-  std::vector<double> roots;
-  std::vector<std::complex<double>> pairs;
   while (static_cast<int>(roots.size() + 2 * pairs.size()) < degree) {
     if (degree - static_cast<int>(roots.size() + 2 * pairs.size()) >= 2 && unit(random) < 0.4)
       pairs.emplace_back(real(random), im(random));
     else
       roots.push_back(real(random));
   }
+}
+
+/// A polynomial of `degree` from random_roots, scaled by 1 or −2.
+RayPolynomial random_polynomial(std::mt19937& random, int degree) {
+  std::uniform_real_distribution<double> unit(0, 1);
+  std::vector<double> roots;
+  std::vector<std::complex<double>> pairs;
+  random_roots(random, degree, roots, pairs);
   return from_roots(roots, pairs, unit(random) < 0.5 ? 1 : -2);
 }
 
@@ -159,18 +166,13 @@ TEST(BernsteinKernels, EveryDegreeGivesTheGenericLoopsBits) {
 // decides is true of the known roots.
 TEST(BernsteinIsolation, NeverWrongOnRandomPolynomials) {
   std::mt19937 random(11);
-  std::uniform_real_distribution<double> real(-0.5, 1.5), im(0.0, 0.3), unit(0, 1);
+  std::uniform_real_distribution<double> unit(0, 1);
   int decided = 0, total = 0;
   for (int degree = 2; degree <= 12; ++degree)
     for (int trial = 0; trial < 400; ++trial) {
       std::vector<double> roots;
       std::vector<std::complex<double>> pairs;
-      while (static_cast<int>(roots.size() + 2 * pairs.size()) < degree) {
-        if (degree - static_cast<int>(roots.size() + 2 * pairs.size()) >= 2 && unit(random) < 0.4)
-          pairs.emplace_back(real(random), im(random));
-        else
-          roots.push_back(real(random));
-      }
+      random_roots(random, degree, roots, pairs);
       const RayPolynomial p = from_roots(roots, pairs, unit(random) < 0.5 ? 1 : -2);
       std::vector<double> inside;
       for (double r : roots)

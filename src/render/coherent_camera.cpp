@@ -13,9 +13,9 @@ namespace {
 /// several samples per pixel.
 constexpr size_t cached_rows = 8;
 
-/// Root hints kept per object: one per pixel column of a tile (scene_file caps tiles at 256
-/// pixels a side), the column's pixel x modulo this.
-constexpr size_t hint_columns = 256;
+/// Root hints kept per object: one per pixel column of a tile, the column's pixel x modulo
+/// this (no tile is wider).
+constexpr size_t hint_columns = RenderDesc::max_tile_size;
 
 
 }  // namespace

@@ -61,6 +61,7 @@ struct RenderDesc {
   Located<std::string> precision{"double", {}};  ///< "float" or "double": root finding arithmetic
   glm::dvec3 background{0.05, 0.05, 0.07};  ///< linear RGB seen where rays miss
   int tile_size = 16;                  ///< pixels per tile edge for the parallel loop
+  static constexpr int max_tile_size = 256;  ///< the largest tile_size a scene file may ask for
   int max_depth = 4;                   ///< mirror reflections followed per camera ray
   bool shadows = true;                 ///< `shadows = false`: no light casts shadow rays
   /// Where colours are added up (docs/scene-format.md, Colour): `linear` light, or `display`

@@ -28,7 +28,7 @@ namespace {
 
 constexpr std::int64_t max_image_size = 16384;
 constexpr std::int64_t max_samples = 1024;
-constexpr std::int64_t max_tile_size = 256;
+constexpr std::int64_t max_tile_size = RenderDesc::max_tile_size;
 
 /// An integer under `key` in [lo, hi]; `fallback` when absent.
 int ranged_integer(TableReader& reader, std::string_view key, std::int64_t lo, std::int64_t hi,

@@ -315,7 +315,8 @@ void SturmFinder::first_roots_restricted(const RayQuery* const* queries, int cou
       roots[i] = polys[i]->root_of(decided.refined.bracket[i]);
       continue;
     }
-    // solve goes on past the certificates above, which the hint would only repeat.
+    // The full search, without the hint that proved nothing; it converts to Bernstein form and
+    // checks [0, 1]'s certificates again (undecided above) before it isolates.
     RayPolynomial unhinted = *polys[i];
     unhinted.hint = std::numeric_limits<double>::quiet_NaN();
     RayQuery q = *queries[i];

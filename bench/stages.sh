@@ -39,7 +39,7 @@ BEGIN {
   stage[++n] = "restriction (coherent rows and pixels, pencils, trimming)"
   pattern[n] = "CoherentRestriction|LinePencil|fit_sum|trim_restriction|row_sums|restrict_row|Tile::sources|Pixel::restrict|shift_and_scale|CoherentShadow|chebyshev|restrict_to_ray|jet_coefficients|Jet<|Pixel::found|PencilSum"
   stage[++n] = "isolation and refinement (certificates, Sturm, Illinois, march)"
-  pattern[n] = "isolate|halve<|first_chunk|bernstein|certain_|Sturm|illinois|solve_chunk|any_chunk|fill_lanes|roots_restricted|hinted|RayPolynomial|Descartes|refine|with_fixed_degree|nearly_vanishes|horner|March|march|multisect|Bracket|Batch|batch|Eval|ray_batch|ToMS|toms|bisect|newton|UniformBrackets"
+  pattern[n] = "isolate|halve<|first_chunk|bernstein|certain_|Sturm|illinois|solve_chunk|any_chunk|fill_lanes|roots_restricted|hinted|RayPolynomial|Descartes|refine|with_fixed_degree|nearly_vanishes|horner|March|march|multisect|Bracket|Batch|batch|Eval|ray_batch|ToMS|toms|bisect|newton|UniformBrackets|expr::.*Frame|EvalD|EvalF"
   stage[++n] = "clip and traversal (bounds, packets, object list)"
   pattern[n] = "ClipRays|local_quer|first_hits|occluded_many|intersect_wide|occluded_wide|intersect_implicits|occluded_packet|intersect_packet|EmbreeScene|ObjectList|first_in|occluded_in|first_hit|occluded|accepted_t|Bounds|search|BrickSpans|for_each_run|prepare_wide"
   stage[++n] = "camera rays and the tile loop"

@@ -211,17 +211,19 @@ HWY_INLINE V pow_int(D d, V a, double k) {
 
 /// Instructions 3 … n − 1 over slots whose x, y and z (slots 0, 1, 2) are filled; with
 /// `constants` false the CONST slots are taken as already holding their values (BatchFrame).
-template <class T, int N, bool constants>
+/// The first N lanes of slots S lanes apart (a frame's lane count may exceed a block's).
+template <class T, int N, bool constants, int S = N>
 HWY_INLINE void run_code(const Instruction* code, size_t n, T* HWY_RESTRICT s) {
+  static_assert(N <= S);
   using Ln = Lanes<T, N>;
   const typename Ln::D d;
   constexpr int L = Ln::L;
   for (size_t i = 3; i < n; ++i) {
     const Instruction& in = code[i];
-    T* r = s + i * N;
-    const T* a = s + size_t{in.a} * N;
-    const T* b = s + size_t{in.b} * N;
-    const T* c = s + size_t{in.c} * N;
+    T* r = s + i * S;
+    const T* a = s + size_t{in.a} * S;
+    const T* b = s + size_t{in.b} * S;
+    const T* c = s + size_t{in.c} * S;
     switch (in.op) {
 #define ZS_BATCH_V(ID) \
   case Op::ID:         \
@@ -337,15 +339,23 @@ HWY_INLINE void fill_constants(const TapeProgram& program, T* HWY_RESTRICT s) {
   }
 }
 
-// BatchFrame's: its constants, once; the tape over slots already holding x, y, z and them.
+// BatchFrame's: its constants, once; the tape over slots already holding x, y, z and them —
+// 64 lanes of 64, or 128 lanes (or the first 64) of 128.
 void FrameFillF64(const TapeProgram& program, float* slots) { fill_constants<float, 64>(program, slots); }
 void FrameFillD64(const TapeProgram& program, double* slots) { fill_constants<double, 64>(program, slots); }
-void FrameF64(const TapeProgram& program, float* slots) {
-  run_code<float, 64, false>(program.code().data(), program.code().size(), slots);
-}
-void FrameD64(const TapeProgram& program, double* slots) {
-  run_code<double, 64, false>(program.code().data(), program.code().size(), slots);
-}
+void FrameFillF128(const TapeProgram& program, float* slots) { fill_constants<float, 128>(program, slots); }
+void FrameFillD128(const TapeProgram& program, double* slots) { fill_constants<double, 128>(program, slots); }
+#define ZS_FRAME(NAME, T, N, S)                                                     \
+  void NAME(const TapeProgram& program, T* slots) {                                 \
+    run_code<T, N, false, S>(program.code().data(), program.code().size(), slots); \
+  }
+ZS_FRAME(FrameF64, float, 64, 64)
+ZS_FRAME(FrameD64, double, 64, 64)
+ZS_FRAME(FrameF128, float, 128, 128)
+ZS_FRAME(FrameD128, double, 128, 128)
+ZS_FRAME(FrameF128Half, float, 64, 128)
+ZS_FRAME(FrameD128Half, double, 64, 128)
+#undef ZS_FRAME
 
 }  // namespace HWY_NAMESPACE
 }  // namespace zs::expr
@@ -366,6 +376,12 @@ HWY_EXPORT(FrameF64);
 HWY_EXPORT(FrameD64);
 HWY_EXPORT(FrameFillF64);
 HWY_EXPORT(FrameFillD64);
+HWY_EXPORT(FrameF128);
+HWY_EXPORT(FrameD128);
+HWY_EXPORT(FrameF128Half);
+HWY_EXPORT(FrameD128Half);
+HWY_EXPORT(FrameFillF128);
+HWY_EXPORT(FrameFillD128);
 
 namespace {
 
@@ -378,14 +394,15 @@ using FrameFn = void (*)(const TapeProgram&, T*);
 struct Entries {
   EvalFn<float> f4, f8, f16, f64;
   EvalFn<double> d4, d8, d16, d64;
-  FrameFn<float> frame_f64;
-  FrameFn<double> frame_d64;
-  template <class T>
-  FrameFn<T> frame() const {
+  FrameFn<float> frame_f64, frame_f128, frame_f128_half;
+  FrameFn<double> frame_d64, frame_d128, frame_d128_half;
+  /// A frame of N lanes run over its first `lanes` (64 or N).
+  template <class T, int N>
+  FrameFn<T> frame(int lanes) const {
     if constexpr (std::is_same_v<T, float>)
-      return frame_f64;
+      return N == 64 ? frame_f64 : lanes <= 64 ? frame_f128_half : frame_f128;
     else
-      return frame_d64;
+      return N == 64 ? frame_d64 : lanes <= 64 ? frame_d128_half : frame_d128;
   }
   template <class T, int N>
   EvalFn<T> get() const {
@@ -396,7 +413,7 @@ struct Entries {
   }
 };
 
-#define ZS_ENTRIES(NS) Entries{&NS::EvalF4, &NS::EvalF8, &NS::EvalF16, &NS::EvalF64, &NS::EvalD4, &NS::EvalD8, &NS::EvalD16, &NS::EvalD64, &NS::FrameF64, &NS::FrameD64}
+#define ZS_ENTRIES(NS) Entries{&NS::EvalF4, &NS::EvalF8, &NS::EvalF16, &NS::EvalF64, &NS::EvalD4, &NS::EvalD8, &NS::EvalD16, &NS::EvalD64, &NS::FrameF64, &NS::FrameF128, &NS::FrameF128Half, &NS::FrameD64, &NS::FrameD128, &NS::FrameD128Half}
 
 /// The compiled code of `isa`, or null where this build has none.
 const Entries* entries(BatchIsa isa) {
@@ -518,30 +535,43 @@ BatchFrame<T, N>::BatchFrame(const TapeProgram& program) : program_(program), sl
     heap_ = std::make_unique_for_overwrite<T[]>(code.size() * N);
     slots_ = heap_.get();
   }
-  static_assert(N == 64);
+  static_assert(N == 64 || N == 128);
   if constexpr (std::is_same_v<T, float>)
-    HWY_DYNAMIC_DISPATCH(FrameFillF64)(program, slots_);
+    (N == 64 ? HWY_DYNAMIC_DISPATCH(FrameFillF64) : HWY_DYNAMIC_DISPATCH(FrameFillF128))(program, slots_);
   else
-    HWY_DYNAMIC_DISPATCH(FrameFillD64)(program, slots_);
+    (N == 64 ? HWY_DYNAMIC_DISPATCH(FrameFillD64) : HWY_DYNAMIC_DISPATCH(FrameFillD128))(program, slots_);
 }
 
 template <class T, int N>
-const T* BatchFrame<T, N>::run() {
-  if constexpr (std::is_same_v<T, float>)
-    HWY_DYNAMIC_DISPATCH(FrameF64)(program_, slots_);
-  else
-    HWY_DYNAMIC_DISPATCH(FrameD64)(program_, slots_);
+const T* BatchFrame<T, N>::run(int lanes) {
+  if constexpr (std::is_same_v<T, float>) {
+    if constexpr (N == 64)
+      HWY_DYNAMIC_DISPATCH(FrameF64)(program_, slots_);
+    else if (lanes <= 64)
+      HWY_DYNAMIC_DISPATCH(FrameF128Half)(program_, slots_);
+    else
+      HWY_DYNAMIC_DISPATCH(FrameF128)(program_, slots_);
+  } else {
+    if constexpr (N == 64)
+      HWY_DYNAMIC_DISPATCH(FrameD64)(program_, slots_);
+    else if (lanes <= 64)
+      HWY_DYNAMIC_DISPATCH(FrameD128Half)(program_, slots_);
+    else
+      HWY_DYNAMIC_DISPATCH(FrameD128)(program_, slots_);
+  }
   return slots_ + size_t{program_.result()} * N;
 }
 
 template <class T, int N>
-const T* BatchFrame<T, N>::run(BatchIsa isa) {
-  entries(usable(isa))->frame<T>()(program_, slots_);
+const T* BatchFrame<T, N>::run(BatchIsa isa, int lanes) {
+  entries(usable(isa))->frame<T, N>(lanes)(program_, slots_);
   return slots_ + size_t{program_.result()} * N;
 }
 
 template class BatchFrame<float, 64>;
 template class BatchFrame<double, 64>;
+template class BatchFrame<float, 128>;
+template class BatchFrame<double, 128>;
 
 #define ZS_INSTANTIATE(T, N)                                                                      \
   template void eval_batch<T, N>(BatchIsa, const TapeProgram&, const T*, const T*, const T*, T*); \

@@ -46,8 +46,8 @@ const char* to_string(BatchIsa isa);
 /// vector code in the best target of the CPU (HWY_DYNAMIC_DISPATCH) except pow and atan2,
 /// which call libm lane by lane; sin, cos, tan, asin, acos, atan, exp and log are Highway's vector
 /// versions inside their accurate ranges and libm outside them. Defined for T in {float, double}
-/// and N in {4, 8, 16, 64} (64: roots/march_wide's eight rays of eight samples; each width is
-/// another copy of the interpreter per target, so only the widths in use); x, y, z and out need
+/// and N in {4, 8, 16, 64} (64: what BatchFrame is checked against, zs_bench_eval; each width
+/// is another copy of the interpreter per target, so only the widths in use); x, y, z and out need
 /// no alignment and may not overlap out.
 template <class T, int N>
 void eval_batch(const TapeProgram& program, const T* x, const T* y, const T* z, T* out);
@@ -68,7 +68,8 @@ void eval_batch(const Tape& tape, const T* x, const T* y, const T* z, T* out);
 /// constants and f out for every block; on a short tape those stores are a third of the
 /// interpreter's (Barth's sextic: 25 instructions, four of them constants). Each lane is
 /// eval_batch's value at the same point, bit for bit. Defined for T in {float, double} and
-/// N = 64 (roots/march_wide's blocks); the tape must outlive the frame.
+/// N = 64 or 128 (roots/march_wide's blocks); a frame of 128 runs its first 64 lanes alone
+/// when a block has no more. The tape must outlive the frame.
 template <class T, int N>
 class BatchFrame {
  public:
@@ -79,16 +80,16 @@ class BatchFrame {
   T* y() { return slots_ + N; }
   T* z() { return slots_ + 2 * N; }
 
-  /// f at the block's points, N lanes (valid until the next run or the frame's end), on the
-  /// best target of the CPU.
-  const T* run();
+  /// f at the block's points, the first `lanes` (N, or 64 of 128) of N (valid until the next
+  /// run or the frame's end), on the best target of the CPU.
+  const T* run(int lanes = N);
   /// The same on a chosen target (tests).
-  const T* run(BatchIsa isa);
+  const T* run(BatchIsa isa, int lanes = N);
 
  private:
-  // Slots on the frame itself up to this many bytes (a short tape: 28 slots of 64 doubles),
+  // Slots on the frame itself up to this many bytes (a short tape: 28 slots of N doubles),
   // on the heap beyond.
-  static constexpr size_t inline_bytes = 14336;
+  static constexpr size_t inline_bytes = 14336 * N / 64;
   static constexpr size_t inline_slots = inline_bytes / (sizeof(T) * N);
 
   const TapeProgram& program_;

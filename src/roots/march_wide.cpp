@@ -1,5 +1,5 @@
 // The per-pass lane work (sample points, coordinates, the scan for the first sign change) runs
-// as vectors of a ray's eight samples; this file is compiled once per target by
+// as vectors of a ray's samples; this file is compiled once per target by
 // hwy/foreach_target.h and march_wide calls the best one (HWY_DYNAMIC_DISPATCH), as
 // expr/batch_eval.cpp does. Every vector operation is one IEEE operation per lane (no FMA), so
 // each t and point is the bits the one-ray march computes.
@@ -9,6 +9,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "expr/batch_eval.h"
 #include "roots/march.h"
@@ -31,9 +32,13 @@ namespace {
 
 namespace hn = hwy::HWY_NAMESPACE;
 
-/// Samples a ray contributes to each pass: multisection's eight points (roots/ray_batch.h).
+/// Points a refining ray contributes to each pass: multisection's eight (roots/ray_batch.h).
 constexpr int K = expr::batch_width_narrow;
-constexpr int max_lanes = K * max_wide_rays;
+/// The most samples a marching ray contributes to each pass: sixteen where the tape is vector
+/// code, eight where its libm calls run lane by lane (expr::batch_width_for).
+constexpr int KM = expr::batch_width_wide;
+static_assert(KM % K == 0 && KM <= 16);
+constexpr int max_lanes = KM * max_wide_rays;
 
 /// One ray's place in the march: its run, the samples of the run taken so far, and — while a
 /// bracket is being refined — the bracket. The fields mirror UniformBrackets and multisect
@@ -52,7 +57,8 @@ struct Lane {
   bool refining = false;
   Bracket<T> br{};
   T tol = 0;
-  T points[K];  ///< this pass's t values
+  T points[KM];   ///< this pass's t values
+  int width = K;  ///< how many
   bool done = false;
 
   T t_at(long i) const { return i == 0 ? t0 : i == n ? t1 : t0 + static_cast<T>(i) * h; }
@@ -68,6 +74,7 @@ class WideMarch {
         refine_{options.tolerance, options.max_iterations},
         field_(*rays[0].query->field),
         frame_(field_.program()),
+        march_width_(expr::batch_width_for(field_.program())),
         count_(count) {
     for (int r = 0; r < count; ++r) {
       Lane<T>& lane = lanes_[r];
@@ -91,7 +98,7 @@ class WideMarch {
       const T* values = evaluate(slots);
       for (int s = 0; s < slots; ++s) {
         Lane<T>& lane = lanes_[slot_[s]];
-        const T* g = values + s * K;
+        const T* g = values + offset_[s];
         if (lane.refining)
           refine_step(lane, g);
         else
@@ -146,6 +153,7 @@ class WideMarch {
       // each exceeds the one before it (a + l·h, computed alike: a itself for the first) and b
       // the last. In registers: reading back the stored points shifted by one lane would wait
       // for the stores.
+      lane.width = K;
       const T h = (br.b - br.a) / (K + 1);
       const auto a = hn::Set(d_, br.a), step = hn::Set(d_, h);
       bool distinct = br.a + static_cast<T>(K) * h < br.b;
@@ -168,25 +176,34 @@ class WideMarch {
       if (lane.done) return false;
     }
     // The run's samples next, next + 1, …; past n the block repeats t1, as UniformBrackets does.
-    if (lane.next > 0 && lane.next + K <= lane.n) {
-      // t0 + i·h, the product rounded, then the sum: t_at's arithmetic for 0 < i < n.
-      const auto t0 = hn::Set(d_, lane.t0), h = hn::Set(d_, lane.h);
-      for (int l = 0; l < K; l += L)
-        hn::StoreU(hn::Add(t0, hn::Mul(hn::Iota(d_, static_cast<T>(lane.next + l)), h)), d_,
-                   lane.points + l);
-    } else {
-      for (int l = 0; l < K; ++l) lane.points[l] = lane.t_at(std::min(lane.next + l, lane.n));
+    // A marching ray takes more samples a pass than a refining one: a pass's cost is mostly per
+    // ray, and the samples past a sign change are only a run's last pass.
+    const int width = lane.width = march_width_;
+    // t_at(min(i, n)) for i = next, next + 1, …: t0 + i·h, the product rounded, then the sum,
+    // with t0 itself at i = 0 and t1 from n on; in lanes while every i is exact in T.
+    if (lane.n + KM > (long{1} << std::numeric_limits<T>::digits)) {
+      for (int l = 0; l < width; ++l) lane.points[l] = lane.t_at(std::min(lane.next + l, lane.n));
+      return true;
+    }
+    const auto t0 = hn::Set(d_, lane.t0), t1 = hn::Set(d_, lane.t1), h = hn::Set(d_, lane.h);
+    const auto last = hn::Set(d_, static_cast<T>(lane.n));
+    for (int l = 0; l < width; l += L) {
+      const auto i = hn::Iota(d_, static_cast<T>(lane.next + l));
+      auto t = hn::Add(t0, hn::Mul(i, h));
+      t = hn::IfThenElse(hn::Eq(i, hn::Zero(d_)), t0, t);
+      t = hn::IfThenElse(hn::Ge(i, last), t1, t);
+      hn::StoreU(t, d_, lane.points + l);
     }
     return true;
   }
 
-  /// The lanes of g[0 .. K) not of the sign `negative` says (NaN and ±0 included: neither < 0
-  /// nor > 0), as bits; the infinite lanes in `infinite`. One mask per vector, no branch on the
-  /// data.
-  unsigned off_sign(const T* g, bool negative, unsigned& infinite) const {
+  /// The lanes of g[0 .. width) not of the sign `negative` says (NaN and ±0 included: neither
+  /// < 0 nor > 0), as bits; the infinite lanes in `infinite`. One mask per vector, no branch on
+  /// the data.
+  unsigned off_sign(const T* g, int width, bool negative, unsigned& infinite) const {
     unsigned off = 0;
     const auto zero = hn::Zero(d_);
-    for (int l0 = 0; l0 < K; l0 += L) {
+    for (int l0 = 0; l0 < width; l0 += L) {
       const auto v = hn::LoadU(d_, g + l0);
       const auto of_sign = negative ? hn::Lt(v, zero) : hn::Gt(v, zero);
       uint8_t bits[8] = {}, inf_bits[8] = {};
@@ -198,37 +215,48 @@ class WideMarch {
     return off;
   }
 
-  /// g at every slot's points: slot s's in lanes [s·K, s·K + K) of the result.
+  /// g at every slot's points: slot s's in lanes [offset_[s], offset_[s] + its width).
   const T* evaluate(int slots) {
-    // The narrowest block that holds every slot (8, 16 or 64 lanes: most passes have 7 or 8
-    // rays); lanes past the last slot repeat its points. The 64-lane block is written straight
-    // into the frame's slots (expr::BatchFrame).
-    const int width = slots <= 1 ? 8 : slots <= 2 ? 16 : 64;
-    T* x = width == 64 ? frame_.x() : x_;
-    T* y = width == 64 ? frame_.y() : y_;
-    T* z = width == 64 ? frame_.z() : z_;
+    int total = 0;
+    for (int s = 0; s < slots; ++s) {
+      offset_[s] = total;
+      total += lanes_[slot_[s]].width;
+    }
+    // The narrowest block that holds every slot (8, 16, 64 or 128 lanes: most passes have 7 or
+    // 8 rays); lanes past the last slot repeat its last point. The blocks of 64 and 128 lanes
+    // are written straight into the frame's slots (expr::BatchFrame).
+    const int width = total <= 8 ? 8 : total <= 16 ? 16 : total <= 64 ? 64 : 128;
+    const bool framed = width >= 64;
+    T* x = framed ? frame_.x() : x_;
+    T* y = framed ? frame_.y() : y_;
+    T* z = framed ? frame_.z() : z_;
     for (int s = 0; s < slots; ++s) {
       const Lane<T>& lane = lanes_[slot_[s]];
       const RayIn<T>& r = lane.ray;
       // o + t·d per coordinate, as RayFunction computes it.
       const auto ox = hn::Set(d_, r.ox), oy = hn::Set(d_, r.oy), oz = hn::Set(d_, r.oz);
       const auto dx = hn::Set(d_, r.dx), dy = hn::Set(d_, r.dy), dz = hn::Set(d_, r.dz);
-      for (int l = 0; l < K; l += L) {
+      const int at = offset_[s];
+      for (int l = 0; l < lane.width; l += L) {
         const auto t = hn::LoadU(d_, lane.points + l);
-        hn::StoreU(hn::Add(ox, hn::Mul(t, dx)), d_, x + s * K + l);
-        hn::StoreU(hn::Add(oy, hn::Mul(t, dy)), d_, y + s * K + l);
-        hn::StoreU(hn::Add(oz, hn::Mul(t, dz)), d_, z + s * K + l);
+        hn::StoreU(hn::Add(ox, hn::Mul(t, dx)), d_, x + at + l);
+        hn::StoreU(hn::Add(oy, hn::Mul(t, dy)), d_, y + at + l);
+        hn::StoreU(hn::Add(oz, hn::Mul(t, dz)), d_, z + at + l);
       }
     }
-    for (int i = slots * K; i < width; ++i) {
-      x[i] = x[i - K];
-      y[i] = y[i - K];
-      z[i] = z[i - K];
+    if (total < width) {
+      const auto px = hn::Set(d_, x[total - 1]), py = hn::Set(d_, y[total - 1]),
+                 pz = hn::Set(d_, z[total - 1]);
+      for (int i = total; i < width; i += L) {
+        hn::StoreU(px, d_, x + i);
+        hn::StoreU(py, d_, y + i);
+        hn::StoreU(pz, d_, z + i);
+      }
     }
     switch (width) {
       case 8: expr::eval_batch<T, 8>(field_, x_, y_, z_, g_); return g_;
       case 16: expr::eval_batch<T, 16>(field_, x_, y_, z_, g_); return g_;
-      default: return frame_.run();
+      default: return frame_.run(width);
     }
   }
 
@@ -248,9 +276,9 @@ class WideMarch {
       // An exact zero at the run's start: multisect's exact end.
       if (lane.ga == 0) return settle(lane, Bracket<T>{lane.t0, lane.t0, T(0), T(0)});
     }
-    const int end = static_cast<int>(std::min<long>(K, lane.n - first + 1));
+    const int end = static_cast<int>(std::min<long>(lane.width, lane.n - first + 1));
     unsigned infinite = 0;
-    const unsigned loud = off_sign(g, lane.ga < 0, infinite);
+    const unsigned loud = off_sign(g, lane.width, lane.ga < 0, infinite);
     const unsigned from_l = ~((1u << l) - 1);
     const unsigned ahead = loud & from_l & ((1u << end) - 1);
     const int stop = ahead ? std::countr_zero(ahead) : end;
@@ -322,7 +350,7 @@ class WideMarch {
     // The first point off g(a)'s sign (NaN, zero or the other sign) ends the scan; the points
     // up to it are counted, as multisect counts them.
     unsigned infinite = 0;
-    const unsigned off = off_sign(v, br.ga < 0, infinite);
+    const unsigned off = off_sign(v, K, br.ga < 0, infinite);
     const int l = off ? std::countr_zero(off) : K;
     const int counted = std::min(l + 1, K);
     stats.evals += static_cast<uint64_t>(counted);
@@ -361,9 +389,11 @@ class WideMarch {
   const RefineOptions refine_;
   const expr::Tape& field_;
   expr::BatchFrame<T, max_lanes> frame_;
+  const int march_width_;  ///< a marching ray's samples a pass (K or KM)
   int count_;
   Lane<T> lanes_[max_wide_rays];
   int slot_[max_wide_rays];
+  int offset_[max_wide_rays];  ///< slot s's first lane of the block
   // The 8- and 16-lane blocks' coordinates and values (eval_batch).
   alignas(64) T x_[2 * K], y_[2 * K], z_[2 * K], g_[2 * K];
 };

@@ -1,9 +1,10 @@
 // roots/march_wide: the uniform march (UniformMarch, every refiner) for up to eight rays at
-// once — each pass over the tape evaluates eight samples of every ray still searching (march
-// samples, or march-bisect's multisection points, whichever each ray is at) as one block of up
-// to 64 lanes (expr/batch_eval); Illinois, TOMS 748 and Newton refine a ray's bracket one point
-// at a time, as they do for one ray. One ray's eight lanes instead of sixteen of one ray: the block is four
-// times wider, so the interpreter's cost per instruction is shared by four times more samples
+// once — each pass over the tape evaluates the next sixteen march samples of every ray still
+// marching (eight where the tape's libm calls run lane by lane) and march-bisect's eight
+// multisection points of every ray refining, as one block of up to 128 lanes
+// (expr/batch_eval); Illinois, TOMS 748 and Newton refine a ray's bracket one point at a time,
+// as they do for one ray. The block is up to eight times wider than one ray's sixteen lanes, so
+// the interpreter's cost per instruction is shared by that many more samples
 // (docs/architecture.md §7, "Rays in lanes").
 //
 // Each ray's samples, brackets, roots and counts are the ones UniformMarch::first_root gives

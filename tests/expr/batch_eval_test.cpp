@@ -371,29 +371,39 @@ TEST(BatchEval, LargeTapesUseTheHeapFallback) {
   }
 }
 
-/// A frame run block after block on each target gives eval_batch's 64 lanes bit for bit: the
-/// constants written once stay, and each block's coordinates replace the last's.
-template <class T>
-void check_frame(const TapeProgram& program, const std::string& name, uint64_t seed) {
-  constexpr int N = 64;
-  const std::vector<T> x = lane_inputs<T>(4 * N, seed), y = lane_inputs<T>(4 * N, seed + 1),
-                       z = lane_inputs<T>(4 * N, seed + 2);
+/// A frame run block after block on each target gives eval_batch's lanes bit for bit: the
+/// constants written once stay, and each block's coordinates replace the last's. A frame of
+/// 128 lanes runs all of them or its first 64, by turns (the wide march's blocks).
+template <class T, int N>
+void check_frame_of(const TapeProgram& program, const std::string& name, uint64_t seed) {
+  constexpr int blocks = 4;
+  const std::vector<T> x = lane_inputs<T>(blocks * N, seed), y = lane_inputs<T>(blocks * N, seed + 1),
+                       z = lane_inputs<T>(blocks * N, seed + 2);
   for (BatchIsa isa : batch_isas()) {
     BatchFrame<T, N> frame(program);
-    for (int block = 0; block < 4; ++block) {
+    for (int block = 0; block < blocks; ++block) {
+      const int lanes = N == 128 && block % 2 == 1 ? 64 : N;
       const size_t i = static_cast<size_t>(block) * N;
-      std::copy_n(&x[i], N, frame.x());
-      std::copy_n(&y[i], N, frame.y());
-      std::copy_n(&z[i], N, frame.z());
-      const T* got = frame.run(isa);
-      T want[N];
-      eval_batch<T, N>(isa, program, &x[i], &y[i], &z[i], want);
-      for (int l = 0; l < N; ++l)
-        ASSERT_TRUE(same(got[l], want[l]))
-            << name << " " << to_string(isa) << " block " << block << " lane " << l << ": "
-            << got[l] << " against " << want[l];
+      std::copy_n(&x[i], lanes, frame.x());
+      std::copy_n(&y[i], lanes, frame.y());
+      std::copy_n(&z[i], lanes, frame.z());
+      const T* got = frame.run(isa, lanes);
+      T want[64];
+      for (int at = 0; at < lanes; at += 64) {
+        eval_batch<T, 64>(isa, program, &x[i + at], &y[i + at], &z[i + at], want);
+        for (int l = 0; l < 64; ++l)
+          ASSERT_TRUE(same(got[at + l], want[l]))
+              << name << " " << to_string(isa) << " " << N << " lanes, block " << block
+              << " lane " << at + l << ": " << got[at + l] << " against " << want[l];
+      }
     }
   }
+}
+
+template <class T>
+void check_frame(const TapeProgram& program, const std::string& name, uint64_t seed) {
+  check_frame_of<T, 64>(program, name, seed);
+  check_frame_of<T, 128>(program, name, seed + 100);
 }
 
 TEST(BatchEval, AFrameGivesEvalBatchsBitsBlockAfterBlock) {

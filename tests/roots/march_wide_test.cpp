@@ -164,7 +164,7 @@ TEST(MarchWide, EachRayIsTheOneRayMarchOverItsRuns) {
     hwy::SetSupportedTargetsForTest(target);
     SCOPED_TRACE(hwy::TargetName(target));
     int handed_back = 0, hits = 0;
-    // Every packet size: blocks of 8, 16 and 64 lanes, some padded; double and float;
+    // Every packet size: blocks of 8, 16, 64 and 128 lanes, some padded; double and float;
     // every refiner (bisection in the lanes, the others one point at a time).
     for (Precision precision : {Precision::double_, Precision::single})
       for (int packet = 1; packet <= max_wide_rays; ++packet) {

@@ -235,7 +235,9 @@ void ImplicitObject::for_each_run(const RayQuery& q, const PolynomialSource* sou
 }
 
 /// One wide search's rays: each one's query and runs as first_hit or occluded makes them, and
-/// its work counted apart until the ray is settled.
+/// its work counted apart until the ray is settled. One per thread and use (`of_thread`),
+/// kept from search to search: zeroing its arrays for every packet cost more than the rest of
+/// first_hits' own work, and the runs' vectors keep their storage.
 struct ImplicitObject::WideBatch {
   RayQuery queries[max_wide_rays];
   double offsets[max_wide_rays];
@@ -244,7 +246,15 @@ struct ImplicitObject::WideBatch {
   WideResult results[max_wide_rays];
   EvalStats work[max_wide_rays];
   EvalStats* work_of[max_wide_rays];
+  std::vector<double> runs[max_wide_rays];
   int count = 0;
+
+  /// This thread's batch for first_hits (`any` false) or occluded_many: neither calls the
+  /// other, nor itself, while its batch is in use.
+  static WideBatch& of_thread(bool any) {
+    thread_local WideBatch first, shadow;
+    return any ? shadow : first;
+  }
 
   /// The run of ray k that its root lies in, as a query.
   RayQuery run_of(int k) const {
@@ -257,19 +267,20 @@ struct ImplicitObject::WideBatch {
 
 void ImplicitObject::prepare_wide(const HitQuery* rays, int count, double spread, bool any,
                                   WideBatch& batch) const {
-  thread_local std::vector<double> run_store[max_wide_rays];
-  RayQuery local[max_wide_rays];
-  double offsets[max_wide_rays];
-  const unsigned inside = local_queries(rays, count, local, offsets);
+  // The clipped queries by the caller's index, then packed to the rays inside (m ≤ i).
+  const unsigned inside = local_queries(rays, count, batch.queries, batch.offsets);
   int m = 0;
   for (int i = 0; i < count; ++i) {
     if (!((inside >> i) & 1u)) continue;
     const HitQuery& r = rays[i];
-    RayQuery* q = &local[i];
-    batch.offsets[m] = offsets[i];
+    RayQuery* q = &batch.queries[m];
+    if (m != i) {
+      *q = batch.queries[i];
+      batch.offsets[m] = batch.offsets[i];
+    }
     q->spread = spread;
     batch.work[m] = {};
-    std::vector<double>& runs = run_store[m];
+    std::vector<double>& runs = batch.runs[m];
     runs.clear();
     if (bricks_) {
       for_each_run(*q, r.source, [&](double a, double b) {
@@ -284,13 +295,12 @@ void ImplicitObject::prepare_wide(const HitQuery* rays, int count, double spread
       if (any && r.source) ++(restricted ? batch.work[m].shadow_restrictions : batch.work[m].shadow_fallbacks);
       runs = {q->t0, q->t1};
     }
-    batch.queries[m] = *q;
     batch.index[m] = i;
     batch.work_of[m] = &batch.work[m];
     ++m;
   }
   for (int k = 0; k < m; ++k)
-    batch.rays[k] = WideRay{&batch.queries[k], run_store[k].data(), static_cast<int>(run_store[k].size() / 2)};
+    batch.rays[k] = WideRay{&batch.queries[k], batch.runs[k].data(), static_cast<int>(batch.runs[k].size() / 2)};
   batch.count = m;
 }
 
@@ -351,7 +361,7 @@ void ImplicitObject::first_hits(const HitQuery* rays, int count, double spread,
     }
     return;
   }
-  WideBatch batch;
+  WideBatch& batch = WideBatch::of_thread(false);
   prepare_wide(rays, count, spread, false, batch);
   finder_->first_roots(batch.rays, batch.count, batch.results, batch.work_of);
   for (int k = 0; k < batch.count; ++k) {
@@ -389,7 +399,7 @@ void ImplicitObject::occluded_many(const HitQuery* rays, int count, bool* blocke
     for (int k = 0; k < b.count; ++k) blocked[b.index[k]] = any[k];
     return;
   }
-  WideBatch batch;
+  WideBatch& batch = WideBatch::of_thread(true);
   prepare_wide(rays, count, 0, true, batch);
   finder_->any_roots(batch.rays, batch.count, batch.results, batch.work_of);
   for (int k = 0; k < batch.count; ++k) {

@@ -62,9 +62,9 @@ void PacketShader::shade(const CameraPacket& packet, ObjectStats& eval, ShadeSta
   for (size_t i = 0; i < scene.lights.size(); ++i) {
     const Light& light = scene.lights[i];
     const PolynomialSource* const* sources = light_sources(context_, i);
-    OcclusionRay rays[max_packet_width];
-    LightRay light_rays[max_packet_width];
-    int lanes[max_packet_width];
+    OcclusionRay* rays = shadow_rays_.data();
+    LightRay* light_rays = light_rays_.data();
+    int* lanes = shadow_lanes_.data();
     int n = 0;
     for (int lane = 0; lane < count; ++lane) {
       if (!packet.hit(lane) || !light_ray(light, points_[lane], light_rays[n])) continue;

@@ -49,6 +49,10 @@ class PacketShader {
   std::array<ShadedSample, max_packet_width> samples_{};
   std::array<ObjectStats, max_packet_width> lane_stats_{};
   std::array<CameraPacket::Work, max_packet_width> work_{};
+  // One light's shadow rays of the packet: members, so that no packet pays for zeroing them.
+  std::array<OcclusionRay, max_packet_width> shadow_rays_{};
+  std::array<LightRay, max_packet_width> light_rays_{};
+  std::array<int, max_packet_width> shadow_lanes_{};
 };
 
 }  // namespace zs

@@ -6,23 +6,6 @@
 
 namespace zs {
 
-EvalStats& EvalStats::operator+=(const EvalStats& other) {
-  evals += other.evals;
-  gradient_evals += other.gradient_evals;
-  steps += other.steps;
-  refine_iterations += other.refine_iterations;
-  brackets += other.brackets;
-  nonfinite += other.nonfinite;
-  budget_exhausted += other.budget_exhausted;
-  unresolved += other.unresolved;
-  fallbacks += other.fallbacks;
-  coherent += other.coherent;
-  shadow_restrictions += other.shadow_restrictions;
-  shadow_fallbacks += other.shadow_fallbacks;
-  max_slope = std::max(max_slope, other.max_slope);
-  return *this;
-}
-
 std::string to_string(const EvalStats& s) {
   return fmt::format("evals={} gradient_evals={} steps={} refine_iterations={} brackets={} "
                      "nonfinite={} budget_exhausted={} unresolved={} fallbacks={} coherent={} max_slope={} "

@@ -2,6 +2,7 @@
 // that totals do not depend on the thread count (docs/architecture.md §4).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 
@@ -24,7 +25,24 @@ struct EvalStats {
   uint64_t shadow_fallbacks = 0;     ///< shadow rays a pencil turned away (Jet evaluation)
   double max_slope = 0;           ///< largest |g'| a strategy observed (merged by max)
 
-  EvalStats& operator+=(const EvalStats& other);
+  /// Inline: a packet's rays merge their counters a few times each, and the call was 1.6 % of
+  /// a marching frame.
+  EvalStats& operator+=(const EvalStats& other) {
+    evals += other.evals;
+    gradient_evals += other.gradient_evals;
+    steps += other.steps;
+    refine_iterations += other.refine_iterations;
+    brackets += other.brackets;
+    nonfinite += other.nonfinite;
+    budget_exhausted += other.budget_exhausted;
+    unresolved += other.unresolved;
+    fallbacks += other.fallbacks;
+    coherent += other.coherent;
+    shadow_restrictions += other.shadow_restrictions;
+    shadow_fallbacks += other.shadow_fallbacks;
+    max_slope = std::max(max_slope, other.max_slope);
+    return *this;
+  }
 };
 
 /// One line, "evals=… steps=…", for test failures and logs.

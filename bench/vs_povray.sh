@@ -26,6 +26,9 @@
 # packet's camera rays, and each light's shadow rays of it, as one vector pass, today's design;
 # FLOOR_MODE=--direct makes and clips every ray alone in double, the design before it;
 # FLOOR_MODE=--packets sends them through Embree user geometry by packets of 8, the one before.
+# STAGES=1 adds a second table: where zeroset's CPU time goes on each scene, stage by stage
+# (bench/stages.sh: one thread under perf, CPU ms of the whole process), beside the 10× bar
+# and, with FLOOR, the floor — what a target the root finding alone cannot meet is made of.
 # Installs POV-Ray (Debian package povray) when it is missing.
 set -euo pipefail
 
@@ -56,6 +59,7 @@ else
   echo "| surface | degree | POV-Ray trace s | zeroset render s | ratio | POV-Ray CPU s | zeroset CPU s | CPU ratio | zeroset mismatches vs $REFERENCE ($CHECK_SIZE²) |"
   echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|"
 fi
+stage_rows=""
 for s in $SURFACES; do
   scene="$OUT/$s.toml"
   cat >"$scene" <<TOML
@@ -106,5 +110,17 @@ TOML
     row+=$(awk -v p="$pov_cpu" -v f="$floor" 'BEGIN { printf " %.3f | %.3f |", p / 10, f / 1000 }')
   fi
   echo "$row"
+  if [ -n "${STAGES:-}" ]; then
+    # The stages' CPU ms, in stages.sh's order, after the 10× bar and the floor (CPU ms).
+    stage_ms=$("$(dirname "$0")/stages.sh" "$scene" "$ZS" | awk -F'|' '/^\| / && $4 ~ /[0-9]/ { printf " %.0f |", $4 }')
+    bar_ms=$(awk -v p="$pov_cpu" 'BEGIN { printf "%.0f", 1000 * p / 10 }')
+    stage_rows+="| $s | $bar_ms | ${floor:-—} |$stage_ms"$'\n'
+  fi
 done
+if [ -n "${STAGES:-}" ]; then
+  echo
+  echo "| surface | 10× bar CPU ms | floor CPU ms | restriction | isolation, refinement | clip, traversal | camera, tile loop | normals, shading | image output | kernel | start-up, other | whole process |"
+  echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+  printf '%s' "$stage_rows"
+fi
 echo "(images and scenes in $OUT)" >&2

@@ -120,6 +120,7 @@ std::unique_ptr<CameraBrickSpans> CameraBrickSpans::build(const ImplicitObject& 
     if (entries <= budget) break;
   }
   spans->tile_ = tile;
+  spans->per_tile_ = 1.0 / tile;
   spans->columns_ = (width + tile - 1) / tile;
   spans->rows_ = (height + tile - 1) / tile;
   struct Range {
@@ -182,7 +183,8 @@ std::unique_ptr<CameraBrickSpans> CameraBrickSpans::build(const ImplicitObject& 
 }
 
 std::span<const DistanceSpan> CameraBrickSpans::at(double px, double py) const {
-  const double tx = std::floor(px / tile_), ty = std::floor(py / tile_);
+  // × 1/tile is ÷ tile exactly: the tile is a power of two.
+  const double tx = std::floor(px * per_tile_), ty = std::floor(py * per_tile_);
   const int x = tx < 0 ? 0 : tx >= columns_ ? columns_ - 1 : static_cast<int>(tx);
   const int y = ty < 0 ? 0 : ty >= rows_ ? rows_ - 1 : static_cast<int>(ty);
   const size_t t = static_cast<size_t>(y) * columns_ + x;

@@ -45,6 +45,7 @@ class CameraBrickSpans {
 
  private:
   int tile_ = 1;
+  double per_tile_ = 1;  ///< 1 / tile_, exact (a power of two)
   int columns_ = 0, rows_ = 0;
   PageVector<uint32_t> first_;  ///< per tile, where its spans start in spans_ (one more entry)
   PageVector<DistanceSpan> spans_;

@@ -15,10 +15,12 @@ namespace {
 /// handler may only touch what needs no allocation and no lock (async-signal-safe: unlink).
 struct Slot {
   std::atomic<int> state{0};
-  char path[4096];
+  char path[4096]{};
 };
 constexpr int kSlots = 64;
-Slot own_slots[kSlots];
+// Zero at load (.bss), not written by a start-up constructor: that loop touched all 64 pages
+// (256 KiB), 64 page faults of every process (bench/HISTORY.md, "Issue 16, session 11").
+constinit Slot own_slots[kSlots];
 std::atomic<Slot*> registry{own_slots};
 
 void on_signal(int sig) {

@@ -76,11 +76,17 @@ void report_warnings(const Scene& scene, const RenderStats& stats) {
   for (const std::string& w : render_warnings(scene, stats)) fmt::print(stderr, "warning: {}\n", w);
 }
 
-/// The film planes write_image reads for `path`: depth and normal for EXR, none for PNG/JPEG.
-FilmPlanes planes_written(const std::string& path) {
-  FilmPlanes planes = FilmPlanes::colour_only();
-  if (image_format_for(path) == ImageFormat::exr) planes.depth = planes.normal = true;
-  return planes;
+/// The film planes write_image reads for `path`: depth and normal for EXR; for PNG/JPEG none,
+/// and the colour as the file's sRGB codes (a fifth of the memory to fault in), unless the
+/// views of a stereo pair are combined afterwards, in linear light (render/stereo).
+FilmPlanes planes_written(const std::string& path, const SceneDesc& desc) {
+  const ImageFormat format = image_format_for(path);
+  if (format == ImageFormat::exr) {
+    FilmPlanes planes = FilmPlanes::colour_only();
+    planes.depth = planes.normal = true;
+    return planes;
+  }
+  return desc.camera.stereo ? FilmPlanes::colour_only() : FilmPlanes::srgb8_only();
 }
 
 /// Renders each frame to its numbered file. The first and last frames are built before any is
@@ -91,7 +97,7 @@ int render_frames(const RenderArgs& args, const std::vector<SceneDesc>& frames,
   build_scene(frames.back(), overrides);
   // As in run_render: no frame is traced when the image module is needed and cannot load.
   if (image_format_for(output) != ImageFormat::png) image_backend();
-  const RenderOptions options = render_options(args, planes_written(output));
+  const RenderOptions options = render_options(args, planes_written(output, frames.front()));
   for (size_t k = 0; k < frames.size(); ++k) {
     const auto start = std::chrono::steady_clock::now();
     RenderPhases phases;
@@ -155,7 +161,7 @@ int run_render(const RenderArgs& args) {
   if (image_module) image_backend();
   const double load_seconds = since(start);
 
-  const RenderOptions options = render_options(args, planes_written(output));
+  const RenderOptions options = render_options(args, planes_written(output, scene.desc));
   const RenderResult result = render_view(scene, options);
   const auto write_start = clock::now();
   write_image(output, result.film);

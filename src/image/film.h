@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <utility>
@@ -21,9 +22,19 @@ struct FilmPlanes {
   bool evals = true;
   bool unresolved = true;
   bool steps = true;
+  /// The colour as the 8-bit sRGB codes a PNG or JPEG stores (image/srgb8: clamped, encoded,
+  /// rounded), 3 bytes a pixel, instead of linear float RGBA, 16: for a render whose one output
+  /// is such a file. Such a film has no linear colour: rgba() must not be called on it.
+  bool srgb8 = false;
 
   static FilmPlanes all() { return {}; }
   static FilmPlanes colour_only() { return {false, false, false, false, false}; }
+  /// colour_only with the colour as sRGB codes: what a PNG or JPEG output reads.
+  static FilmPlanes srgb8_only() {
+    FilmPlanes p = colour_only();
+    p.srgb8 = true;
+    return p;
+  }
   /// Whether the pixel loop counts each pixel's work (evaluations, unresolved spans, steps).
   bool work() const { return evals || unresolved || steps; }
   bool operator==(const FilmPlanes&) const = default;
@@ -48,8 +59,17 @@ class Film {
   size_t pixel_count() const { return static_cast<size_t>(width_) * height_; }
   const FilmPlanes& planes() const { return planes_; }
 
+  /// Linear colour and coverage (alpha); not for a film of planes().srgb8.
   std::array<float, 4>& rgba(int x, int y) { return rgba_[index(x, y)]; }
   const std::array<float, 4>& rgba(int x, int y) const { return rgba_[index(x, y)]; }
+  /// The 8-bit sRGB codes of the colour (a film of planes().srgb8 only).
+  std::array<uint8_t, 3>& srgb8(int x, int y) { return srgb8_[index(x, y)]; }
+  const std::array<uint8_t, 3>& srgb8(int x, int y) const { return srgb8_[index(x, y)]; }
+  /// All of them, w·h·3 bytes row-major from the top-left (a film of planes().srgb8 only).
+  const uint8_t* srgb8_bytes() const {
+    static_assert(sizeof(std::array<uint8_t, 3>) == 3, "codes packed as RGB bytes");
+    return reinterpret_cast<const uint8_t*>(srgb8_.data());
+  }
   float& depth(int x, int y) { return depth_[index(x, y)]; }
   float depth(int x, int y) const {
     return planes_.depth ? depth_[index(x, y)] : std::numeric_limits<float>::infinity();
@@ -83,6 +103,7 @@ class Film {
   using Plane = PageVector<T>;
 
   Plane<std::array<float, 4>> rgba_;
+  Plane<std::array<uint8_t, 3>> srgb8_;
   Plane<float> depth_;
   Plane<std::array<float, 3>> normal_;
   Plane<float> evals_;

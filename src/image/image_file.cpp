@@ -56,6 +56,8 @@ void fail_image_write(const std::string& path, const std::string& why, ErrorKind
 }
 
 std::vector<uint8_t> srgb8_rgb(const Film& film) {
+  if (film.planes().srgb8)
+    return {film.srgb8_bytes(), film.srgb8_bytes() + film.pixel_count() * 3};
   std::vector<uint8_t> bytes(film.pixel_count() * 3);
   // Rows in parallel: on the way out of a render, with every core idle again.
   tbb::parallel_for(0, film.height(), [&](int y) {

@@ -18,7 +18,7 @@ namespace zs {
                                    ErrorKind kind);
 
 /// The film's colour as opaque RGB bytes, row-major from the top-left: clamped to [0, 1]
-/// (NaN → 0), sRGB-encoded, rounded to nearest.
+/// (NaN → 0), sRGB-encoded, rounded to nearest (a film of FilmPlanes::srgb8 holds them).
 std::vector<uint8_t> srgb8_rgb(const Film& film);
 
 /// Calls write(temp) with a temporary path beside `path` (hidden, same extension), then syncs

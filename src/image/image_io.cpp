@@ -69,7 +69,10 @@ void write_image(const std::string& path, const Film& film) {
   if (film.width() <= 0 || film.height() <= 0) {
     fail_write(path, "the image is empty", ErrorKind::runtime);
   }
-  const std::vector<uint8_t> rgb = srgb8_rgb(film);
+  // A film of sRGB codes is written in place; a linear one is encoded first.
+  std::vector<uint8_t> encoded;
+  if (!film.planes().srgb8) encoded = srgb8_rgb(film);
+  const uint8_t* rgb = film.planes().srgb8 ? film.srgb8_bytes() : encoded.data();
   write_through_temp(path, [&](const std::string& temp) {
     write_png(temp, path, rgb, film.width(), film.height());
   });

@@ -160,9 +160,9 @@ bool encode(std::FILE* out, const std::vector<uint8_t>& idat, int w, int h, PngE
 
 }  // namespace
 
-void write_png(const std::string& file, const std::string& target, const std::vector<uint8_t>& rgb,
-               int w, int h) {
-  const std::vector<uint8_t> idat = image_data(rgb.data(), w, h);
+void write_png(const std::string& file, const std::string& target, const uint8_t* rgb, int w,
+               int h) {
+  const std::vector<uint8_t> idat = image_data(rgb, w, h);
   if (idat.empty()) fail_image_write(target, "zlib could not compress the image", ErrorKind::runtime);
   std::FILE* out = std::fopen(file.c_str(), "wb");
   if (!out) fail_image_write(target, std::strerror(errno), ErrorKind::runtime);

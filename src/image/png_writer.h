@@ -12,7 +12,7 @@ namespace zs {
 
 /// Writes `rgb` (w·h·3 bytes, sRGB-encoded, row-major from the top-left) to `file` as an 8-bit
 /// RGB PNG. Throws a runtime zs::Error against `target` (the name the user gave) on failure.
-void write_png(const std::string& file, const std::string& target, const std::vector<uint8_t>& rgb,
-               int w, int h);
+void write_png(const std::string& file, const std::string& target, const uint8_t* rgb, int w,
+               int h);
 
 }  // namespace zs

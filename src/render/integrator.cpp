@@ -16,6 +16,7 @@
 
 #include "accel/embree_scene.h"
 #include "image/image_io.h"
+#include "image/srgb8.h"
 #include "render/camera.h"
 #include "render/coherent_camera.h"
 #include "render/coherent_shadow.h"
@@ -173,7 +174,10 @@ void write_pixel(Film& film, int x, int y, const PixelSum& p, int samples, bool 
                 film_radiance(p.color.b * inv, clamped));
   if (display)
     for (int i = 0; i < 3; ++i) rgb[i] = srgb_decode(std::clamp(rgb[i], 0.0f, 1.0f));
-  film.rgba(x, y) = {rgb.r, rgb.g, rgb.b, static_cast<float>(p.hits * inv)};
+  // A PNG's film holds the codes of these floats (the ones srgb8_rgb would encode) and no
+  // linear colour: 3 bytes a pixel to fault in and write instead of 16.
+  if (planes.srgb8) film.srgb8(x, y) = {srgb8(rgb.r), srgb8(rgb.g), srgb8(rgb.b)};
+  else film.rgba(x, y) = {rgb.r, rgb.g, rgb.b, static_cast<float>(p.hits * inv)};
   if (planes.depth) film.depth(x, y) = static_cast<float>(p.depth);
   if (planes.normal) {
     const double length = glm::length(p.normal);

@@ -4,9 +4,14 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
+#include <string>
 
 #include <gtest/gtest.h>
 
+#include "core/file.h"
+#include "image/image_io.h"
+#include "image/srgb8.h"
 #include "render/integrator.h"
 #include "render/stereo.h"
 #include "scene/scene.h"
@@ -149,6 +154,44 @@ TEST(FilmPlanes, StereoPairKeepsThePlanesOfItsEyes) {
     }
   EXPECT_EQ(differing, 0);
   EXPECT_GT(hits, 0);
+}
+
+/// A PNG render's film (FilmPlanes::srgb8) holds the 8-bit codes of the colour and nothing
+/// else: each pixel's code is the definition's (srgb8_exact: clamp, sRGB curve, round) of the
+/// linear film's colour, in linear and in display shading space, and the PNG written from it is
+/// the PNG written from the linear film, byte for byte.
+TEST(FilmPlanes, Srgb8FilmHoldsTheCodesOfTheLinearColour) {
+  for (const char* space : {"linear", "display"}) {
+    SCOPED_TRACE(space);
+    std::string text = kScene;
+    text.replace(text.find("samples = 2"), 11,
+                 std::string("samples = 2\nshading_space = \"") + space + "\"");
+    const Scene scene = build_scene(parse_scene_text(text, "planes.toml"));
+    const RenderResult linear =
+        render(scene, RenderOptions{.threads = 2, .planes = FilmPlanes::colour_only()});
+    const RenderResult codes =
+        render(scene, RenderOptions{.threads = 2, .planes = FilmPlanes::srgb8_only()});
+    ASSERT_EQ(codes.film.planes(), FilmPlanes::srgb8_only());
+    int differing = 0, bright = 0;
+    for (int y = 0; y < linear.film.height(); ++y)
+      for (int x = 0; x < linear.film.width(); ++x)
+        for (int k = 0; k < 3; ++k) {
+          const uint8_t code = codes.film.srgb8(x, y)[static_cast<size_t>(k)];
+          if (code != srgb8_exact(linear.film.rgba(x, y)[static_cast<size_t>(k)])) ++differing;
+          if (code > 128) ++bright;
+        }
+    EXPECT_EQ(differing, 0);
+    EXPECT_GT(bright, 0);
+    EXPECT_EQ(codes.stats.hits, linear.stats.hits);
+    const std::filesystem::path dir = std::filesystem::temp_directory_path();
+    const std::string from_linear = (dir / "zs_film_planes_linear.png").string();
+    const std::string from_codes = (dir / "zs_film_planes_codes.png").string();
+    write_image(from_linear, linear.film);
+    write_image(from_codes, codes.film);
+    EXPECT_EQ(read_file(from_linear, 1 << 20), read_file(from_codes, 1 << 20));
+    std::filesystem::remove(from_linear);
+    std::filesystem::remove(from_codes);
+  }
 }
 
 /// With a strategy that restricts nothing once per image (march-bisect: no coherent camera

@@ -56,6 +56,10 @@ Encoded encode(const Film& film, ImageFormat format) {
   const int h = film.height();
   Encoded out;
   if (format == ImageFormat::exr) {
+    // Linear float channels: a film of 8-bit codes (FilmPlanes::srgb8) has none to give.
+    if (film.planes().srgb8)
+      throw Error(SourceLoc{}, "an EXR needs a film of linear colour, not of sRGB codes",
+                  ErrorKind::runtime);
     out.spec = OIIO::ImageSpec(w, h, 8, OIIO::TypeDesc::FLOAT);
     out.spec.channelnames = {"R", "G", "B", "A", "Z", "N.x", "N.y", "N.z"};
     out.spec.alpha_channel = 3;

@@ -1,5 +1,6 @@
-// core/stats: counters of the work a root finder does, kept per tile and merged in tile order so
-// that totals do not depend on the thread count (docs/architecture.md §4).
+// core/stats: counters of the work a root finder does, summed per worker thread (counts and
+// maxima: any order gives the same totals), so that totals do not depend on the thread count
+// (docs/architecture.md §4).
 #pragma once
 
 #include <cstdint>

@@ -10,6 +10,7 @@
 #include <glm/geometric.hpp>
 #include <sys/resource.h>
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
@@ -34,6 +35,30 @@ struct TileStats {
   RenderStats render;
   ShadeStats shade;
   ObjectStats objects;
+};
+
+/// Adds the counts of `t` into `into` (both of the same objects).
+void add(TileStats& into, const TileStats& t) {
+  for (size_t i = 0; i < t.objects.size(); ++i) into.objects[i] += t.objects[i];
+  into.render.primary_rays += t.render.primary_rays;
+  into.render.camera_packets += t.render.camera_packets;
+  into.render.hits += t.render.hits;
+  into.render.misses += t.render.misses;
+  into.render.reflection_rays += t.render.reflection_rays;
+  into.render.clamped_radiance += t.render.clamped_radiance;
+  into.shade.shadow_rays += t.shade.shadow_rays;
+  into.shade.shadow_packets += t.shade.shadow_packets;
+  into.shade.singular_normals += t.shade.singular_normals;
+  into.shade.volume += t.shade.volume;
+}
+
+/// A worker thread's statistics: the tile it is tracing, and the sum of the tiles it traced.
+/// Counts and maxima sum to the same totals in any order, so the workers' sums give the totals
+/// of any partition of the tiles; the one floating-point sum (VolumeStats::doubling_sum) is
+/// kept per tile and added in tile order. (A TileStats per tile, ~450 bytes and an allocation
+/// each, was 4096 of them at 1024²: ~600 page faults in the main thread before the loop.)
+struct WorkerStats {
+  TileStats tile, sum;
 };
 
 double radical_inverse_base2(uint32_t k) {
@@ -363,8 +388,13 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
 
   const int size = settings.tile_size;
   const TileGrid grid{size, (settings.width + size - 1) / size, (settings.height + size - 1) / size};
-  std::vector<TileStats> tile_stats(grid.count());
-  for (auto& t : tile_stats) t.objects.resize(objects.size());
+  tbb::enumerable_thread_specific<WorkerStats> workers([&] {
+    WorkerStats w;
+    w.tile.objects.resize(objects.size());
+    w.sum.objects.resize(objects.size());
+    return w;
+  });
+  std::vector<double> doubling_sums(static_cast<size_t>(grid.count()), 0.0);
   Progress progress(grid.count(), options.progress);
 
   const int threads = options.threads > 0 ? options.threads : tbb::task_arena::automatic;
@@ -373,10 +403,17 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
     // A pixel's work depends only on the pixel, so any partition of tiles gives the same image.
     tbb::parallel_for(tbb::blocked_range<int>(0, grid.count(), 1),
                       [&](const tbb::blocked_range<int>& range) {
+                        WorkerStats& w = workers.local();
                         for (int tile = range.begin(); tile != range.end(); ++tile) {
                           if (options.cancel && options.cancel->load(std::memory_order_relaxed))
                             return;
-                          render_tile(context, grid, tile, result.film, tile_stats[tile]);
+                          w.tile.render = {};
+                          w.tile.shade = {};
+                          for (EvalStats& e : w.tile.objects) e = {};
+                          render_tile(context, grid, tile, result.film, w.tile);
+                          doubling_sums[static_cast<size_t>(tile)] =
+                              w.tile.shade.volume.doubling_sum;
+                          add(w.sum, w.tile);
                           progress.tick();
                         }
                       });
@@ -385,20 +422,22 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
   result.stats.cancelled = options.cancel && options.cancel->load();
 
   RenderStats& total = result.stats;
-  total.per_object = coherent_stats;
-  for (const auto& t : tile_stats) {
-    for (size_t i = 0; i < objects.size(); ++i) total.per_object[i] += t.objects[i];
-    total.primary_rays += t.render.primary_rays;
-    total.camera_packets += t.render.camera_packets;
-    total.hits += t.render.hits;
-    total.misses += t.render.misses;
-    total.shadow_rays += t.shade.shadow_rays;
-    total.shadow_packets += t.shade.shadow_packets;
-    total.reflection_rays += t.render.reflection_rays;
-    total.singular_normals += t.shade.singular_normals;
-    total.clamped_radiance += t.render.clamped_radiance;
-    total.volumes += t.shade.volume;
-  }
+  TileStats tiles;
+  tiles.objects = coherent_stats;
+  for (const WorkerStats& w : workers) add(tiles, w.sum);
+  tiles.shade.volume.doubling_sum = 0;
+  for (const double d : doubling_sums) tiles.shade.volume.doubling_sum += d;
+  total.per_object = tiles.objects;
+  total.primary_rays = tiles.render.primary_rays;
+  total.camera_packets = tiles.render.camera_packets;
+  total.hits = tiles.render.hits;
+  total.misses = tiles.render.misses;
+  total.shadow_rays = tiles.shade.shadow_rays;
+  total.shadow_packets = tiles.shade.shadow_packets;
+  total.reflection_rays = tiles.render.reflection_rays;
+  total.singular_normals = tiles.shade.singular_normals;
+  total.clamped_radiance = tiles.render.clamped_radiance;
+  total.volumes = tiles.shade.volume;
   for (const auto& o : total.per_object) total.eval += o;
   total.threads = arena.max_concurrency();
   total.shadow_pencils = shadows.count();

@@ -2,6 +2,8 @@
 // code thresholds instead of a pow per channel, giving the same code for every float.
 #pragma once
 
+#include <array>
+#include <bit>
 #include <cstdint>
 
 namespace zs {
@@ -10,10 +12,36 @@ namespace zs {
 /// (srgb_encode), round to the nearest of 0…255. One pow per call.
 uint8_t srgb8_exact(float linear);
 
-/// The same code as srgb8_exact for every float, from the smallest linear value of each code
-/// (found once, by bisection over the float bit patterns of [0, 1] with srgb8_exact itself,
-/// which is non-decreasing: tests/image/srgb8_test.cpp) and a table of the code at every 2^16th
-/// float, from which at most a step or two lead to the answer.
-uint8_t srgb8(float linear);
+/// The table behind srgb8. first[k] (k = 1…255): the smallest float in (0, 1] whose code is k
+/// or more, i.e. srgb8_exact(v) = #{k : v ≥ first[k]}; first[0] = 0 and first[256] = +inf bound
+/// the walk. bucket[b]: the code of the float with bit pattern b·2^16, the first of its bucket.
+struct Srgb8Table {
+  static constexpr int shift = 16;
+  static constexpr uint32_t one = 0x3f800000u;  ///< the bit pattern of 1.0f
+  std::array<float, 257> first{};
+  std::array<uint8_t, (one >> shift) + 1> bucket{};
+  /// Found by bisection over the float bit patterns of [0, 1] with srgb8_exact itself, which
+  /// is non-decreasing (tests/image/srgb8_test.cpp).
+  Srgb8Table();
+};
+
+/// The table, built on first use (thread-safe: C++11 statics); inline, so that a caller's
+/// srgb8 costs a predicted branch on the guard instead of a call.
+inline const Srgb8Table& srgb8_table() {
+  static const Srgb8Table table;
+  return table;
+}
+
+/// The same code as srgb8_exact for every float, from the code at the start of its bucket and
+/// at most a step or two up past the boundaries inside it (a bucket spans 2^16 floats, under
+/// 1/128 of its values: at most about one boundary).
+inline uint8_t srgb8(float linear) {
+  if (!(linear > 0.0f)) return 0;  // also NaN, as srgb8_exact
+  if (linear >= 1.0f) return 255;
+  const Srgb8Table& table = srgb8_table();
+  unsigned code = table.bucket[std::bit_cast<uint32_t>(linear) >> Srgb8Table::shift];
+  while (linear >= table.first[code + 1]) ++code;
+  return static_cast<uint8_t>(code);
+}
 
 }  // namespace zs

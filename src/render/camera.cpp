@@ -29,13 +29,6 @@ Camera::Camera(const CameraDesc& desc, int width, int height, double eye_offset,
   shift_ = -eye_offset / convergence;
 }
 
-CameraRay Camera::ray(double px, double py) const {
-  const double fx = (2 * px / width_ - 1) * half_height_ * aspect_ + shift_;
-  const double fy = (1 - 2 * py / height_) * half_height_;
-  if (orthographic_) return {eye_ + fx * u_ + fy * v_, -w_};
-  return {eye_, glm::normalize(fx * u_ + fy * v_ - w_)};
-}
-
 bool Camera::project(const glm::dvec3& p, double& px, double& py) const {
   const glm::dvec3 v = p - eye_;
   double fx = glm::dot(v, u_), fy = glm::dot(v, v_);

@@ -1,6 +1,7 @@
 // render/camera: primary rays for pixel positions, by the convention of docs/architecture.md §4.
 #pragma once
 
+#include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
 
 #include "roots/coherent.h"
@@ -25,7 +26,14 @@ class Camera {
 
   /// The ray through image position (px, py) in pixels: x from the left edge, y from the top
   /// edge; the centre of pixel (i, j) is (i + 0.5, j + 0.5).
-  CameraRay ray(double px, double py) const;
+  /// Inline: a packet's rays stay in registers (render/packet) instead of going through a
+  /// returned struct in memory, whose reload stalled on store forwarding.
+  CameraRay ray(double px, double py) const {
+    const double fx = (2 * px / width_ - 1) * half_height_ * aspect_ + shift_;
+    const double fy = (1 - 2 * py / height_) * half_height_;
+    if (orthographic_) return {eye_ + fx * u_ + fy * v_, -w_};
+    return {eye_, glm::normalize(fx * u_ + fy * v_ - w_)};
+  }
 
   /// How fast a pixel's footprint grows with distance: the angle one pixel subtends
   /// (perspective), 0 for orthographic views whose footprint does not grow.

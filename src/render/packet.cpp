@@ -32,9 +32,9 @@ void CameraPacket::trace(int x, int y, int x_end, int y_end, double sx, double s
       const int lane = count_++;
       px_[lane] = i;
       py_[lane] = j;
-      rays_[lane] = camera_.ray(i + sx, j + sy);
-      packet_[lane].origin = rays_[lane].origin;
-      packet_[lane].direction = rays_[lane].direction;
+      const CameraRay ray = camera_.ray(i + sx, j + sy);
+      packet_[lane].origin = ray.origin;
+      packet_[lane].direction = ray.direction;
       packet_[lane].sources = coherent_ ? coherent_->sources(i + sx, j + sy, lane) : nullptr;
     }
   if (count_ == 0) return;

@@ -44,7 +44,7 @@ class CameraPacket {
   int count() const { return count_; }
   int pixel_x(int lane) const { return px_[lane]; }
   int pixel_y(int lane) const { return py_[lane]; }
-  const CameraRay& ray(int lane) const { return rays_[lane]; }
+  CameraRay ray(int lane) const { return {packet_[lane].origin, packet_[lane].direction}; }
   const std::optional<SceneHit>& hit(int lane) const { return hits_[lane]; }
 
   /// What lane's intersection cost (with count_work): evaluations (point and gradient), and
@@ -66,7 +66,6 @@ class CameraPacket {
   bool count_work_;
   int count_ = 0;
   std::array<int, max_packet_width> px_{}, py_{};
-  std::array<CameraRay, max_packet_width> rays_{};
   std::array<PacketRay, max_packet_width> packet_{};
   std::array<std::optional<SceneHit>, max_packet_width> hits_{};
   std::array<ObjectStats, max_packet_width> lane_stats_{};

@@ -11,7 +11,9 @@
 # One thread, the whole process: start-up, the PNG and the exit are stages too (the kernel's
 # page faults and the libraries' start-up among them). perf's cpu-clock samples carry their
 # period in nanoseconds, so the shares are shares of the process's CPU time. The stages are a
-# function's own time, not its callees'; the patterns decide where each function belongs.
+# function's own time, not its callees'; the patterns decide where each function belongs (zlib's
+# and libpng's unnamed functions by their library). A PNG render's sRGB codes are made in the
+# pixel loop (write_pixel, srgb8 inlined), so they count in the tile loop's stage.
 # Needs `perf` (Debian: linux-perf).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -29,7 +31,9 @@ perf record -q -o "$work/perf.data" -F "$freq" "$zeroset" render "$scene" -o "$w
 }
 cpu=$(grep -o '"cpu_seconds": [0-9.]*' "$work/stats.json" | head -1 | awk '{print $2}')
 rays=$(grep -o '"rays": [0-9]*' "$work/stats.json" | head -1 | awk '{print $2}')
-perf report -q -i "$work/perf.data" --no-children --sort symbol --stdio 2> /dev/null > "$work/report"
+# By library and symbol: zlib's and libpng's functions have no symbols in Debian's builds, so
+# their samples are told by the library.
+perf report -q -i "$work/perf.data" --no-children --sort dso,symbol --stdio 2> /dev/null > "$work/report"
 # cpu-clock's period is in nanoseconds: the event count is the process's CPU time.
 events=$(perf report -i "$work/perf.data" --stdio 2> /dev/null | awk '/Event count/ && !seen { print $NF; seen = 1 }')
 
@@ -56,6 +60,8 @@ BEGIN {
 {
   share = $1; sub(/%/, "", share)
   symbol = $0; sub(/^ *[0-9.]+% +/, "", symbol)
+  dso = symbol; sub(/ .*/, "", dso); sub(/^[^ ]+ +/, "", symbol)
+  if (dso ~ /^(libz|libpng)/) symbol = "zlib " symbol
   kernel = symbol ~ /^\[k\]/
   sub(/^\[[.k]\] +/, "", symbol)
   sub(/[ \t]+-[ \t]+-[ \t]*$/, "", symbol)  # the empty columns perf prints after the name

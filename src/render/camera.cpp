@@ -29,6 +29,38 @@ Camera::Camera(const CameraDesc& desc, int width, int height, double eye_offset,
   shift_ = -eye_offset / convergence;
 }
 
+void Camera::rays(const double* __restrict px, const double* __restrict py, int n,
+                  double* __restrict ox, double* __restrict oy, double* __restrict oz,
+                  double* __restrict dx, double* __restrict dy, double* __restrict dz) const {
+  // ray()'s operations in its order, each over all lanes: fx·u + fy·v − w as glm sums it,
+  // then glm::normalize, v · (1 / sqrt((x² + y²) + z²)). The members in locals and one loop
+  // per projection, so that the compiler vectorises the lanes.
+  const double w = width_, h = height_, half = half_height_, aspect = aspect_, shift = shift_;
+  const glm::dvec3 e = eye_, u = u_, v = v_, back = w_;
+  double fx[max_lanes], fy[max_lanes];
+  for (int k = 0; k < n; ++k) {
+    fx[k] = (2 * px[k] / w - 1) * half * aspect + shift;
+    fy[k] = (1 - 2 * py[k] / h) * half;
+  }
+  if (orthographic_) {
+    for (int k = 0; k < n; ++k) {
+      ox[k] = e.x + fx[k] * u.x + fy[k] * v.x;
+      oy[k] = e.y + fx[k] * u.y + fy[k] * v.y;
+      oz[k] = e.z + fx[k] * u.z + fy[k] * v.z;
+      dx[k] = -back.x, dy[k] = -back.y, dz[k] = -back.z;
+    }
+    return;
+  }
+  for (int k = 0; k < n; ++k) {
+    ox[k] = e.x, oy[k] = e.y, oz[k] = e.z;
+    const double x = fx[k] * u.x + fy[k] * v.x - back.x;
+    const double y = fx[k] * u.y + fy[k] * v.y - back.y;
+    const double z = fx[k] * u.z + fy[k] * v.z - back.z;
+    const double inverse = 1.0 / std::sqrt(x * x + y * y + z * z);
+    dx[k] = x * inverse, dy[k] = y * inverse, dz[k] = z * inverse;
+  }
+}
+
 bool Camera::project(const glm::dvec3& p, double& px, double& py) const {
   const glm::dvec3 v = p - eye_;
   double fx = glm::dot(v, u_), fy = glm::dot(v, v_);

@@ -35,6 +35,15 @@ class Camera {
     return {eye_, glm::normalize(fx * u_ + fy * v_ - w_)};
   }
 
+  /// The rays through (px[k], py[k]), k < n, as ray() gives them, bit for bit: origins and
+  /// unit directions as separate coordinates. A loop over the lanes of each step (the §4 sums,
+  /// the square root and the division in vector registers) instead of one ray's chain of
+  /// dependent operations after another's: a camera packet's rays (render/packet).
+  /// n ≤ max_lanes.
+  void rays(const double* px, const double* py, int n, double* ox, double* oy, double* oz,
+            double* dx, double* dy, double* dz) const;
+  static constexpr int max_lanes = 16;
+
   /// How fast a pixel's footprint grows with distance: the angle one pixel subtends
   /// (perspective), 0 for orthographic views whose footprint does not grow.
   double pixel_spread() const { return orthographic_ ? 0.0 : 2 * half_height_ / height_; }

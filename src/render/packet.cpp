@@ -27,17 +27,24 @@ CameraPacket::CameraPacket(const EmbreeScene& accel, const Camera& camera,
 void CameraPacket::trace(int x, int y, int x_end, int y_end, double sx, double sy,
                          ObjectStats& stats) {
   count_ = 0;
+  double u[max_packet_width], v[max_packet_width];
   for (int j = y; j < y + shape_.height && j < y_end; ++j)
     for (int i = x; i < x + shape_.width && i < x_end; ++i) {
       const int lane = count_++;
       px_[lane] = i;
       py_[lane] = j;
-      const CameraRay ray = camera_.ray(i + sx, j + sy);
-      packet_[lane].origin = ray.origin;
-      packet_[lane].direction = ray.direction;
-      packet_[lane].sources = coherent_ ? coherent_->sources(i + sx, j + sy, lane) : nullptr;
+      u[lane] = i + sx;
+      v[lane] = j + sy;
     }
   if (count_ == 0) return;
+  // The block's rays together (Camera::rays: ray()'s bits, the lanes in vector registers).
+  double o[3][max_packet_width], d[3][max_packet_width];
+  camera_.rays(u, v, count_, o[0], o[1], o[2], d[0], d[1], d[2]);
+  for (int lane = 0; lane < count_; ++lane) {
+    packet_[lane].origin = {o[0][lane], o[1][lane], o[2][lane]};
+    packet_[lane].direction = {d[0][lane], d[1][lane], d[2][lane]};
+    packet_[lane].sources = coherent_ ? coherent_->sources(u[lane], v[lane], lane) : nullptr;
+  }
   accel_.intersect_packet(packet_.data(), count_, shape_.packet_width(), 0,
                           std::numeric_limits<double>::infinity(), stats, camera_.pixel_spread(),
                           hits_.data(), count_work_ ? lane_stats_.data() : nullptr);

@@ -6,7 +6,9 @@
 #include "render/camera.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
@@ -93,6 +95,39 @@ INSTANTIATE_TEST_SUITE_P(WideAndTall, NonSquareCamera,
                          [](const auto& test) {
                            return std::to_string(test.param.first) + "x" + std::to_string(test.param.second);
                          });
+
+/// Camera::rays, a packet's rays lane by lane in vector registers, gives ray()'s bits for every
+/// lane and every lane count: perspective, a stereo eye's shifted window and orthographic, at
+/// positions that are not pixel centres.
+TEST(CameraRays, ABlockOfLanesHasTheBitsOfOneRayAtATime) {
+  const CameraDesc perspective = tilted_camera();
+  CameraDesc orthographic = perspective;
+  orthographic.orthographic = true;
+  orthographic.height = 2.5;
+  const Camera cameras[] = {Camera(perspective, 173, 91), Camera(perspective, 173, 91, 0.3, 4.0),
+                            Camera(orthographic, 64, 128)};
+  auto bits = [](double a) { return std::bit_cast<uint64_t>(a); };
+  int compared = 0;
+  for (const Camera& camera : cameras)
+    for (int n = 1; n <= 8; ++n)
+      for (int start = 0; start < 40; ++start) {
+        double px[8], py[8], o[3][8], d[3][8];
+        for (int k = 0; k < n; ++k) {
+          px[k] = 0.37 * (start * 8 + k) + 0.125 * k;
+          py[k] = 90.0 - 0.61 * start - 0.3 * k;
+        }
+        camera.rays(px, py, n, o[0], o[1], o[2], d[0], d[1], d[2]);
+        for (int k = 0; k < n; ++k) {
+          const CameraRay r = camera.ray(px[k], py[k]);
+          for (int c = 0; c < 3; ++c) {
+            ASSERT_EQ(bits(o[c][k]), bits(r.origin[c])) << n << " " << start << " " << k;
+            ASSERT_EQ(bits(d[c][k]), bits(r.direction[c])) << n << " " << start << " " << k;
+          }
+          ++compared;
+        }
+      }
+  EXPECT_EQ(compared, 3 * 40 * 36);
+}
 
 }  // namespace
 }  // namespace zs

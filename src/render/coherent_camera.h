@@ -77,6 +77,7 @@ class CoherentCamera {
     };
     const CoherentCamera& camera_;
     size_t objects_;                 ///< the scene's object count: the stride of a lane's entries
+    size_t lanes_;                   ///< sets of sources (a packet's rays)
     std::vector<Pixel> pixels_;      ///< lane-major: pixels_[lane · objects_ + object]
     std::vector<const PolynomialSource*> pointers_;
     std::vector<Rows> rows_;

@@ -63,6 +63,10 @@ int sign_variations(const double* b, int n);
 /// (double) root is returned rather than lost.
 std::vector<double> closed_form_roots(const RayPolynomial& p, int polish);
 
+/// Halvings of [0, 1] sturm's Bernstein isolation (certain_first_isolation) tries before the
+/// Sturm sequence decides; roots/polynomial_wide runs the same search in lanes.
+inline constexpr int sturm_isolation_depth = 6;
+
 /// How far past a hint hinted_first_root's certificate reaches, and the half-width of the
 /// bracket it tries around the hint, as fractions of the span.
 inline constexpr double hint_reach = 1.0 / 128;

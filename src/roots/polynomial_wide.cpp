@@ -80,6 +80,13 @@ class Chunk {
   /// changes, and in `certain` whether every coefficient is beyond the margin (b_0 beyond 0).
   V certain_variations(const V* c, M& certain) const {
     V bern[cap];
+    const V largest = bernstein(c, bern);
+    return judge(bern, clear(largest), true, certain);
+  }
+
+  /// bernstein_form's coefficients bern[0..n] of c[0..n] per lane; returns their largest
+  /// magnitude.
+  V bernstein(const V* c, V* bern) const {
     V largest = hn::Zero(d_);
     for (int i = 0; i <= n_; ++i) {
       const double* w = bernstein_weights(n_, i);
@@ -88,9 +95,18 @@ class Chunk {
       bern[i] = s;
       largest = hn::Max(largest, hn::Abs(s));
     }
-    const V clear = hn::Mul(hn::Set(d_, 1e-6), largest);  // certain_variations' default margin
+    return largest;
+  }
+
+  /// certain_variations' default margin times the largest Bernstein coefficient.
+  V clear(V largest) const { return hn::Mul(hn::Set(d_, 1e-6), largest); }
+
+  /// A leaf of the isolation judged as isolate (roots/exclusion) judges it: the sign changes of
+  /// bern[0..n], and in `certain` whether every coefficient is beyond `clear` (b_0, on a leaf
+  /// starting at 0, beyond 0).
+  V judge(const V* bern, V clear, bool at_zero, M& certain) const {
     const V zero = hn::Zero(d_), one = hn::Set(d_, 1.0);
-    certain = hn::Gt(hn::Abs(bern[0]), zero);
+    certain = hn::Gt(hn::Abs(bern[0]), at_zero ? zero : clear);
     V changes = zero;
     for (int i = 1; i <= n_; ++i) {
       certain = hn::And(certain, hn::Gt(hn::Abs(bern[i]), clear));
@@ -100,14 +116,34 @@ class Chunk {
     return changes;
   }
 
+  /// exclusion's halve: de Casteljau at ½ of b[0..n], the left half into `left`, the right
+  /// half into `right`.
+  void halve(const V* b, V* left, V* right) const {
+    const V half = hn::Set(d_, 0.5);
+    V w[cap];
+    w[0] = b[0];
+    for (int i = 1; i <= n_; ++i) w[i] = b[i];
+    left[0] = w[0];
+    for (int level = 1; level <= n_; ++level) {
+      for (int i = 0; i <= n_ - level; ++i) w[i] = hn::Mul(half, hn::Add(w[i], w[i + 1]));
+      left[level] = w[0];
+    }
+    for (int i = 0; i <= n_; ++i) right[i] = w[i];
+  }
+
   /// SturmFinder::solve's certificates on [0, 1]: `none` when the Bernstein coefficients
   /// certainly share a sign; `crossing` when P(0) and P(1) certainly differ in sign (a root,
   /// for a shadow ray), and `one` when moreover the coefficients certainly change sign once (the
   /// only root, for a camera ray). P(1) in `p_end`.
-  void certificates(M& none, M& crossing, M& one, V& p_end) const {
+  /// The Bernstein form goes to `bern` and its largest magnitude to `largest`, and the
+  /// verdict on [0, 1] as a leaf of the isolation (certain, at most one change) to `decided`.
+  void certificates(M& none, M& crossing, M& one, V& p_end, V* bern, V& largest,
+                    M& decided) const {
     const V zero = hn::Zero(d_), unit = hn::Set(d_, 1.0);
     M certain;
-    const V changes = certain_variations(c_, certain);
+    largest = bernstein(c_, bern);
+    const V changes = judge(bern, clear(largest), true, certain);
+    decided = hn::And(certain, hn::Le(changes, unit));
     none = hn::And(certain, hn::Eq(changes, zero));
     p_end = (*this)(unit);
     crossing = hn::AndNot(none, hn::Xor(hn::Lt(c_[0], zero), hn::Lt(p_end, zero)));
@@ -118,13 +154,14 @@ class Chunk {
   }
 
   size_t lanes() const { return hn::Lanes(d_); }
+  int degree() const { return n_; }
   const D& tag() const { return d_; }
   V c0() const { return c_[0]; }
 
  private:
   D d_;
   int n_;
-  V c_[cap];
+  V c_[cap] = {};  // zeros past n_: what GCC cannot see set is set
 };
 
 /// refine_detail::same_sign, per lane.
@@ -283,9 +320,9 @@ void hinted_chunk(const PolynomialLanes& lanes, size_t l0, HintedLanes& out) {
 void any_chunk(const PolynomialLanes& lanes, size_t l0, AnyLanes& out) {
   const Chunk p(lanes, l0);
   const D& d = p.tag();
-  M none, root, one;
-  V p_end;
-  p.certificates(none, root, one, p_end);
+  M none, root, one, decided;
+  V p_end, bern[cap], largest;
+  p.certificates(none, root, one, p_end, bern, largest, decided);
   uint8_t none_bits[8] = {}, root_bits[8] = {};
   hn::StoreMaskBits(d, none, none_bits);
   hn::StoreMaskBits(d, root, root_bits);
@@ -298,26 +335,130 @@ void any_chunk(const PolynomialLanes& lanes, size_t l0, AnyLanes& out) {
   }
 }
 
+/// Per node of the tree (level, index), which lanes' isolation decides there: none (certain,
+/// no sign change) or one (certain, one).
+struct Verdicts {
+  uint8_t none[lane_isolation_depth + 1][1 << lane_isolation_depth] = {};
+  uint8_t one[lane_isolation_depth + 1][1 << lane_isolation_depth] = {};
+};
+
+/// What isolate's depth-first search does for `lane` on the levels built so far: 0, no root in
+/// the node; 1, the first root in node (level, index) → `leaf`; 2, deeper than `built`.
+/// Halvings counted as isolate counts them.
+int visit(const Verdicts& v, int lane, int level, int index, int built, int& halvings,
+          int (&leaf)[2]) {
+  const unsigned bit = 1u << lane;
+  if (v.none[level][index] & bit) return 0;
+  if (v.one[level][index] & bit) {
+    leaf[0] = level, leaf[1] = index;
+    return 1;
+  }
+  if (level == built) return 2;
+  ++halvings;
+  if (const int r = visit(v, lane, level + 1, 2 * index, built, halvings, leaf)) return r;
+  return visit(v, lane, level + 1, 2 * index + 1, built, halvings, leaf);
+}
+
+/// What the isolation in lanes leaves for a chunk: lanes without a root (`none`), lanes whose
+/// first root lies in the leaf [lo, hi] (`one`, with P's values there), and per lane its
+/// halvings.
+struct Isolated {
+  unsigned none = 0, one = 0;
+  alignas(64) double lo[8] = {}, hi[8] = {}, p_lo[8] = {}, p_hi[8] = {};
+  int halvings[8] = {};
+};
+
+/// solve's isolation (certain_first_isolation) for the lanes of `open`, the tree built level by
+/// level in lanes while a lane's depth-first search needs the next one. `bern`: the Bernstein
+/// form on [0, 1], `root_one` the lanes whose form there has one certain change.
+HWY_NOINLINE void isolate(const Chunk& p, unsigned open, const V* bern, V largest, M root_one,
+                          Isolated& out) {
+  const D& d = p.tag();
+  const V zero = hn::Zero(d), unit = hn::Set(d, 1.0);
+  const int n = p.degree();
+  V level[2][1 << lane_isolation_depth][cap];
+  for (int i = 0; i <= n; ++i) level[0][0][i] = bern[i];
+  Verdicts v;
+  uint8_t bits[8] = {};
+  hn::StoreMaskBits(d, root_one, bits);
+  v.one[0][0] = bits[0];
+  const V clear = p.clear(largest);
+  for (int depth = 1; depth <= lane_isolation_depth && open; ++depth) {
+    const auto& parents = level[(depth - 1) & 1];
+    auto& nodes = level[depth & 1];
+    for (int i = 0; i < 1 << (depth - 1); ++i) p.halve(parents[i], nodes[2 * i], nodes[2 * i + 1]);
+    for (int i = 0; i < 1 << depth; ++i) {
+      M certain;
+      const V changes = p.judge(nodes[i], clear, i == 0, certain);
+      uint8_t no[8] = {}, yes[8] = {};
+      hn::StoreMaskBits(d, hn::And(certain, hn::Eq(changes, zero)), no);
+      hn::StoreMaskBits(d, hn::And(certain, hn::Eq(changes, unit)), yes);
+      v.none[depth][i] = no[0];
+      v.one[depth][i] = yes[0];
+    }
+    for (size_t l = 0; l < p.lanes(); ++l) {
+      if (!((open >> l) & 1u)) continue;
+      int h = 0, leaf[2] = {0, 0};
+      const int r = visit(v, static_cast<int>(l), 0, 0, depth, h, leaf);
+      if (r == 2) continue;
+      open &= ~(1u << l);
+      out.halvings[l] = h;
+      if (r == 0) {
+        out.none |= 1u << l;
+      } else {
+        out.one |= 1u << l;
+        const double width = std::ldexp(1.0, -leaf[0]);
+        out.lo[l] = leaf[1] * width;
+        out.hi[l] = out.lo[l] + width;
+      }
+    }
+  }
+  if (out.one) {
+    hn::Store(p(hn::Load(d, out.lo)), d, out.p_lo);
+    hn::Store(p(hn::Load(d, out.hi)), d, out.p_hi);
+  }
+}
+
 void first_chunk(const PolynomialLanes& lanes, size_t l0, FirstLanes& out) {
   const Chunk p(lanes, l0);
   const D& d = p.tag();
-  M none, crossing, one;
-  V p_end;
-  p.certificates(none, crossing, one, p_end);
-  // The one root: Illinois on [0, 1] from P(0), P(1).
+  const size_t count = p.lanes();
+  const V zero = hn::Zero(d), unit = hn::Set(d, 1.0);
+  M none, crossing, one, decided;
+  V p_end, largest, bern[cap];
+  p.certificates(none, crossing, one, p_end, bern, largest, decided);
+  const unsigned active = (lanes.active >> l0) & ((1u << count) - 1);
+  uint8_t bits[8] = {};
+  hn::StoreMaskBits(d, hn::Or(none, one), bits);
+  Isolated isolated;
+  if (const unsigned open = active & ~bits[0])
+    isolate(p, open, bern, largest, hn::AndNot(none, decided), isolated);
+  // The one root: Illinois from [0, 1] and P(0), P(1); or, for an isolated leaf with a sign
+  // change between its ends (neither 0), from the leaf.
   ChunkResult r;
-  r.a = hn::Zero(d), r.ga = p.c0(), r.b = hn::Set(d, 1.0), r.gb = p_end;
-  r.iterations = hn::Zero(d);
-  r.root = one;
+  r.a = zero, r.ga = p.c0(), r.b = unit, r.gb = p_end;
+  M from_leaf = hn::FirstN(d, 0);
+  if (isolated.one) {
+    const uint8_t leaf_bits[8] = {static_cast<uint8_t>(isolated.one)};
+    const V a = hn::Load(d, isolated.lo), b = hn::Load(d, isolated.hi);
+    const V ga = hn::Load(d, isolated.p_lo), gb = hn::Load(d, isolated.p_hi);
+    from_leaf = hn::And(hn::LoadMaskBits(d, leaf_bits), hn::Xor(hn::Lt(ga, zero), hn::Lt(gb, zero)));
+    from_leaf = hn::AndNot(hn::Or(hn::Eq(ga, zero), hn::Eq(gb, zero)), from_leaf);
+    r.a = hn::IfThenElse(from_leaf, a, r.a), r.ga = hn::IfThenElse(from_leaf, ga, r.ga);
+    r.b = hn::IfThenElse(from_leaf, b, r.b), r.gb = hn::IfThenElse(from_leaf, gb, r.gb);
+  }
+  r.iterations = zero;
+  r.root = hn::Or(one, from_leaf);
   r.scalar = hn::FirstN(d, 0);
-  refine(p, one, hn::LoadU(d, &lanes.tolerance[l0]), r);
+  refine(p, r.root, hn::LoadU(d, &lanes.tolerance[l0]), r);
   r.root = hn::AndNot(r.scalar, r.root);
-  const unsigned active = (lanes.active >> l0) & ((1u << p.lanes()) - 1);
-  store(d, r, active, l0, p.lanes(), out.refined);
-  uint8_t none_bits[8] = {};
-  hn::StoreMaskBits(d, none, none_bits);
-  for (size_t l = 0; l < p.lanes(); ++l)
-    if ((active >> l) & (none_bits[0] >> l) & 1u) out.none |= 1u << (l0 + l);
+  store(d, r, active, l0, count, out.refined);
+  hn::StoreMaskBits(d, none, bits);
+  for (size_t l = 0; l < count; ++l) {
+    if (!((active >> l) & 1u)) continue;
+    out.halvings[l0 + l] = isolated.halvings[l];
+    if (((bits[0] | isolated.none) >> l) & 1u) out.none |= 1u << (l0 + l);
+  }
 }
 
 /// chunk(p, l0, out) for each vector of lanes [l0, l0 + Lanes) holding an active lane.
@@ -356,8 +497,10 @@ HWY_EXPORT(CertainFirstRoots);
 
 void certain_first_roots(const PolynomialLanes& p, FirstLanes& out) {
   out.none = 0;
-  for (int l = 0; l < PolynomialLanes::lanes; ++l)
+  for (int l = 0; l < PolynomialLanes::lanes; ++l) {
     out.refined.outcome[l] = HintedOutcome::uncertified;
+    out.halvings[l] = 0;
+  }
   if (p.active == 0 || p.degree < 1) return;
   HWY_DYNAMIC_DISPATCH(CertainFirstRoots)(p, out);
 }

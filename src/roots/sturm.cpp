@@ -42,9 +42,6 @@ bool nearly_vanishes(const RayPolynomial& p, double s) {
   return std::abs(p(s)) <= 1e-8 * magnitude;
 }
 
-/// Halvings of [0, 1] the Bernstein isolation tries before the Sturm sequence decides.
-constexpr int isolation_depth = 6;
-
 }  // namespace
 
 std::optional<Root> hinted_first_root(const RayPolynomial& p, double tolerance, EvalStats& stats) {
@@ -159,7 +156,7 @@ std::optional<Root> SturmFinder::solve(const RayQuery& q, EvalStats& stats, bool
   }
   // Halving the Bernstein form decides most of the rest (two sheets, a ray between them, a
   // shadow ray through another part of its surface) before any sequence is built.
-  const BernsteinIsolation isolated = certain_first_isolation(bernstein, isolation_depth);
+  const BernsteinIsolation isolated = certain_first_isolation(bernstein, sturm_isolation_depth);
   stats.steps += static_cast<uint64_t>(isolated.halvings);
   if (isolated.kind == BernsteinIsolation::Kind::none) return std::nullopt;
   if (isolated.kind == BernsteinIsolation::Kind::one) {
@@ -305,12 +302,14 @@ void SturmFinder::first_roots_restricted(const RayQuery* const* queries, int cou
     }
     if ((decided.none >> i) & 1u) {
       ++s.coherent;
+      s.steps += static_cast<uint64_t>(decided.halvings[i]);
       roots[i] = std::nullopt;
       continue;
     }
     if (decided.refined.outcome[i] == HintedOutcome::root) {
       ++s.coherent;
       ++s.brackets;
+      s.steps += static_cast<uint64_t>(decided.halvings[i]);
       s.refine_iterations += static_cast<uint64_t>(decided.refined.refine_iterations[i]);
       roots[i] = polys[i]->root_of(decided.refined.bracket[i]);
       continue;

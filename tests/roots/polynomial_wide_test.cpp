@@ -237,15 +237,55 @@ TEST(PolynomialWide, ShadowLanesTakeAnyRootsCertificates) {
   hwy::SetSupportedTargetsForTest(0);
 }
 
-TEST(PolynomialWide, UnhintedCameraLanesTakeFirstRootsCertificates) {
+/// A polynomial of `degree` whose real roots in (0, 1), if any, come in a pair `gap` apart, or
+/// whose complex pair nearest the ray passes `depth` off the real axis (a near miss): the rays
+/// the certificates on [0, 1] leave to the isolation.
+RayPolynomial near_pair(Random& rng, int degree) {
+  std::vector<double> roots, complex;
+  const double at = rng.uniform(0.05, 0.9);
+  if (degree >= 2 && rng.uniform() < 0.5) {
+    roots = {at, at + rng.uniform(0.02, 0.3)};
+  } else if (degree >= 2) {
+    // (s − at)² + depth², shifted: complex roots at ± i·depth about `at`.
+    const double depth = std::pow(10.0, rng.uniform(-3, -0.5));
+    std::vector<double> far;
+    for (int left = degree - 2; left > 0; left = degree - 2 - static_cast<int>(far.size() + 2 * complex.size())) {
+      if (left >= 2 && rng.uniform() < 0.5) complex.push_back(rng.uniform(0.05, 2));
+      else far.push_back(rng.uniform(-2, -0.01));
+    }
+    RayPolynomial q = from_roots(far, complex, rng.uniform() < 0.5 ? -1 : 1);
+    // times s² − 2·at·s + at² + depth²
+    std::array<double, RayPolynomial::max_degree + 1> r{};
+    for (int k = 0; k <= q.degree; ++k) {
+      const double c = q.c[static_cast<size_t>(k)];
+      r[static_cast<size_t>(k)] += (at * at + depth * depth) * c;
+      r[static_cast<size_t>(k + 1)] += -2 * at * c;
+      r[static_cast<size_t>(k + 2)] += c;
+    }
+    q.c = r;
+    q.degree += 2;
+    return q;
+  }
+  while (static_cast<int>(roots.size() + 2 * complex.size()) < degree) {
+    if (degree - static_cast<int>(roots.size() + 2 * complex.size()) >= 2 && rng.uniform() < 0.5)
+      complex.push_back(rng.uniform(0.05, 2));
+    else
+      roots.push_back(rng.uniform() < 0.5 ? rng.uniform(-2, -0.01) : rng.uniform(1.01, 3));
+  }
+  return from_roots(roots, complex, (rng.uniform() < 0.5 ? -1 : 1) * std::pow(10.0, rng.uniform(-3, 3)));
+}
+
+TEST(PolynomialWide, UnhintedCameraLanesTakeFirstRootsCertificatesAndIsolation) {
   // After the hint, solve's next steps: no root when the Bernstein form certainly has no sign
-  // change; with exactly one and a certain sign change between the ends, Illinois from [0, 1] —
-  // each lane the scalar certificates' verdict and refine_sign_change's bracket to the bit.
+  // change; with exactly one and a certain sign change between the ends, Illinois from [0, 1];
+  // else the Bernstein isolation, in lanes while it stays within lane_isolation_depth levels —
+  // each lane the scalar steps' verdict (certain_first_isolation to that depth, which must
+  // agree with sturm's deeper one), halvings and refine_sign_change's bracket to the bit.
   for (int64_t target : testing_support::hwy_targets()) {
     hwy::SetSupportedTargetsForTest(target);
     SCOPED_TRACE(hwy::TargetName(target));
     Random rng(5);
-    int none = 0, refined = 0, open = 0;
+    int none = 0, refined = 0, isolated_none = 0, isolated_root = 0, open = 0;
     for (int degree = 1; degree <= RayPolynomial::max_degree; ++degree)
       for (int batch = 0; batch < 40; ++batch) {
         PolynomialLanes lanes{};
@@ -253,7 +293,7 @@ TEST(PolynomialWide, UnhintedCameraLanesTakeFirstRootsCertificates) {
         RayPolynomial polys[PolynomialLanes::lanes];
         for (int i = 0; i < PolynomialLanes::lanes; ++i) {
           const double first = rng.uniform() < 0.3 ? 1.5 : rng.uniform(0.01, 0.99);
-          polys[i] = random_polynomial(rng, degree, first);
+          polys[i] = i % 2 ? near_pair(rng, degree) : random_polynomial(rng, degree, first);
           for (int k = 0; k <= degree; ++k) lanes.c[k][i] = polys[i].c[static_cast<size_t>(k)];
           lanes.tolerance[i] = 1e-10;
           lanes.active |= 1u << i;
@@ -263,26 +303,66 @@ TEST(PolynomialWide, UnhintedCameraLanesTakeFirstRootsCertificates) {
         for (int i = 0; i < PolynomialLanes::lanes; ++i) {
           const RayPolynomial& p = polys[i];
           const std::string what = "degree " + std::to_string(degree) + " lane " + std::to_string(i);
-          const int variations = certain_variations(bernstein_form(p));
+          const BernsteinForm form = bernstein_form(p);
+          const int variations = certain_variations(form);
           const double end = p(1.0);
           const bool one = variations == 1 && (p.c[0] < 0) != (end < 0) && end != 0 && certain_sign_change(p);
-          EXPECT_EQ((got.none >> i) & 1u, variations == 0 ? 1u : 0u) << what;
           ASSERT_NE(got.refined.outcome[i], HintedOutcome::scalar) << what;
-          ASSERT_EQ(got.refined.outcome[i] == HintedOutcome::root, one) << what;
-          none += variations == 0;
-          open += variations != 0 && !one;
-          if (!one) continue;
-          ++refined;
+          const bool got_none = (got.none >> i) & 1u;
+          const bool got_root = got.refined.outcome[i] == HintedOutcome::root;
           EvalStats stats;
-          const Bracket<double> want = refine_sign_change(p, 0.0, 1.0, p.c[0], end, 1e-10, stats);
-          EXPECT_EQ(got.refined.bracket[i].a, want.a) << what;
-          EXPECT_EQ(got.refined.bracket[i].b, want.b) << what;
-          EXPECT_EQ(static_cast<uint64_t>(got.refined.refine_iterations[i]), stats.refine_iterations) << what;
+          if (variations == 0 || one) {
+            EXPECT_EQ(got_none, variations == 0) << what;
+            ASSERT_EQ(got_root, one) << what;
+            EXPECT_EQ(got.halvings[i], 0) << what;
+            none += variations == 0;
+            if (!one) continue;
+            ++refined;
+            const Bracket<double> want = refine_sign_change(p, 0.0, 1.0, p.c[0], end, 1e-10, stats);
+            EXPECT_EQ(got.refined.bracket[i].a, want.a) << what;
+            EXPECT_EQ(got.refined.bracket[i].b, want.b) << what;
+            EXPECT_EQ(static_cast<uint64_t>(got.refined.refine_iterations[i]), stats.refine_iterations) << what;
+            continue;
+          }
+          const BernsteinIsolation shallow = certain_first_isolation(form, lane_isolation_depth);
+          const BernsteinIsolation deep = certain_first_isolation(form, sturm_isolation_depth);
+          if (shallow.kind != BernsteinIsolation::Kind::undecided) {
+            EXPECT_EQ(deep.kind, shallow.kind) << what;
+            EXPECT_EQ(deep.lo, shallow.lo) << what;
+            EXPECT_EQ(deep.hi, shallow.hi) << what;
+            EXPECT_EQ(deep.halvings, shallow.halvings) << what;
+          }
+          if (shallow.kind == BernsteinIsolation::Kind::none) {
+            ++isolated_none;
+            EXPECT_TRUE(got_none) << what;
+            EXPECT_FALSE(got_root) << what;
+            EXPECT_EQ(got.halvings[i], shallow.halvings) << what;
+            continue;
+          }
+          const double p_lo = p(shallow.lo), p_hi = p(shallow.hi);
+          if (shallow.kind == BernsteinIsolation::Kind::one && (p_lo < 0) != (p_hi < 0) &&
+              p_lo != 0 && p_hi != 0) {
+            ++isolated_root;
+            EXPECT_FALSE(got_none) << what;
+            ASSERT_TRUE(got_root) << what;
+            EXPECT_EQ(got.halvings[i], shallow.halvings) << what;
+            const Bracket<double> want =
+                refine_sign_change(p, shallow.lo, shallow.hi, p_lo, p_hi, 1e-10, stats);
+            EXPECT_EQ(got.refined.bracket[i].a, want.a) << what;
+            EXPECT_EQ(got.refined.bracket[i].b, want.b) << what;
+            EXPECT_EQ(static_cast<uint64_t>(got.refined.refine_iterations[i]), stats.refine_iterations) << what;
+            continue;
+          }
+          ++open;  // the scalar path's: deeper, or no sign change at the leaf's ends
+          EXPECT_FALSE(got_none) << what;
+          EXPECT_FALSE(got_root) << what;
         }
       }
     EXPECT_GT(none, 300);
     EXPECT_GT(refined, 300);
-    EXPECT_GT(open, 300);
+    EXPECT_GT(isolated_none, 300);
+    EXPECT_GT(isolated_root, 300);
+    EXPECT_GT(open, 100);
   }
   hwy::SetSupportedTargetsForTest(0);
 }

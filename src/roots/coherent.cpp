@@ -1,5 +1,6 @@
 #include "roots/coherent.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "roots/fixed_degree.h"
@@ -58,64 +59,85 @@ CoherentRestriction::CoherentRestriction(const expr::Tape& field, const AffineRa
           s += dct[static_cast<size_t>(j * m + b)] * half[static_cast<size_t>((k * m + i) * m + b)];
         t_[static_cast<size_t>((k * m + i) * m + j)] = s;
       }
+  const int lanes = pencil_lanes(n_);
+  by_j_.assign(static_cast<size_t>(m * m * lanes), 0.0);
+  for (int j = 0; j < m; ++j)
+    for (int i = 0; i < m; ++i)
+      for (int k = 0; k < m; ++k)
+        by_j_[static_cast<size_t>((j * m + i) * lanes + k)] = t_[static_cast<size_t>((k * m + i) * m + j)];
   valid_ = true;
 }
 
 void CoherentRestriction::row(double v, Row& out) const {
-  const int m = n_ + 1;
   double tv[cap];
   chebyshev_values((v - v0_) * v_scale_ - 1, n_, tv);
   out.v = v;
-  const double* t = t_.data();
-  for (int ki = 0; ki < m * m; ++ki) {
-    double s = 0;
-    for (int j = 0; j < m; ++j) s += t[ki * m + j] * tv[j];
-    out.c[static_cast<size_t>(ki)] = s;
-  }
+  lane_sums(by_j_.data(), n_, (n_ + 1) * pencil_lanes(n_), tv, out.c.data());
 }
 
 namespace {
 
-/// q[k] = Σ_i c[k·m + i]·T_i(x), m = n + 1, for degree N (N > 0: the loops unrolled, the same
-/// sums in the same order) or n (N = 0).
+/// shift_and_scale for degree N with the coefficients in a local array (the same operations in
+/// the same order).
 template <int N>
-void row_sums(int n_any, const double* row, double x, double* q) {
-  constexpr int cap = CoherentRestriction::cap;
-  const int n = N > 0 ? N : n_any;
-  const int m = n + 1;
-  double tu[cap];
-  chebyshev_values(x, n, tu);
-  for (int k = 0; k < m; ++k) {
-    const double* c = row + k * m;
+bool shift_and_scale_local(double* q, double shift, double span) {
+  double c[N + 1];
+  for (int k = 0; k <= N; ++k) c[k] = q[k];
+  const bool finite = shift_and_scale(c, N, shift, span);
+  for (int k = 0; k <= N; ++k) q[k] = c[k];
+  return finite;
+}
+
+/// The lowest degree whose pixel sums run in vector lanes (lane_sums): measured on Barth's
+/// octic 3 % of the render's CPU faster than the unrolled loops below, on the sextic (one
+/// vector of k) 0.4 % slower.
+constexpr int lane_sums_degree = 8;
+
+/// q[k] = Σ_i row[i·lanes + k]·T_i(x) for degree N (the loops unrolled, the sums in lane_sums'
+/// order), then the Taylor shift and scaling in registers.
+template <int N>
+bool restrict_fixed(const double* row, double x, double shift, double span, double* q) {
+  constexpr int lanes = pencil_lanes(N);
+  double tu[N + 1], c[N + 1];
+  chebyshev_values(x, N, tu);
+  for (int k = 0; k <= N; ++k) {
     double s = 0;
-    for (int i = 0; i < m; ++i) s += c[i] * tu[i];
-    q[k] = s;
+    for (int i = 0; i <= N; ++i) s += row[i * lanes + k] * tu[i];
+    c[k] = s;
   }
-}
-
-/// row_sums, then shift_and_scale, with the degree fixed once per call.
-template <int N>
-bool restrict_row(int n_any, const double* row, double x, double shift, double span, double* q) {
-  row_sums<N>(n_any, row, x, q);
-  return shift_and_scale(q, N > 0 ? N : n_any, shift, span);
-}
-
-bool restrict_row_any(int n, const double* row, double x, double shift, double span, double* q) {
-  return with_fixed_degree(n, [&](auto k) { return restrict_row<k()>(n, row, x, shift, span, q); });
+  const bool finite = shift_and_scale(c, N, shift, span);
+  for (int k = 0; k <= N; ++k) q[k] = c[k];
+  return finite;
 }
 
 }  // namespace
 
+bool shift_and_scale_fixed(double* c, int n, double shift, double span) {
+  return with_fixed_degree(n, [&](auto k) {
+    if constexpr (k() > 0) return shift_and_scale_local<k()>(c, shift, span);
+    else return shift_and_scale(c, n, shift, span);
+  });
+}
+
 void CoherentRestriction::coefficients(const Row& row, double u, double* q) const {
-  row_sums<0>(n_, row.c.data(), (u - u0_) * u_scale_ - 1, q);
+  double tu[cap];
+  chebyshev_values((u - u0_) * u_scale_ - 1, n_, tu);
+  lane_sums(row.c.data(), n_, pencil_lanes(n_), tu, q);
 }
 
 bool CoherentRestriction::restrict(const Row& row, double u, double tau0, double tau_span,
                                    double t_span, RayPolynomial& p) const {
   // g(σ0 + y) with y = τ_span·s.
-  if (!restrict_row_any(n_, row.c.data(), (u - u0_) * u_scale_ - 1, tau0 - tau_c_, tau_span,
-                        p.c.data()))
-    return false;
+  const double x = (u - u0_) * u_scale_ - 1, shift = tau0 - tau_c_;
+  alignas(64) double q[row_lanes];
+  const bool finite = n_ >= lane_sums_degree || n_ < fixed_degree_min
+      ? (coefficients(row, u, q), shift_and_scale_fixed(q, n_, shift, tau_span))
+      : with_fixed_degree(n_, [&](auto k) {
+          if constexpr (k() > 0) return restrict_fixed<k()>(row.c.data(), x, shift, tau_span, q);
+          else return false;  // not reached: n_ is one of the fixed degrees
+        });
+  if (!finite) return false;
+  std::copy(q, q + n_ + 1, p.c.begin());
   p.t0 = 0;
   p.span = t_span;
   trim_restriction(p, n_);

@@ -16,6 +16,7 @@
 
 #include "core/stats.h"
 #include "expr/expr.h"
+#include "roots/pencil_sum.h"
 #include "roots/restrict.h"
 
 namespace zs {
@@ -39,10 +40,15 @@ class CoherentRestriction {
  public:
   static constexpr int cap = RayPolynomial::max_degree + 1;
 
-  /// Coefficients of q_k(·, v) in the Chebyshev basis of u, for one v (one image row).
+  /// The lanes of k a row keeps per term (roots/pencil_sum), for every degree.
+  static constexpr int row_lanes = pencil_lanes(RayPolynomial::max_degree);
+
+  /// Coefficients of q_k(·, v) in the Chebyshev basis of u, for one v (one image row), the k
+  /// of one T_i side by side so that a pixel sums them in vector lanes.
   struct Row {
     double v = 0;
-    std::array<double, cap * cap> c;  ///< c[k·(n+1) + i]
+    /// c[i·pencil_lanes(n) + k] (zero for k > n).
+    alignas(64) std::array<double, cap * row_lanes> c;
   };
 
   /// Restricts `field` (a polynomial of degree 1…max_degree) to the (n+1)² node rays; τc is the
@@ -62,9 +68,10 @@ class CoherentRestriction {
     return t_[static_cast<size_t>((k * m + i) * m + j)];
   }
 
-  /// The row at v: (n+1)³ multiply-adds.
+  /// The row at v: (n+1)³ multiply-adds, (n+1)² of them side by side in vector lanes.
   void row(double v, Row& out) const;
-  /// The coefficients of g(σ) = Σ q[k] σ^k for the ray (u, row.v): (n+1)² multiply-adds.
+  /// The coefficients of g(σ) = Σ q[k] σ^k for the ray (u, row.v): (n+1)² multiply-adds, all
+  /// k at once in vector lanes (q holds pencil_lanes(n) values).
   void coefficients(const Row& row, double u, double* q) const;
   /// The ray (u, row.v) on τ ∈ [τ0, τ0 + τ_span] as the solvers' polynomial in s ∈ [0, 1]
   /// (p.t0 = 0, p.span = t_span: the caller's t = τ·|direction|): the coefficients, a Taylor
@@ -80,6 +87,9 @@ class CoherentRestriction {
   double tau_c_ = 0;
   AffineRays rays_;
   std::vector<double> t_;  ///< t_[(k·(n+1) + i)·(n+1) + j]: coefficient of T_i(û)·T_j(v̂) in q_k
+  /// The same by j, then i, the k side by side: by_j_[(j·(n+1) + i)·pencil_lanes(n) + k] (zero
+  /// for k > n), so that a row is one lane_sums over j.
+  std::vector<double> by_j_;
 };
 
 /// T_0(x) … T_n(x) into t[0..n] by the three-term recurrence (stable for |x| ≤ 1). Inline, so
@@ -105,6 +115,11 @@ inline bool shift_and_scale(double* c, int n, double shift, double span) {
   }
   return finite;
 }
+
+/// shift_and_scale with the degree fixed at compile time for n ≤ 8 (roots/fixed_degree): the
+/// coefficients copied into a local array, so that the Taylor shift's chain of multiply-adds
+/// runs in registers rather than through the caller's memory. The same bits.
+bool shift_and_scale_fixed(double* c, int n, double shift, double span);
 
 /// A part [near, far] of a ray's line, in a distance u along it (CandidateSpans).
 struct DistanceSpan {

@@ -37,8 +37,9 @@ bool fit_sum(int n, const double* t, double uh, double vh, double shift, double 
   chebyshev_values(vh, n, tv);
   alignas(64) double sums[pencil_lanes(RayPolynomial::max_degree)];
   pencil_sums(t, n, tu, tv, sums);
+  const bool finite = shift_and_scale_fixed(sums, n, shift, span);
   std::copy(sums, sums + n + 1, c);
-  return shift_and_scale(c, n, shift, span);
+  return finite;
 }
 
 }  // namespace

@@ -46,7 +46,35 @@ HWY_INLINE void SumGroup(const double* t, int n, int lanes, int first, const dou
   for (int g = 0; g < G; ++g) hn::StoreU(sum[g], d, sums + first + g * L);
 }
 
+/// The sums of G vectors of lanes starting at c's lane `first`, `lanes` a term.
+template <int G>
+HWY_INLINE void RowGroup(const double* c, int n, int lanes, int first, const double* tu,
+                          double* sums) {
+  const D d;
+  const int L = static_cast<int>(hn::Lanes(d));
+  V sum[G];
+  for (int g = 0; g < G; ++g) sum[g] = hn::Zero(d);
+  c += first;
+  for (int i = 0; i <= n; ++i, c += lanes) {
+    const V w = hn::Set(d, tu[i]);
+    for (int g = 0; g < G; ++g) sum[g] = hn::Add(sum[g], hn::Mul(hn::LoadU(d, c + g * L), w));
+  }
+  for (int g = 0; g < G; ++g) hn::StoreU(sum[g], d, sums + first + g * L);
+}
+
 }  // namespace
+
+void PencilSumsRow(const double* c, int n, int width, const double* w, double* sums) {
+  const int L = static_cast<int>(hn::Lanes(D()));
+  for (int first = 0; first < width;) {
+    switch (std::min((width - first) / L, 4)) {
+      case 1: RowGroup<1>(c, n, width, first, w, sums); first += L; break;
+      case 2: RowGroup<2>(c, n, width, first, w, sums); first += 2 * L; break;
+      case 3: RowGroup<3>(c, n, width, first, w, sums); first += 3 * L; break;
+      default: RowGroup<4>(c, n, width, first, w, sums); first += 4 * L; break;
+    }
+  }
+}
 
 void PencilSums(const double* t, int n, const double* tu, const double* tv, double* sums) {
   const int lanes = pencil_lanes(n);
@@ -69,9 +97,14 @@ HWY_AFTER_NAMESPACE();
 namespace zs {
 
 HWY_EXPORT(PencilSums);
+HWY_EXPORT(PencilSumsRow);
 
 void pencil_sums(const double* t, int n, const double* tu, const double* tv, double* sums) {
   HWY_DYNAMIC_DISPATCH(PencilSums)(t, n, tu, tv, sums);
+}
+
+void lane_sums(const double* c, int n, int width, const double* w, double* sums) {
+  HWY_DYNAMIC_DISPATCH(PencilSumsRow)(c, n, width, w, sums);
 }
 
 }  // namespace zs

@@ -317,24 +317,6 @@ void hinted_chunk(const PolynomialLanes& lanes, size_t l0, HintedLanes& out) {
   store(d, r, active[0], l0, p.lanes(), out);
 }
 
-void any_chunk(const PolynomialLanes& lanes, size_t l0, AnyLanes& out) {
-  const Chunk p(lanes, l0);
-  const D& d = p.tag();
-  M none, root, one, decided;
-  V p_end, bern[cap], largest;
-  p.certificates(none, root, one, p_end, bern, largest, decided);
-  uint8_t none_bits[8] = {}, root_bits[8] = {};
-  hn::StoreMaskBits(d, none, none_bits);
-  hn::StoreMaskBits(d, root, root_bits);
-  const unsigned active = lanes.active >> l0;
-  for (size_t l = 0; l < p.lanes(); ++l) {
-    if (!((active >> l) & 1u)) continue;
-    out.outcome[l0 + l] = (none_bits[0] >> l) & 1u   ? AnyOutcome::none
-                          : (root_bits[0] >> l) & 1u ? AnyOutcome::root
-                                                     : AnyOutcome::undecided;
-  }
-}
-
 /// Per node of the tree (level, index), which lanes' isolation decides there: none (certain,
 /// no sign change) or one (certain, one).
 struct Verdicts {
@@ -370,9 +352,10 @@ struct Isolated {
 
 /// solve's isolation (certain_first_isolation) for the lanes of `open`, the tree built level by
 /// level in lanes while a lane's depth-first search needs the next one. `bern`: the Bernstein
-/// form on [0, 1], `root_one` the lanes whose form there has one certain change.
+/// form on [0, 1], `root_one` the lanes whose form there has one certain change; with `values`,
+/// P at the ends of each lane's leaf.
 HWY_NOINLINE void isolate(const Chunk& p, unsigned open, const V* bern, V largest, M root_one,
-                          Isolated& out) {
+                          bool values, Isolated& out) {
   const D& d = p.tag();
   const V zero = hn::Zero(d), unit = hn::Set(d, 1.0);
   const int n = p.degree();
@@ -413,9 +396,34 @@ HWY_NOINLINE void isolate(const Chunk& p, unsigned open, const V* bern, V larges
       }
     }
   }
-  if (out.one) {
+  if (values && out.one) {
     hn::Store(p(hn::Load(d, out.lo)), d, out.p_lo);
     hn::Store(p(hn::Load(d, out.hi)), d, out.p_hi);
+  }
+}
+
+void any_chunk(const PolynomialLanes& lanes, size_t l0, AnyLanes& out) {
+  const Chunk p(lanes, l0);
+  const D& d = p.tag();
+  M none, root, one, decided;
+  V p_end, bern[cap], largest;
+  p.certificates(none, root, one, p_end, bern, largest, decided);
+  uint8_t none_bits[8] = {}, root_bits[8] = {};
+  hn::StoreMaskBits(d, none, none_bits);
+  hn::StoreMaskBits(d, root, root_bits);
+  const unsigned active = (lanes.active >> l0) & ((1u << p.lanes()) - 1);
+  // solve's isolation for the rest: no root, or a leaf holding one (a root for a shadow ray).
+  Isolated isolated;
+  if (const unsigned open = active & ~(none_bits[0] | root_bits[0]))
+    isolate(p, open, bern, largest, hn::AndNot(none, decided), false, isolated);
+  for (size_t l = 0; l < p.lanes(); ++l) {
+    if (!((active >> l) & 1u)) continue;
+    const unsigned none_here = (none_bits[0] | isolated.none) >> l;
+    const unsigned root_here = (root_bits[0] | isolated.one) >> l;
+    out.outcome[l0 + l] = none_here & 1u   ? AnyOutcome::none
+                          : root_here & 1u ? AnyOutcome::root
+                                           : AnyOutcome::undecided;
+    out.halvings[l0 + l] = isolated.halvings[l];
   }
 }
 
@@ -432,7 +440,7 @@ void first_chunk(const PolynomialLanes& lanes, size_t l0, FirstLanes& out) {
   hn::StoreMaskBits(d, hn::Or(none, one), bits);
   Isolated isolated;
   if (const unsigned open = active & ~bits[0])
-    isolate(p, open, bern, largest, hn::AndNot(none, decided), isolated);
+    isolate(p, open, bern, largest, hn::AndNot(none, decided), true, isolated);
   // The one root: Illinois from [0, 1] and P(0), P(1); or, for an isolated leaf with a sign
   // change between its ends (neither 0), from the leaf.
   ChunkResult r;
@@ -506,7 +514,10 @@ void certain_first_roots(const PolynomialLanes& p, FirstLanes& out) {
 }
 
 void certain_any_roots(const PolynomialLanes& p, AnyLanes& out) {
-  for (int l = 0; l < PolynomialLanes::lanes; ++l) out.outcome[l] = AnyOutcome::undecided;
+  for (int l = 0; l < PolynomialLanes::lanes; ++l) {
+    out.outcome[l] = AnyOutcome::undecided;
+    out.halvings[l] = 0;
+  }
   if (p.active == 0 || p.degree < 1) return;
   HWY_DYNAMIC_DISPATCH(CertainAnyRoots)(p, out);
 }

@@ -47,13 +47,16 @@ void hinted_first_roots(const PolynomialLanes& p, HintedLanes& out);
 
 /// What certain_any_roots decided for a lane.
 enum class AnyOutcome : uint8_t {
-  none,       ///< the Bernstein coefficients certainly share a sign: no root in [0, 1]
-  root,       ///< P(0) and P(1) certainly differ in sign: a root (its brackets: +1)
+  none,       ///< the Bernstein coefficients certainly share a sign: no root in [0, 1] (or
+              ///< in each leaf of the isolation)
+  root,       ///< P(0) and P(1) certainly differ in sign, or a leaf of the isolation holds one
+              ///< simple root: a root (its brackets: +1)
   undecided,  ///< the full search decides
 };
 
 struct AnyLanes {
   AnyOutcome outcome[PolynomialLanes::lanes];
+  int halvings[PolynomialLanes::lanes];  ///< the isolation's, for `none` and `root` (solve's steps)
 };
 
 /// The levels of the isolation's tree certain_first_roots builds in lanes: every node to this
@@ -84,8 +87,9 @@ void certain_first_roots(const PolynomialLanes& p, FirstLanes& out);
 static_assert(lane_isolation_depth < sturm_isolation_depth);
 
 /// SturmFinder::any_root's first certificates (certain_variations of the Bernstein form on
-/// [0, 1], then certain_sign_change) for each active lane of `p`; hints and tolerances unused.
-/// Lanes with P(0) = 0 are the caller's (a root at once).
+/// [0, 1], then certain_sign_change) for each active lane of `p`, then the Bernstein isolation
+/// as certain_first_roots runs it (no root; a leaf holding one: a root); hints and tolerances
+/// unused. Lanes with P(0) = 0 are the caller's (a root at once).
 void certain_any_roots(const PolynomialLanes& p, AnyLanes& out);
 
 }  // namespace zs

@@ -338,6 +338,7 @@ void SturmFinder::any_roots_restricted(const RayQuery* const* queries, int count
       continue;
     }
     ++s.coherent;  // restrict_to_ray's count
+    s.steps += static_cast<uint64_t>(decided.halvings[i]);
     any[i] = decided.outcome[i] == AnyOutcome::root;
     if (any[i]) ++s.brackets;
   }

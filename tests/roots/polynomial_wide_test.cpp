@@ -173,78 +173,15 @@ TEST(PolynomialWide, TheRootIsTheFirstRootOfThePolynomial) {
   EXPECT_EQ(checked, 6 * 40 * PolynomialLanes::lanes);
 }
 
-TEST(PolynomialWide, ShadowLanesTakeAnyRootsCertificates) {
-  // Each lane's verdict is the scalar certificates' (certain_variations of the Bernstein form,
-  // then certain_sign_change), and agrees with the roots the polynomial was built from: none
-  // means no root in [0, 1], a root means an odd number of them in (0, 1).
-  const auto targets = testing_support::hwy_targets();
-  for (int64_t target : targets) {
-    hwy::SetSupportedTargetsForTest(target);
-    SCOPED_TRACE(hwy::TargetName(target));
-    Random rng(99);
-    int none = 0, root = 0, undecided = 0;
-    for (int degree = 1; degree <= RayPolynomial::max_degree; ++degree)
-      for (int batch = 0; batch < 40; ++batch) {
-        PolynomialLanes lanes{};
-        lanes.degree = degree;
-        RayPolynomial polys[PolynomialLanes::lanes];
-        int inside[PolynomialLanes::lanes] = {};
-        for (int i = 0; i < PolynomialLanes::lanes; ++i) {
-          // Roots anywhere in [−1, 2]: none, one or several in (0, 1).
-          std::vector<double> roots, complex;
-          while (static_cast<int>(roots.size() + 2 * complex.size()) < degree) {
-            if (degree - static_cast<int>(roots.size() + 2 * complex.size()) >= 2 && rng.uniform() < 0.5)
-              complex.push_back(rng.uniform(0.01, 1));
-            else
-              roots.push_back(rng.uniform(-1, 2));
-          }
-          for (double r : roots) inside[i] += r > 0 && r < 1;
-          polys[i] = from_roots(roots, complex, rng.uniform() < 0.5 ? -2.5 : 0.75);
-          for (int k = 0; k <= degree; ++k) lanes.c[k][i] = polys[i].c[static_cast<size_t>(k)];
-          lanes.active |= 1u << i;
-        }
-        AnyLanes got;
-        certain_any_roots(lanes, got);
-        for (int i = 0; i < PolynomialLanes::lanes; ++i) {
-          const RayPolynomial& p = polys[i];
-          const int variations = certain_variations(bernstein_form(p));
-          const double end = p(1.0);
-          const bool certain_root = variations != 0 && end != 0 && certain_sign_change(p);
-          const std::string what = "degree " + std::to_string(degree) + " lane " + std::to_string(i);
-          switch (got.outcome[i]) {
-            case AnyOutcome::none:
-              ++none;
-              EXPECT_EQ(variations, 0) << what;
-              EXPECT_EQ(inside[i], 0) << what;
-              break;
-            case AnyOutcome::root:
-              ++root;
-              EXPECT_TRUE(certain_root) << what;
-              EXPECT_EQ(inside[i] % 2, 1) << what;
-              break;
-            case AnyOutcome::undecided:
-              ++undecided;
-              EXPECT_NE(variations, 0) << what;
-              EXPECT_FALSE(certain_root) << what;
-              break;
-          }
-        }
-      }
-    EXPECT_GT(none, 300);
-    EXPECT_GT(root, 1000);
-    EXPECT_GT(undecided, 300);
-  }
-  hwy::SetSupportedTargetsForTest(0);
-}
-
 /// A polynomial of `degree` whose real roots in (0, 1), if any, come in a pair `gap` apart, or
 /// whose complex pair nearest the ray passes `depth` off the real axis (a near miss): the rays
 /// the certificates on [0, 1] leave to the isolation.
-RayPolynomial near_pair(Random& rng, int degree) {
+RayPolynomial near_pair(Random& rng, int degree, int* inside = nullptr) {
   std::vector<double> roots, complex;
   const double at = rng.uniform(0.05, 0.9);
   if (degree >= 2 && rng.uniform() < 0.5) {
     roots = {at, at + rng.uniform(0.02, 0.3)};
+    if (inside) *inside = 1 + (roots[1] < 1);
   } else if (degree >= 2) {
     // (s − at)² + depth², shifted: complex roots at ± i·depth about `at`.
     const double depth = std::pow(10.0, rng.uniform(-3, -0.5));
@@ -264,8 +201,10 @@ RayPolynomial near_pair(Random& rng, int degree) {
     }
     q.c = r;
     q.degree += 2;
+    if (inside) *inside = 0;
     return q;
   }
+  if (inside && roots.empty()) *inside = 0;
   while (static_cast<int>(roots.size() + 2 * complex.size()) < degree) {
     if (degree - static_cast<int>(roots.size() + 2 * complex.size()) >= 2 && rng.uniform() < 0.5)
       complex.push_back(rng.uniform(0.05, 2));
@@ -273,6 +212,85 @@ RayPolynomial near_pair(Random& rng, int degree) {
       roots.push_back(rng.uniform() < 0.5 ? rng.uniform(-2, -0.01) : rng.uniform(1.01, 3));
   }
   return from_roots(roots, complex, (rng.uniform() < 0.5 ? -1 : 1) * std::pow(10.0, rng.uniform(-3, 3)));
+}
+
+TEST(PolynomialWide, ShadowLanesTakeAnyRootsCertificatesAndIsolation) {
+  // Each lane's verdict is the scalar steps' (certain_variations of the Bernstein form, then
+  // certain_sign_change, then the isolation within lane_isolation_depth levels), and agrees
+  // with the roots the polynomial was built from: none means no root in [0, 1]; a root by the
+  // ends' signs an odd number of them in (0, 1), by the isolation at least one.
+  const auto targets = testing_support::hwy_targets();
+  for (int64_t target : targets) {
+    hwy::SetSupportedTargetsForTest(target);
+    SCOPED_TRACE(hwy::TargetName(target));
+    Random rng(99);
+    int none = 0, root = 0, undecided = 0, isolated_nones = 0, isolated_roots = 0;
+    for (int degree = 1; degree <= RayPolynomial::max_degree; ++degree)
+      for (int batch = 0; batch < 40; ++batch) {
+        PolynomialLanes lanes{};
+        lanes.degree = degree;
+        RayPolynomial polys[PolynomialLanes::lanes];
+        int inside[PolynomialLanes::lanes] = {};
+        for (int i = 0; i < PolynomialLanes::lanes; ++i) {
+          // Roots anywhere in [−1, 2]: none, one or several in (0, 1).
+          std::vector<double> roots, complex;
+          while (static_cast<int>(roots.size() + 2 * complex.size()) < degree) {
+            if (degree - static_cast<int>(roots.size() + 2 * complex.size()) >= 2 && rng.uniform() < 0.5)
+              complex.push_back(rng.uniform(0.01, 1));
+            else
+              roots.push_back(rng.uniform(-1, 2));
+          }
+          for (double r : roots) inside[i] += r > 0 && r < 1;
+          polys[i] = from_roots(roots, complex, rng.uniform() < 0.5 ? -2.5 : 0.75);
+          if (i % 4 == 3) polys[i] = near_pair(rng, degree, &inside[i]);  // near misses, pairs
+          for (int k = 0; k <= degree; ++k) lanes.c[k][i] = polys[i].c[static_cast<size_t>(k)];
+          lanes.active |= 1u << i;
+        }
+        AnyLanes got;
+        certain_any_roots(lanes, got);
+        for (int i = 0; i < PolynomialLanes::lanes; ++i) {
+          const RayPolynomial& p = polys[i];
+          const BernsteinForm form = bernstein_form(p);
+          const int variations = certain_variations(form);
+          const double end = p(1.0);
+          const bool certain_root = variations != 0 && end != 0 && certain_sign_change(p);
+          // What solve's isolation decides within the levels the lanes build.
+          const BernsteinIsolation isolation = certain_first_isolation(form, lane_isolation_depth);
+          const bool isolated = variations != 0 && !certain_root;
+          const bool isolated_none = isolated && isolation.kind == BernsteinIsolation::Kind::none;
+          const bool isolated_root = isolated && isolation.kind == BernsteinIsolation::Kind::one;
+          const std::string what = "degree " + std::to_string(degree) + " lane " + std::to_string(i);
+          EXPECT_EQ(got.halvings[i], isolated_none || isolated_root ? isolation.halvings : 0) << what;
+          switch (got.outcome[i]) {
+            case AnyOutcome::none:
+              ++none;
+              isolated_nones += isolated_none;
+              EXPECT_TRUE(variations == 0 || isolated_none) << what;
+              EXPECT_EQ(inside[i], 0) << what;
+              break;
+            case AnyOutcome::root:
+              ++root;
+              isolated_roots += isolated_root;
+              EXPECT_TRUE(certain_root || isolated_root) << what;
+              if (certain_root) EXPECT_EQ(inside[i] % 2, 1) << what;
+              else EXPECT_GE(inside[i], 1) << what;
+              break;
+            case AnyOutcome::undecided:
+              ++undecided;
+              EXPECT_NE(variations, 0) << what;
+              EXPECT_FALSE(certain_root) << what;
+              EXPECT_FALSE(isolated_none || isolated_root) << what;
+              break;
+          }
+        }
+      }
+    EXPECT_GT(none, 300);
+    EXPECT_GT(root, 1000);
+    EXPECT_GT(undecided, 100);
+    EXPECT_GT(isolated_nones, 50);
+    EXPECT_GT(isolated_roots, 100);
+  }
+  hwy::SetSupportedTargetsForTest(0);
 }
 
 TEST(PolynomialWide, UnhintedCameraLanesTakeFirstRootsCertificatesAndIsolation) {

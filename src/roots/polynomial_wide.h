@@ -60,11 +60,12 @@ struct AnyLanes {
 };
 
 /// The levels of the isolation's tree certain_first_roots builds in lanes: every node to this
-/// depth (2^depth − 1 halvings a vector), enough for most rays the certificates on [0, 1] leave
-/// (Barth's sextic and octic: ~2 halvings a ray); a lane whose search goes deeper is the scalar
-/// path's. A lane decided within it is decided as certain_first_isolation to this depth decides
+/// depth (2^depth − 1 halvings a vector, a level only when a lane's search reaches it), enough
+/// for most rays the certificates on [0, 1] leave (Barth's sextic and octic: ~2 halvings a ray;
+/// measured on the sextic's frame, 4 levels cost 3 % less isolation CPU than 3); a lane whose
+/// search goes deeper is the scalar path's. A lane decided within it is decided as certain_first_isolation to this depth decides
 /// it, and so as sturm's deeper search does (the same leaves, visited in the same order).
-inline constexpr int lane_isolation_depth = 3;
+inline constexpr int lane_isolation_depth = 4;
 
 /// What certain_first_roots decided: `none` (bit l: lane l certainly has no root in [0, 1]),
 /// and in `refined` the lanes whose one root was refined (`root`, from [0, 1] or the leaf of

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "roots/fixed_degree.h"
 
@@ -77,15 +78,43 @@ void CoherentRestriction::row(double v, Row& out) const {
 
 namespace {
 
-/// shift_and_scale for degree N with the coefficients in a local array (the same operations in
-/// the same order).
+/// shift_and_scale of c[0..N] (a local array: the Taylor shift's chain of multiply-adds stays
+/// in registers), then trim_restriction's trimming, written into p.c and p.degree: the same
+/// operations in the same order as those two on p.
 template <int N>
-bool shift_and_scale_local(double* q, double shift, double span) {
-  double c[N + 1];
-  for (int k = 0; k <= N; ++k) c[k] = q[k];
-  const bool finite = shift_and_scale(c, N, shift, span);
-  for (int k = 0; k <= N; ++k) q[k] = c[k];
-  return finite;
+[[gnu::always_inline]] inline bool finish(double* c, double shift, double span, RayPolynomial& p) {
+  // Every index a constant once unrolled, so that c lives in registers.
+#pragma GCC unroll 16
+  for (int i = 0; i < N; ++i)
+#pragma GCC unroll 16
+    for (int k = N - 1; k >= i; --k) c[k] += shift * c[k + 1];
+  double scale = 1;
+  bool finite = true;
+#pragma GCC unroll 17
+  for (int k = 0; k <= N; ++k) {
+    c[k] *= scale;
+    finite &= std::isfinite(c[k]);
+    scale *= span;
+  }
+  if (!finite) return false;
+  constexpr double unit_roundoff = std::numeric_limits<double>::epsilon() / 2;
+  double total = 0;
+#pragma GCC unroll 17
+  for (int k = 0; k <= N; ++k) total += std::abs(c[k]);
+  const double negligible = 64 * unit_roundoff * total;
+  // trim_restriction's loop: the leading terms down to the first that is not negligible.
+  int degree = N;
+  bool trimming = true;
+#pragma GCC unroll 16
+  for (int k = N; k > 0; --k) {
+    trimming = trimming && std::abs(c[k]) <= negligible;
+    degree -= trimming;
+  }
+#pragma GCC unroll 17
+  for (int k = 0; k <= N; ++k) p.c[static_cast<size_t>(k)] = k <= degree ? c[k] : 0.0;
+  for (int k = N + 1; k <= RayPolynomial::max_degree; ++k) p.c[static_cast<size_t>(k)] = 0;
+  p.degree = degree;
+  return true;
 }
 
 /// The lowest degree whose pixel sums run in vector lanes (lane_sums): measured on Barth's
@@ -94,9 +123,9 @@ bool shift_and_scale_local(double* q, double shift, double span) {
 constexpr int lane_sums_degree = 8;
 
 /// q[k] = Σ_i row[i·lanes + k]·T_i(x) for degree N (the loops unrolled, the sums in lane_sums'
-/// order), then the Taylor shift and scaling in registers.
+/// order), then finish.
 template <int N>
-bool restrict_fixed(const double* row, double x, double shift, double span, double* q) {
+bool restrict_fixed(const double* row, double x, double shift, double span, RayPolynomial& p) {
   constexpr int lanes = pencil_lanes(N);
   double tu[N + 1], c[N + 1];
   chebyshev_values(x, N, tu);
@@ -105,17 +134,23 @@ bool restrict_fixed(const double* row, double x, double shift, double span, doub
     for (int i = 0; i <= N; ++i) s += row[i * lanes + k] * tu[i];
     c[k] = s;
   }
-  const bool finite = shift_and_scale(c, N, shift, span);
-  for (int k = 0; k <= N; ++k) q[k] = c[k];
-  return finite;
+  return finish<N>(c, shift, span, p);
 }
 
 }  // namespace
 
-bool shift_and_scale_fixed(double* c, int n, double shift, double span) {
+bool shifted_restriction(const double* c, int n, double shift, double span, RayPolynomial& p) {
   return with_fixed_degree(n, [&](auto k) {
-    if constexpr (k() > 0) return shift_and_scale_local<k()>(c, shift, span);
-    else return shift_and_scale(c, n, shift, span);
+    if constexpr (k() > 0) {
+      double local[k() + 1];
+      std::copy(c, c + k() + 1, local);
+      return finish<k()>(local, shift, span, p);
+    } else {
+      std::copy(c, c + n + 1, p.c.begin());
+      if (!shift_and_scale(p.c.data(), n, shift, span)) return false;
+      trim_restriction(p, n);
+      return true;
+    }
   });
 }
 
@@ -129,18 +164,20 @@ bool CoherentRestriction::restrict(const Row& row, double u, double tau0, double
                                    double t_span, RayPolynomial& p) const {
   // g(σ0 + y) with y = τ_span·s.
   const double x = (u - u0_) * u_scale_ - 1, shift = tau0 - tau_c_;
-  alignas(64) double q[row_lanes];
-  const bool finite = n_ >= lane_sums_degree || n_ < fixed_degree_min
-      ? (coefficients(row, u, q), shift_and_scale_fixed(q, n_, shift, tau_span))
-      : with_fixed_degree(n_, [&](auto k) {
-          if constexpr (k() > 0) return restrict_fixed<k()>(row.c.data(), x, shift, tau_span, q);
-          else return false;  // not reached: n_ is one of the fixed degrees
-        });
+  bool finite = false;
+  if (n_ >= lane_sums_degree || n_ < fixed_degree_min) {
+    alignas(64) double q[row_lanes];
+    coefficients(row, u, q);
+    finite = shifted_restriction(q, n_, shift, tau_span, p);
+  } else {
+    finite = with_fixed_degree(n_, [&](auto k) {
+      if constexpr (k() > 0) return restrict_fixed<k()>(row.c.data(), x, shift, tau_span, p);
+      else return false;  // not reached: n_ is one of the fixed degrees
+    });
+  }
   if (!finite) return false;
-  std::copy(q, q + n_ + 1, p.c.begin());
   p.t0 = 0;
   p.span = t_span;
-  trim_restriction(p, n_);
   return true;
 }
 

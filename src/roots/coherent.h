@@ -116,10 +116,11 @@ inline bool shift_and_scale(double* c, int n, double shift, double span) {
   return finite;
 }
 
-/// shift_and_scale with the degree fixed at compile time for n ≤ 8 (roots/fixed_degree): the
-/// coefficients copied into a local array, so that the Taylor shift's chain of multiply-adds
-/// runs in registers rather than through the caller's memory. The same bits.
-bool shift_and_scale_fixed(double* c, int n, double shift, double span);
+/// p.c and p.degree as shift_and_scale of c[0..n], then trim_restriction(p, n), would leave
+/// them (the same bits; false, p unchanged, when a coefficient is not finite), with the degree
+/// fixed at compile time for n ≤ 8 (roots/fixed_degree) and the coefficients in registers
+/// throughout rather than in the caller's memory.
+bool shifted_restriction(const double* c, int n, double shift, double span, RayPolynomial& p);
 
 /// A part [near, far] of a ray's line, in a distance u along it (CandidateSpans).
 struct DistanceSpan {

@@ -26,20 +26,19 @@ double nearest_centre(double u, double v, double e_length) {
   return -w / (e_length * e_length + w);
 }
 
-/// The fit's q_k at (û, v̂) (roots/pencil_sum: every k at once), shifted and scaled
-/// (shift_and_scale) to the query's span. Each q_k is the sum over j, then over i, in that
-/// order, of the terms a loop over one k would add, plus terms of zero past limit(k), which
-/// change nothing but perhaps the sign of a zero.
-bool fit_sum(int n, const double* t, double uh, double vh, double shift, double span, double* c) {
+/// The fit's q_k at (û, v̂) (roots/pencil_sum: every k at once), shifted and scaled to the
+/// query's span and trimmed into p (shifted_restriction). Each q_k is the sum over j, then
+/// over i, in that order, of the terms a loop over one k would add, plus terms of zero past
+/// limit(k), which change nothing but perhaps the sign of a zero.
+bool fit_sum(int n, const double* t, double uh, double vh, double shift, double span,
+             RayPolynomial& p) {
   constexpr int cap = RayPolynomial::max_degree + 1;
   double tu[cap], tv[cap];
   chebyshev_values(uh, n, tu);
   chebyshev_values(vh, n, tv);
   alignas(64) double sums[pencil_lanes(RayPolynomial::max_degree)];
   pencil_sums(t, n, tu, tv, sums);
-  const bool finite = shift_and_scale_fixed(sums, n, shift, span);
-  std::copy(sums, sums + n + 1, c);
-  return finite;
+  return shifted_restriction(sums, n, shift, span, p);
 }
 
 }  // namespace
@@ -209,12 +208,10 @@ bool LinePencil::restrict(const RayQuery& q, RayPolynomial& p) const {
   // σ = σ0 + t·(d·ê)/|e| along the query, and the tile's fit is in σ − σc; the solvers want
   // s ∈ [0, 1] over [t0, t1].
   const double rate = dn / e_length_;
-  if (!fit_sum(n_, tile.t.data(), uh, vh, sigma0 - tile.sigma_c + q.t0 * rate, span * rate,
-               p.c.data()))
+  if (!fit_sum(n_, tile.t.data(), uh, vh, sigma0 - tile.sigma_c + q.t0 * rate, span * rate, p))
     return false;
   p.t0 = q.t0;
   p.span = span;
-  trim_restriction(p, n_);
   return true;
 }
 

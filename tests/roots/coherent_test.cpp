@@ -1,7 +1,9 @@
 // The coherent restriction (roots/coherent) against the per-ray Jet restriction it replaces:
 // the same polynomial coefficients to 1e-12 of their magnitude on every ray of a camera-like
 // family, and the same first roots from the Sturm strategy.
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <glm/geometric.hpp>
@@ -121,6 +123,53 @@ TEST(Coherent, RejectsWhatItCannotServe) {
   EXPECT_FALSE(CoherentRestriction(sdf, rays, 0, 64, 0, 64, 5, s).valid());
   const expr::Tape sphere = expr::compile("x^2 + y^2 + z^2 - 1", SourceLoc{"test", 1, 1});
   EXPECT_FALSE(CoherentRestriction(sphere, rays, 0, 0, 0, 64, 5, s).valid());  // empty u range
+}
+
+TEST(Coherent, ShiftedRestrictionIsShiftAndScaleThenTrimToTheBit) {
+  // The registers-only shift, scaling and trimming of the pixel and pencil sums against the two
+  // steps on a RayPolynomial, for every degree, with leading terms at, just above and just below
+  // the trimming threshold (64 ε/2 of Σ|c_k| after the shift), and shifts both ways.
+  std::mt19937_64 rng(16);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  int trimmed = 0, kept = 0;
+  for (int n = 1; n <= RayPolynomial::max_degree; ++n)
+    for (int trial = 0; trial < 400; ++trial) {
+      double c[RayPolynomial::max_degree + 1];
+      for (int k = 0; k <= n; ++k) c[k] = unit(rng) * std::pow(10.0, 3 * unit(rng));
+      const double shift = trial % 3 == 0 ? 0.0 : unit(rng), span = std::pow(2.0, 2 * unit(rng));
+      // Leading terms tiny after the shift: with no shift they stay what they are.
+      // Or a tiny term below a leading one that is not: nothing is trimmed.
+      if (trial % 3 == 0) {
+        double total = 0;
+        for (int k = 0; k <= n; ++k) total += std::abs(c[k] * std::pow(span, k));
+        const double threshold = 32 * std::numeric_limits<double>::epsilon() * total;
+        if (trial % 2 == 0) {
+          const int tiny = 1 + trial % std::max(1, n);
+          for (int k = n; k > n - tiny && k > 0; --k)
+            c[k] = (trial % 4 == 0 ? 0.5 : 2.0) * threshold / std::pow(span, k);
+        } else if (n >= 2) {
+          c[n - 1] = 0.25 * threshold / std::pow(span, n - 1);
+        }
+      }
+      RayPolynomial want;
+      std::copy(c, c + n + 1, want.c.begin());
+      std::fill(want.c.begin() + n + 1, want.c.end(), 7.0);  // trim_restriction zeroes them
+      ASSERT_TRUE(shift_and_scale(want.c.data(), n, shift, span));
+      trim_restriction(want, n);
+      RayPolynomial got;
+      std::fill(got.c.begin(), got.c.end(), 7.0);
+      ASSERT_TRUE(shifted_restriction(c, n, shift, span, got));
+      ASSERT_EQ(got.degree, want.degree) << n << " " << trial;
+      for (int k = 0; k <= RayPolynomial::max_degree; ++k)
+        ASSERT_EQ(got.c[static_cast<size_t>(k)], want.c[static_cast<size_t>(k)]) << n << " " << trial << " " << k;
+      (got.degree < n ? trimmed : kept) += 1;
+    }
+  EXPECT_GT(trimmed, 300);
+  EXPECT_GT(kept, 3000);
+  // A coefficient that is not finite: false.
+  double c[3] = {1, std::numeric_limits<double>::infinity(), 1};
+  RayPolynomial p;
+  EXPECT_FALSE(shifted_restriction(c, 2, 0.5, 1, p));
 }
 
 }  // namespace

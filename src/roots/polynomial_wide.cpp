@@ -366,11 +366,21 @@ HWY_NOINLINE void isolate(const Chunk& p, unsigned open, const V* bern, V larges
   hn::StoreMaskBits(d, root_one, bits);
   v.one[0][0] = bits[0];
   const V clear = p.clear(largest);
+  // Only the children of a node some open lane's search found undecided are built: no lane's
+  // search reaches the others (their verdicts stay 0, and their children unbuilt).
+  bool built[2][1 << lane_isolation_depth] = {{true}};
   for (int depth = 1; depth <= lane_isolation_depth && open; ++depth) {
     const auto& parents = level[(depth - 1) & 1];
     auto& nodes = level[depth & 1];
-    for (int i = 0; i < 1 << (depth - 1); ++i) p.halve(parents[i], nodes[2 * i], nodes[2 * i + 1]);
+    const bool* parent_built = built[(depth - 1) & 1];
+    bool* node_built = built[depth & 1];
+    for (int i = 0; i < 1 << (depth - 1); ++i) {
+      const bool expand = parent_built[i] && (open & ~(v.none[depth - 1][i] | v.one[depth - 1][i])) != 0;
+      node_built[2 * i] = node_built[2 * i + 1] = expand;
+      if (expand) p.halve(parents[i], nodes[2 * i], nodes[2 * i + 1]);
+    }
     for (int i = 0; i < 1 << depth; ++i) {
+      if (!node_built[i]) continue;
       M certain;
       const V changes = p.judge(nodes[i], clear, i == 0, certain);
       uint8_t no[8] = {}, yes[8] = {};

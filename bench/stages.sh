@@ -41,7 +41,7 @@ awk -v cpu="$cpu" -v rays="$rays" -v events="$events" '
 BEGIN {
   n = 0
   stage[++n] = "restriction (coherent rows and pixels, pencils, trimming)"
-  pattern[n] = "CoherentRestriction|LinePencil|fit_sum|trim_restriction|row_sums|restrict_row|Tile::sources|Pixel::restrict|shift_and_scale|CoherentShadow|chebyshev|restrict_to_ray|jet_coefficients|Jet<|Pixel::found|PencilSum"
+  pattern[n] = "CoherentRestriction|LinePencil|fit_sum|trim_restriction|row_sums|restrict_row|Tile::sources|Pixel::restrict|shift_and_scale|CoherentShadow|chebyshev|restrict_to_ray|jet_coefficients|Jet<|Pixel::found|PencilSum|shifted_restriction|RowSums|PixelSums"
   stage[++n] = "isolation and refinement (certificates, Sturm, Illinois, march)"
   pattern[n] = "isolate|halve<|first_chunk|bernstein|certain_|Sturm|illinois|solve_chunk|any_chunk|fill_lanes|roots_restricted|hinted|RayPolynomial|Descartes|refine|with_fixed_degree|nearly_vanishes|horner|March|march|multisect|Bracket|Batch|batch|Eval|ray_batch|ToMS|toms|bisect|newton|UniformBrackets|expr::.*Frame|EvalD|EvalF"
   stage[++n] = "clip and traversal (bounds, packets, object list)"

@@ -214,10 +214,12 @@ bool EmbreeScene::intersect_implicits_wide(const PacketRay* rays, int count, dou
                                            std::optional<SceneHit>* hits,
                                            ObjectStats* lane_stats) const {
   if (!impl_->implicits->wide()) return false;
-  glm::dvec3 o[max_packet_width]{}, d[max_packet_width]{};
-  double ends[max_packet_width]{};
-  EvalStats* stats[max_packet_width]{};
-  const PolynomialSource* const* sources[max_packet_width]{};
+  // Per thread, not per packet: zeroing the arrays for every packet was a third of this
+  // function's time; only lanes [0, count) are read.
+  thread_local glm::dvec3 o[max_packet_width], d[max_packet_width];
+  thread_local double ends[max_packet_width];
+  thread_local EvalStats* stats[max_packet_width];
+  thread_local const PolynomialSource* const* sources[max_packet_width];
   for (int i = 0; i < count; ++i) {
     o[i] = rays[i].origin;
     d[i] = rays[i].direction;
@@ -397,11 +399,12 @@ void EmbreeScene::occluded_packet(const OcclusionRay* rays, int count, int width
   // what occluded() does for its ray, the lanes together where the object can.
   if (!impl_->implicits) return;
   if (impl_->wide && impl_->implicits->wide()) {
-    glm::dvec3 o[max_packet_width]{}, d[max_packet_width]{};
-    double t0[max_packet_width]{}, t1[max_packet_width]{};
-    EvalStats* stats[max_packet_width]{};
-    const PolynomialSource* const* sources[max_packet_width]{};
-    int lane[max_packet_width]{};
+    // Per thread, as intersect_implicits_wide's: lanes [0, n) only.
+    thread_local glm::dvec3 o[max_packet_width], d[max_packet_width];
+    thread_local double t0[max_packet_width], t1[max_packet_width];
+    thread_local EvalStats* stats[max_packet_width];
+    thread_local const PolynomialSource* const* sources[max_packet_width];
+    thread_local int lane[max_packet_width];
     int n = 0;
     for (int i = 0; i < count; ++i) {
       if (blocked[i]) continue;

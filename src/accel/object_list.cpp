@@ -104,7 +104,8 @@ void ObjectList::intersect_wide(const glm::dvec3* o, const glm::dvec3* d, int co
                                 std::optional<Root>* roots) const {
   // intersect's single-object case, ray by ray: the range in float, a root inside it taken.
   const float tnear = static_cast<float>(t_min);
-  ImplicitObject::HitQuery queries[max_wide_rays];
+  // Per thread: zeroing a packet's queries (their member initializers) was a third of this.
+  thread_local ImplicitObject::HitQuery queries[max_wide_rays];
   float tfar[max_wide_rays];
   for (int i = 0; i < count; ++i) {
     tfar[i] = float_range_end(t_max[i]);
@@ -120,8 +121,9 @@ void ObjectList::occluded_wide(const glm::dvec3* o, const glm::dvec3* d, int cou
                                const double* t_min, const double* t_max,
                                EvalStats* const* object_stats,
                                const PolynomialSource* const* const* sources, bool* blocked) const {
-  // occluded's single-object case, ray by ray: the range in float.
-  ImplicitObject::HitQuery queries[max_wide_rays];
+  // occluded's single-object case, ray by ray: the range in float (queries per thread, as
+  // intersect_wide's).
+  thread_local ImplicitObject::HitQuery queries[max_wide_rays];
   for (int i = 0; i < count; ++i)
     queries[i] = {o[i],           d[i], static_cast<float>(t_min[i]), float_range_end(t_max[i]),
                   object_stats[i], sources[i] ? sources[i][0] : nullptr};

@@ -529,10 +529,22 @@ void eval_batch(const Tape& tape, const T* x, const T* y, const T* z, T* out) {
 }
 
 template <class T, int N>
-BatchFrame<T, N>::BatchFrame(const TapeProgram& program) : program_(program), slots_(inline_) {
+BatchFrame<T, N>::BatchFrame(const TapeProgram& program) : program_(&program), slots_(inline_) {
+  bind(program);
+}
+
+template <class T, int N>
+void BatchFrame<T, N>::bind(const TapeProgram& program) {
+  program_ = &program;
+  if (bound_ == program.id()) return;
   const std::vector<Instruction>& code = program.code();
-  if (code.size() > inline_slots) {
-    heap_ = std::make_unique_for_overwrite<T[]>(code.size() * N);
+  if (code.size() <= inline_slots) {
+    slots_ = inline_;
+  } else {
+    if (code.size() > heap_slots_) {
+      heap_ = std::make_unique_for_overwrite<T[]>(code.size() * N);
+      heap_slots_ = code.size();
+    }
     slots_ = heap_.get();
   }
   static_assert(N == 64 || N == 128);
@@ -540,32 +552,33 @@ BatchFrame<T, N>::BatchFrame(const TapeProgram& program) : program_(program), sl
     (N == 64 ? HWY_DYNAMIC_DISPATCH(FrameFillF64) : HWY_DYNAMIC_DISPATCH(FrameFillF128))(program, slots_);
   else
     (N == 64 ? HWY_DYNAMIC_DISPATCH(FrameFillD64) : HWY_DYNAMIC_DISPATCH(FrameFillD128))(program, slots_);
+  bound_ = program.id();
 }
 
 template <class T, int N>
 const T* BatchFrame<T, N>::run(int lanes) {
   if constexpr (std::is_same_v<T, float>) {
     if constexpr (N == 64)
-      HWY_DYNAMIC_DISPATCH(FrameF64)(program_, slots_);
+      HWY_DYNAMIC_DISPATCH(FrameF64)(*program_, slots_);
     else if (lanes <= 64)
-      HWY_DYNAMIC_DISPATCH(FrameF128Half)(program_, slots_);
+      HWY_DYNAMIC_DISPATCH(FrameF128Half)(*program_, slots_);
     else
-      HWY_DYNAMIC_DISPATCH(FrameF128)(program_, slots_);
+      HWY_DYNAMIC_DISPATCH(FrameF128)(*program_, slots_);
   } else {
     if constexpr (N == 64)
-      HWY_DYNAMIC_DISPATCH(FrameD64)(program_, slots_);
+      HWY_DYNAMIC_DISPATCH(FrameD64)(*program_, slots_);
     else if (lanes <= 64)
-      HWY_DYNAMIC_DISPATCH(FrameD128Half)(program_, slots_);
+      HWY_DYNAMIC_DISPATCH(FrameD128Half)(*program_, slots_);
     else
-      HWY_DYNAMIC_DISPATCH(FrameD128)(program_, slots_);
+      HWY_DYNAMIC_DISPATCH(FrameD128)(*program_, slots_);
   }
-  return slots_ + size_t{program_.result()} * N;
+  return slots_ + size_t{program_->result()} * N;
 }
 
 template <class T, int N>
 const T* BatchFrame<T, N>::run(BatchIsa isa, int lanes) {
-  entries(usable(isa))->frame<T, N>(lanes)(program_, slots_);
-  return slots_ + size_t{program_.result()} * N;
+  entries(usable(isa))->frame<T, N>(lanes)(*program_, slots_);
+  return slots_ + size_t{program_->result()} * N;
 }
 
 template class BatchFrame<float, 64>;

@@ -75,6 +75,11 @@ class BatchFrame {
  public:
   explicit BatchFrame(const TapeProgram& program);
 
+  /// The frame for `program` from now on: its constants are written again only when the
+  /// program is another's (TapeProgram::id), so a frame kept per thread (roots/march_wide)
+  /// writes them once per tape, not once per wide search.
+  void bind(const TapeProgram& program);
+
   /// Where a block's coordinates go: N lanes each.
   T* x() { return slots_; }
   T* y() { return slots_ + N; }
@@ -92,8 +97,10 @@ class BatchFrame {
   static constexpr size_t inline_bytes = 14336 * N / 64;
   static constexpr size_t inline_slots = inline_bytes / (sizeof(T) * N);
 
-  const TapeProgram& program_;
+  const TapeProgram* program_;
+  uint64_t bound_ = 0;  ///< the id of the program whose constants the slots hold
   std::unique_ptr<T[]> heap_;
+  size_t heap_slots_ = 0;
   T* slots_;
   alignas(64) T inline_[inline_slots * N];
 };

@@ -1,5 +1,6 @@
 #include "expr/tape.h"
 
+#include <atomic>
 #include <algorithm>
 
 #include "expr/expr.h"
@@ -9,6 +10,8 @@ namespace zs::expr {
 TapeProgram::TapeProgram(std::vector<Instruction> code, uint32_t result, int degree,
                          std::string text)
     : code_(std::move(code)), result_(result), degree_(degree), text_(std::move(text)) {
+  static std::atomic<uint64_t> next_id{1};
+  id_ = next_id.fetch_add(1, std::memory_order_relaxed);
   for (const Instruction& in : code_) {
     switch (in.op) {
       case Op::POW:

@@ -44,6 +44,10 @@ class TapeProgram {
   /// Instructions that still call libm lane by lane in a batched evaluation (pow, atan2: no
   /// vector version in Highway 1.0.3; expr/batch_eval runs sin … log on Highway's vector math).
   size_t libm_calls() const { return libm_calls_; }
+  /// A number no program made by another construction has: programs of the same id hold the
+  /// same instructions (copies share it), so what is derived from a program's instructions can
+  /// be kept by id (expr::BatchFrame::bind) even where another program reuses its address.
+  uint64_t id() const { return id_; }
 
  private:
   std::vector<Instruction> code_;
@@ -51,6 +55,7 @@ class TapeProgram {
   int degree_;
   std::string text_;
   size_t libm_calls_ = 0;
+  uint64_t id_;
 };
 
 }  // namespace zs::expr

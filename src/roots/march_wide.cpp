@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 
 #include "expr/batch_eval.h"
 #include "roots/march.h"
@@ -73,7 +74,7 @@ class WideMarch {
         any_(search == WideSearch::any),
         refine_{options.tolerance, options.max_iterations},
         field_(*rays[0].query->field),
-        frame_(field_.program()),
+        frame_(thread_frame(field_.program())),
         march_width_(expr::batch_width_for(field_.program())),
         count_(count) {
     for (int r = 0; r < count; ++r) {
@@ -380,6 +381,17 @@ class WideMarch {
     settle(lane, lane.br);
   }
 
+  /// This thread's frame, bound to `program`: its constants are written once per tape, not
+  /// once per wide search (a frame's fill was 1 % of a marching frame).
+  static expr::BatchFrame<T, max_lanes>& thread_frame(const expr::TapeProgram& program) {
+    thread_local std::optional<expr::BatchFrame<T, max_lanes>> frame;
+    if (frame)
+      frame->bind(program);
+    else
+      frame.emplace(program);
+    return *frame;
+  }
+
   static constexpr hn::CappedTag<T, K> d_{};
   static constexpr int L = static_cast<int>(hn::MaxLanes(d_));
   static_assert(K % L == 0 && L <= 8);
@@ -388,7 +400,7 @@ class WideMarch {
   const bool any_;
   const RefineOptions refine_;
   const expr::Tape& field_;
-  expr::BatchFrame<T, max_lanes> frame_;
+  expr::BatchFrame<T, max_lanes>& frame_;
   const int march_width_;  ///< a marching ray's samples a pass (K or KM)
   int count_;
   Lane<T> lanes_[max_wide_rays];

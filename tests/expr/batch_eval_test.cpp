@@ -429,6 +429,35 @@ TEST(BatchEval, AFrameGivesEvalBatchsBitsBlockAfterBlock) {
   }
 }
 
+TEST(BatchEval, AFrameBoundToAnotherTapeWritesItsConstantsAgain) {
+  // One frame kept across wide searches (roots/march_wide): bound in turn to tapes with other
+  // constants, a short one and one past the frame's own slots, each block is eval_batch's.
+  std::string long_text = "0";
+  for (int k = 1; k <= 40; ++k) long_text += " + " + std::to_string(k) + "*x - y/" + std::to_string(k + 3);
+  const Tape a = compile("2.5*x^2 - 3*y + 0.125", SourceLoc{});
+  const Tape b = compile("-7*x^2 + 11*y - 4", SourceLoc{});
+  const Tape c = compile(long_text, SourceLoc{});
+  const Tape a_copy = a;  // the same program: nothing to write again
+  constexpr int N = 128;
+  const std::vector<double> x = lane_inputs<double>(N, 5), y = lane_inputs<double>(N, 6),
+                            z = lane_inputs<double>(N, 7);
+  BatchFrame<double, N> frame(a.program());
+  const Tape* order[] = {&a, &b, &a, &c, &b, &a_copy, &c, &a};
+  for (const Tape* tape : order) {
+    frame.bind(tape->program());
+    std::copy_n(x.data(), N, frame.x());
+    std::copy_n(y.data(), N, frame.y());
+    std::copy_n(z.data(), N, frame.z());
+    const double* got = frame.run();
+    for (int at = 0; at < N; at += 64) {
+      double want[64];
+      eval_batch<double, 64>(tape->program(), &x[at], &y[at], &z[at], want);
+      for (int l = 0; l < 64; ++l)
+        ASSERT_TRUE(same(got[at + l], want[l])) << tape->program().text() << " lane " << at + l;
+    }
+  }
+}
+
 TEST(BatchEval, AnEmptyTapeIsNaNInEveryLane) {
   const double p[4] = {1, 2, 3, 4};
   double out[4] = {};

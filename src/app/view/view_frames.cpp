@@ -90,6 +90,14 @@ void CoarseSpansChoice::record(bool spans, double ms) {
 
 std::vector<uint8_t> film_rgba(const Film& film) {
   std::vector<uint8_t> out(4 * film.pixel_count());
+  if (film.planes().srgb8) {  // the codes the pixel loop encoded, in parallel
+    const uint8_t* codes = film.srgb8_bytes();
+    for (size_t i = 0; i < film.pixel_count(); ++i) {
+      for (int c = 0; c < 3; ++c) out[4 * i + c] = codes[3 * i + c];
+      out[4 * i + 3] = 255;
+    }
+    return out;
+  }
   for (int y = 0; y < film.height(); ++y)
     for (int x = 0; x < film.width(); ++x) {
       const auto& c = film.rgba(x, y);
@@ -167,6 +175,9 @@ ViewFrame ViewRenderer::frame(const ViewScene& scene, const ViewRequest& request
     if (key != spans_key_) spans_choice_ = {}, spans_key_ = key;
   }
   RenderOptions o = options(mine.get(), coarse);
+  // A shaded frame's sRGB codes are made by the pixel loop's threads, as a PNG render's are,
+  // not one by one after it (a stereo pair is put together from linear films).
+  if (request.heat == Heat::none && !run_scene.desc.camera.stereo) o.planes.srgb8 = true;
   if (request.heat == Heat::evals) o.planes.evals = true;
   if (request.heat == Heat::error) o.planes = FilmPlanes::all();
   RenderResult run = render_view(run_scene, o);

@@ -96,7 +96,7 @@ class ViewRenderer {
   std::string spans_key_;
 };
 
-/// Linear colour to the 8-bit sRGB RGBA a canvas shows.
+/// The film's colour as the 8-bit sRGB RGBA a canvas shows (its codes, for a film of srgb8).
 std::vector<uint8_t> film_rgba(const Film& film);
 
 }  // namespace zs

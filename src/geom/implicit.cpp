@@ -319,13 +319,42 @@ template <class Alone>
 void ImplicitObject::restrict_batch(const HitQuery* rays, int count, double spread, bool shadow,
                                     RestrictedBatch& b, Alone&& alone) const {
   const unsigned inside = local_queries(rays, count, b.queries, b.offsets);
+  // Shadow rays' outcomes are never reported to their source (found), so the runs of them that
+  // share one (a light's pencil) are restricted together first (restrict_many), each into a
+  // slot of its own; a camera ray's source hints from the rays before it, one at a time.
+  bool restricted[max_wide_rays] = {};
+  const bool together = shadow && !bricks_ && field_.is_polynomial();
+  if (together) {
+    static_assert(max_wide_rays <= PolynomialSource::max_restrict_many);
+    for (int i = 0; i < count;) {
+      const PolynomialSource* source = rays[i].source;
+      const RayQuery* queries[max_wide_rays];
+      RayPolynomial* out[max_wide_rays];
+      int lanes[max_wide_rays];
+      int n = 0, next = i;
+      for (; next < count && rays[next].source == source; ++next) {
+        if (!((inside >> next) & 1u)) continue;
+        b.queries[next].spread = spread;
+        queries[n] = &b.queries[next];
+        out[n] = &b.restricted[next];
+        lanes[n++] = next;
+      }
+      if (source && n > 0) {
+        bool ok[max_wide_rays];
+        source->restrict_many(queries, n, out, ok);
+        for (int k = 0; k < n; ++k) restricted[lanes[k]] = ok[k];
+      }
+      i = next;
+    }
+  }
   for (int i = 0; i < count; ++i) {
     if (!((inside >> i) & 1u)) continue;
     RayQuery& q = b.queries[i];
     q.spread = spread;
     const PolynomialSource* source = rays[i].source;
-    RayPolynomial& p = b.restricted[b.count];
-    if (!bricks_ && source && field_.is_polynomial() && source->restrict(q, p)) {
+    RayPolynomial& p = b.restricted[together ? i : b.count];
+    if (together ? restricted[i]
+                 : !bricks_ && source && field_.is_polynomial() && source->restrict(q, p)) {
       if (shadow) ++rays[i].stats->shadow_restrictions;  // as occluded_in counts it
       q.polynomial = &p;
       b.batch[b.count] = &q;

@@ -151,6 +151,15 @@ class PolynomialSource {
   /// The restriction of the query's field to [query.t0, query.t1], or false to fall back to
   /// the Jet evaluation.
   virtual bool restrict(const RayQuery& query, RayPolynomial& p) const = 0;
+  /// restrict for each of `count` queries (≤ max_restrict_many), ok[i] what it returned and
+  /// *out[i] its polynomial: the same bits; a source may do them together (a line pencil's
+  /// lines in vector lanes). Only for queries whose outcomes are never reported (found): shadow
+  /// rays, which a caller may then search in another order than they were restricted.
+  virtual void restrict_many(const RayQuery* const* queries, int count, RayPolynomial* const* out,
+                             bool* ok) const {
+    for (int i = 0; i < count; ++i) ok[i] = restrict(*queries[i], *out[i]);
+  }
+  static constexpr int max_restrict_many = 8;
   /// The first root the strategy found on the query this source restricted (none: a miss), so
   /// that a source serving neighbouring rays in turn can hint where the next one lies.
   virtual void found(const RayQuery& /*query*/, const std::optional<Root>& /*root*/) const {}

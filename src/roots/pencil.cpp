@@ -166,7 +166,7 @@ int LinePencil::tiles_per_side(double spread, int n) {
   return 0;
 }
 
-bool LinePencil::restrict(const RayQuery& q, RayPolynomial& p) const {
+bool LinePencil::locate(const RayQuery& q, Line& line) const {
   const double span = q.t1 - q.t0;
   if (!valid_ || !(span > 0)) return false;
   const glm::dvec3& d = q.direction;
@@ -202,17 +202,73 @@ bool LinePencil::restrict(const RayQuery& q, RayPolynomial& p) const {
   if (!(fu > -1 && fu < tiles_ + 1 && fv > -1 && fv < tiles_ + 1)) return false;
   const int iu = std::clamp(static_cast<int>(std::floor(fu)), 0, tiles_ - 1);
   const int iv = std::clamp(static_cast<int>(std::floor(fv)), 0, tiles_ - 1);
-  const Tile& tile = tile_[static_cast<size_t>(iv * tiles_ + iu)];
-  const double uh = (u - tile.u0) * tile.u_scale - 1, vh = (v - tile.v0) * tile.v_scale - 1;
-  if (!(std::abs(uh) <= 1 && std::abs(vh) <= 1)) return false;
+  line.tile = iv * tiles_ + iu;
+  const Tile& tile = tile_[static_cast<size_t>(line.tile)];
+  line.uh = (u - tile.u0) * tile.u_scale - 1;
+  line.vh = (v - tile.v0) * tile.v_scale - 1;
+  if (!(std::abs(line.uh) <= 1 && std::abs(line.vh) <= 1)) return false;
   // σ = σ0 + t·(d·ê)/|e| along the query, and the tile's fit is in σ − σc; the solvers want
   // s ∈ [0, 1] over [t0, t1].
   const double rate = dn / e_length_;
-  if (!fit_sum(n_, tile.t.data(), uh, vh, sigma0 - tile.sigma_c + q.t0 * rate, span * rate, p))
+  line.shift = sigma0 - tile.sigma_c + q.t0 * rate;
+  line.span = span * rate;
+  return true;
+}
+
+bool LinePencil::restrict(const RayQuery& q, RayPolynomial& p) const {
+  Line line;
+  if (!locate(q, line)) return false;
+  if (!fit_sum(n_, tile_[static_cast<size_t>(line.tile)].t.data(), line.uh, line.vh, line.shift,
+               line.span, p))
     return false;
   p.t0 = q.t0;
-  p.span = span;
+  p.span = q.t1 - q.t0;
   return true;
+}
+
+static_assert(PolynomialSource::max_restrict_many <= pencil_max_lines);
+
+void LinePencil::restrict_many(const RayQuery* const* queries, int count, RayPolynomial* const* out,
+                               bool* ok) const {
+  Line lines[max_restrict_many];
+  bool pending[max_restrict_many];
+  for (int i = 0; i < count; ++i) pending[i] = ok[i] = locate(*queries[i], lines[i]);
+  // The lines of one tile at a time (one tile for a light not too near), in lanes.
+  for (int first = 0; first < count; ++first) {
+    if (!pending[first]) continue;
+    const int tile = lines[first].tile;
+    alignas(64) double uh[pencil_max_lines] = {}, vh[pencil_max_lines] = {};
+    alignas(64) double shift[pencil_max_lines] = {}, span[pencil_max_lines] = {};
+    int lane_of[pencil_max_lines];
+    int m = 0;
+    for (int i = first; i < count; ++i) {
+      if (!pending[i] || lines[i].tile != tile) continue;
+      uh[m] = lines[i].uh;
+      vh[m] = lines[i].vh;
+      shift[m] = lines[i].shift;
+      span[m] = lines[i].span;
+      lane_of[m++] = i;
+      pending[i] = false;
+    }
+    alignas(64) double c[(RayPolynomial::max_degree + 1) * pencil_max_lines];
+    alignas(64) double degrees[pencil_max_lines];
+    pencil_lines(tile_[static_cast<size_t>(tile)].t.data(), n_, uh, vh, shift, span, c, degrees);
+    for (int l = 0; l < m; ++l) {
+      // shifted_restriction's ending: not finite → refused; else trimmed.
+      const int i = lane_of[l];
+      const int degree = static_cast<int>(degrees[l]);
+      if (degree < 0) {
+        ok[i] = false;
+        continue;
+      }
+      RayPolynomial& p = *out[i];
+      for (int k = 0; k <= RayPolynomial::max_degree; ++k)
+        p.c[static_cast<size_t>(k)] = k <= degree ? c[k * pencil_max_lines + l] : 0.0;
+      p.degree = degree;
+      p.t0 = queries[i]->t0;
+      p.span = queries[i]->t1 - queries[i]->t0;
+    }
+  }
 }
 
 }  // namespace zs

@@ -77,6 +77,10 @@ class LinePencil final : public PolynomialSource {
   /// Π outside the fitted rectangle or a coefficient that is not finite. A line takes the fit of
   /// the tile its crossing of Π falls in: the same line always the same tile.
   bool restrict(const RayQuery& query, RayPolynomial& p) const override;
+  /// restrict's polynomials, the lines of each tile in vector lanes (roots/pencil_sum's
+  /// pencil_lines): the same bits.
+  void restrict_many(const RayQuery* const* queries, int count, RayPolynomial* const* out,
+                     bool* ok) const override;
 
  private:
   int n_ = 0;
@@ -100,6 +104,15 @@ class LinePencil final : public PolynomialSource {
   /// A line crossing Π at (u, v) takes tile (⌊(u − grid_u0)·grid_u_scale⌋, ⌊(v − grid_v0)·grid_v_scale⌋).
   double grid_u0_ = 0, grid_u_scale_ = 1, grid_v0_ = 0, grid_v_scale_ = 1;
   std::vector<Tile> tile_;                          ///< [iv·tiles + iu]
+
+  /// Where a query's line meets the fit: its tile, (û, v̂) there, and the shift and span of σ
+  /// − σc over the query's [t0, t1].
+  struct Line {
+    int tile = 0;
+    double uh = 0, vh = 0, shift = 0, span = 0;
+  };
+  /// The query's Line, or false for what restrict refuses before its sums.
+  bool locate(const RayQuery& query, Line& line) const;
 };
 
 }  // namespace zs

@@ -4,6 +4,9 @@
 #include "roots/pencil_sum.h"
 
 #include <algorithm>
+#include <limits>
+
+#include "roots/fixed_degree.h"
 
 #ifndef HWY_DISABLED_TARGETS
 #define HWY_DISABLED_TARGETS HWY_SSSE3  // as expr/batch_eval.cpp
@@ -62,7 +65,94 @@ HWY_INLINE void RowGroup(const double* c, int n, int lanes, int first, const dou
   for (int g = 0; g < G; ++g) hn::StoreU(sum[g], d, sums + first + g * L);
 }
 
+/// T_0 … T_n at x in every lane, as chebyshev_values for each.
+HWY_INLINE void Chebyshev(V x, int n, V* t) {
+  const D d;
+  t[0] = hn::Set(d, 1.0);
+  if (n >= 1) t[1] = x;
+  const V two_x = hn::Mul(hn::Set(d, 2.0), x);
+  for (int i = 2; i <= n; ++i) t[i] = hn::Sub(hn::Mul(two_x, t[i - 1]), t[i - 2]);
+}
+
+/// q[g] for the G coefficients k0 … k0 + G − 1 of every lane's line: SumGroup's sums, with the
+/// lines in the lanes instead of the k (each term's value broadcast).
+template <int G>
+HWY_INLINE void LineGroup(const double* t, int n, int lanes, int k0, const V* tu, const V* tv,
+                          V* q) {
+  const D d;
+  V sum[G];
+  for (int g = 0; g < G; ++g) sum[g] = hn::Zero(d);
+  t += k0;
+  for (int i = 0; i <= n; ++i) {
+    V row[G];
+    for (int g = 0; g < G; ++g) row[g] = hn::Zero(d);
+    for (int j = 0; j <= n - i; ++j, t += lanes)
+      for (int g = 0; g < G; ++g) row[g] = hn::Add(row[g], hn::Mul(hn::Set(d, t[g]), tv[j]));
+    for (int g = 0; g < G; ++g) sum[g] = hn::Add(sum[g], hn::Mul(row[g], tu[i]));
+  }
+  for (int g = 0; g < G; ++g) q[g] = sum[g];
+}
+
+/// pencil_lines for the lanes from `first`, degree N (N = 0: n at run time).
+template <int N>
+HWY_INLINE void Lines(const double* t, int n_run, int first, const double* uh, const double* vh,
+                      const double* shift, const double* span, double* c, double* degrees) {
+  const D d;
+  const int n = N > 0 ? N : n_run;
+  constexpr int size = (N > 0 ? N : 16) + 1;
+  const int lanes = pencil_lanes(n);
+  V tu[size], tv[size], q[size];
+  Chebyshev(hn::LoadU(d, uh + first), n, tu);
+  Chebyshev(hn::LoadU(d, vh + first), n, tv);
+  for (int k0 = 0; k0 <= n; k0 += 8) {
+    switch (std::min(n + 1 - k0, 8)) {
+      case 1: LineGroup<1>(t, n, lanes, k0, tu, tv, q + k0); break;
+      case 2: LineGroup<2>(t, n, lanes, k0, tu, tv, q + k0); break;
+      case 3: LineGroup<3>(t, n, lanes, k0, tu, tv, q + k0); break;
+      case 4: LineGroup<4>(t, n, lanes, k0, tu, tv, q + k0); break;
+      case 5: LineGroup<5>(t, n, lanes, k0, tu, tv, q + k0); break;
+      case 6: LineGroup<6>(t, n, lanes, k0, tu, tv, q + k0); break;
+      case 7: LineGroup<7>(t, n, lanes, k0, tu, tv, q + k0); break;
+      default: LineGroup<8>(t, n, lanes, k0, tu, tv, q + k0); break;
+    }
+  }
+  // shift_and_scale, lane by lane.
+  const V s = hn::LoadU(d, shift + first), w = hn::LoadU(d, span + first);
+  for (int i = 0; i < n; ++i)
+    for (int k = n - 1; k >= i; --k) q[k] = hn::Add(q[k], hn::Mul(s, q[k + 1]));
+  V scale = hn::Set(d, 1.0);
+  for (int k = 0; k <= n; ++k) {
+    q[k] = hn::Mul(q[k], scale);
+    scale = hn::Mul(scale, w);
+  }
+  // trim_restriction's test, lane by lane: finite, and the degree once the leading terms that
+  // are negligible against Σ|q_k| (summed in the order of k) are dropped.
+  auto finite = hn::IsFinite(q[0]);
+  V total = hn::Zero(d);
+  for (int k = 0; k <= n; ++k) {
+    finite = hn::And(finite, hn::IsFinite(q[k]));
+    total = hn::Add(total, hn::Abs(q[k]));
+  }
+  constexpr double unit_roundoff = std::numeric_limits<double>::epsilon() / 2;
+  const V negligible = hn::Mul(hn::Set(d, 64 * unit_roundoff), total);
+  auto trimming = hn::FirstN(d, pencil_max_lines);
+  V degree = hn::Set(d, n);
+  for (int k = n; k > 0; --k) {
+    trimming = hn::And(trimming, hn::Le(hn::Abs(q[k]), negligible));
+    degree = hn::Sub(degree, hn::IfThenElseZero(trimming, hn::Set(d, 1.0)));
+  }
+  hn::StoreU(hn::IfThenElse(finite, degree, hn::Set(d, -1.0)), d, degrees + first);
+  for (int k = 0; k <= n; ++k) hn::StoreU(q[k], d, c + k * pencil_max_lines + first);
+}
+
 }  // namespace
+
+void PencilLines(const double* t, int n, const double* uh, const double* vh, const double* shift,
+                 const double* span, double* c, double* degrees) {
+  const int L = static_cast<int>(hn::Lanes(D()));
+  for (int first = 0; first < pencil_max_lines; first += L)
+    with_every_degree(n, [&](auto k) { Lines<k()>(t, n, first, uh, vh, shift, span, c, degrees); });
+}
 
 void PencilSumsRow(const double* c, int n, int width, const double* w, double* sums) {
   const int L = static_cast<int>(hn::Lanes(D()));
@@ -98,6 +188,7 @@ namespace zs {
 
 HWY_EXPORT(PencilSums);
 HWY_EXPORT(PencilSumsRow);
+HWY_EXPORT(PencilLines);
 
 void pencil_sums(const double* t, int n, const double* tu, const double* tv, double* sums) {
   HWY_DYNAMIC_DISPATCH(PencilSums)(t, n, tu, tv, sums);
@@ -105,6 +196,11 @@ void pencil_sums(const double* t, int n, const double* tu, const double* tv, dou
 
 void lane_sums(const double* c, int n, int width, const double* w, double* sums) {
   HWY_DYNAMIC_DISPATCH(PencilSumsRow)(c, n, width, w, sums);
+}
+
+void pencil_lines(const double* t, int n, const double* uh, const double* vh,
+                  const double* shift, const double* span, double* c, double* degrees) {
+  HWY_DYNAMIC_DISPATCH(PencilLines)(t, n, uh, vh, shift, span, c, degrees);
 }
 
 }  // namespace zs

@@ -21,4 +21,16 @@ void pencil_sums(const double* t, int n, const double* tu, const double* tv, dou
 /// multiply and add a term: the bits of the loop over i run for one x at a time.
 void lane_sums(const double* c, int n, int width, const double* w, double* sums);
 
+/// The most lines pencil_lines takes at once: the widest vector of doubles (AVX-512).
+inline constexpr int pencil_max_lines = 8;
+
+/// For up to pencil_max_lines lines of one fit t (as pencil_sums' t), one line a vector lane:
+/// c[k·pencil_max_lines + l] for k ≤ n = line l's q_k — chebyshev_values at uh[l] and vh[l],
+/// pencil_sums — then shift_and_scale by shift[l] and span[l]; degrees[l] the degree
+/// trim_restriction would leave them (−1 when one is not finite), c itself untrimmed. Each lane
+/// with the operations, in the order, that those make for its line alone: the same bits. Every
+/// input holds pencil_max_lines values (those of unused lanes are computed with and ignored).
+void pencil_lines(const double* t, int n, const double* uh, const double* vh,
+                  const double* shift, const double* span, double* c, double* degrees);
+
 }  // namespace zs

@@ -7,7 +7,7 @@
 // strategy. Lights 1.05 … 1.5 radii away get tiled pencils (2×2 … 4×4 fits) held to the same
 // bound (measured: ≤ 5e-12 on the octic, ≤ 3e-13 up to degree 7). And what the pencil refuses
 // to serve. The pencil's sums in vector lanes (roots/pencil_sum) against the same sums one
-// coefficient at a time, to the bit, on every Highway target this CPU runs.
+// coefficient at a time, to the bit, on every Highway target this CPU runs; and so are many lines restricted at once.
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -240,6 +240,85 @@ TEST(PencilSums, EveryCoefficientInLanesGivesTheOneAtATimeBits) {
       }
   }
   hwy::SetSupportedTargetsForTest(0);
+}
+
+TEST(Pencil, ManyLinesAtOnceHaveTheOneAtATimeBits) {
+  // restrict_many (the lines of a tile in vector lanes, roots/pencil_sum's pencil_lines) against
+  // restrict for each query alone: the same answer and the same bits of every coefficient, the
+  // degree after trimming, t0 and span. Batches of 1 … 8 lines mix queries on the pencil with
+  // ones off it, with an empty span and past the fitted rectangle; pencils of one fit and of
+  // tiles, from degree 2 to 12 (one vector of coefficients, and two), on every Highway target.
+  struct Case {
+    const char* equation;
+    LinePencil::Kind kind;
+    glm::dvec3 at;
+  };
+  const Case cases[] = {
+      {"x^2 + y^2 + z^2 - 1.2", LinePencil::Kind::point, {0.3, 0.2, 6}},
+      {"x^2 + y^2 + z^2 - 1.2", LinePencil::Kind::point, {0, 0, 1.05}},  // 3×3 tiles
+      {surfaces[2].equation, LinePencil::Kind::point, {4, 3, 5}},
+      {surfaces[2].equation, LinePencil::Kind::direction, glm::normalize(glm::dvec3(1, -2, 0.5))},
+      {surfaces[3].equation, LinePencil::Kind::point, {1.9, 0.2, -0.4}},
+      {surfaces[5].equation, LinePencil::Kind::point, {0, 0, 1.6}},  // 2×2 tiles
+      {"(x^2 + y^2 + z^2)^6 - 3*x^4*y^4*z^4 + x*y*z - 1", LinePencil::Kind::point, {3, -2, 4}},
+      {"x + 2*y - z + 0.3", LinePencil::Kind::point, {3, -2, 4}},  // degree 1: the generic loop
+  };
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> inside(-1, 1), unit(0, 1);
+  int served = 0, refused = 0;
+  for (int64_t target : testing_support::hwy_targets()) {
+    hwy::SetSupportedTargetsForTest(target);
+    SCOPED_TRACE(hwy::TargetName(target));
+    for (const Case& c : cases) {
+      SCOPED_TRACE(c.equation);
+      EvalStats stats;
+      const expr::Tape field = expr::compile(c.equation, SourceLoc{"test", 1, 1});
+      const LinePencil pencil(field, glm::dvec3(-1), glm::dvec3(1), 1, c.kind, c.at, stats);
+      ASSERT_TRUE(pencil.valid());
+      for (int trial = 0; trial < 40; ++trial) {
+        const int count = 1 + trial % PolynomialSource::max_restrict_many;
+        RayQuery queries[PolynomialSource::max_restrict_many];
+        for (int i = 0; i < count; ++i) {
+          RayQuery& q = queries[i];
+          q.field = &field;
+          q.origin = glm::dvec3(inside(rng), inside(rng), inside(rng)) * 0.6;
+          q.direction = c.kind == LinePencil::Kind::point ? glm::normalize(c.at - q.origin) : -c.at;
+          q.t0 = 0.3 * unit(rng);
+          q.t1 = q.t0 + 2 * unit(rng);
+          const double u = unit(rng);
+          if (u < 0.1) q.direction = glm::normalize(q.direction + glm::dvec3(1e-5, 0, 0));  // off it
+          else if (u < 0.15) q.t1 = q.t0;                                                 // empty
+          else if (u < 0.2) q.origin *= 40;                           // past the rectangle, mostly
+        }
+        const RayQuery* pointers[PolynomialSource::max_restrict_many];
+        RayPolynomial many[PolynomialSource::max_restrict_many];
+        RayPolynomial* out[PolynomialSource::max_restrict_many];
+        bool ok[PolynomialSource::max_restrict_many];
+        for (int i = 0; i < count; ++i) pointers[i] = &queries[i], out[i] = &many[i];
+        pencil.restrict_many(pointers, count, out, ok);
+        for (int i = 0; i < count; ++i) {
+          RayPolynomial one;
+          ASSERT_EQ(ok[i], pencil.restrict(queries[i], one)) << "trial " << trial << " lane " << i;
+          if (!ok[i]) {
+            ++refused;
+            continue;
+          }
+          ++served;
+          EXPECT_EQ(many[i].degree, one.degree);
+          EXPECT_EQ(many[i].t0, one.t0);
+          EXPECT_EQ(many[i].span, one.span);
+          for (int k = 0; k <= RayPolynomial::max_degree; ++k)
+            ASSERT_EQ(std::bit_cast<uint64_t>(many[i].c[static_cast<size_t>(k)]),
+                      std::bit_cast<uint64_t>(one.c[static_cast<size_t>(k)]))
+                << "trial " << trial << " lane " << i << " k " << k;
+        }
+      }
+    }
+  }
+  hwy::SetSupportedTargetsForTest(0);
+  // Both kinds of answer were asked for.
+  EXPECT_GT(served, 1000);
+  EXPECT_GT(refused, 100);
 }
 
 TEST(Pencil, RefusesWhatItCannotServe) {

@@ -319,31 +319,36 @@ template <class Alone>
 void ImplicitObject::restrict_batch(const HitQuery* rays, int count, double spread, bool shadow,
                                     RestrictedBatch& b, Alone&& alone) const {
   const unsigned inside = local_queries(rays, count, b.queries, b.offsets);
-  // Shadow rays' outcomes are never reported to their source (found), so the runs of them that
-  // share one (a light's pencil) are restricted together first (restrict_many), each into a
-  // slot of its own; a camera ray's source hints from the rays before it, one at a time.
+  // Every ray the sources serve is restricted before any is searched (a source's restrict reads
+  // nothing found writes); the runs of rays whose sources share a key together, each ray into
+  // its own slot (restrict_many: a light's pencil, a camera row's pixels).
   bool restricted[max_wide_rays] = {};
-  const bool together = shadow && !bricks_ && field_.is_polynomial();
-  if (together) {
-    static_assert(max_wide_rays <= PolynomialSource::max_restrict_many);
+  static_assert(max_wide_rays <= PolynomialSource::max_restrict_many);
+  if (!bricks_ && field_.is_polynomial()) {
     for (int i = 0; i < count;) {
-      const PolynomialSource* source = rays[i].source;
+      if (!((inside >> i) & 1u) || !rays[i].source) {
+        ++i;
+        continue;
+      }
+      const void* key = rays[i].source->restrict_key();
+      const PolynomialSource* sources[max_wide_rays];
       const RayQuery* queries[max_wide_rays];
       RayPolynomial* out[max_wide_rays];
       int lanes[max_wide_rays];
       int n = 0, next = i;
-      for (; next < count && rays[next].source == source; ++next) {
-        if (!((inside >> next) & 1u)) continue;
-        b.queries[next].spread = spread;
-        queries[n] = &b.queries[next];
-        out[n] = &b.restricted[next];
-        lanes[n++] = next;
-      }
-      if (source && n > 0) {
-        bool ok[max_wide_rays];
-        source->restrict_many(queries, n, out, ok);
-        for (int k = 0; k < n; ++k) restricted[lanes[k]] = ok[k];
-      }
+      do {
+        if ((inside >> next) & 1u) {
+          b.queries[next].spread = spread;
+          sources[n] = rays[next].source;
+          queries[n] = &b.queries[next];
+          out[n] = &b.restricted[next];
+          lanes[n++] = next;
+        }
+        ++next;
+      } while (key && next < count && rays[next].source && rays[next].source->restrict_key() == key);
+      bool ok[max_wide_rays];
+      sources[0]->restrict_many(sources, queries, n, out, ok);
+      for (int k = 0; k < n; ++k) restricted[lanes[k]] = ok[k];
       i = next;
     }
   }
@@ -351,12 +356,9 @@ void ImplicitObject::restrict_batch(const HitQuery* rays, int count, double spre
     if (!((inside >> i) & 1u)) continue;
     RayQuery& q = b.queries[i];
     q.spread = spread;
-    const PolynomialSource* source = rays[i].source;
-    RayPolynomial& p = b.restricted[together ? i : b.count];
-    if (together ? restricted[i]
-                 : !bricks_ && source && field_.is_polynomial() && source->restrict(q, p)) {
+    if (restricted[i]) {
       if (shadow) ++rays[i].stats->shadow_restrictions;  // as occluded_in counts it
-      q.polynomial = &p;
+      q.polynomial = &b.restricted[i];
       b.batch[b.count] = &q;
       b.stats[b.count] = rays[i].stats;
       b.index[b.count++] = i;

@@ -151,6 +151,42 @@ bool CoherentCamera::Tile::Pixel::restrict(const RayQuery& q, RayPolynomial& p) 
   return true;
 }
 
+void CoherentCamera::Tile::Pixel::restrict_many(const PolynomialSource* const* sources,
+                                                const RayQuery* const* queries, int count,
+                                                RayPolynomial* const* out, bool* ok) const {
+  // The same key: pixels of this row, of this restriction. restrict's arithmetic, per lane.
+  double us[max_restrict_many] = {}, tau0[max_restrict_many] = {};
+  double tau_span[max_restrict_many] = {}, t_span[max_restrict_many] = {};
+  RayPolynomial* lane_out[max_restrict_many] = {};
+  int lane_of[max_restrict_many];
+  int m = 0;
+  for (int i = 0; i < count; ++i) {
+    ok[i] = false;
+    const auto& pixel = static_cast<const Pixel&>(*sources[i]);
+    const RayQuery& q = *queries[i];
+    const double span = q.t1 - q.t0;
+    if (!(span > 0)) continue;
+    const double inv = 1 / pixel.length;
+    us[m] = pixel.u;
+    tau0[m] = (q.t_offset + q.t0) * inv;
+    tau_span[m] = span * inv;
+    t_span[m] = span;
+    lane_out[m] = out[i];
+    lane_of[m++] = i;
+  }
+  bool lane_ok[max_restrict_many];
+  restriction->restrict_many(*row, m, us, tau0, tau_span, t_span, lane_out, lane_ok);
+  for (int l = 0; l < m; ++l) {
+    const int i = lane_of[l];
+    if (!(ok[i] = lane_ok[l])) continue;
+    const auto& pixel = static_cast<const Pixel&>(*sources[i]);
+    const RayQuery& q = *queries[i];
+    RayPolynomial& p = *out[i];
+    p.t0 = q.t0;
+    if (pixel.last_root) p.hint = (pixel.hint - q.t_offset - q.t0) / t_span[l];
+  }
+}
+
 void CoherentCamera::Tile::Pixel::found(const RayQuery& q, const std::optional<Root>& root) const {
   // Only a restriction is hinted: the spans need no memory of the ray before.
   if (last_root) *last_root = root ? q.t_offset + root->t : std::numeric_limits<double>::quiet_NaN();

@@ -64,6 +64,10 @@ class CoherentCamera {
       /// tile, so the same for any thread count.
       double hint = std::numeric_limits<double>::quiet_NaN();
       bool restrict(const RayQuery& query, RayPolynomial& p) const override;
+      /// The pixels of one row restrict together (CoherentRestriction::restrict_many).
+      const void* restrict_key() const override { return restriction ? row : nullptr; }
+      void restrict_many(const PolynomialSource* const* sources, const RayQuery* const* queries,
+                         int count, RayPolynomial* const* out, bool* ok) const override;
       std::optional<CandidateSpans> candidate_spans(const RayQuery& /*query*/) const override {
         if (!spans) return std::nullopt;
         return CandidateSpans{candidates};

@@ -181,4 +181,31 @@ bool CoherentRestriction::restrict(const Row& row, double u, double tau0, double
   return true;
 }
 
+void CoherentRestriction::restrict_many(const Row& row, int count, const double* u,
+                                        const double* tau0, const double* tau_span,
+                                        const double* t_span, RayPolynomial* const* p,
+                                        bool* ok) const {
+  alignas(64) double x[pencil_max_lines] = {}, shift[pencil_max_lines] = {};
+  alignas(64) double span[pencil_max_lines] = {};
+  for (int l = 0; l < count; ++l) {
+    x[l] = (u[l] - u0_) * u_scale_ - 1;
+    shift[l] = tau0[l] - tau_c_;
+    span[l] = tau_span[l];
+  }
+  alignas(64) double c[cap * pencil_max_lines];
+  alignas(64) double degrees[pencil_max_lines];
+  row_lines(row.c.data(), n_, x, shift, span, c, degrees);
+  for (int l = 0; l < count; ++l) {
+    const int degree = static_cast<int>(degrees[l]);
+    ok[l] = degree >= 0;
+    if (!ok[l]) continue;
+    RayPolynomial& q = *p[l];
+    for (int k = 0; k <= RayPolynomial::max_degree; ++k)
+      q.c[static_cast<size_t>(k)] = k <= degree ? c[k * pencil_max_lines + l] : 0.0;
+    q.degree = degree;
+    q.t0 = 0;
+    q.span = t_span[l];
+  }
+}
+
 }  // namespace zs

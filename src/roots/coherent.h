@@ -79,6 +79,12 @@ class CoherentRestriction {
   /// coefficient is not finite.
   bool restrict(const Row& row, double u, double tau0, double tau_span, double t_span,
                 RayPolynomial& p) const;
+  /// restrict for up to pencil_max_lines rays of one row, in vector lanes (roots/pencil_sum's
+  /// row_lines): ok[l] and *p[l] as restrict(row, u[l], tau0[l], tau_span[l], t_span[l], *p[l])
+  /// leaves them, the same bits.
+  void restrict_many(const Row& row, int count, const double* u, const double* tau0,
+                     const double* tau_span, const double* t_span, RayPolynomial* const* p,
+                     bool* ok) const;
 
  private:
   int n_ = 0;
@@ -151,13 +157,17 @@ class PolynomialSource {
   /// The restriction of the query's field to [query.t0, query.t1], or false to fall back to
   /// the Jet evaluation.
   virtual bool restrict(const RayQuery& query, RayPolynomial& p) const = 0;
-  /// restrict for each of `count` queries (≤ max_restrict_many), ok[i] what it returned and
-  /// *out[i] its polynomial: the same bits; a source may do them together (a line pencil's
-  /// lines in vector lanes). Only for queries whose outcomes are never reported (found): shadow
-  /// rays, which a caller may then search in another order than they were restricted.
-  virtual void restrict_many(const RayQuery* const* queries, int count, RayPolynomial* const* out,
-                             bool* ok) const {
-    for (int i = 0; i < count; ++i) ok[i] = restrict(*queries[i], *out[i]);
+  /// Sources that give the same non-null key restrict together: restrict_many of the first of
+  /// a run of them takes the whole run. Null, the default: one query at a time.
+  virtual const void* restrict_key() const { return nullptr; }
+  /// ok[i] = sources[i]->restrict(*queries[i], *out[i]) for a run of up to max_restrict_many
+  /// sources of this one's restrict_key (sources[0] == this), with the same bits; a source may
+  /// do them together (a pencil's lines, a camera row's pixels: in vector lanes). A source's
+  /// restrict reads nothing that found writes, so a caller may restrict a packet's rays before
+  /// it searches any of them.
+  virtual void restrict_many(const PolynomialSource* const* sources, const RayQuery* const* queries,
+                             int count, RayPolynomial* const* out, bool* ok) const {
+    for (int i = 0; i < count; ++i) ok[i] = sources[i]->restrict(*queries[i], *out[i]);
   }
   static constexpr int max_restrict_many = 8;
   /// The first root the strategy found on the query this source restricted (none: a miss), so

@@ -228,7 +228,8 @@ bool LinePencil::restrict(const RayQuery& q, RayPolynomial& p) const {
 
 static_assert(PolynomialSource::max_restrict_many <= pencil_max_lines);
 
-void LinePencil::restrict_many(const RayQuery* const* queries, int count, RayPolynomial* const* out,
+void LinePencil::restrict_many(const PolynomialSource* const* /*sources: this*/,
+                               const RayQuery* const* queries, int count, RayPolynomial* const* out,
                                bool* ok) const {
   Line lines[max_restrict_many];
   bool pending[max_restrict_many];

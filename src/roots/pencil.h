@@ -79,8 +79,9 @@ class LinePencil final : public PolynomialSource {
   bool restrict(const RayQuery& query, RayPolynomial& p) const override;
   /// restrict's polynomials, the lines of each tile in vector lanes (roots/pencil_sum's
   /// pencil_lines): the same bits.
-  void restrict_many(const RayQuery* const* queries, int count, RayPolynomial* const* out,
-                     bool* ok) const override;
+  const void* restrict_key() const override { return this; }
+  void restrict_many(const PolynomialSource* const* sources, const RayQuery* const* queries,
+                     int count, RayPolynomial* const* out, bool* ok) const override;
 
  private:
   int n_ = 0;

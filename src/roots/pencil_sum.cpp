@@ -93,6 +93,39 @@ HWY_INLINE void LineGroup(const double* t, int n, int lanes, int k0, const V* tu
   for (int g = 0; g < G; ++g) q[g] = sum[g];
 }
 
+/// shift_and_scale of every lane's q[0..n] by its shift and span, then trim_restriction's test
+/// (finite; the degree once the leading terms negligible against Σ|q_k|, summed in the order
+/// of k, are dropped), each lane with the operations of those for it alone: c and degrees at
+/// lane `first` on.
+HWY_INLINE void Finish(V* q, int n, int first, const double* shift, const double* span, double* c,
+                       double* degrees) {
+  const D d;
+  const V s = hn::LoadU(d, shift + first), w = hn::LoadU(d, span + first);
+  for (int i = 0; i < n; ++i)
+    for (int k = n - 1; k >= i; --k) q[k] = hn::Add(q[k], hn::Mul(s, q[k + 1]));
+  V scale = hn::Set(d, 1.0);
+  for (int k = 0; k <= n; ++k) {
+    q[k] = hn::Mul(q[k], scale);
+    scale = hn::Mul(scale, w);
+  }
+  auto finite = hn::IsFinite(q[0]);
+  V total = hn::Zero(d);
+  for (int k = 0; k <= n; ++k) {
+    finite = hn::And(finite, hn::IsFinite(q[k]));
+    total = hn::Add(total, hn::Abs(q[k]));
+  }
+  constexpr double unit_roundoff = std::numeric_limits<double>::epsilon() / 2;
+  const V negligible = hn::Mul(hn::Set(d, 64 * unit_roundoff), total);
+  auto trimming = hn::FirstN(d, pencil_max_lines);
+  V degree = hn::Set(d, n);
+  for (int k = n; k > 0; --k) {
+    trimming = hn::And(trimming, hn::Le(hn::Abs(q[k]), negligible));
+    degree = hn::Sub(degree, hn::IfThenElseZero(trimming, hn::Set(d, 1.0)));
+  }
+  hn::StoreU(hn::IfThenElse(finite, degree, hn::Set(d, -1.0)), d, degrees + first);
+  for (int k = 0; k <= n; ++k) hn::StoreU(q[k], d, c + k * pencil_max_lines + first);
+}
+
 /// pencil_lines for the lanes from `first`, degree N (N = 0: n at run time).
 template <int N>
 HWY_INLINE void Lines(const double* t, int n_run, int first, const double* uh, const double* vh,
@@ -116,33 +149,25 @@ HWY_INLINE void Lines(const double* t, int n_run, int first, const double* uh, c
       default: LineGroup<8>(t, n, lanes, k0, tu, tv, q + k0); break;
     }
   }
-  // shift_and_scale, lane by lane.
-  const V s = hn::LoadU(d, shift + first), w = hn::LoadU(d, span + first);
-  for (int i = 0; i < n; ++i)
-    for (int k = n - 1; k >= i; --k) q[k] = hn::Add(q[k], hn::Mul(s, q[k + 1]));
-  V scale = hn::Set(d, 1.0);
-  for (int k = 0; k <= n; ++k) {
-    q[k] = hn::Mul(q[k], scale);
-    scale = hn::Mul(scale, w);
-  }
-  // trim_restriction's test, lane by lane: finite, and the degree once the leading terms that
-  // are negligible against Σ|q_k| (summed in the order of k) are dropped.
-  auto finite = hn::IsFinite(q[0]);
-  V total = hn::Zero(d);
-  for (int k = 0; k <= n; ++k) {
-    finite = hn::And(finite, hn::IsFinite(q[k]));
-    total = hn::Add(total, hn::Abs(q[k]));
-  }
-  constexpr double unit_roundoff = std::numeric_limits<double>::epsilon() / 2;
-  const V negligible = hn::Mul(hn::Set(d, 64 * unit_roundoff), total);
-  auto trimming = hn::FirstN(d, pencil_max_lines);
-  V degree = hn::Set(d, n);
-  for (int k = n; k > 0; --k) {
-    trimming = hn::And(trimming, hn::Le(hn::Abs(q[k]), negligible));
-    degree = hn::Sub(degree, hn::IfThenElseZero(trimming, hn::Set(d, 1.0)));
-  }
-  hn::StoreU(hn::IfThenElse(finite, degree, hn::Set(d, -1.0)), d, degrees + first);
-  for (int k = 0; k <= n; ++k) hn::StoreU(q[k], d, c + k * pencil_max_lines + first);
+  Finish(q, n, first, shift, span, c, degrees);
+}
+
+/// row_lines for the lanes from `first`, degree N (N = 0: n at run time): each q_k the sum over
+/// i, in that order, of row[i·lanes + k]·T_i(x), as lane_sums (and restrict_fixed) make it.
+template <int N>
+HWY_INLINE void RowLines(const double* row, int n_run, int first, const double* x,
+                         const double* shift, const double* span, double* c, double* degrees) {
+  const D d;
+  const int n = N > 0 ? N : n_run;
+  constexpr int size = (N > 0 ? N : 16) + 1;
+  const int lanes = pencil_lanes(n);
+  V tu[size], q[size];
+  Chebyshev(hn::LoadU(d, x + first), n, tu);
+  for (int k = 0; k <= n; ++k) q[k] = hn::Zero(d);
+  for (int i = 0; i <= n; ++i)
+    for (int k = 0; k <= n; ++k)
+      q[k] = hn::Add(q[k], hn::Mul(hn::Set(d, row[i * lanes + k]), tu[i]));
+  Finish(q, n, first, shift, span, c, degrees);
 }
 
 }  // namespace
@@ -152,6 +177,13 @@ void PencilLines(const double* t, int n, const double* uh, const double* vh, con
   const int L = static_cast<int>(hn::Lanes(D()));
   for (int first = 0; first < pencil_max_lines; first += L)
     with_every_degree(n, [&](auto k) { Lines<k()>(t, n, first, uh, vh, shift, span, c, degrees); });
+}
+
+void PencilRowLines(const double* row, int n, const double* x, const double* shift,
+                    const double* span, double* c, double* degrees) {
+  const int L = static_cast<int>(hn::Lanes(D()));
+  for (int first = 0; first < pencil_max_lines; first += L)
+    with_every_degree(n, [&](auto k) { RowLines<k()>(row, n, first, x, shift, span, c, degrees); });
 }
 
 void PencilSumsRow(const double* c, int n, int width, const double* w, double* sums) {
@@ -189,6 +221,7 @@ namespace zs {
 HWY_EXPORT(PencilSums);
 HWY_EXPORT(PencilSumsRow);
 HWY_EXPORT(PencilLines);
+HWY_EXPORT(PencilRowLines);
 
 void pencil_sums(const double* t, int n, const double* tu, const double* tv, double* sums) {
   HWY_DYNAMIC_DISPATCH(PencilSums)(t, n, tu, tv, sums);
@@ -201,6 +234,11 @@ void lane_sums(const double* c, int n, int width, const double* w, double* sums)
 void pencil_lines(const double* t, int n, const double* uh, const double* vh,
                   const double* shift, const double* span, double* c, double* degrees) {
   HWY_DYNAMIC_DISPATCH(PencilLines)(t, n, uh, vh, shift, span, c, degrees);
+}
+
+void row_lines(const double* row, int n, const double* x, const double* shift, const double* span,
+               double* c, double* degrees) {
+  HWY_DYNAMIC_DISPATCH(PencilRowLines)(row, n, x, shift, span, c, degrees);
 }
 
 }  // namespace zs

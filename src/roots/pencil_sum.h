@@ -33,4 +33,10 @@ inline constexpr int pencil_max_lines = 8;
 void pencil_lines(const double* t, int n, const double* uh, const double* vh,
                   const double* shift, const double* span, double* c, double* degrees);
 
+/// pencil_lines for the rays of a camera row (roots/coherent): q_k = Σ_i row[i·pencil_lanes(n)
+/// + k]·T_i(x[l]), summed in the order of i as lane_sums does, then shifted, scaled and tested
+/// for trimming as pencil_lines does; the same bits as those for one ray alone.
+void row_lines(const double* row, int n, const double* x, const double* shift, const double* span,
+               double* c, double* degrees);
+
 }  // namespace zs

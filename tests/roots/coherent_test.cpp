@@ -1,8 +1,11 @@
 // The coherent restriction (roots/coherent) against the per-ray Jet restriction it replaces:
 // the same polynomial coefficients to 1e-12 of their magnitude on every ray of a camera-like
-// family, and the same first roots from the Sturm strategy.
+// family, and the same first roots from the Sturm strategy; a row's rays in vector lanes to the
+// bits of one at a time.
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <random>
 
@@ -11,6 +14,8 @@
 
 #include "roots/coherent.h"
 #include "roots/polynomial.h"
+#include "hwy/targets.h"
+#include "../support/hwy_targets.h"
 
 namespace zs {
 namespace {
@@ -41,6 +46,7 @@ const Surface surfaces[] = {
     {"kummer", "(x^2 + y^2 + z^2 - 1.69)^2 - 3.0710659898477157*(1 - z - sqrt(2)*x)*(1 - z + sqrt(2)*x)*(1 + z + sqrt(2)*y)*(1 + z - sqrt(2)*y)"},
     {"barth6", "4*(2.618*x^2 - y^2)*(2.618*y^2 - z^2)*(2.618*z^2 - x^2) - 4.236*(x^2 + y^2 + z^2 - 1)^2"},
     {"chmutov8", "(128*x^8 - 256*x^6 + 160*x^4 - 32*x^2 + 1) + (128*y^8 - 256*y^6 + 160*y^4 - 32*y^2 + 1) + (128*z^8 - 256*z^6 + 160*z^4 - 32*z^2 + 1) + 1"},
+    {"dodecic", "(x^2 + y^2 + z^2)^6 - 3*x^4*y^4*z^4 + x*y*z - 1"},
 };
 
 class Coherent : public ::testing::TestWithParam<Surface> {};
@@ -111,6 +117,62 @@ TEST_P(Coherent, SameCoefficientsAndRootsAsTheJetRestriction) {
   EXPECT_GT(rays_in, 500);
   EXPECT_GT(hits, 100);
   RecordProperty("worst_relative_coefficient_error", std::to_string(worst));
+}
+
+TEST_P(Coherent, ARowsRaysInLanesHaveTheOneAtATimeBits) {
+  // restrict_many (a row's pixels in vector lanes, roots/pencil_sum's row_lines) against
+  // restrict for each pixel alone: the same answers, and the same bits of every coefficient,
+  // degree and span, for batches of 1 … 8 pixels, on every Highway target this CPU runs.
+  const double size = 512;
+  const expr::Tape f = expr::compile(GetParam().equation, SourceLoc{"test", 1, 1});
+  const AffineRays rays = pinhole(size);
+  const glm::dvec3 c = rays.direction(size / 2, size / 2);
+  const double tau_c = glm::dot(-rays.o0, c) / glm::dot(c, c);
+  EvalStats build;
+  const CoherentRestriction coherent(f, rays, 0, size, 0, size, tau_c, build);
+  ASSERT_TRUE(coherent.valid());
+  std::mt19937_64 random(23);
+  std::uniform_real_distribution<double> pixel(0, size), unit(0, 1);
+  CoherentRestriction::Row row;
+  int compared = 0, trimmed = 0;
+  for (int64_t target : testing_support::hwy_targets()) {
+    hwy::SetSupportedTargetsForTest(target);
+    SCOPED_TRACE(hwy::TargetName(target));
+    for (int trial = 0; trial < 200; ++trial) {
+      const int count = 1 + trial % 8;
+      coherent.row(pixel(random), row);
+      double u[8], tau0[8], tau_span[8], t_span[8];
+      RayPolynomial many[8];
+      RayPolynomial* out[8];
+      bool ok[8];
+      for (int l = 0; l < count; ++l) {
+        u[l] = pixel(random);
+        const double length = glm::length(rays.direction(u[l], row.v));
+        t_span[l] = 4 * unit(random);
+        tau0[l] = (4 + 3 * unit(random)) / length;
+        tau_span[l] = t_span[l] / length;
+        out[l] = &many[l];
+      }
+      coherent.restrict_many(row, count, u, tau0, tau_span, t_span, out, ok);
+      for (int l = 0; l < count; ++l) {
+        RayPolynomial one;
+        ASSERT_EQ(ok[l], coherent.restrict(row, u[l], tau0[l], tau_span[l], t_span[l], one));
+        if (!ok[l]) continue;
+        ++compared;
+        trimmed += one.degree < f.degree();
+        EXPECT_EQ(many[l].degree, one.degree);
+        EXPECT_EQ(many[l].t0, one.t0);
+        EXPECT_EQ(many[l].span, one.span);
+        for (int k = 0; k <= RayPolynomial::max_degree; ++k)
+          ASSERT_EQ(std::bit_cast<uint64_t>(many[l].c[static_cast<size_t>(k)]),
+                    std::bit_cast<uint64_t>(one.c[static_cast<size_t>(k)]))
+              << "trial " << trial << " lane " << l << " k " << k;
+      }
+    }
+  }
+  hwy::SetSupportedTargetsForTest(0);
+  EXPECT_GT(compared, 500);
+  RecordProperty("trimmed", std::to_string(trimmed));
 }
 
 INSTANTIATE_TEST_SUITE_P(Surfaces, Coherent, ::testing::ValuesIn(surfaces),

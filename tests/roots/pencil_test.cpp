@@ -290,12 +290,13 @@ TEST(Pencil, ManyLinesAtOnceHaveTheOneAtATimeBits) {
           else if (u < 0.15) q.t1 = q.t0;                                                 // empty
           else if (u < 0.2) q.origin *= 40;                           // past the rectangle, mostly
         }
+        const PolynomialSource* sources[PolynomialSource::max_restrict_many];
         const RayQuery* pointers[PolynomialSource::max_restrict_many];
         RayPolynomial many[PolynomialSource::max_restrict_many];
         RayPolynomial* out[PolynomialSource::max_restrict_many];
         bool ok[PolynomialSource::max_restrict_many];
-        for (int i = 0; i < count; ++i) pointers[i] = &queries[i], out[i] = &many[i];
-        pencil.restrict_many(pointers, count, out, ok);
+        for (int i = 0; i < count; ++i) sources[i] = &pencil, pointers[i] = &queries[i], out[i] = &many[i];
+        pencil.restrict_many(sources, pointers, count, out, ok);
         for (int i = 0; i < count; ++i) {
           RayPolynomial one;
           ASSERT_EQ(ok[i], pencil.restrict(queries[i], one)) << "trial " << trial << " lane " << i;

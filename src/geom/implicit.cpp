@@ -313,6 +313,16 @@ struct ImplicitObject::RestrictedBatch {
   EvalStats* stats[max_wide_rays];
   int index[max_wide_rays];
   int count = 0;
+
+  /// This thread's batch for first_hits (`shadow` false) or occluded_many, emptied: per thread,
+  /// as WideBatch, so that no packet pays for constructing its arrays (that zeroing was a
+  /// quarter of first_hits' own time). Neither calls the other, nor itself, while it is in use.
+  static RestrictedBatch& of_thread(bool shadow) {
+    thread_local RestrictedBatch first, occluded;
+    RestrictedBatch& b = shadow ? occluded : first;
+    b.count = 0;
+    return b;
+  }
 };
 
 template <class Alone>
@@ -341,6 +351,7 @@ void ImplicitObject::restrict_batch(const HitQuery* rays, int count, double spre
           b.queries[next].spread = spread;
           sources[n] = rays[next].source;
           queries[n] = &b.queries[next];
+          b.restricted[next].hint = std::numeric_limits<double>::quiet_NaN();  // as a new one
           out[n] = &b.restricted[next];
           lanes[n++] = next;
         }
@@ -377,7 +388,7 @@ void ImplicitObject::first_hits(const HitQuery* rays, int count, double spread,
     // The rays' clips are done together; the rays a source restricts (a camera packet's
     // coherent polynomials) go to the strategy together, as first_in would search each one
     // (RootFinder::first_roots_restricted); the others one by one.
-    RestrictedBatch b;
+    RestrictedBatch& b = RestrictedBatch::of_thread(false);
     restrict_batch(rays, count, spread, false, b, [&](int i, RayQuery& q, double offset) {
       roots[i] = first_in(q, offset, *rays[i].stats, rays[i].source);
     });
@@ -421,7 +432,7 @@ void ImplicitObject::occluded_many(const HitQuery* rays, int count, bool* blocke
   if (!wide_) {
     // As first_hits: the rays a source restricts (a light's pencil) go to the strategy
     // together (RootFinder::any_roots_restricted), the others one by one.
-    RestrictedBatch b;
+    RestrictedBatch& b = RestrictedBatch::of_thread(true);
     restrict_batch(rays, count, 0, true, b, [&](int i, RayQuery& q, double /*offset*/) {
       blocked[i] = occluded_in(q, *rays[i].stats, rays[i].source);
     });

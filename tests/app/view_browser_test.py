@@ -3,20 +3,18 @@
 protocol (python3-websocket; no npm, CI has no network but Debian's archive). Loads the page,
 drags across the canvas, moves a slider, switches strategy and turns a heat map on, and asserts
 after each that the frame (the canvas pixels) and the live figures changed; then Save scene and
-Render write their files, and the catalogue menu switches surfaces. Keeps a screenshot
-in OUTPUT_DIR. Usage: view_browser_test.py ZEROSET OUTPUT_DIR. Exit 77 (skip) when chromium or
-python3-websocket is absent, unless ZS_NO_SKIPS=1 (then 1)."""
+Render write their files, and the catalogue menu switches surfaces. Keeps a screenshot in
+OUTPUT_DIR; tests/app/view_cdp.py drives the browser. Usage: view_browser_test.py ZEROSET
+OUTPUT_DIR. Exit 77 (skip) when chromium or python3-websocket is absent, unless ZS_NO_SKIPS=1
+(then 1)."""
 import base64
 import json
 import os
-import re
 import shutil
 import signal
-import subprocess
 import sys
 import tempfile
 import time
-import urllib.request
 
 
 def skip(why):
@@ -25,47 +23,20 @@ def skip(why):
 
 
 try:
-    import websocket  # python3-websocket
+    import view_cdp  # beside this file; needs python3-websocket
 except ImportError:
     skip("python3-websocket is not installed (scripts/setup installs it)")
 
-CHROMIUM = next((c for c in ("/usr/bin/chromium", "/usr/bin/chromium-browser") if os.access(c, os.X_OK)), None)
+CHROMIUM = view_cdp.find_chromium()
 if not CHROMIUM:
     skip("chromium is not installed (scripts/setup installs it)")
-
-
-class Cdp:
-    """One page target's DevTools connection: commands by id, events kept."""
-
-    def __init__(self, url):
-        self.ws = websocket.create_connection(url, timeout=60)
-        self.next_id = 0
-        self.events = []
-
-    def call(self, method, **params):
-        self.next_id += 1
-        self.ws.send(json.dumps({"id": self.next_id, "method": method, "params": params}))
-        while True:
-            message = json.loads(self.ws.recv())
-            if message.get("id") == self.next_id:
-                if "error" in message:
-                    raise RuntimeError(f"{method}: {message['error']}")
-                return message.get("result", {})
-            self.events.append(message)
-
-    def evaluate(self, expression):
-        result = self.call("Runtime.evaluate", expression=expression, returnByValue=True, awaitPromise=True)
-        if "exceptionDetails" in result:
-            raise RuntimeError(f"{expression}: {result['exceptionDetails']}")
-        return result["result"].get("value")
 
 
 def main():
     zeroset, output = os.path.abspath(sys.argv[1]), sys.argv[2]
     os.makedirs(output, exist_ok=True)
     work = tempfile.mkdtemp(prefix="zeroset_view_browser_")
-    server = subprocess.Popen([zeroset, "view", "kummer", "--no-open", "--port", "0"], cwd=work,
-                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    server, banner, url = view_cdp.start_view(zeroset, "kummer", work)
     browser = None
     failures = []
 
@@ -75,57 +46,18 @@ def main():
             failures.append(what)
 
     try:
-        banner = server.stdout.readline()
-        match = re.match(r"zeroset view: (http://127\.0\.0\.1:\d+/\?token=[0-9a-f]{32})$", banner.strip())
-        check(match is not None, f"one URL line: {banner.strip()!r}")
-        if not match:
+        check(url is not None, f"one URL line: {banner!r}")
+        if not url:
             return 1
-        url = match.group(1)
-        # --no-sandbox: tests may run as root. The rest keep Chromium off the network.
-        browser = subprocess.Popen(
-            [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-             "--disable-background-networking", "--disable-component-update", "--disable-sync",
-             "--disable-dev-shm-usage", "--remote-debugging-port=0", "--window-size=900,700",
-             f"--user-data-dir={os.path.join(work, 'profile')}", "about:blank"],
-            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-        devtools = None
-        deadline = time.time() + 60
-        while time.time() < deadline and devtools is None:
-            line = browser.stderr.readline()
-            if not line and browser.poll() is not None:
-                break
-            m = re.search(r"DevTools listening on (ws://[^\s]+)", line)
-            if m:
-                devtools = m.group(1)
-        check(devtools is not None, "chromium's DevTools endpoint")
-        if devtools is None:
+        browser, cdp = view_cdp.start_chromium(CHROMIUM, os.path.join(work, "profile"))
+        check(cdp is not None, "chromium's DevTools endpoint")
+        if cdp is None:
             return 1
-        port = re.match(r"ws://[^:]+:(\d+)/", devtools).group(1)
-        targets = json.load(urllib.request.urlopen(f"http://127.0.0.1:{port}/json/list", timeout=30))
-        page = next(t for t in targets if t["type"] == "page")
-        cdp = Cdp(page["webSocketDebuggerUrl"])
-        cdp.call("Runtime.enable")
-        cdp.call("Page.enable")
         cdp.call("Page.navigate", url=url)
 
         def settled(after_frames):
             """Waits for a refined frame drawn after `after_frames` and nothing in flight."""
-            deadline = time.time() + 90
-            while time.time() < deadline:
-                s = cdp.evaluate("window.zsView ? JSON.stringify({f: zsView.frames, b: zsView.busy, "
-                                 "g: zsView.figures, e: zsView.errors, m: zsView.lastError, "
-                                 "w: document.getElementById('frame').width}) : null")
-                if s:
-                    s = json.loads(s)
-                    if s["e"]:
-                        raise RuntimeError(f"the page reported an error: {s['m']}")
-                    if s["f"] > after_frames and not s["b"] and s["g"] and s["g"]["width"] == s["w"]:
-                        time.sleep(0.3)  # a refine timer may still be pending
-                        again = json.loads(cdp.evaluate("JSON.stringify({f: zsView.frames, b: zsView.busy})"))
-                        if not again["b"] and again["f"] == s["f"]:
-                            return s
-                time.sleep(0.1)
-            raise RuntimeError("no refined frame within 90 s")
+            return view_cdp.settled(cdp, after_frames)
 
         def pixels():
             return cdp.evaluate("document.getElementById('frame').toDataURL('image/png')")
@@ -136,7 +68,7 @@ def main():
               f"live figures after loading: {state['g']}")
 
         # Drag across the canvas with the left button: the trackball turns the surface.
-        rect = json.loads(cdp.evaluate("JSON.stringify(document.getElementById('frame').getBoundingClientRect())"))
+        rect = view_cdp.canvas_rect(cdp)
         x0, y0 = rect["x"] + rect["width"] * 0.35, rect["y"] + rect["height"] * 0.5
         cdp.call("Input.dispatchMouseEvent", type="mousePressed", x=x0, y=y0, button="left", clickCount=1)
         for k in range(1, 11):

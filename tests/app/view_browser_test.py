@@ -3,10 +3,11 @@
 protocol (python3-websocket; no npm, CI has no network but Debian's archive). Loads the page,
 drags across the canvas, moves a slider, switches strategy and turns a heat map on, and asserts
 after each that the frame (the canvas pixels) and the live figures changed; then Save scene and
-Render write their files, and the catalogue menu switches surfaces. Keeps a screenshot in
-OUTPUT_DIR; tests/app/view_cdp.py drives the browser. Usage: view_browser_test.py ZEROSET
-OUTPUT_DIR. Exit 77 (skip) when chromium or python3-websocket is absent, unless ZS_NO_SKIPS=1
-(then 1)."""
+Render write their files, and the catalogue menu switches surfaces. The coarse frames' size
+(zsView.coarseSide) is checked with fixed inputs, and the drag's coarse frames against its
+bounds; nothing is timed. Keeps a screenshot in OUTPUT_DIR (tests/app/view_cdp.py drives the
+browser). Usage: view_browser_test.py ZEROSET OUTPUT_DIR. Exit 77 (skip) when chromium or
+python3-websocket is absent, unless ZS_NO_SKIPS=1 (then 1)."""
 import base64
 import json
 import os
@@ -30,6 +31,44 @@ except ImportError:
 CHROMIUM = view_cdp.find_chromium()
 if not CHROMIUM:
     skip("chromium is not installed (scripts/setup installs it)")
+
+
+def check_coarse_side(check, coarse_side, cdp):
+    """zsView.coarseSide (the coarse frames' longer side, docs/view.md) with fixed inputs for the
+    512² canvas: from `side` after a frame of `ms`, the side 28 ms allows is side·√(28/ms)."""
+    # Fast: a quarter of the way to that side (128·√4 = 256), rounded up to 8; at least 8.
+    check(coarse_side(128, 7) == 160, f"7 ms at 128 grows a quarter of the way to 256: {coarse_side(128, 7)}")
+    check(coarse_side(256, 24) == 264, f"24 ms at 256 (276 allowed) grows by 8: {coarse_side(256, 24)}")
+    # Slow: at once to that side, rounded down to 8 (512·√(28/112) = 256, 512·√(28/34) = 464.6).
+    check(coarse_side(512, 112) == 256, f"112 ms at 512 shrinks at once to 256: {coarse_side(512, 112)}")
+    check(coarse_side(512, 34) == 464, f"34 ms at 512 shrinks at once to 464: {coarse_side(512, 34)}")
+    # Between the target (28 ms) and the budget (33 ms), and growth under 8 px: held.
+    held = [coarse_side(256, ms) for ms in (27, 28, 30, 33)]
+    check(held == [256] * 4, f"27, 28, 30, 33 ms at 256 hold it: {held}")
+    # Clamped at both ends.
+    ends = [coarse_side(128, 1000), coarse_side(200, 1000), coarse_side(512, 1), coarse_side(504, 5),
+            coarse_side(4, 1, 4, 16), coarse_side(16, 1000, 4, 16)]
+    check(ends == [128, 128, 512, 512, 16, 4], f"clamped to [128, 512] and [4, 16]: {ends}")
+    # Over a grid: multiples of 8 in range, growing only under 28 ms and shrinking only over 33.
+    grid = json.loads(cdp.evaluate(
+        "JSON.stringify([...Array(49).keys()].flatMap((k) => [1, 5, 10, 20, 27, 30, 40, 80, 200]"
+        ".map((ms) => [128 + 8 * k, ms, zsView.coarseSide(128 + 8 * k, ms, 128, 512)])))"))
+    bad = [(side, ms, r) for side, ms, r in grid
+           if r % 8 or not 128 <= r <= 512 or (ms < 28 and r < side) or (ms > 33 and r > side)
+           or (28 <= ms <= 33 and r != side) or (ms > 33 and side > 128 and r >= side)]
+    check(not bad, f"multiples of 8 in [128, 512], the right way from side, ms: {bad[:5]}")
+    # Frames costing 3 ms plus 120 ms per 512² (so 28 ms at 232²) from the start at 128: the side
+    # rises and then stays, below 33 ms; three times the cost per pixel, it shrinks at once and stays.
+    walk = json.loads(cdp.evaluate(
+        "JSON.stringify((() => { const out = []; let side = 128;"
+        " for (let k = 0; k < 60; k++) { const per = k < 30 ? 120 : 360; out.push(side);"
+        " side = zsView.coarseSide(side, 3 + per * (side / 512) ** 2, 128, 512); } return out; })())"))
+    rising, steady, slower = walk[:30], walk[20:30], walk[31:]
+    cost = lambda side, per: 3 + per * (side / 512) ** 2
+    check(all(a <= b for a, b in zip(rising, rising[1:])) and len(set(steady)) == 1 and
+          24 <= cost(steady[0], 120) <= 33, f"settles without oscillating near 28 ms: {rising}")
+    check(len(set(slower)) == 1 and slower[0] < steady[0] and cost(slower[0], 360) <= 33 and
+          walk[30] == steady[0], f"three times slower: shrinks at once and stays: {walk[30:]}")
 
 
 def main():
@@ -59,6 +98,9 @@ def main():
             """Waits for a refined frame drawn after `after_frames` and nothing in flight."""
             return view_cdp.settled(cdp, after_frames)
 
+        def coarse_side(side, roundtrip_ms, low=128, high=512):
+            return cdp.evaluate(f"zsView.coarseSide({side}, {roundtrip_ms}, {low}, {high})")
+
         def pixels():
             return cdp.evaluate("document.getElementById('frame').toDataURL('image/png')")
 
@@ -67,17 +109,36 @@ def main():
         check(state["g"]["ms"] > 0 and state["g"]["mrays"] > 0 and state["g"]["evals"] > 0,
               f"live figures after loading: {state['g']}")
 
+        check_coarse_side(check, coarse_side, cdp)
+
         # Drag across the canvas with the left button: the trackball turns the surface.
+        cdp.evaluate("zsView.trace = {inputs: [], frames: []}")
         rect = view_cdp.canvas_rect(cdp)
         x0, y0 = rect["x"] + rect["width"] * 0.35, rect["y"] + rect["height"] * 0.5
         cdp.call("Input.dispatchMouseEvent", type="mousePressed", x=x0, y=y0, button="left", clickCount=1)
         for k in range(1, 11):
             cdp.call("Input.dispatchMouseEvent", type="mouseMoved", x=x0 + 12 * k, y=y0 - 4 * k, button="left")
             time.sleep(0.03)
-        cdp.call("Input.dispatchMouseEvent", type="mouseReleased", x=x0 + 120, y=y0 - 40, button="left", clickCount=1)
+        # Then moves back to back, faster than frames come: those that come while a coarse frame
+        # is out wait for it, and the newest is drawn next (none is lost, none cancels the rest).
+        for k in range(1, 11):
+            cdp.call("Input.dispatchMouseEvent", type="mouseMoved", x=x0 + 120 - 3 * k, y=y0 - 40, button="left")
+        deadline = time.time() + 90
+        while cdp.evaluate("zsView.busy") and time.time() < deadline:
+            time.sleep(0.05)
+        trace = json.loads(cdp.evaluate("JSON.stringify(zsView.trace)"))
+        check(trace["inputs"] and max(f["inputs"] for f in trace["frames"]) == len(trace["inputs"]),
+              f"the drag's last move was drawn before the button was released: {len(trace['inputs'])} moves, "
+              f"frames with {[f['inputs'] for f in trace['frames']]}")
+        cdp.call("Input.dispatchMouseEvent", type="mouseReleased", x=x0 + 90, y=y0 - 40, button="left", clickCount=1)
         state = settled(state["f"])
         turned = pixels()
         check(turned != first, "the drag changed the frame")
+        trace = json.loads(cdp.evaluate("JSON.stringify(zsView.trace)"))
+        cdp.evaluate("zsView.trace = null")
+        sizes = [(f["width"], f["height"]) for f in trace["frames"] if f["coarse"]]
+        check(sizes and all(128 <= w <= 512 and w == h and w % 8 == 0 for w, h in sizes),
+              f"the drag's coarse frames are square, multiples of 8 in [128, 512]: {sizes}")
 
         # The mu slider: the nodes open.
         cdp.evaluate("(() => { const s = document.querySelector('input[data-param=mu]'); s.value = 0.9;"

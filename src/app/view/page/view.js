@@ -1,10 +1,31 @@
 // app/view/page/view.js: zeroset view's page. The camera arithmetic (trackball, pan, zoom) is the
 // server's (app/view/view_camera): a gesture is sent with the camera it started from, and the
 // server's answer becomes the new camera when the gesture ends. At most one frame request is in
-// flight; a newer one aborts it (and the server cancels its render). While input goes on, frames
-// are coarse (a quarter of the size, one sample); when it stops, the same view is refined.
+// flight: input while a coarse frame is out asks for the newest view when that one is drawn, and
+// any other newer request aborts it (the server cancels its render). While input goes on, frames
+// are coarse (one sample, sized by coarseSide to come at 30 fps); when it stops, the same view is
+// refined.
 "use strict";
 (() => {
+  /// A coarse frame's round trip aimed at (ms), a margin under 30 fps's 33, and the budget over
+  /// which the size shrinks.
+  const coarseTargetMs = 28, coarseBudgetMs = 33;
+
+  /// The longer side of the next coarse frame after one of `side` took `roundtripMs` from request
+  /// to draw, in [min, max]. Pixels ∝ time: the side the target allows is side·√(target/measured).
+  /// Over the budget it shrinks at once to that side; under the target it grows a quarter of the
+  /// way there, at least 8 and never past it; between the two it holds, so that noise (and the
+  /// fixed cost of a request, which the model leaves out) does not make it oscillate. Rounded
+  /// down to a multiple of 8, then clamped.
+  function coarseSide(side, roundtripMs, min, max) {
+    const ideal = side * Math.sqrt(coarseTargetMs / Math.max(roundtripMs, 1e-3));
+    const down8 = (x) => Math.floor(x / 8) * 8;
+    let next = side;
+    if (roundtripMs > coarseBudgetMs) next = down8(ideal);
+    else if (down8(ideal) > side) next = Math.min(down8(ideal), Math.ceil((side + Math.max(8, (ideal - side) / 4)) / 8) * 8);
+    return Math.min(max, Math.max(min, next));
+  }
+
   const token = new URLSearchParams(location.search).get("token") || "";
   const canvas = document.getElementById("frame");
   const context = canvas.getContext("2d");
@@ -15,11 +36,21 @@
     gesture: null,        // {kind: "turn"|"pan", a: [x, y], b: [x, y]}
     params: {},           // name → value
     strategy: "", shadows: true, heat: "none",
+    loads: 0,             // scenes loaded (a catalogue switch is a new one)
   };
-  // What the browser test reads: frames drawn, the last figures, whether a request is out.
-  const stats = (window.zsView = { frames: 0, figures: null, busy: false, errors: 0, lastError: "" });
-  let inflight = null;    // AbortController of the frame request out
+  // What the browser test and bench/view_latency.py read: frames drawn, the last figures, whether
+  // a request is out or asked for, errors; `inputs`, the view-changing input events so far (drag
+  // moves, wheel, sliders). `trace`, null unless a client sets it to {inputs: [], frames: []}:
+  // then each such input's event.timeStamp is pushed to trace.inputs and each frame drawn to
+  // trace.frames as {inputs (how many its request included), requestedAt, drawnAt, width, height,
+  // coarse} (performance.now() milliseconds, the clock of event.timeStamp).
+  const stats = (window.zsView = { frames: 0, figures: null, busy: false, errors: 0, lastError: "", inputs: 0,
+                                   trace: null, coarseSide });
+  let inflight = null;    // {controller, coarse} of the frame request out
+  let pending = false;    // input came while a coarse frame was out: ask again when it is drawn
   let refineTimer = 0;
+  // The coarse frames' longer side, adapted to their round trip for one surface and setting.
+  const coarseScale = { key: "", side: 0 };
 
   const api = (path, query, options = {}) =>
     fetch(`${path}?${query.toString()}`, { ...options, headers: { "X-Token": token } });
@@ -35,6 +66,17 @@
     query.set("up", camera.up.join(","));
   }
 
+  /// What a coarse frame's cost depends on besides its size and the view.
+  const coarseKey = () => [state.loads, state.strategy, state.shadows, state.heat].join("|");
+
+  /// The coarse frames' [width, height]: coarseScale.side on the canvas's longer side, its aspect,
+  /// from a quarter of the canvas up to it, restarting at a quarter when coarseKey() changes.
+  function coarseSize() {
+    const long = Math.max(canvas.width, canvas.height);
+    if (coarseScale.key !== coarseKey()) Object.assign(coarseScale, { key: coarseKey(), side: Math.max(1, Math.round(long / 4)) });
+    return [canvas.width, canvas.height].map((n) => Math.max(1, Math.round((n * coarseScale.side) / long)));
+  }
+
   /// The request for the current view: the committed camera plus the gesture under way.
   function viewQuery({ coarse, full = false }) {
     const q = new URLSearchParams();
@@ -46,8 +88,9 @@
     }
     const s = state.scene;
     const w = full ? s.width : canvas.width, h = full ? s.height : canvas.height;
-    q.set("width", coarse ? Math.max(1, Math.round(w / 4)) : w);
-    q.set("height", coarse ? Math.max(1, Math.round(h / 4)) : h);
+    const [cw, ch] = coarse ? coarseSize() : [w, h];
+    q.set("width", cw);
+    q.set("height", ch);
     q.set("samples", coarse ? 1 : full ? s.samples : Math.min(s.samples, 4));
     if (coarse) q.set("coarse", 1);
     q.set("shadows", state.shadows ? 1 : 0);
@@ -66,23 +109,44 @@
     context.drawImage(offscreen, 0, 0, canvas.width, canvas.height);
   }
 
+  /// A view-changing input event (for stats.inputs and the trace).
+  function input(event) {
+    stats.inputs++;
+    if (stats.trace) stats.trace.inputs.push(event.timeStamp);
+  }
+
+  /// Asks for the current view. A coarse frame while a coarse one is out waits for it (so that
+  /// input faster than the frames does not cancel every one of them); anything else aborts the
+  /// request out.
   async function frame(coarse) {
-    if (inflight) inflight.abort();
-    const controller = (inflight = new AbortController());
+    if (inflight && inflight.coarse && coarse) {
+      pending = true;
+      return;
+    }
+    if (inflight) inflight.controller.abort();
+    pending = false;
+    const mine = (inflight = { controller: new AbortController(), coarse });
     stats.busy = true;
+    const key = coarseKey(), inputs = stats.inputs;
     const started = performance.now();
     try {
-      const response = await api("/frame", viewQuery({ coarse }), { signal: controller.signal });
+      const response = await api("/frame", viewQuery({ coarse }), { signal: mine.controller.signal });
       if (response.status === 409) return;  // superseded by a newer frame
       if (!response.ok) throw new Error(await response.text());
       const bytes = await response.arrayBuffer();
-      if (controller !== inflight) return;
+      if (mine !== inflight) return;
       const h = response.headers;
-      draw(bytes, +h.get("X-Width"), +h.get("X-Height"));
+      const width = +h.get("X-Width"), height = +h.get("X-Height");
+      draw(bytes, width, height);
+      const drawn = performance.now();
       stats.frames++;
+      if (stats.trace) stats.trace.frames.push({ inputs, requestedAt: started, drawnAt: drawn, width, height, coarse });
+      if (coarse && key === coarseKey() && coarseScale.key === key) {
+        const long = Math.max(canvas.width, canvas.height);
+        coarseScale.side = coarseSide(coarseScale.side, drawn - started, Math.max(1, Math.round(long / 4)), long);
+      }
       stats.figures = { ms: +h.get("X-Ms"), mrays: +h.get("X-Mrays"), evals: +h.get("X-Evals-Per-Ray"),
-                        width: +h.get("X-Width"), height: +h.get("X-Height"),
-                        roundtrip: performance.now() - started };
+                        width, height, roundtrip: drawn - started };
       $("fig-ms").textContent = `${stats.figures.ms.toFixed(1)} ms/frame`;
       $("fig-mrays").textContent = `${stats.figures.mrays.toFixed(2)} Mrays/s`;
       $("fig-evals").textContent = `${stats.figures.evals.toFixed(1)} evals/ray`;
@@ -95,9 +159,10 @@
       stats.lastError = String(e.message || e);
       status(stats.lastError, true);
     } finally {
-      if (controller === inflight) {
+      if (mine === inflight) {
         inflight = null;
         stats.busy = false;
+        if (pending) frame(true);
       }
     }
   }
@@ -135,6 +200,7 @@
   window.addEventListener("mousemove", (e) => {
     if (!state.gesture) return;
     state.gesture.b = screen(e);
+    input(e);
     frame(true);
   });
   window.addEventListener("mouseup", async () => {
@@ -151,6 +217,7 @@
     const q = new URLSearchParams();
     cameraQuery(q, state.camera);
     q.set("zoom", Math.exp(Math.max(-1, Math.min(1, e.deltaY * 0.002))));
+    input(e);
     await commit(q);
     changed();
   }, { passive: false });
@@ -179,7 +246,8 @@
       slider.dataset.param = p.name;
       const out = document.createElement("output");
       out.textContent = p.value.toFixed(3);
-      slider.addEventListener("input", () => {
+      slider.addEventListener("input", (e) => {
+        input(e);
         state.params[p.name] = +slider.value;
         out.textContent = (+slider.value).toFixed(3);
         changed();
@@ -197,6 +265,7 @@
     if (!response.ok) { status(await response.text(), true); return; }
     state.scene = await response.json();
     state.camera = state.scene.camera;
+    state.loads++;
     buildControls();
     changed();
   }

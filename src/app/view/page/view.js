@@ -41,9 +41,10 @@
   // What the browser test and bench/view_latency.py read: frames drawn, the last figures, whether
   // a request is out or asked for, errors; `inputs`, the view-changing input events so far (drag
   // moves, wheel, sliders). `trace`, null unless a client sets it to {inputs: [], frames: []}:
-  // then each such input's event.timeStamp is pushed to trace.inputs and each frame drawn to
-  // trace.frames as {inputs (how many its request included), requestedAt, drawnAt, width, height,
-  // coarse} (performance.now() milliseconds, the clock of event.timeStamp).
+  // then each such input's event.timeStamp is pushed to trace.inputs and each frame asked for
+  // after it and drawn to trace.frames as {inputs (how many of trace.inputs its request
+  // included), requestedAt, drawnAt, width, height, coarse, serverMs (X-Setup-Ms + X-Ms)}
+  // (performance.now() milliseconds, the clock of event.timeStamp).
   const stats = (window.zsView = { frames: 0, figures: null, busy: false, errors: 0, lastError: "", inputs: 0,
                                    trace: null, coarseSide });
   let inflight = null;    // {controller, coarse} of the frame request out
@@ -127,7 +128,7 @@
     pending = false;
     const mine = (inflight = { controller: new AbortController(), coarse });
     stats.busy = true;
-    const key = coarseKey(), inputs = stats.inputs;
+    const key = coarseKey(), trace = stats.trace, traced = trace && trace.inputs.length;
     const started = performance.now();
     try {
       const response = await api("/frame", viewQuery({ coarse }), { signal: mine.controller.signal });
@@ -140,7 +141,10 @@
       draw(bytes, width, height);
       const drawn = performance.now();
       stats.frames++;
-      if (stats.trace) stats.trace.frames.push({ inputs, requestedAt: started, drawnAt: drawn, width, height, coarse });
+      if (trace && trace === stats.trace) {
+        trace.frames.push({ inputs: traced, requestedAt: started, drawnAt: drawn, width, height, coarse,
+                            serverMs: +h.get("X-Setup-Ms") + +h.get("X-Ms") });
+      }
       if (coarse && key === coarseKey() && coarseScale.key === key) {
         const long = Math.max(canvas.width, canvas.height);
         coarseScale.side = coarseSide(coarseScale.side, drawn - started, Math.max(1, Math.round(long / 4)), long);

@@ -9,7 +9,7 @@
 # the default strategy, each with another trackball drag from the entry's camera (so each is a new
 # view of the scene built once), one request at a time as the page sends them. Per surface: fps = frames / wall time, and the
 # latency from sending the request to the last byte of the frame (median and max): what a drag
-# waits for. Also the same at the size of the page's previews (SIZE/4).
+# waits for. Also the same at SIZE/4 (for 512, the page's smallest coarse frames; docs/view.md).
 # The server's pixel-loop time (X-Ms) and the render's setup before it (X-Setup-Ms) are shown
 # beside the wall time.
 # Environment: SIZE (512), FRAMES (10), THREADS (all cores), SURFACES (every catalogue id),

@@ -39,7 +39,7 @@
     loads: 0,             // scenes loaded (a catalogue switch is a new one)
   };
   // What the browser test and bench/view_latency.py read: frames drawn, the last figures, whether
-  // a request is out or asked for, errors; `inputs`, the view-changing input events so far (drag
+  // a request is out, errors; `inputs`, the view-changing input events so far (drag
   // moves, wheel, sliders). `trace`, null unless a client sets it to {inputs: [], frames: []}:
   // then each such input's event.timeStamp is pushed to trace.inputs and each frame asked for
   // after it and drawn to trace.frames as {inputs (how many of trace.inputs its request
@@ -221,8 +221,8 @@
     const q = new URLSearchParams();
     cameraQuery(q, state.camera);
     q.set("zoom", Math.exp(Math.max(-1, Math.min(1, e.deltaY * 0.002))));
-    input(e);
     await commit(q);
+    input(e);  // only now in the view a frame asks for
     changed();
   }, { passive: false });
 

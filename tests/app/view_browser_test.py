@@ -69,6 +69,10 @@ def check_coarse_side(check, coarse_side, cdp):
           24 <= cost(steady[0], 120) <= 33, f"settles without oscillating near 28 ms: {rising}")
     check(len(set(slower)) == 1 and slower[0] < steady[0] and cost(slower[0], 360) <= 33 and
           walk[30] == steady[0], f"three times slower: shrinks at once and stays: {walk[30:]}")
+    # The side is the longer one; the other keeps the canvas's aspect (512 × 341: 3:2).
+    dims = json.loads(cdp.evaluate("JSON.stringify([zsView.coarseDims(256, 512, 256), zsView.coarseDims(128, 512, 341),"
+                                   " zsView.coarseDims(200, 300, 512), zsView.coarseDims(8, 512, 16)])"))
+    check(dims == [[256, 128], [128, 85], [117, 200], [8, 1]], f"coarse frames keep the canvas's aspect: {dims}")
 
 
 def main():

@@ -26,6 +26,11 @@
     return Math.min(max, Math.max(min, next));
   }
 
+  /// A coarse frame's [width, height] for a longer side of `side` and a canvas of width × height:
+  /// the canvas's aspect, each at least 1.
+  const coarseDims = (side, width, height) =>
+    [width, height].map((n) => Math.max(1, Math.round((n * side) / Math.max(width, height))));
+
   const token = new URLSearchParams(location.search).get("token") || "";
   const canvas = document.getElementById("frame");
   const context = canvas.getContext("2d");
@@ -46,7 +51,7 @@
   // included), requestedAt, drawnAt, width, height, coarse, serverMs (X-Setup-Ms + X-Ms)}
   // (performance.now() milliseconds, the clock of event.timeStamp).
   const stats = (window.zsView = { frames: 0, figures: null, busy: false, errors: 0, lastError: "", inputs: 0,
-                                   trace: null, coarseSide });
+                                   trace: null, coarseSide, coarseDims });
   let inflight = null;    // {controller, coarse} of the frame request out
   let pending = false;    // input came while a coarse frame was out: ask again when it is drawn
   let refineTimer = 0;
@@ -75,7 +80,7 @@
   function coarseSize() {
     const long = Math.max(canvas.width, canvas.height);
     if (coarseScale.key !== coarseKey()) Object.assign(coarseScale, { key: coarseKey(), side: Math.max(1, Math.round(long / 4)) });
-    return [canvas.width, canvas.height].map((n) => Math.max(1, Math.round((n * coarseScale.side) / long)));
+    return coarseDims(coarseScale.side, canvas.width, canvas.height);
   }
 
   /// The request for the current view: the committed camera plus the gesture under way.

@@ -153,13 +153,15 @@ def main():
         check(moved != turned, "moving the mu slider changed the frame")
         check(state["g"] != before["g"], "moving the slider changed the figures")
 
-        # march-bisect → sturm: another cost per ray.
-        cdp.evaluate("(() => { const s = document.getElementById('strategy'); s.value = 'sturm';"
+        # sturm (a polynomial entry's default) → march-bisect: another cost per ray.
+        check(cdp.evaluate("document.getElementById('strategy').value") == "sturm",
+              "kummer opens with sturm")
+        cdp.evaluate("(() => { const s = document.getElementById('strategy'); s.value = 'march-bisect';"
                      " s.dispatchEvent(new Event('change')); })()")
         before = state
         state = settled(state["f"])
         check(abs(state["g"]["evals"] - before["g"]["evals"]) > 0.1,
-              f"switching to sturm changed evals/ray: {before['g']['evals']} → {state['g']['evals']}")
+              f"switching to march-bisect changed evals/ray: {before['g']['evals']} → {state['g']['evals']}")
 
         def screenshot(name):
             path = os.path.join(output, name)

@@ -123,6 +123,8 @@ TEST(View, EveryRequestWithoutTheTokenIs403) {
   EXPECT_EQ(scene["params"][0]["name"], "mu");
   EXPECT_EQ(scene["params"][0]["min"], 0.6);
   EXPECT_EQ(scene["params"][0]["max"], 1.7);
+  // A polynomial catalogue entry opens with the default exact strategy.
+  EXPECT_EQ(scene["strategy"], "sturm");
 }
 
 TEST(View, BadValuesAre400WithAMessage) {
@@ -216,12 +218,13 @@ void check_saved_scene(const std::string& scene, const std::string& objects,
 }
 
 TEST(View, SavedSceneRendersTheFramesPixels) {
-  // Catalogue surface, default strategy (bricks, a camera turned by the trackball, the default
-  // lights following the camera), a parameter moved, a non-square frame with 2 samples.
+  // Catalogue surface, its default strategy (sturm: coherent restrictions and pencils; a camera
+  // turned by the trackball, the default lights following the camera), a parameter moved, a
+  // non-square frame with 2 samples.
   check_saved_scene("kummer", "p.mu=1.1", "width=48&height=36&samples=2&turn=0.1,0,0.4,0.3", "save1");
-  // Another strategy, no shadows, panned and zoomed.
-  check_saved_scene("kummer", "strategy=sturm&shadows=0", "width=41&height=29&pan=0.2,-0.1&zoom=0.8",
-                    "save2");
+  // Another strategy (march-bisect: bricks), no shadows, panned and zoomed.
+  check_saved_scene("kummer", "strategy=march-bisect&shadows=0",
+                    "width=41&height=29&pan=0.2,-0.1&zoom=0.8", "save2");
   // A scene file with its own lights and materials.
   check_saved_scene(std::string(ZS_SOURCE_DIR) + "/examples/default.toml", "",
                     "width=32&height=32&turn=0,0,-0.5,0.2", "save3");

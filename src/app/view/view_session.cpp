@@ -11,6 +11,7 @@
 #include <glm/vec2.hpp>
 #include <nlohmann/json.hpp>
 
+#include "app/reference_strategy.h"
 #include "app/view/view_camera.h"
 #include "core/error.h"
 #include "core/file.h"
@@ -109,10 +110,13 @@ const ViewParam* find_param(const ViewScene& scene, const std::string& name) {
   return nullptr;
 }
 
-/// A catalogue id as a scene: one object naming the entry (its camera, material and bounds).
-std::string catalogue_scene_text(const std::string& id) {
-  return fmt::format("# The catalogue surface \"{}\" (surfaces/{}.toml), as `zeroset view` saved it.\n"
-                     "[[object]]\nsurface = \"{}\"\n", id, id, id);
+/// A catalogue id as a scene: one object naming the entry (its camera, material and bounds);
+/// with `strategy`, traced by that one.
+std::string catalogue_scene_text(const std::string& id, const std::string& strategy = "") {
+  std::string text = fmt::format(
+      "# The catalogue surface \"{}\" (surfaces/{}.toml), as `zeroset view` saved it.\n", id, id);
+  if (!strategy.empty()) text += fmt::format("[render]\nstrategy = \"{}\"\n", strategy);
+  return text + fmt::format("[[object]]\nsurface = \"{}\"\n", id);
 }
 
 }  // namespace
@@ -128,6 +132,11 @@ ViewScene load_view_scene(const std::string& input) {
     scene.path = (fs::current_path() / (input + ".toml")).string();
     scene.stem = input;
     scene.text = catalogue_scene_text(input);
+    // A polynomial entry opens with the default exact strategy, sturm, as `zeroset gallery`
+    // draws it and the error heat map's reference is; the others keep the scene default
+    // (march-bisect), where interval, exact too, is far from live (docs/view.md).
+    if (default_reference(parse_scene_text(scene.text, scene.path)) == "sturm")
+      scene.text = catalogue_scene_text(input, "sturm");
   } else if (is_jsurf_path(input)) {
     const JsurfScene jsurf = read_jsurf(input);
     for (const JsurfWarning& w : jsurf.warnings) fmt::print(stderr, "{}\n", w.to_string());

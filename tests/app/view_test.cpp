@@ -230,6 +230,27 @@ TEST(View, SavedSceneRendersTheFramesPixels) {
                     "width=32&height=32&turn=0,0,-0.5,0.2", "save3");
 }
 
+TEST(View, APolynomialOpensWithSturmAndOthersWithTheirOwnStrategy) {
+  // The default exact strategy for a polynomial catalogue entry; a SURFER file keeps the exact
+  // one its import names (descartes, SURFER's method), a scene file its own, a non-polynomial
+  // entry the scene default.
+  const std::pair<std::string, std::string> cases[] = {
+      {"kummer", "sturm"},
+      {std::string(ZS_SOURCE_DIR) + "/tests/scene/jsurf_gallery/fantasy_dingdong.jsurf", "descartes"},
+      {std::string(ZS_SOURCE_DIR) + "/examples/default.toml", "march-bisect"},
+      {"gyroid", "march-bisect"},
+  };
+  int k = 0;
+  for (const auto& [scene, strategy] : cases) {
+    ViewServer server(scene, test_dir("opens" + std::to_string(k++)));
+    httplib::Client c = server.client();
+    auto r = c.Get(server.with_token("/scene").c_str());
+    ASSERT_TRUE(r) << scene;
+    ASSERT_EQ(r->status, 200) << scene;
+    EXPECT_EQ(nlohmann::json::parse(r->body)["strategy"], strategy) << scene;
+  }
+}
+
 TEST(View, ANewFrameCancelsTheOneInFlight) {
   ViewServer server("kummer", test_dir("cancel"));
   httplib::Client slow_client = server.client(), fast_client = server.client();

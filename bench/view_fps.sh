@@ -7,7 +7,8 @@
 # Starts `zeroset view` on a free loopback port and, for every catalogue surface (POST /open),
 # asks for FRAMES coarse frames (coarse=1: the page's previews) of SIZE² pixels at 1 sample with
 # the default strategy, each with another trackball drag from the entry's camera (so each is a new
-# view of the scene built once), one request at a time as the page sends them. Per surface: fps = frames / wall time, and the
+# view of the scene built once), one request at a time as the page sends them, over one kept-alive
+# connection as the page's fetch. Per surface: fps = frames / wall time, and the
 # latency from sending the request to the last byte of the frame (median and max): what a drag
 # waits for. Also the same at SIZE/4 (for 512, the page's smallest coarse frames; docs/view.md).
 # The server's pixel-loop time (X-Ms) and the render's setup before it (X-Setup-Ms) are shown
@@ -28,21 +29,27 @@ trap 'kill -TERM $PID 2>/dev/null; wait $PID 2>/dev/null; rm -rf "$OUT"' EXIT
 for _ in $(seq 100); do [ -s "$OUT/url" ] && break; sleep 0.1; done
 URL=$(sed 's/^zeroset view: //' "$OUT/url") SIZE=$SIZE FRAMES=$FRAMES SURFACES=${SURFACES:-} \
   STRATEGY=${STRATEGY:-} python3 - <<'PY'
-import json, os, statistics, time, urllib.error, urllib.parse, urllib.request
+import http.client, json, os, statistics, time, urllib.parse
 url = urllib.parse.urlparse(os.environ["URL"])
-base = f"{url.scheme}://{url.netloc}"
 token = urllib.parse.parse_qs(url.query)["token"][0]
 size, frames = int(os.environ["SIZE"]), int(os.environ["FRAMES"])
 strategy = {"strategy": os.environ["STRATEGY"]} if os.environ.get("STRATEGY") else {}
+# One connection kept alive, as the page's fetch keeps one.
+connection = http.client.HTTPConnection(url.hostname, url.port, timeout=600)
+
+class Refused(Exception):
+    pass
 
 def call(path, query, method="GET"):
     query = dict(query, token=token)
-    request = urllib.request.Request(f"{base}{path}?{urllib.parse.urlencode(query)}", method=method,
-                                     data=b"" if method == "POST" else None)
     start = time.perf_counter()
-    with urllib.request.urlopen(request, timeout=600) as r:
-        body = r.read()
-        return time.perf_counter() - start, r.headers, body
+    connection.request(method, f"{path}?{urllib.parse.urlencode(query)}",
+                       body=b"" if method == "POST" else None)
+    r = connection.getresponse()
+    body = r.read()
+    if r.status != 200:
+        raise Refused(f"{r.status}: {body[:200]!r}")
+    return time.perf_counter() - start, r.headers, body
 
 scene = json.loads(call("/scene", {})[2])
 surfaces = os.environ.get("SURFACES", "").split() or scene["catalogue"]
@@ -55,7 +62,7 @@ for surface in surfaces:
         coarse = {"coarse": 1, **strategy}
         try:
             call("/frame", {"width": side, "height": side, "samples": 1, **strategy})  # builds the scene once
-        except urllib.error.HTTPError as e:
+        except Refused:
             row = None
             break
         walls, loops, setups = [], [], []

@@ -216,6 +216,9 @@ int run_view(const ViewArgs& args) {
   server.set_read_timeout(5, 0);
   server.set_write_timeout(5, 0);
   server.set_keep_alive_timeout(5);
+  // A page's frames over one connection: at httplib's default of 5 requests a connection, every
+  // fifth frame of a drag paid for a new one.
+  server.set_keep_alive_max_count(1000);
   server.new_task_queue = [] { return new httplib::ThreadPool(8); };
   server.set_pre_routing_handler([&token](const httplib::Request& request, httplib::Response& response) {
     const std::string given = request.has_param("token") ? request.get_param_value("token")

@@ -35,30 +35,30 @@ if not CHROMIUM:
 
 def check_coarse_side(check, coarse_side, cdp):
     """zsView.coarseSide (the coarse frames' longer side, docs/view.md) with fixed inputs for the
-    512² canvas: from `side` after a frame of `ms`, the side 28 ms allows is side·√(28/ms)."""
-    # Fast: a quarter of the way to that side (128·√4 = 256), rounded up to 8; at least 8.
-    check(coarse_side(128, 7) == 160, f"7 ms at 128 grows a quarter of the way to 256: {coarse_side(128, 7)}")
-    check(coarse_side(256, 24) == 264, f"24 ms at 256 (276 allowed) grows by 8: {coarse_side(256, 24)}")
-    # Slow: at once to that side, rounded down to 8 (512·√(28/112) = 256, 512·√(28/34) = 464.6).
-    check(coarse_side(512, 112) == 256, f"112 ms at 512 shrinks at once to 256: {coarse_side(512, 112)}")
-    check(coarse_side(512, 34) == 464, f"34 ms at 512 shrinks at once to 464: {coarse_side(512, 34)}")
-    # Between the target (28 ms) and the budget (33 ms), and growth under 8 px: held.
-    held = [coarse_side(256, ms) for ms in (27, 28, 30, 33)]
-    check(held == [256] * 4, f"27, 28, 30, 33 ms at 256 hold it: {held}")
+    512² canvas: from `side` after a frame of `ms`, the side 25 ms allows is side·√(25/ms)."""
+    # Fast: a quarter of the way to that side (128·√(25/7) = 242), rounded up to 8; at least 8.
+    check(coarse_side(128, 7) == 160, f"7 ms at 128 grows a quarter of the way to 242: {coarse_side(128, 7)}")
+    check(coarse_side(256, 22) == 264, f"22 ms at 256 (273 allowed) grows by 8: {coarse_side(256, 22)}")
+    # Slow: at once to that side, rounded down to 8 (512·√(25/100) = 256, 512·√(25/31) = 459.8).
+    check(coarse_side(512, 100) == 256, f"100 ms at 512 shrinks at once to 256: {coarse_side(512, 100)}")
+    check(coarse_side(512, 31) == 456, f"31 ms at 512 shrinks at once to 456: {coarse_side(512, 31)}")
+    # Between the target (25 ms) and the budget (30 ms), and growth under 8 px: held.
+    held = [coarse_side(256, ms) for ms in (24, 25, 27, 30)]
+    check(held == [256] * 4, f"24, 25, 27, 30 ms at 256 hold it: {held}")
     # Clamped at both ends.
     ends = [coarse_side(128, 1000), coarse_side(200, 1000), coarse_side(512, 1), coarse_side(504, 5),
             coarse_side(4, 1, 4, 16), coarse_side(16, 1000, 4, 16)]
     check(ends == [128, 128, 512, 512, 16, 4], f"clamped to [128, 512] and [4, 16]: {ends}")
-    # Over a grid: multiples of 8 in range, growing only under 28 ms and shrinking only over 33.
+    # Over a grid: multiples of 8 in range, growing only under 25 ms and shrinking only over 30.
     grid = json.loads(cdp.evaluate(
         "JSON.stringify([...Array(49).keys()].flatMap((k) => [1, 5, 10, 20, 27, 30, 40, 80, 200]"
         ".map((ms) => [128 + 8 * k, ms, zsView.coarseSide(128 + 8 * k, ms, 128, 512)])))"))
     bad = [(side, ms, r) for side, ms, r in grid
-           if r % 8 or not 128 <= r <= 512 or (ms < 28 and r < side) or (ms > 33 and r > side)
-           or (28 <= ms <= 33 and r != side) or (ms > 33 and side > 128 and r >= side)]
+           if r % 8 or not 128 <= r <= 512 or (ms < 25 and r < side) or (ms > 30 and r > side)
+           or (25 <= ms <= 30 and r != side) or (ms > 30 and side > 128 and r >= side)]
     check(not bad, f"multiples of 8 in [128, 512], the right way from side, ms: {bad[:5]}")
-    # Frames costing 3 ms plus 120 ms per 512² (so 28 ms at 232²) from the start at 128: the side
-    # rises and then stays, below 33 ms; three times the cost per pixel, it shrinks at once and stays.
+    # Frames costing 3 ms plus 120 ms per 512² (so 25 ms at 219²) from the start at 128: the side
+    # rises and then stays, below 30 ms; three times the cost per pixel, it shrinks at once and stays.
     walk = json.loads(cdp.evaluate(
         "JSON.stringify((() => { const out = []; let side = 128;"
         " for (let k = 0; k < 60; k++) { const per = k < 30 ? 120 : 360; out.push(side);"
@@ -66,8 +66,8 @@ def check_coarse_side(check, coarse_side, cdp):
     rising, steady, slower = walk[:30], walk[20:30], walk[31:]
     cost = lambda side, per: 3 + per * (side / 512) ** 2
     check(all(a <= b for a, b in zip(rising, rising[1:])) and len(set(steady)) == 1 and
-          24 <= cost(steady[0], 120) <= 33, f"settles without oscillating near 28 ms: {rising}")
-    check(len(set(slower)) == 1 and slower[0] < steady[0] and cost(slower[0], 360) <= 33 and
+          21 <= cost(steady[0], 120) <= 30, f"settles without oscillating near 25 ms: {rising}")
+    check(len(set(slower)) == 1 and slower[0] < steady[0] and cost(slower[0], 360) <= 30 and
           walk[30] == steady[0], f"three times slower: shrinks at once and stays: {walk[30:]}")
     # The side is the longer one; the other keeps the canvas's aspect (512 × 341: 3:2).
     dims = json.loads(cdp.evaluate("JSON.stringify([zsView.coarseDims(256, 512, 256), zsView.coarseDims(128, 512, 341),"

@@ -7,9 +7,10 @@
 // refined.
 "use strict";
 (() => {
-  /// A coarse frame's round trip aimed at (ms), a margin under 30 fps's 33, and the budget over
-  /// which the size shrinks.
-  const coarseTargetMs = 28, coarseBudgetMs = 33;
+  /// A coarse frame's round trip aimed at (ms) and the budget over which the size shrinks: 30 fps
+  /// is 33 ms, and an input waits for the frame out and then for its own (about 1.7 round trips,
+  /// measured: bench/view_latency.py), so 25 keeps the median input-to-frame latency under 50.
+  const coarseTargetMs = 25, coarseBudgetMs = 30;
 
   /// The longer side of the next coarse frame after one of `side` took `roundtripMs` from request
   /// to draw, in [min, max]. Pixels ∝ time: the side the target allows is side·√(target/measured).

@@ -51,14 +51,21 @@ const Surface surfaces[] = {
 
 class Coherent : public ::testing::TestWithParam<Surface> {};
 
+/// The restriction of f to the pinhole's rays over the whole image, expanded about τc where the
+/// central ray passes nearest the origin.
+CoherentRestriction image_restriction(const expr::Tape& f, const AffineRays& rays, double size,
+                                      EvalStats& build) {
+  const glm::dvec3 c = rays.direction(size / 2, size / 2);
+  const double tau_c = glm::dot(-rays.o0, c) / glm::dot(c, c);
+  return CoherentRestriction(f, rays, 0, size, 0, size, tau_c, build);
+}
+
 TEST_P(Coherent, SameCoefficientsAndRootsAsTheJetRestriction) {
   const double size = 512, radius = 1.8;
   const expr::Tape f = expr::compile(GetParam().equation, SourceLoc{"test", 1, 1});
   const AffineRays rays = pinhole(size);
-  const glm::dvec3 c = rays.direction(size / 2, size / 2);
-  const double tau_c = glm::dot(-rays.o0, c) / glm::dot(c, c);
   EvalStats build;
-  const CoherentRestriction coherent(f, rays, 0, size, 0, size, tau_c, build);
+  const CoherentRestriction coherent = image_restriction(f, rays, size, build);
   ASSERT_TRUE(coherent.valid());
   EXPECT_EQ(build.evals, static_cast<uint64_t>((f.degree() + 1) * (f.degree() + 1)));
 
@@ -126,10 +133,8 @@ TEST_P(Coherent, ARowsRaysInLanesHaveTheOneAtATimeBits) {
   const double size = 512;
   const expr::Tape f = expr::compile(GetParam().equation, SourceLoc{"test", 1, 1});
   const AffineRays rays = pinhole(size);
-  const glm::dvec3 c = rays.direction(size / 2, size / 2);
-  const double tau_c = glm::dot(-rays.o0, c) / glm::dot(c, c);
   EvalStats build;
-  const CoherentRestriction coherent(f, rays, 0, size, 0, size, tau_c, build);
+  const CoherentRestriction coherent = image_restriction(f, rays, size, build);
   ASSERT_TRUE(coherent.valid());
   std::mt19937_64 random(23);
   std::uniform_real_distribution<double> pixel(0, size), unit(0, 1);

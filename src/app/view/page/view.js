@@ -218,6 +218,9 @@
     canvas.classList.remove("dragging");
     const q = viewQuery({ coarse: true });
     state.gesture = null;
+    // A coarse frame still out must not ask again while the camera is being committed: that
+    // request would carry the camera from before the drag and no gesture.
+    pending = false;
     await commit(q);
     changed();
   });
@@ -276,6 +279,12 @@
     state.scene = await response.json();
     state.camera = state.scene.camera;
     state.loads++;
+    // The old surface's frame out is not drawn on the new canvas.
+    if (inflight) {
+      inflight.controller.abort();
+      inflight = null;
+    }
+    pending = false;
     buildControls();
     changed();
   }

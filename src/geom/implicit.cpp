@@ -329,6 +329,8 @@ template <class Alone>
 void ImplicitObject::restrict_batch(const HitQuery* rays, int count, double spread, bool shadow,
                                     RestrictedBatch& b, Alone&& alone) const {
   const unsigned inside = local_queries(rays, count, b.queries, b.offsets);
+  for (int i = 0; i < count; ++i)
+    if ((inside >> i) & 1u) b.queries[i].spread = spread;
   // Every ray the sources serve is restricted before any is searched (a source's restrict reads
   // nothing found writes); the runs of rays whose sources share a key together, each ray into
   // its own slot (restrict_many: a light's pencil, a camera row's pixels).
@@ -348,7 +350,6 @@ void ImplicitObject::restrict_batch(const HitQuery* rays, int count, double spre
       int n = 0, next = i;
       do {
         if ((inside >> next) & 1u) {
-          b.queries[next].spread = spread;
           sources[n] = rays[next].source;
           queries[n] = &b.queries[next];
           b.restricted[next].hint = std::numeric_limits<double>::quiet_NaN();  // as a new one
@@ -366,7 +367,6 @@ void ImplicitObject::restrict_batch(const HitQuery* rays, int count, double spre
   for (int i = 0; i < count; ++i) {
     if (!((inside >> i) & 1u)) continue;
     RayQuery& q = b.queries[i];
-    q.spread = spread;
     if (restricted[i]) {
       if (shadow) ++rays[i].stats->shadow_restrictions;  // as occluded_in counts it
       q.polynomial = &b.restricted[i];

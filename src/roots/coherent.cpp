@@ -196,13 +196,8 @@ void CoherentRestriction::restrict_many(const Row& row, int count, const double*
   alignas(64) double degrees[pencil_max_lines];
   row_lines(row.c.data(), n_, x, shift, span, c, degrees);
   for (int l = 0; l < count; ++l) {
-    const int degree = static_cast<int>(degrees[l]);
-    ok[l] = degree >= 0;
-    if (!ok[l]) continue;
     RayPolynomial& q = *p[l];
-    for (int k = 0; k <= RayPolynomial::max_degree; ++k)
-      q.c[static_cast<size_t>(k)] = k <= degree ? c[k * pencil_max_lines + l] : 0.0;
-    q.degree = degree;
+    if (!(ok[l] = lane_restriction(c, degrees, l, q))) continue;
     q.t0 = 0;
     q.span = t_span[l];
   }

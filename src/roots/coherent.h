@@ -128,6 +128,17 @@ inline bool shift_and_scale(double* c, int n, double shift, double span) {
 /// throughout rather than in the caller's memory.
 bool shifted_restriction(const double* c, int n, double shift, double span, RayPolynomial& p);
 
+/// Lane l of pencil_lines' or row_lines' output (c, degrees) as shifted_restriction would leave
+/// it in p.c and p.degree; false, p unchanged, when one of its coefficients was not finite.
+inline bool lane_restriction(const double* c, const double* degrees, int l, RayPolynomial& p) {
+  const int degree = static_cast<int>(degrees[l]);
+  if (degree < 0) return false;
+  for (int k = 0; k <= RayPolynomial::max_degree; ++k)
+    p.c[static_cast<size_t>(k)] = k <= degree ? c[k * pencil_max_lines + l] : 0.0;
+  p.degree = degree;
+  return true;
+}
+
 /// A part [near, far] of a ray's line, in a distance u along it (CandidateSpans).
 struct DistanceSpan {
   double near = 0, far = 0;

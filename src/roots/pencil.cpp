@@ -255,17 +255,9 @@ void LinePencil::restrict_many(const PolynomialSource* const* /*sources: this*/,
     alignas(64) double degrees[pencil_max_lines];
     pencil_lines(tile_[static_cast<size_t>(tile)].t.data(), n_, uh, vh, shift, span, c, degrees);
     for (int l = 0; l < m; ++l) {
-      // shifted_restriction's ending: not finite → refused; else trimmed.
       const int i = lane_of[l];
-      const int degree = static_cast<int>(degrees[l]);
-      if (degree < 0) {
-        ok[i] = false;
-        continue;
-      }
       RayPolynomial& p = *out[i];
-      for (int k = 0; k <= RayPolynomial::max_degree; ++k)
-        p.c[static_cast<size_t>(k)] = k <= degree ? c[k * pencil_max_lines + l] : 0.0;
-      p.degree = degree;
+      if (!(ok[i] = lane_restriction(c, degrees, l, p))) continue;
       p.t0 = queries[i]->t0;
       p.span = queries[i]->t1 - queries[i]->t0;
     }

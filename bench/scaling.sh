@@ -8,6 +8,7 @@
 # per traced ray (primary + shadow) of the pixel loop. Pixels: Kummer at 256² … 1448², pixel-loop
 # seconds (PLOT_ONLY=1 redraws the PNG from the data files). Both are CPU time (render --stats cpu_seconds): on a loaded machine wall time measures
 # the queue for a core. Medians of REPEAT (3) runs on THREADS (2) threads; data files beside the PNG.
+# NOTE adds a remark to the plot's title (e.g. NOTE="loaded machine").
 set -euo pipefail
 ZS=${1:-build/release/zeroset}
 PNG=${2:-bench/scaling.png}
@@ -54,7 +55,7 @@ set terminal pngcairo size 1100,450 font ",10" noenhanced
 set output "$PNG"
 set fit quiet
 set fit logfile "$OUT/fit.log"
-set multiplot layout 1,2 title "zeroset, sturm, shading + shadows, $THREADS threads (loaded 2-core machine)"
+set multiplot layout 1,2 title "zeroset, sturm, shading + shadows, $THREADS threads, CPU time${NOTE:+ ($NOTE)}"
 set title "CPU time per traced ray vs degree ($SIZE² pixels)"
 set xlabel "degree"; set ylabel "CPU ns per ray"; set grid
 set xrange [1.5:12.5]

@@ -214,28 +214,23 @@ bool EmbreeScene::intersect_implicits_wide(const PacketRay* rays, int count, dou
                                            std::optional<SceneHit>* hits,
                                            ObjectStats* lane_stats) const {
   if (!impl_->implicits->wide()) return false;
-  // Per thread, not per packet: zeroing the arrays for every packet was a third of this
-  // function's time; only lanes [0, count) are read.
-  thread_local glm::dvec3 o[max_packet_width], d[max_packet_width];
-  thread_local double ends[max_packet_width];
-  thread_local EvalStats* stats[max_packet_width];
-  thread_local const PolynomialSource* const* sources[max_packet_width];
+  // The rays by coordinate, as the object clips them (lanes [0, count) only: no zeroing).
+  ImplicitObject::HitRays wide;
   for (int i = 0; i < count; ++i) {
-    o[i] = rays[i].origin;
-    d[i] = rays[i].direction;
-    ends[i] = hits[i] ? hits[i]->root.t : t_max;
-    stats[i] = (lane_stats ? lane_stats[i] : object_stats).data();
-    sources[i] = rays[i].sources;
+    ObjectList::set_wide_ray(wide, i, rays[i].origin, rays[i].direction, t_min,
+                             hits[i] ? hits[i]->root.t : t_max);
+    wide.stats[i] = (lane_stats ? lane_stats[i] : object_stats).data();
+    wide.source[i] = rays[i].sources ? rays[i].sources[0] : nullptr;
   }
   std::optional<Root> roots[max_packet_width];
-  impl_->implicits->intersect_wide(o, d, count, t_min, ends, stats, spread, sources, roots);
+  impl_->implicits->intersect_wide(wide, count, spread, roots);
   for (int i = 0; i < count; ++i) {
     if (!roots[i]) continue;
     SceneHit& hit = hits[i].emplace();
     hit.object = 0;
     hit.root = *roots[i];
-    hit.origin = o[i];
-    hit.direction = d[i];
+    hit.origin = rays[i].origin;
+    hit.direction = rays[i].direction;
   }
   return true;
 }
@@ -399,26 +394,21 @@ void EmbreeScene::occluded_packet(const OcclusionRay* rays, int count, int width
   // what occluded() does for its ray, the lanes together where the object can.
   if (!impl_->implicits) return;
   if (impl_->wide && impl_->implicits->wide()) {
-    // Per thread, as intersect_implicits_wide's: lanes [0, n) only.
-    thread_local glm::dvec3 o[max_packet_width], d[max_packet_width];
-    thread_local double t0[max_packet_width], t1[max_packet_width];
-    thread_local EvalStats* stats[max_packet_width];
-    thread_local const PolynomialSource* const* sources[max_packet_width];
-    thread_local int lane[max_packet_width];
+    // The rays no mesh blocked, by coordinate (lanes [0, n) only: no zeroing per packet).
+    ImplicitObject::HitRays wide;
+    int lane[max_packet_width];
     int n = 0;
     for (int i = 0; i < count; ++i) {
       if (blocked[i]) continue;
       const OcclusionRay& r = rays[i];
-      o[n] = r.origin;
-      d[n] = r.direction;
-      t0[n] = r.t_min;
-      t1[n] = r.t_max;
-      stats[n] = r.object_stats ? r.object_stats : object_stats.data();
-      sources[n] = r.sources;
+      ObjectList::set_wide_ray(wide, n, r.origin, r.direction, r.t_min, r.t_max);
+      wide.stats[n] = r.object_stats ? r.object_stats : object_stats.data();
+      wide.source[n] = r.sources ? r.sources[0] : nullptr;
       lane[n++] = i;
     }
-    bool wide_blocked[max_packet_width]{};
-    impl_->implicits->occluded_wide(o, d, n, t0, t1, stats, sources, wide_blocked);
+    if (n == 0) return;
+    bool wide_blocked[max_packet_width];
+    impl_->implicits->occluded_wide(wide, n, wide_blocked);
     for (int k = 0; k < n; ++k) blocked[lane[k]] = wide_blocked[k];
     return;
   }

@@ -98,36 +98,23 @@ std::optional<Root> ObjectList::intersect(const glm::dvec3& o, const glm::dvec3&
   return closest;
 }
 
-void ObjectList::intersect_wide(const glm::dvec3* o, const glm::dvec3* d, int count,
-                                double t_min, const double* t_max, EvalStats* const* object_stats,
-                                double spread, const PolynomialSource* const* const* sources,
+void ObjectList::intersect_wide(ImplicitObject::HitRays& rays, int count, double spread,
                                 std::optional<Root>* roots) const {
-  // intersect's single-object case, ray by ray: the range in float, a root inside it taken.
-  const float tnear = static_cast<float>(t_min);
-  // Per thread: zeroing a packet's queries (their member initializers) was a third of this.
-  thread_local ImplicitObject::HitQuery queries[max_wide_rays];
-  float tfar[max_wide_rays];
+  // intersect's single-object case, ray by ray: the range in float (set_wide_ray), a root
+  // inside it taken. The ranges are copied first: the object pads the lanes it is given.
+  float tnear[max_wide_rays], tfar[max_wide_rays];
   for (int i = 0; i < count; ++i) {
-    tfar[i] = float_range_end(t_max[i]);
-    queries[i] = {o[i], d[i], tnear, tfar[i], object_stats[i], sources[i] ? sources[i][0] : nullptr};
+    tnear[i] = static_cast<float>(rays.rays.t_min[i]);
+    tfar[i] = static_cast<float>(rays.rays.t_max[i]);
   }
-  objects_[0]->first_hits(queries, count, spread, roots);
+  objects_[0]->first_hits(rays, count, spread, roots);
   for (int i = 0; i < count; ++i) {
-    if (roots[i] && !accepted_t(*roots[i], tnear, tfar[i])) roots[i].reset();
+    if (roots[i] && !accepted_t(*roots[i], tnear[i], tfar[i])) roots[i].reset();
   }
 }
 
-void ObjectList::occluded_wide(const glm::dvec3* o, const glm::dvec3* d, int count,
-                               const double* t_min, const double* t_max,
-                               EvalStats* const* object_stats,
-                               const PolynomialSource* const* const* sources, bool* blocked) const {
-  // occluded's single-object case, ray by ray: the range in float (queries per thread, as
-  // intersect_wide's).
-  thread_local ImplicitObject::HitQuery queries[max_wide_rays];
-  for (int i = 0; i < count; ++i)
-    queries[i] = {o[i],           d[i], static_cast<float>(t_min[i]), float_range_end(t_max[i]),
-                  object_stats[i], sources[i] ? sources[i][0] : nullptr};
-  objects_[0]->occluded_many(queries, count, blocked);
+void ObjectList::occluded_wide(ImplicitObject::HitRays& rays, int count, bool* blocked) const {
+  objects_[0]->occluded_many(rays, count, blocked);
 }
 
 bool ObjectList::occluded(const glm::dvec3& o, const glm::dvec3& d, double t_min, double t_max,

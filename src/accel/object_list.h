@@ -51,18 +51,21 @@ class ObjectList {
   /// Whether intersect_wide and occluded_wide serve this list: one object (whose strategy then
   /// searches the rays together, or one by one after clipping them together).
   bool wide() const { return objects_.size() == 1; }
-  /// intersect for rays[0 .. count) at once (count ≤ max_wide_rays; t_max per ray), where
-  /// wide(): roots[i] and the work counted in object_stats[i] (the ray's own counters) are
-  /// intersect's for ray i, whose hits are on object 0.
-  void intersect_wide(const glm::dvec3* o, const glm::dvec3* d, int count, double t_min,
-                      const double* t_max, EvalStats* const* object_stats, double spread,
-                      const PolynomialSource* const* const* sources,
+  /// Sets ray i of a wide query: o + t·d for t in (t_min, t_max), the range as Embree holds it
+  /// (float), as intersect and occluded take it.
+  static void set_wide_ray(ImplicitObject::HitRays& rays, int i, const glm::dvec3& o,
+                           const glm::dvec3& d, double t_min, double t_max) {
+    rays.set(i, o, d, static_cast<float>(t_min), float_range_end(t_max));
+  }
+  /// intersect for rays 0 .. count of `rays` at once (count ≤ max_wide_rays; each ray's range
+  /// set by set_wide_ray, its counters and source, of object 0, by the caller), where wide():
+  /// roots[i] and the work counted in rays.stats[i] are intersect's for ray i, whose hits are
+  /// on object 0. The lanes of `rays` from count on are overwritten.
+  void intersect_wide(ImplicitObject::HitRays& rays, int count, double spread,
                       std::optional<Root>* roots) const;
-  /// occluded for rays[0 .. count) at once where wide(): blocked[i] and the work counted in
-  /// object_stats[i] are occluded's for ray i.
-  void occluded_wide(const glm::dvec3* o, const glm::dvec3* d, int count, const double* t_min,
-                     const double* t_max, EvalStats* const* object_stats,
-                     const PolynomialSource* const* const* sources, bool* blocked) const;
+  /// occluded for rays 0 .. count at once where wide(), as intersect_wide takes them:
+  /// blocked[i] and the work counted in rays.stats[i] are occluded's for ray i.
+  void occluded_wide(ImplicitObject::HitRays& rays, int count, bool* blocked) const;
   /// Whether any object blocks o + t·d for t in (t_min, t_max), as EmbreeScene::occluded.
   bool occluded(const glm::dvec3& o, const glm::dvec3& d, double t_min, double t_max,
                 EvalStats* object_stats, const PolynomialSource* const* sources) const;

@@ -107,34 +107,53 @@ std::optional<Root> ImplicitObject::first_in(RayQuery& q, double offset, EvalSta
   return root;
 }
 
-unsigned ImplicitObject::local_queries(const HitQuery* rays, int count, RayQuery* queries,
+unsigned ImplicitObject::local_queries(HitRays& rays, int count, RayQuery* queries,
                                        double* offsets) const {
   // local_query's steps, the clip for all rays at once (geom/bounds_wide): the same bits.
-  ClipRays8 in;
-  glm::dvec3 lo[max_wide_rays], ld[max_wide_rays];
-  for (int i = 0; i < Bounds::max_clip_rays; ++i) {
-    const HitQuery& r = rays[i < count ? i : 0];  // lanes past count repeat the first ray
-    lo[i] = to_object_.point(r.origin);
-    ld[i] = to_object_.vector(r.direction);
-    in.ox[i] = lo[i].x, in.oy[i] = lo[i].y, in.oz[i] = lo[i].z;
-    in.dx[i] = ld[i].x, in.dy[i] = ld[i].y, in.dz[i] = ld[i].z;
-    in.t_min[i] = r.t_min;
-    in.t_max[i] = r.t_max;
+  // Lanes past count repeat the first ray (finite values for the clip).
+  if (count == 0) return 0;
+  ClipRays8& world = rays.rays;
+  for (int i = count; i < Bounds::max_clip_rays; ++i) {
+    world.ox[i] = world.ox[0], world.oy[i] = world.oy[0], world.oz[i] = world.oz[0];
+    world.dx[i] = world.dx[0], world.dy[i] = world.dy[0], world.dz[i] = world.dz[0];
+    world.t_min[i] = world.t_min[0], world.t_max[i] = world.t_max[0];
+  }
+  // Placed by the identity, a ray whose coordinates are all normal numbers is its own
+  // object-space ray (geom/placement): the clip then reads the caller's arrays as they are.
+  bool plain = to_object_.identity();
+  for (int i = 0; plain && i < count; ++i)
+    plain = Placement::plain(glm::dvec3(world.ox[i], world.oy[i], world.oz[i])) &&
+            Placement::plain(glm::dvec3(world.dx[i], world.dy[i], world.dz[i]));
+  ClipRays8 placed;
+  const ClipRays8* in = &world;
+  if (!plain) {
+    for (int i = 0; i < Bounds::max_clip_rays; ++i) {
+      const glm::dvec3 lo = to_object_.point({world.ox[i], world.oy[i], world.oz[i]});
+      const glm::dvec3 ld = to_object_.vector({world.dx[i], world.dy[i], world.dz[i]});
+      placed.ox[i] = lo.x, placed.oy[i] = lo.y, placed.oz[i] = lo.z;
+      placed.dx[i] = ld.x, placed.dy[i] = ld.y, placed.dz[i] = ld.z;
+      placed.t_min[i] = world.t_min[i];
+      placed.t_max[i] = world.t_max[i];
+    }
+    in = &placed;
   }
   ClipRanges8 out;
-  bounds_.clip_rays(in, out);
+  bounds_.clip_rays(*in, out);
   const unsigned inside = out.inside & ((1u << count) - 1);
   for (int i = 0; i < count; ++i) {
     if (!((inside >> i) & 1u)) continue;
     const double offset = out.t0[i];
     RayQuery& q = queries[i];
-    q = RayQuery{};
     q.field = &field_;
-    q.origin = lo[i] + offset * ld[i];
-    q.direction = ld[i];
+    // lo + offset·ld, as glm computes it coordinate by coordinate.
+    q.origin = {in->ox[i] + offset * in->dx[i], in->oy[i] + offset * in->dy[i],
+                in->oz[i] + offset * in->dz[i]};
+    q.direction = {in->dx[i], in->dy[i], in->dz[i]};
     q.t0 = 0;
     q.t1 = out.t1[i] - offset;
+    q.spread = 0;
     q.t_offset = offset;
+    q.polynomial = nullptr;
     offsets[i] = offset;
   }
   return inside;
@@ -265,14 +284,14 @@ struct ImplicitObject::WideBatch {
   }
 };
 
-void ImplicitObject::prepare_wide(const HitQuery* rays, int count, double spread, bool any,
+void ImplicitObject::prepare_wide(HitRays& rays, int count, double spread, bool any,
                                   WideBatch& batch) const {
   // The clipped queries by the caller's index, then packed to the rays inside (m ≤ i).
   const unsigned inside = local_queries(rays, count, batch.queries, batch.offsets);
   int m = 0;
   for (int i = 0; i < count; ++i) {
     if (!((inside >> i) & 1u)) continue;
-    const HitQuery& r = rays[i];
+    const PolynomialSource* source = rays.source[i];
     RayQuery* q = &batch.queries[m];
     if (m != i) {
       *q = batch.queries[i];
@@ -283,7 +302,7 @@ void ImplicitObject::prepare_wide(const HitQuery* rays, int count, double spread
     std::vector<double>& runs = batch.runs[m];
     runs.clear();
     if (bricks_) {
-      for_each_run(*q, r.source, [&](double a, double b) {
+      for_each_run(*q, source, [&](double a, double b) {
         runs.push_back(a);
         runs.push_back(b);
         return false;
@@ -291,8 +310,8 @@ void ImplicitObject::prepare_wide(const HitQuery* rays, int count, double spread
     } else {
       // first_hit and occluded ask the source too; the march takes no polynomial.
       RayPolynomial unused;
-      const bool restricted = r.source && r.source->restrict(*q, unused);
-      if (any && r.source) ++(restricted ? batch.work[m].shadow_restrictions : batch.work[m].shadow_fallbacks);
+      const bool restricted = source && source->restrict(*q, unused);
+      if (any && source) ++(restricted ? batch.work[m].shadow_restrictions : batch.work[m].shadow_fallbacks);
       runs = {q->t0, q->t1};
     }
     batch.index[m] = i;
@@ -326,7 +345,7 @@ struct ImplicitObject::RestrictedBatch {
 };
 
 template <class Alone>
-void ImplicitObject::restrict_batch(const HitQuery* rays, int count, double spread, bool shadow,
+void ImplicitObject::restrict_batch(HitRays& rays, int count, double spread, bool shadow,
                                     RestrictedBatch& b, Alone&& alone) const {
   const unsigned inside = local_queries(rays, count, b.queries, b.offsets);
   for (int i = 0; i < count; ++i)
@@ -338,11 +357,11 @@ void ImplicitObject::restrict_batch(const HitQuery* rays, int count, double spre
   static_assert(max_wide_rays <= PolynomialSource::max_restrict_many);
   if (!bricks_ && field_.is_polynomial()) {
     for (int i = 0; i < count;) {
-      if (!((inside >> i) & 1u) || !rays[i].source) {
+      if (!((inside >> i) & 1u) || !rays.source[i]) {
         ++i;
         continue;
       }
-      const void* key = rays[i].source->restrict_key();
+      const void* key = rays.source[i]->restrict_key();
       const PolynomialSource* sources[max_wide_rays];
       const RayQuery* queries[max_wide_rays];
       RayPolynomial* out[max_wide_rays];
@@ -350,14 +369,14 @@ void ImplicitObject::restrict_batch(const HitQuery* rays, int count, double spre
       int n = 0, next = i;
       do {
         if ((inside >> next) & 1u) {
-          sources[n] = rays[next].source;
+          sources[n] = rays.source[next];
           queries[n] = &b.queries[next];
           b.restricted[next].hint = std::numeric_limits<double>::quiet_NaN();  // as a new one
           out[n] = &b.restricted[next];
           lanes[n++] = next;
         }
         ++next;
-      } while (key && next < count && rays[next].source && rays[next].source->restrict_key() == key);
+      } while (key && next < count && rays.source[next] && rays.source[next]->restrict_key() == key);
       bool ok[max_wide_rays];
       sources[0]->restrict_many(sources, queries, n, out, ok);
       for (int k = 0; k < n; ++k) restricted[lanes[k]] = ok[k];
@@ -368,10 +387,10 @@ void ImplicitObject::restrict_batch(const HitQuery* rays, int count, double spre
     if (!((inside >> i) & 1u)) continue;
     RayQuery& q = b.queries[i];
     if (restricted[i]) {
-      if (shadow) ++rays[i].stats->shadow_restrictions;  // as occluded_in counts it
+      if (shadow) ++rays.stats[i]->shadow_restrictions;  // as occluded_in counts it
       q.polynomial = &b.restricted[i];
       b.batch[b.count] = &q;
-      b.stats[b.count] = rays[i].stats;
+      b.stats[b.count] = rays.stats[i];
       b.index[b.count++] = i;
     } else {
       alone(i, q, b.offsets[i]);
@@ -379,7 +398,7 @@ void ImplicitObject::restrict_batch(const HitQuery* rays, int count, double spre
   }
 }
 
-void ImplicitObject::first_hits(const HitQuery* rays, int count, double spread,
+void ImplicitObject::first_hits(HitRays& rays, int count, double spread,
                                 std::optional<Root>* roots) const {
   // A ray handed back, or whose root lies past a pole, is searched by first_hit's own path
   // and counted as that path counts it.
@@ -390,13 +409,13 @@ void ImplicitObject::first_hits(const HitQuery* rays, int count, double spread,
     // (RootFinder::first_roots_restricted); the others one by one.
     RestrictedBatch& b = RestrictedBatch::of_thread(false);
     restrict_batch(rays, count, spread, false, b, [&](int i, RayQuery& q, double offset) {
-      roots[i] = first_in(q, offset, *rays[i].stats, rays[i].source);
+      roots[i] = first_in(q, offset, *rays.stats[i], rays.source[i]);
     });
     std::optional<Root> found[max_wide_rays];
     finder_->first_roots_restricted(b.batch, b.count, found, b.stats);
     for (int k = 0; k < b.count; ++k) {
       const int i = b.index[k];
-      rays[i].source->found(b.queries[i], found[k]);
+      rays.source[i]->found(b.queries[i], found[k]);
       b.queries[i].polynomial = nullptr;
       if (found[k]) found[k]->t += b.offsets[i];
       roots[i] = found[k];
@@ -407,7 +426,8 @@ void ImplicitObject::first_hits(const HitQuery* rays, int count, double spread,
   prepare_wide(rays, count, spread, false, batch);
   finder_->first_roots(batch.rays, batch.count, batch.results, batch.work_of);
   for (int k = 0; k < batch.count; ++k) {
-    const HitQuery& r = rays[batch.index[k]];
+    EvalStats& stats = *rays.stats[batch.index[k]];
+    const PolynomialSource* source = rays.source[batch.index[k]];
     RayQuery& q = batch.queries[k];
     std::optional<Root> root;
     bool settled = batch.results[k].outcome != WideOutcome::scalar;
@@ -417,24 +437,24 @@ void ImplicitObject::first_hits(const HitQuery* rays, int count, double spread,
       if (!field_.is_polynomial() && encloses_pole(batch.run_of(k), *root, batch.work[k])) settled = false;
     }
     if (!settled) {
-      roots[batch.index[k]] = first_in(q, batch.offsets[k], *r.stats, r.source);
+      roots[batch.index[k]] = first_in(q, batch.offsets[k], stats, source);
       continue;
     }
-    *r.stats += batch.work[k];
-    if (r.source) r.source->found(q, root);
+    stats += batch.work[k];
+    if (source) source->found(q, root);
     if (root) root->t += batch.offsets[k];
     roots[batch.index[k]] = root;
   }
 }
 
-void ImplicitObject::occluded_many(const HitQuery* rays, int count, bool* blocked) const {
+void ImplicitObject::occluded_many(HitRays& rays, int count, bool* blocked) const {
   for (int i = 0; i < count; ++i) blocked[i] = false;
   if (!wide_) {
     // As first_hits: the rays a source restricts (a light's pencil) go to the strategy
     // together (RootFinder::any_roots_restricted), the others one by one.
     RestrictedBatch& b = RestrictedBatch::of_thread(true);
     restrict_batch(rays, count, 0, true, b, [&](int i, RayQuery& q, double /*offset*/) {
-      blocked[i] = occluded_in(q, *rays[i].stats, rays[i].source);
+      blocked[i] = occluded_in(q, *rays.stats[i], rays.source[i]);
     });
     bool any[max_wide_rays];
     finder_->any_roots_restricted(b.batch, b.count, any, b.stats);
@@ -445,12 +465,12 @@ void ImplicitObject::occluded_many(const HitQuery* rays, int count, bool* blocke
   prepare_wide(rays, count, 0, true, batch);
   finder_->any_roots(batch.rays, batch.count, batch.results, batch.work_of);
   for (int k = 0; k < batch.count; ++k) {
-    const HitQuery& r = rays[batch.index[k]];
+    EvalStats& stats = *rays.stats[batch.index[k]];
     if (batch.results[k].outcome == WideOutcome::scalar) {
-      blocked[batch.index[k]] = occluded_in(batch.queries[k], *r.stats, r.source);
+      blocked[batch.index[k]] = occluded_in(batch.queries[k], stats, rays.source[batch.index[k]]);
       continue;
     }
-    *r.stats += batch.work[k];
+    stats += batch.work[k];
     blocked[batch.index[k]] = batch.results[k].outcome == WideOutcome::root;
   }
 }

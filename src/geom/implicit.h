@@ -45,25 +45,31 @@ class ImplicitObject {
   std::optional<Root> first_hit(const glm::dvec3& o, const glm::dvec3& d, double t_min,
                                 double t_max, EvalStats& stats, double spread = 0,
                                 const PolynomialSource* source = nullptr) const;
-  /// One ray of first_hits: first_hit's arguments.
-  struct HitQuery {
-    glm::dvec3 origin{0};
-    glm::dvec3 direction{0};
-    double t_min = 0;
-    double t_max = 0;
-    EvalStats* stats = nullptr;
-    const PolynomialSource* source = nullptr;
+  /// The rays of first_hits and occluded_many: first_hit's arguments per ray, by coordinate
+  /// (world space). The coordinates and t ranges are Bounds::clip_rays' own arrays, so that an
+  /// object placed by the identity clips them where they lie (no copy per packet); the lanes
+  /// from the caller's count on are the object's to overwrite (it pads them for the clip).
+  struct HitRays {
+    ClipRays8 rays;
+    EvalStats* stats[Bounds::max_clip_rays];
+    const PolynomialSource* source[Bounds::max_clip_rays];
+    /// Ray i's origin, direction and range (the stats and source are the caller's to set).
+    void set(int i, const glm::dvec3& o, const glm::dvec3& d, double t_min, double t_max) {
+      rays.ox[i] = o.x, rays.oy[i] = o.y, rays.oz[i] = o.z;
+      rays.dx[i] = d.x, rays.dy[i] = d.y, rays.dz[i] = d.z;
+      rays.t_min[i] = t_min, rays.t_max[i] = t_max;
+    }
   };
   /// Whether first_hits searches the rays together: the strategy has a wide path
   /// (RootFinder::has_wide_path; docs/architecture.md §7, "Rays in lanes"). Otherwise it clips
   /// them together and searches them one by one.
   bool wide() const { return wide_; }
-  /// first_hit for rays[0 .. count) at once (count ≤ max_wide_rays): roots[i], and the work
-  /// counted in rays[i].stats, are first_hit's for rays[i] with `spread`.
-  void first_hits(const HitQuery* rays, int count, double spread, std::optional<Root>* roots) const;
-  /// occluded for rays[0 .. count) at once (count ≤ max_wide_rays): blocked[i], and the work
-  /// counted in rays[i].stats, are occluded's for rays[i].
-  void occluded_many(const HitQuery* rays, int count, bool* blocked) const;
+  /// first_hit for rays 0 .. count of `rays` at once (count ≤ max_wide_rays): roots[i], and the
+  /// work counted in rays.stats[i], are first_hit's for ray i with `spread`.
+  void first_hits(HitRays& rays, int count, double spread, std::optional<Root>* roots) const;
+  /// occluded for rays 0 .. count at once (count ≤ max_wide_rays): blocked[i], and the work
+  /// counted in rays.stats[i], are occluded's for ray i.
+  void occluded_many(HitRays& rays, int count, bool* blocked) const;
   /// Whether the surface crosses o + t·d for some t in [t_min, t_max].
   /// `source`, when given, may supply the polynomial restriction of the ray (a shadow ray's
   /// line pencil, roots/pencil); counted in stats.shadow_restrictions or shadow_fallbacks.
@@ -108,10 +114,10 @@ class ImplicitObject {
   /// point; `offset` is the t of that new origin. Nothing when the ray misses the bounds.
   std::optional<RayQuery> local_query(const glm::dvec3& o, const glm::dvec3& d, double t_min,
                                       double t_max, double& offset) const;
-  /// local_query for rays[0 .. count) at once, their clips as one (Bounds::clip_rays): bit i
+  /// local_query for rays 0 .. count at once, their clips as one (Bounds::clip_rays): bit i
   /// of the result says whether ray i meets the bounds, and then queries[i] and offsets[i] are
-  /// local_query's.
-  unsigned local_queries(const HitQuery* rays, int count, RayQuery* queries, double* offsets) const;
+  /// local_query's. Pads the lanes of `rays` from count on.
+  unsigned local_queries(HitRays& rays, int count, RayQuery* queries, double* offsets) const;
   /// first_hit from its local query on (t in the query's frame, `offset` added at the end).
   std::optional<Root> first_in(RayQuery& q, double offset, EvalStats& stats,
                                const PolynomialSource* source) const;
@@ -124,12 +130,12 @@ class ImplicitObject {
   /// (not through bricks) into `batch`, for the strategy's *_restricted calls; each other ray
   /// in the bounds to alone(i, query, offset). `shadow`: counted as occluded_in counts a pencil.
   template <class Alone>
-  void restrict_batch(const HitQuery* rays, int count, double spread, bool shadow,
+  void restrict_batch(HitRays& rays, int count, double spread, bool shadow,
                       RestrictedBatch& batch, Alone&& alone) const;
   struct WideBatch;
   /// The queries and runs of rays[0 .. count) as first_hit (or, `any`, occluded) makes them,
   /// for a wide search; rays that miss the bounds are left out.
-  void prepare_wide(const HitQuery* rays, int count, double spread, bool any, WideBatch& batch) const;
+  void prepare_wide(HitRays& rays, int count, double spread, bool any, WideBatch& batch) const;
   /// Calls run(a, b) for the runs of q that search_bricks searches, in its order, until run
   /// returns true: the parts of the tile's candidate spans within q (`source`), or else the
   /// runs of non-empty bricks of the grid walk.

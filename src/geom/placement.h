@@ -36,7 +36,6 @@ class Placement {
   bool identity() const { return identity_; }
   const glm::dmat4& matrix() const { return m_; }
 
- private:
   /// Every coordinate a normal number: |x| in [DBL_MIN, DBL_MAX], by its bits. Zeros, inf and
   /// NaN need the product's ±0 and NaN terms; subnormals too, since render threads run with
   /// denormals-are-zero, under which the product flushes them and the shortcut would not.
@@ -49,6 +48,7 @@ class Placement {
     return magnitude - 0x0010'0000'0000'0000ull < 0x7fe0'0000'0000'0000ull;
   }
 
+ private:
   glm::dmat4 m_;
   bool identity_;
 };

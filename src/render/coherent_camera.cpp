@@ -86,7 +86,9 @@ CoherentCamera::Tile::Tile(const CoherentCamera& camera, int lanes)
     if (!camera.objects_[i] && !camera.spans_[i]) continue;
     if (camera.objects_[i]) {
       rows_[i].capacity = capacity;
-      rows_[i].rows.reserve(capacity);  // never reallocated: the pixels point into it
+      // Default-initialised: a row is 3 KiB, and zeroing eight of them was most of a tile's
+      // setup.
+      rows_[i].rows.reset(new CoherentRestriction::Row[capacity]);
     }
     for (int lane = 0; lane < lanes; ++lane) {
       Pixel& pixel = pixels_[lane * objects_ + i];
@@ -97,45 +99,78 @@ CoherentCamera::Tile::Tile(const CoherentCamera& camera, int lanes)
   }
 }
 
-const PolynomialSource* const* CoherentCamera::Tile::sources(double px, double py, int lane) {
-  if (camera_.empty()) return nullptr;
-  const double length = glm::length(camera_.world_.direction(px, py));
-  const size_t lanes = lanes_;  // a member: the division it was cost a fifth of this call
-  for (size_t i = 0; i < objects_; ++i) {
-    Pixel& pixel = pixels_[lane * objects_ + i];
-    if (pixel.spans) pixel.candidates = pixel.spans->at(px, py);
-    if (!pixel.restriction) continue;
-    Rows& cache = rows_[i];
-    CoherentRestriction::Row* row = nullptr;
-    for (auto& r : cache.rows)
-      if (r.v == py) row = &r;
-    if (!row) {
-      if (cache.rows.size() < cache.capacity) {
-        cache.rows.emplace_back();
-        row = &cache.rows.back();
-      } else {
-        // Round robin, passing over the rows other lanes of the packet still point at.
-        auto in_use = [&](const CoherentRestriction::Row* r) {
-          for (size_t l = 0; l < lanes; ++l)
-            if (l != static_cast<size_t>(lane) && pixels_[l * objects_ + i].row == r) return true;
-          return false;
-        };
-        while (in_use(&cache.rows[cache.next])) cache.next = (cache.next + 1) % cache.rows.size();
-        row = &cache.rows[cache.next];
-        cache.next = (cache.next + 1) % cache.rows.size();
-      }
-      pixel.restriction->row(py, *row);
-    }
-    pixel.row = row;
-    if (camera_.hints_) {
-      const auto column = static_cast<size_t>(std::max(0.0, std::floor(px))) % hint_columns;
-      pixel.last_root = &last_roots_[i * hint_columns + column];
-      pixel.hint = *pixel.last_root;
-    }
-    pixel.u = px;
-    pixel.length = length;
+const CoherentRestriction::Row* CoherentCamera::Tile::row_for(size_t i, double py, size_t lane) {
+  Rows& cache = rows_[i];
+  for (size_t k = 0; k < cache.size; ++k)
+    if (cache.rows[k].v == py) return &cache.rows[k];
+  CoherentRestriction::Row* row = nullptr;
+  if (cache.size < cache.capacity) {
+    row = &cache.rows[cache.size++];
+  } else {
+    // Round robin, passing over the rows other lanes of the packet still point at.
+    auto in_use = [&](const CoherentRestriction::Row* r) {
+      for (size_t l = 0; l < lanes_; ++l)
+        if (l != lane && pixels_[l * objects_ + i].row == r) return true;
+      return false;
+    };
+    while (in_use(&cache.rows[cache.next])) cache.next = (cache.next + 1) % cache.size;
+    row = &cache.rows[cache.next];
+    cache.next = (cache.next + 1) % cache.size;
   }
-  return pointers_.data() + lane * objects_;
+  pixels_[lane * objects_ + i].restriction->row(py, *row);
+  return row;
+}
+
+const PolynomialSource* const* CoherentCamera::Tile::sources(double px, double py, int lane) {
+  const PolynomialSource* const* out = nullptr;
+  sources(&px, &py, 1, &out, static_cast<size_t>(lane));
+  return out;
+}
+
+void CoherentCamera::Tile::sources(const double* px, const double* py, int count,
+                                   const PolynomialSource* const** out) {
+  sources(px, py, count, out, 0);
+}
+
+void CoherentCamera::Tile::sources(const double* px, const double* py, int count,
+                                   const PolynomialSource* const** out, size_t first_lane) {
+  if (camera_.empty()) {
+    std::fill(out, out + count, nullptr);
+    return;
+  }
+  // |direction(px, py)| per lane, as glm::length(camera_.world_.direction(px, py)) computes it:
+  // (d0 + u·du) + v·dv by coordinate, then sqrt((x² + y²) + z²).
+  double length[Camera::max_lanes];
+  const AffineRays& r = camera_.world_;
+  for (int l = 0; l < count; ++l) {
+    const double x = r.d0.x + px[l] * r.du.x + py[l] * r.dv.x;
+    const double y = r.d0.y + px[l] * r.du.y + py[l] * r.dv.y;
+    const double z = r.d0.z + px[l] * r.du.z + py[l] * r.dv.z;
+    length[l] = std::sqrt(x * x + y * y + z * z);
+  }
+  // Object by object, the lanes in order: each object's rows and hints are its own, so this
+  // is what the lanes' calls one after the other do.
+  for (size_t i = 0; i < objects_; ++i) {
+    const CoherentRestriction::Row* row = nullptr;
+    for (int l = 0; l < count; ++l) {
+      const size_t lane = first_lane + static_cast<size_t>(l);
+      Pixel& pixel = pixels_[lane * objects_ + i];
+      if (pixel.spans) pixel.candidates = pixel.spans->at(px[l], py[l]);
+      if (!pixel.restriction) continue;
+      // A packet's lanes on one row share it: the lookup would find the same one.
+      if (!row || py[l] != py[l - 1]) row = row_for(i, py[l], lane);
+      pixel.row = row;
+      if (camera_.hints_) {
+        const auto column = static_cast<size_t>(std::max(0.0, std::floor(px[l]))) % hint_columns;
+        pixel.last_root = &last_roots_[i * hint_columns + column];
+        pixel.hint = *pixel.last_root;
+      }
+      pixel.u = px[l];
+      pixel.length = length[l];
+    }
+  }
+  for (int l = 0; l < count; ++l)
+    out[l] = pointers_.data() + (first_lane + static_cast<size_t>(l)) * objects_;
 }
 
 bool CoherentCamera::Tile::Pixel::restrict(const RayQuery& q, RayPolynomial& p) const {

@@ -45,6 +45,10 @@ class CoherentCamera {
     /// image position (px, py); null when the camera has no restriction at all. Valid until
     /// the next call for the same `lane` (0 ≤ lane < lanes).
     const PolynomialSource* const* sources(double px, double py, int lane = 0);
+    /// sources(px[l], py[l], l) for the lanes l < count of a packet, in that order, into
+    /// out[l]: the same sources, made object by object (a row found once for the lanes on
+    /// it, the rays' lengths as one loop over the lanes).
+    void sources(const double* px, const double* py, int count, const PolynomialSource* const** out);
 
    private:
     struct Pixel final : PolynomialSource {
@@ -75,10 +79,19 @@ class CoherentCamera {
       void found(const RayQuery& query, const std::optional<Root>& root) const override;
     };
     struct Rows {
-      std::vector<CoherentRestriction::Row> rows;  ///< a few rows, replaced round robin
+      /// A few rows, replaced round robin; allocated up front (the pixels point into them)
+      /// and not zeroed: a row is written whole (CoherentRestriction::row) before it is read.
+      std::unique_ptr<CoherentRestriction::Row[]> rows;
+      size_t size = 0;
       size_t next = 0;
-      size_t capacity = 0;  ///< reserved up front: the pixels point into `rows`
+      size_t capacity = 0;
     };
+    /// The row at py of object i for `lane`: a cached one, or one made in a slot no other
+    /// lane points at.
+    const CoherentRestriction::Row* row_for(size_t i, double py, size_t lane);
+    /// The packet form of sources for lanes first_lane, first_lane + 1, ….
+    void sources(const double* px, const double* py, int count, const PolynomialSource* const** out,
+                 size_t first_lane);
     const CoherentCamera& camera_;
     size_t objects_;                 ///< the scene's object count: the stride of a lane's entries
     size_t lanes_;                   ///< sets of sources (a packet's rays)

@@ -40,10 +40,13 @@ void CameraPacket::trace(int x, int y, int x_end, int y_end, double sx, double s
   // The block's rays together (Camera::rays: ray()'s bits, the lanes in vector registers).
   double o[3][max_packet_width], d[3][max_packet_width];
   camera_.rays(u, v, count_, o[0], o[1], o[2], d[0], d[1], d[2]);
+  // The lanes' sources together (CoherentCamera::Tile: each row found once).
+  const PolynomialSource* const* sources[max_packet_width] = {};
+  if (coherent_) coherent_->sources(u, v, count_, sources);
   for (int lane = 0; lane < count_; ++lane) {
     packet_[lane].origin = {o[0][lane], o[1][lane], o[2][lane]};
     packet_[lane].direction = {d[0][lane], d[1][lane], d[2][lane]};
-    packet_[lane].sources = coherent_ ? coherent_->sources(u[lane], v[lane], lane) : nullptr;
+    packet_[lane].sources = sources[lane];
   }
   accel_.intersect_packet(packet_.data(), count_, shape_.packet_width(), 0,
                           std::numeric_limits<double>::infinity(), stats, camera_.pixel_spread(),

@@ -2,6 +2,7 @@
 // packet path must find the same root per lane, so every film plane is bit-identical — for
 // implicit scenes, a mesh beside implicit surfaces, blocks cut by tile and image edges (lanes
 // left invalid), several samples per pixel, and any thread count.
+#include <map>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -181,6 +182,83 @@ TEST(Packets, CoherentTileLanesKeepTheirOwnRows) {
       }
   }
   EXPECT_GT(compared, 1000);
+}
+
+/// The packet form of Tile::sources (what a camera packet calls) gives each lane the source
+/// the lanes' calls one after the other give: the same restriction and the same hint, through
+/// row caches that fill, overflow and see lanes share a row, and hints that found() updates.
+TEST(Packets, CoherentTilePacketSourcesAreTheLanesOwn) {
+  Scratch s;
+  const Scene scene = s.scene(kImplicit);
+  const Camera camera(scene.desc.camera, scene.desc.render.width, scene.desc.render.height);
+  ObjectStats stats(scene.objects.size());
+  const CoherentCamera coherent(scene, camera, stats);
+  ASSERT_FALSE(coherent.empty());
+  CoherentCamera::Tile lanes(coherent, max_packet_width), packet(coherent, max_packet_width);
+  std::mt19937 random(5);
+  std::uniform_int_distribution<int> column(0, 36), row(0, 22), distinct_rows(1, 3),
+      count_of(1, max_packet_width);
+  std::uniform_real_distribution<double> root_t(3.0, 6.0);
+  int compared = 0, hinted = 0;
+  // The model of the hints: per object and pixel column, the world t of the root last found
+  // there (NaN: a miss, or none yet), read when a packet's sources are made.
+  std::map<std::pair<size_t, int>, double> last_root;
+  for (int round = 0; round < 300; ++round) {
+    // Lanes on 1 to 3 rows, in runs (as a W×H packet's) or alternating.
+    const int count = count_of(random);
+    std::vector<double> rows(static_cast<size_t>(distinct_rows(random)));
+    for (double& r : rows) r = row(random) + (round % 3 + 0.5) / 3;
+    const bool runs = round % 2 == 0;
+    double px[max_packet_width], py[max_packet_width];
+    const PolynomialSource* const* want[max_packet_width];
+    const PolynomialSource* const* got[max_packet_width];
+    for (int lane = 0; lane < count; ++lane) {
+      px[lane] = column(random) + 0.25;
+      const size_t r = runs ? static_cast<size_t>(lane) * rows.size() / static_cast<size_t>(count)
+                            : static_cast<size_t>(lane) % rows.size();
+      py[lane] = rows[r];
+      want[lane] = lanes.sources(px[lane], py[lane], lane);
+    }
+    packet.sources(px, py, count, got);
+    std::vector<std::pair<std::pair<size_t, int>, double>> found;
+    for (int lane = 0; lane < count; ++lane)
+      for (size_t o = 0; o < scene.objects.size(); ++o) {
+        ASSERT_EQ(got[lane][o] == nullptr, want[lane][o] == nullptr);
+        if (!want[lane][o]) continue;
+        RayQuery q;
+        q.t0 = 0.5;
+        q.t1 = 3.5;
+        q.t_offset = 4;
+        RayPolynomial got_p, want_p;
+        const bool ok = want[lane][o]->restrict(q, want_p);
+        ASSERT_EQ(got[lane][o]->restrict(q, got_p), ok);
+        if (!ok) continue;
+        ++compared;
+        EXPECT_EQ(got_p.c, want_p.c) << "lane " << lane << " object " << o;
+        EXPECT_EQ(got_p.degree, want_p.degree);
+        const std::pair<size_t, int> column{o, static_cast<int>(std::floor(px[lane]))};
+        const auto model = last_root.find(column);
+        const double hint = model == last_root.end() ? std::nan("") : model->second;
+        if (std::isnan(hint)) {
+          EXPECT_TRUE(std::isnan(want_p.hint));
+          EXPECT_TRUE(std::isnan(got_p.hint));
+        } else {
+          ++hinted;
+          // The query's s of that root: (t − t_offset − t0) / (t1 − t0).
+          EXPECT_EQ(want_p.hint, (hint - q.t_offset - q.t0) / (q.t1 - q.t0));
+          EXPECT_EQ(got_p.hint, want_p.hint);
+        }
+        // The same root (or miss) found on both, for the next rounds' hints.
+        std::optional<Root> root;
+        if (random() % 3 != 0) root = Root{root_t(random), 0};
+        want[lane][o]->found(q, root);
+        got[lane][o]->found(q, root);
+        found.emplace_back(column, root ? q.t_offset + root->t : std::nan(""));
+      }
+    for (const auto& [column, t] : found) last_root[column] = t;
+  }
+  EXPECT_GT(compared, 500);
+  EXPECT_GT(hinted, 100);
 }
 
 /// EmbreeScene::intersect_packet against intersect ray by ray, for rays from anywhere (not a

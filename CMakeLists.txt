@@ -81,7 +81,7 @@ set_source_files_properties(src/expr/batch_eval.cpp src/expr/batch_gradient.cpp 
 # roots grows one file per strategy family; a glob keeps parallel work off one CMake line.
 file(GLOB zs_roots_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/roots/*.cpp)
 zs_module(roots  SOURCES ${zs_roots_sources} DEPS zs_expr Boost::headers)
-zs_module(geom   SOURCES src/geom/bounds.cpp src/geom/bounds_wide.cpp src/geom/bricks.cpp src/geom/implicit.cpp src/geom/mesh.cpp src/geom/off_reader.cpp
+zs_module(geom   SOURCES src/geom/bounds.cpp src/geom/bounds_wide.cpp src/geom/bricks.cpp src/geom/implicit.cpp src/geom/implicit_surface.cpp src/geom/mesh.cpp src/geom/off_reader.cpp
                  src/geom/mesh_import.cpp src/geom/gltf_check.cpp
                  src/geom/inr_reader.cpp src/geom/volume.cpp
                  DEPS zs_roots assimp::assimp TBB::tbb nlohmann_json::nlohmann_json)

@@ -7,9 +7,6 @@
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
-#include "expr/batch_gradient.h"
-#include "math/dual.h"
-#include "math/interval.h"
 #include "math/transform.h"
 #include "roots/march_wide.h"
 #include "roots/restrict.h"
@@ -499,112 +496,6 @@ bool ImplicitObject::occluded_in(RayQuery& q, EvalStats& stats,
   const bool any = finder_->any_root(q, stats);
   q.polynomial = nullptr;  // `restricted` ends here
   return any;
-}
-
-glm::dvec3 ImplicitObject::object_gradient(const glm::dvec3& p, EvalStats& stats,
-                                           double& value) const {
-  using D = Dual<double, 3>;
-  const D f = field_.eval<D>(D::variable(p.x, 0), D::variable(p.y, 1), D::variable(p.z, 2));
-  ++stats.gradient_evals;
-  value = f.v;
-  return {f.d[0], f.d[1], f.d[2]};
-}
-
-SurfacePoint ImplicitObject::surface_at(const glm::dvec3& o, const glm::dvec3& d,
-                                        const Root& root, EvalStats& stats) const {
-  const glm::dvec3 lo = to_object_.point(o);
-  const glm::dvec3 ld = to_object_.vector(d);
-  const glm::dvec3 p = lo + root.t * ld;
-  double value = 0;
-  const glm::dvec3 g = object_gradient(p, stats, value);
-  return surface_from(o, d, root, ld, p, g, value, stats);
-}
-
-SurfacePoint ImplicitObject::surface_from(const glm::dvec3& o, const glm::dvec3& d,
-                                          const Root& root, const glm::dvec3& ld,
-                                          const glm::dvec3& p, glm::dvec3 g, double value,
-                                          EvalStats& stats) const {
-  SurfacePoint s;
-  double length = glm::length(g);
-  if (!(length > 0) || !std::isfinite(length)) {
-    // A singular point (node, cusp, apex): ∇f = 0 there. Central differences over a small
-    // stencil see the cone of directions around it and give the direction f grows fastest on
-    // average; if even that vanishes the surface faces the viewer.
-    s.singular = true;
-    const double h = 1e-4 * bounds_.diagonal();
-    for (int axis = 0; axis < 3; ++axis) {
-      glm::dvec3 e(0);
-      e[axis] = h;
-      const glm::dvec3 a = p + e, b = p - e;
-      g[axis] = field_.eval<double>(a.x, a.y, a.z) - field_.eval<double>(b.x, b.y, b.z);
-    }
-    stats.evals += 6;
-    length = glm::length(g);
-    if (!(length > 0) || !std::isfinite(length)) g = -ld, length = glm::length(ld);
-  }
-
-  glm::dvec3 n = normal_to_world_ * (g / length);
-  n = glm::normalize(n);
-  if (!is_finite(n)) n = -glm::normalize(d);
-  s.normal = n;
-  s.position = o + root.t * d;
-  s.object_position = p;
-  s.object_normal = g / length;
-  // The true hit lies within t_err along the ray; the double arithmetic of o + t·d adds a few
-  // ulps of the largest magnitude involved. A root found in float can also sit on the wrong side
-  // of the surface by more than its bracket: f in double, over |∇f|, is that first-order
-  // distance (in object units; the transform stretches it by at most its Frobenius norm).
-  const double magnitude = std::max({std::abs(s.position.x), std::abs(s.position.y),
-                                     std::abs(s.position.z), glm::length(o)});
-  double off_surface = std::isfinite(value) && !s.singular ? std::abs(value) / length : 0;
-  if (precision == Precision::single && !s.singular) {
-    // A float strategy sees f through float rounding: its zero set is a band as wide as that
-    // rounding, which a point interval evaluated in float bounds (outward rounding). Rays
-    // spawned from the hit must start beyond it, or they find the same surface at once.
-    using I = Interval<float>;
-    const I f = field_.eval<I>(I::enclosing(p.x, p.x), I::enclosing(p.y, p.y), I::enclosing(p.z, p.z));
-    if (std::isfinite(f.width())) off_surface += 2 * static_cast<double>(f.width()) / length;
-  }
-  s.position_error = root.t_err * glm::length(d) + off_surface * stretch_ +
-                     8 * std::numeric_limits<double>::epsilon() * magnitude;
-  return s;
-}
-
-void ImplicitObject::surfaces_at(int n, const glm::dvec3* o, const glm::dvec3* d,
-                                 const Root* roots, EvalStats& stats, SurfacePoint* out) const {
-  // Eight hits at a time share one vector evaluation of f and ∇f (expr/batch_gradient, each lane
-  // the bits of object_gradient); a group of 1 stays scalar, 2–4 use 4 lanes, 5–8 use 8. Unused
-  // lanes repeat the first point, so they cost nothing unusual (no NaN or subnormal slow path).
-  using D = Dual<double, 3>;
-  for (int first = 0; first < n; first += 8) {
-    const int count = std::min(8, n - first);
-    if (count == 1 || field_.empty()) {
-      for (int i = first; i < first + count; ++i) out[i] = surface_at(o[i], d[i], roots[i], stats);
-      continue;
-    }
-    glm::dvec3 ld[8], p[8];
-    alignas(64) double x[8], y[8], z[8];
-    for (int l = 0; l < 8; ++l) {
-      const int i = first + (l < count ? l : 0);
-      if (l < count) {
-        ld[l] = to_object_.vector(d[i]);
-        p[l] = to_object_.point(o[i]) + roots[i].t * ld[l];
-      }
-      const glm::dvec3& q = p[l < count ? l : 0];
-      x[l] = q.x, y[l] = q.y, z[l] = q.z;
-    }
-    D f[8];
-    if (count <= 4)
-      expr::eval_batch_gradient<4>(field_.program(), x, y, z, f);
-    else
-      expr::eval_batch_gradient<8>(field_.program(), x, y, z, f);
-    stats.gradient_evals += static_cast<uint64_t>(count);
-    for (int l = 0; l < count; ++l) {
-      const int i = first + l;
-      out[i] = surface_from(o[i], d[i], roots[i], ld[l], p[l], {f[l].d[0], f[l].d[1], f[l].d[2]},
-                            f[l].v, stats);
-    }
-  }
 }
 
 std::pair<glm::dvec3, glm::dvec3> ImplicitObject::world_box() const {

@@ -15,6 +15,7 @@
 #include "geom/bounds.h"
 #include "geom/bricks.h"
 #include "geom/placement.h"
+#include "math/dual.h"
 #include "roots/coherent.h"
 #include "roots/root_finder.h"
 
@@ -150,6 +151,15 @@ class ImplicitObject {
   SurfacePoint surface_from(const glm::dvec3& o, const glm::dvec3& d, const Root& root,
                             const glm::dvec3& ld, const glm::dvec3& p, glm::dvec3 g,
                             double value, EvalStats& stats) const;
+
+  /// surface_from for the lanes of surfaces_at's vector pass (f[l]: f and ∇f at p[l]), the
+  /// lanes side by side; each out[l] surface_from's bits.
+  void surfaces_from(int count, const glm::dvec3* o, const glm::dvec3* d, const Root* roots,
+                     const glm::dvec3* ld, const glm::dvec3* p, const Dual<double, 3>* f,
+                     EvalStats& stats, SurfacePoint* out) const;
+  /// What a float strategy's rounding adds to a hit's distance from the surface (object
+  /// units), at p where |∇f| = length.
+  double float_band(const glm::dvec3& p, double length) const;
 
   std::string name_;
   expr::Tape field_;

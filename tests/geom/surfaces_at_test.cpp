@@ -152,6 +152,29 @@ TEST(SurfacesAt, MatchesSurfaceAtOnEveryFieldAndPlacement) {
   }
 }
 
+TEST(SurfacesAt, MatchesSurfaceAtForAFloatStrategy) {
+  // A float strategy's hits carry the width of f's float rounding in their error bound
+  // (surface_from); the batch must add it too.
+  for (bool placed : {false, true}) {
+    ImplicitObject object("quartic", expr::compile(fields[0].equation, {}),
+                          Bounds::box({-1, -1, -1}, {1, 1, 1}), march(), "test",
+                          placed ? placement() : glm::dmat4(1.0));
+    object.precision = Precision::single;
+    const std::vector<Hit> all = hits(object, placed ? 7 : 8, 40);
+    expect_batches_match(object, all, placed ? "float placed" : "float identity", 0);
+    // The band is there: the bound exceeds the double strategy's for the same hits.
+    ImplicitObject in_double("quartic", expr::compile(fields[0].equation, {}),
+                             Bounds::box({-1, -1, -1}, {1, 1, 1}), march(), "test",
+                             placed ? placement() : glm::dmat4(1.0));
+    EvalStats stats;
+    int wider = 0;
+    for (const Hit& h : all)
+      wider += object.surface_at(h.o, h.d, h.root, stats).position_error >
+               in_double.surface_at(h.o, h.d, h.root, stats).position_error;
+    EXPECT_GT(wider, static_cast<int>(all.size()) / 2);
+  }
+}
+
 TEST(SurfacesAt, SphereNormalsAreTheRadii) {
   // Independent of surface_at: on the unit sphere the normal at p is p, and the hit is on it.
   const ImplicitObject sphere("sphere", expr::compile("x^2 + y^2 + z^2 - 1", {}),

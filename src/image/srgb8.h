@@ -33,15 +33,18 @@ inline const Srgb8Table& srgb8_table() {
 }
 
 /// The same code as srgb8_exact for every float, from the code at the start of its bucket and
-/// at most a step or two up past the boundaries inside it (a bucket spans 2^16 floats, under
-/// 1/128 of its values: at most about one boundary).
-inline uint8_t srgb8(float linear) {
+/// one step up past the boundary inside it, if any: a bucket spans 2^16 floats, at most 1/128
+/// of its values, and successive codes' first floats are at least 1/112 of their value apart
+/// (at 1, where the curve is flattest relative to its value), so a bucket holds at most one
+/// boundary past its first float (tests/image/srgb8_test.cpp checks every bucket). The step is a comparison added, not a branch: in a
+/// picture's smooth gradients a branch on it is taken at random. `table` is srgb8_table(),
+/// fetched once by a caller that encodes many pixels.
+inline uint8_t srgb8(float linear, const Srgb8Table& table) {
   if (!(linear > 0.0f)) return 0;  // also NaN, as srgb8_exact
   if (linear >= 1.0f) return 255;
-  const Srgb8Table& table = srgb8_table();
-  unsigned code = table.bucket[std::bit_cast<uint32_t>(linear) >> Srgb8Table::shift];
-  while (linear >= table.first[code + 1]) ++code;
-  return static_cast<uint8_t>(code);
+  const unsigned code = table.bucket[std::bit_cast<uint32_t>(linear) >> Srgb8Table::shift];
+  return static_cast<uint8_t>(code + (linear >= table.first[code + 1] ? 1u : 0u));
 }
+inline uint8_t srgb8(float linear) { return srgb8(linear, srgb8_table()); }
 
 }  // namespace zs

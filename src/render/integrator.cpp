@@ -95,11 +95,17 @@ struct Context {
   PacketShape packets{};  ///< camera rays by packets of this pixel block, or one by one
   bool packet_shading = false;  ///< packets' hits shaded together (render/packet_shade)
   bool display = false;  ///< [render] shading_space = "display" (write_pixel)
+  // Per-frame constants the pixel loop would otherwise fetch or compute per pixel.
+  FilmPlanes planes{};           ///< the film's (write_pixel)
+  int samples = 1;               ///< per pixel
+  double inv_samples = 1;        ///< 1 / samples, the factor of a pixel's average
+  int max_depth = 0;             ///< mirror bounces ([render] max_depth)
+  glm::dvec3 background{0};      ///< what an escaping ray sees without an environment
+  const Srgb8Table* srgb8 = nullptr;  ///< the sRGB code table (image/srgb8), for a film of codes
 };
 
 glm::dvec3 escaped(const Context& c, const glm::dvec3& direction, const RayCone& cone) {
-  return c.environment ? c.environment->radiance(direction, cone.spread)
-                       : c.scene.desc.render.background;
+  return c.environment ? c.environment->radiance(direction, cone.spread) : c.background;
 }
 
 /// The cone of a mirror ray leaving a hit at `distance` along a ray with cone `cone`: it starts
@@ -149,27 +155,16 @@ struct PixelSum {
   uint64_t evals = 0, unresolved = 0, steps = 0;  ///< the pixel's work, when the film keeps it
 };
 
-/// Adds one camera sample, its hit already found, to `pixel`: shading (unless `shaded` gives
-/// the hit's local shading already), reflections, volumes.
-void add_sample(const Context& c, const CameraRay& ray, const std::optional<SceneHit>& hit,
-                PixelSum& pixel, TileStats& stats, const ShadedSample* shaded = nullptr) {
+/// Adds the shaded sample `s` of a camera ray's hit to `pixel`: reflections, volumes (`fog`,
+/// marched before `color_before` was added to).
+void add_shaded(const Context& c, const CameraRay& ray, const ShadedSample& s,
+                const VolumeSegment& fog, const glm::dvec3& color_before, PixelSum& pixel,
+                TileStats& stats) {
   glm::dvec3& color = pixel.color;
-  const glm::dvec3 color_before = color;
-  const VolumeSegment fog = volumes_along(c, ray.origin, ray.direction, hit, stats);
-  if (!hit) {
-    ++stats.render.misses;
-    color += escaped(c, ray.direction, c.shading.camera_cone);
-    if (c.shading.volumes) through_volumes(fog, color_before, color);
-    return;
-  }
   ++stats.render.hits;
   ++pixel.hits;
-  const ShadedSample s =
-      shaded ? *shaded
-             : shade(c.shading, *hit, ray.direction, stats.objects, stats.shade,
-                     c.shading.camera_cone);
   color += s.color;
-  const int max_depth = c.scene.desc.render.max_depth;
+  const int max_depth = c.max_depth;
   if (max_depth > 0 && s.reflect != glm::dvec3(0)) {
     const glm::dvec3 r = ray.direction - 2 * glm::dot(ray.direction, s.normal) * s.normal;
     color += s.reflect * reflected(c, s.spawn_origin, r, max_depth - 1, stats,
@@ -178,6 +173,30 @@ void add_sample(const Context& c, const CameraRay& ray, const std::optional<Scen
   if (c.shading.volumes) through_volumes(fog, color_before, color);
   pixel.normal += s.normal;
   pixel.depth = std::min(pixel.depth, s.depth);
+}
+
+/// Adds one camera sample, its hit already found, to `pixel`: shading (unless `shaded` gives
+/// the hit's local shading already, read in place), reflections, volumes.
+void add_sample(const Context& c, const CameraRay& ray, const std::optional<SceneHit>& hit,
+                PixelSum& pixel, TileStats& stats, const ShadedSample* shaded = nullptr) {
+  glm::dvec3& color = pixel.color;
+  if (!hit && !c.shading.volumes) {  // the common miss: nothing to march
+    ++stats.render.misses;
+    color += escaped(c, ray.direction, c.shading.camera_cone);
+    return;
+  }
+  const glm::dvec3 color_before = color;
+  const VolumeSegment fog = volumes_along(c, ray.origin, ray.direction, hit, stats);
+  if (!hit) {
+    ++stats.render.misses;
+    color += escaped(c, ray.direction, c.shading.camera_cone);
+    through_volumes(fog, color_before, color);
+    return;
+  }
+  if (shaded) return add_shaded(c, ray, *shaded, fog, color_before, pixel, stats);
+  const ShadedSample s =
+      shade(c.shading, *hit, ray.direction, stats.objects, stats.shade, c.shading.camera_cone);
+  add_shaded(c, ray, s, fog, color_before, pixel, stats);
 }
 
 /// A colour channel as the film stores it: finite whatever the inputs did (NaN → 0, beyond
@@ -191,17 +210,20 @@ float film_radiance(double v, uint64_t& clamped) {
 /// The film's pixel (x, y) from the sum of its `samples`, finite (film_radiance). In display
 /// values ([render] shading_space) the average is a display value: the film, linear, gets its
 /// decoded equivalent.
-void write_pixel(Film& film, int x, int y, const PixelSum& p, int samples, bool display,
+void write_pixel(const Context& c, Film& film, int x, int y, const PixelSum& p,
                  uint64_t& clamped) {
-  const FilmPlanes planes = film.planes();
-  const double inv = 1.0 / samples;
+  const FilmPlanes& planes = c.planes;
+  const double inv = c.inv_samples;
   glm::vec3 rgb(film_radiance(p.color.r * inv, clamped), film_radiance(p.color.g * inv, clamped),
                 film_radiance(p.color.b * inv, clamped));
-  if (display)
+  if (c.display)
     for (int i = 0; i < 3; ++i) rgb[i] = srgb_decode(std::clamp(rgb[i], 0.0f, 1.0f));
   // A PNG's film holds the codes of these floats (the ones srgb8_rgb would encode) and no
   // linear colour: 3 bytes a pixel to fault in and write instead of 16.
-  if (planes.srgb8) film.srgb8(x, y) = {srgb8(rgb.r), srgb8(rgb.g), srgb8(rgb.b)};
+  if (planes.srgb8) {
+    const Srgb8Table& table = *c.srgb8;
+    film.srgb8(x, y) = {srgb8(rgb.r, table), srgb8(rgb.g, table), srgb8(rgb.b, table)};
+  }
   else film.rgba(x, y) = {rgb.r, rgb.g, rgb.b, static_cast<float>(p.hits * inv)};
   if (planes.depth) film.depth(x, y) = static_cast<float>(p.depth);
   if (planes.normal) {
@@ -225,13 +247,12 @@ void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, T
   set_embree_thread_state();
   const EmbreeScene& accel = c.accel;
   const Camera& camera = c.camera;
-  const int samples = c.scene.desc.render.samples;
+  const int samples = c.samples;
   const int x0 = (tile % grid.columns) * grid.size, y0 = (tile / grid.columns) * grid.size;
   const int x1 = std::min(x0 + grid.size, film.width()), y1 = std::min(y0 + grid.size, film.height());
   // Work per pixel: the counters' growth while the pixel is traced (only for a film that
   // keeps it).
-  const FilmPlanes planes = film.planes();
-  const bool count_work = planes.work();
+  const bool count_work = c.planes.work();
   auto evals = [&stats] {
     return tile_work(stats, &EvalStats::evals) + tile_work(stats, &EvalStats::gradient_evals);
   };
@@ -275,8 +296,8 @@ void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, T
           }
         }
         for (int lane = 0; lane < packet.count(); ++lane)
-          write_pixel(film, packet.pixel_x(lane), packet.pixel_y(lane), sums[lane], samples,
-                      c.display, stats.render.clamped_radiance);
+          write_pixel(c, film, packet.pixel_x(lane), packet.pixel_y(lane), sums[lane],
+                      stats.render.clamped_radiance);
       }
     return;
   }
@@ -302,7 +323,7 @@ void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, T
         pixel.unresolved = unresolved() - unresolved_before;
         pixel.steps = steps() - steps_before;
       }
-      write_pixel(film, x, y, pixel, samples, c.display, stats.render.clamped_radiance);
+      write_pixel(c, film, x, y, pixel, stats.render.clamped_radiance);
     }
   }
 }
@@ -382,7 +403,10 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
                         coherent.empty() ? nullptr : &coherent,
                         checked_packet_shape(options.packets),
                         packet_shading_on(options.packet_shadows),
-                        settings.shading_space == RenderDesc::ShadingSpace::display};
+                        settings.shading_space == RenderDesc::ShadingSpace::display,
+                        result.film.planes(), settings.samples, 1.0 / settings.samples,
+                        settings.max_depth, settings.background,
+                        options.planes.srgb8 ? &srgb8_table() : nullptr};
   const auto start = clock::now();
   const double cpu_start = process_cpu_seconds();
 

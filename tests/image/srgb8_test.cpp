@@ -70,6 +70,27 @@ TEST(Srgb8, TableMatchesTheDefinitionAroundEveryBoundaryAndOnASample) {
   EXPECT_EQ(decreases, 0);
 }
 
+// srgb8 steps at most once past the code at a bucket's start: no bucket may hold two code
+// boundaries past its first float (a table that did would give codes one too low there).
+TEST(Srgb8, NoBucketHoldsTwoBoundariesPastItsStart) {
+  const Srgb8Table& table = srgb8_table();
+  int crowded = 0, holding = 0;
+  for (uint32_t b = 0; b < table.bucket.size(); ++b) {
+    const uint32_t start = b << Srgb8Table::shift, end = (b + 1) << Srgb8Table::shift;
+    int inside = 0;
+    for (int k = 1; k < 256; ++k) {
+      const uint32_t bits = std::bit_cast<uint32_t>(table.first[k]);
+      if (bits > start && bits < end) ++inside;
+    }
+    if (inside > 1) ++crowded;
+    if (inside == 1) ++holding;
+  }
+  EXPECT_EQ(crowded, 0);
+  // Every boundary lies inside some bucket or at a bucket's start: 255 minus those at starts.
+  EXPECT_GT(holding, 200);
+  EXPECT_LE(holding, 255);
+}
+
 // Every float of [0, 1] (about 10^9; 10-40 s): the claim of srgb8.h in full. Disabled in the
 // suite for its time; run it with
 //   build/release/tests/zs_image_tests --gtest_also_run_disabled_tests --gtest_filter='*EveryFloat*'

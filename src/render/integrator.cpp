@@ -367,7 +367,7 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
   std::unique_ptr<Environment> environment;
   if (scene.desc.environment.kind != EnvironmentDesc::Kind::none)
     environment = std::make_unique<Environment>(scene.desc.environment, textures.get());
-  ShadeContext shading{scene, accel, textures.get(), {}, nullptr, nullptr, {}};
+  ShadeContext shading(scene, accel, textures.get());
   // Ray cones only where an image is looked up (the cost stays zero without one): each sample
   // covers 1/samples of its pixel, so its cone is the pixel's over √samples.
   if (textures) {

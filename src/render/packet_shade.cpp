@@ -18,7 +18,7 @@ void PacketShader::surface_points(const CameraPacket& packet, ObjectStats& eval)
     const std::optional<SceneHit>& hit = packet.hit(lane);
     if (!hit || done[lane]) continue;
     if (hit->kind == SceneHit::Kind::mesh) {
-      surfaces_[lane] = mesh_point(scene, *hit, context_.accel.frame_origin());
+      surfaces_[lane] = mesh_point(scene, *hit, context_.frame_origin);
       continue;
     }
     // This lane and the later ones on the same object (all of them at once, or with per-lane
@@ -45,7 +45,7 @@ void PacketShader::surface_points(const CameraPacket& packet, ObjectStats& eval)
     SurfacePoint points[max_packet_width];
     EvalStats& stats = count_work_ ? lane_stats_[lane][hit->object] : eval[hit->object];
     object.surfaces_at(n, origins, directions, roots, stats, points);
-    for (int k = 0; k < n; ++k) surfaces_[group[k]] = implicit_point(object, points[k]);
+    for (int k = 0; k < n; ++k) implicit_point(object, points[k], surfaces_[group[k]]);
   }
 }
 
@@ -53,10 +53,18 @@ void PacketShader::shade(const CameraPacket& packet, ObjectStats& eval, ShadeSta
   const Scene& scene = context_.scene;
   const int count = packet.count();
   surface_points(packet, eval);
-  for (int lane = 0; lane < count; ++lane)
-    if (packet.hit(lane))
-      points_[lane] = lit_point(context_, *packet.hit(lane), packet.ray(lane).direction,
-                                surfaces_[lane], stats, context_.camera_cone);
+  // The hit lanes, once: every stage below runs over them alone.
+  int hit_lanes[max_packet_width];
+  int hits = 0;
+  for (int lane = 0; lane < count; ++lane) {
+    work_[lane] = {};
+    if (packet.hit(lane)) hit_lanes[hits++] = lane;
+  }
+  for (int h = 0; h < hits; ++h) {
+    const int lane = hit_lanes[h];
+    lit_point(context_, *packet.hit(lane), packet.ray(lane).direction, surfaces_[lane], stats,
+              context_.camera_cone, points_[lane]);
+  }
   // Per light, the lanes whose shadow ray it casts go out as one packet; each lane then adds
   // the lights in scene order, as shade() does.
   for (size_t i = 0; i < scene.lights.size(); ++i) {
@@ -66,8 +74,9 @@ void PacketShader::shade(const CameraPacket& packet, ObjectStats& eval, ShadeSta
     LightRay* light_rays = light_rays_.data();
     int* lanes = shadow_lanes_.data();
     int n = 0;
-    for (int lane = 0; lane < count; ++lane) {
-      if (!packet.hit(lane) || !light_ray(light, points_[lane], light_rays[n])) continue;
+    for (int h = 0; h < hits; ++h) {
+      const int lane = hit_lanes[h];
+      if (!light_ray(light, points_[lane], light_rays[n])) continue;
       if (!light.shadows) {  // nothing can block it: lit as it is, as shade() does
         add_light(context_, light, light_rays[n], points_[lane], stats);
         continue;
@@ -89,10 +98,9 @@ void PacketShader::shade(const CameraPacket& packet, ObjectStats& eval, ShadeSta
     for (int k = 0; k < n; ++k)
       if (!blocked[k]) add_light(context_, light, light_rays[k], points_[lanes[k]], stats);
   }
-  for (int lane = 0; lane < count; ++lane) {
-    work_[lane] = {};
-    if (!packet.hit(lane)) continue;
-    samples_[lane] = shaded_sample(points_[lane]);
+  for (int h = 0; h < hits; ++h) {
+    const int lane = hit_lanes[h];
+    shaded_sample(points_[lane], samples_[lane]);
     if (count_work_) work_[lane] = CameraPacket::move_work(lane_stats_[lane], eval);
   }
 }

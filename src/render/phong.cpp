@@ -137,8 +137,14 @@ void spherical_coordinates(const glm::dvec3& p, double scale, double& s, double&
   t = (r > 0 ? std::acos(std::clamp(p.y / r, -1.0, 1.0)) / M_PI : 0.5) * scale;
 }
 
-ShadingPoint implicit_point(const ImplicitObject& object, const SurfacePoint& s) {
-  ShadingPoint p;
+ShadeContext::ShadeContext(const Scene& of, const EmbreeScene& tracer, const TextureCache* opened)
+    : scene(of),
+      accel(tracer),
+      textures(opened),
+      frame_origin(tracer.frame_origin()),
+      display(of.desc.render.shading_space == RenderDesc::ShadingSpace::display) {}
+
+void implicit_point(const ImplicitObject& object, const SurfacePoint& s, ShadingPoint& p) {
   p.position = s.position;
   p.geometric_normal = p.shading_normal = s.normal;
   p.position_error = s.position_error;
@@ -147,6 +153,14 @@ ShadingPoint implicit_point(const ImplicitObject& object, const SurfacePoint& s)
   p.singular = s.singular;
   p.object_position = s.object_position;
   p.object_normal = s.object_normal;
+  // What only meshes set: shading reads uv and colour only where these say so.
+  p.has_uv = false;
+  p.has_color = false;
+}
+
+ShadingPoint implicit_point(const ImplicitObject& object, const SurfacePoint& s) {
+  ShadingPoint p;
+  implicit_point(object, s, p);
   return p;
 }
 
@@ -185,9 +199,15 @@ ShadingPoint mesh_point(const Scene& scene, const SceneHit& hit, const glm::dvec
 
 LitPoint lit_point(const ShadeContext& context, const SceneHit& hit, const glm::dvec3& direction,
                    ShadingPoint& surface, ShadeStats& stats, const RayCone& cone) {
+  LitPoint point;
+  lit_point(context, hit, direction, surface, stats, cone, point);
+  return point;
+}
+
+void lit_point(const ShadeContext& context, const SceneHit& hit, const glm::dvec3& direction,
+               ShadingPoint& surface, ShadeStats& stats, const RayCone& cone, LitPoint& point) {
   const Scene& scene = context.scene;
   if (surface.singular) ++stats.singular_normals;
-  LitPoint point;
   // The side the viewer sees: for implicits f < 0 is the inside, seen when the ray runs along
   // ∇f; for meshes the back of the counter-clockwise front face.
   glm::dvec3 ng = surface.geometric_normal;
@@ -223,15 +243,13 @@ LitPoint lit_point(const ShadeContext& context, const SceneHit& hit, const glm::
   // normal can point into the surface.
   // Embree rounds the spawned origin to float in its frame (centred on the camera), so the
   // rounding to step over is that of p − frame origin.
-  const glm::dvec3& frame = context.accel.frame_origin();
-  point.spawn = p + offset_distance(p - frame, ng, surface.position_error) * ng;
+  point.spawn = p + offset_distance(p - context.frame_origin, ng, surface.position_error) * ng;
   point.view = -direction;
   point.n = n;
   point.ng = ng;
   point.depth = hit.root.t;
   point.color = point.ambient;
-  point.display = scene.desc.render.shading_space == RenderDesc::ShadingSpace::display;
-  return point;
+  point.display = context.display;
 }
 
 bool light_ray(const Light& light, const LitPoint& point, LightRay& ray) {
@@ -264,11 +282,20 @@ void add_light(const ShadeContext& context, const Light& light, const LightRay& 
                                        ray.to_light, point.view, ray.n_dot_l);
 }
 
-ShadedSample shaded_sample(const LitPoint& point) {
+void shaded_sample(const LitPoint& point, ShadedSample& sample) {
   // In display values a sample is clamped to 1 before the pixel averages it, as SURFER's
   // Shader.shade does (Color3f.clampMax(1)).
-  const glm::dvec3 color = point.display ? glm::min(point.color, glm::dvec3(1)) : point.color;
-  return {color, point.n, point.depth, point.material->reflect, point.spawn};
+  sample.color = point.display ? glm::min(point.color, glm::dvec3(1)) : point.color;
+  sample.normal = point.n;
+  sample.depth = point.depth;
+  sample.reflect = point.material->reflect;
+  sample.spawn_origin = point.spawn;
+}
+
+ShadedSample shaded_sample(const LitPoint& point) {
+  ShadedSample sample;
+  shaded_sample(point, sample);
+  return sample;
 }
 
 // Flattened: the stages inline into one function, as shade() was before it was staged (out of
@@ -279,7 +306,7 @@ ShadedSample shaded_sample(const LitPoint& point) {
   const Scene& scene = context.scene;
   ShadingPoint surface;
   if (hit.kind == SceneHit::Kind::mesh) {
-    surface = mesh_point(scene, hit, context.accel.frame_origin());
+    surface = mesh_point(scene, hit, context.frame_origin);
   } else {
     const ImplicitObject& object = *scene.objects[hit.object];
     surface = implicit_point(object, object.surface_at(hit.origin, hit.direction, hit.root,

@@ -37,6 +37,8 @@ struct ShadeStats {
 /// What shading reads besides the hit: the scene, its acceleration structure, and the opened
 /// textures (null, with no ids, when no material has one).
 struct ShadeContext {
+  ShadeContext(const Scene& of, const EmbreeScene& tracer, const TextureCache* opened);
+
   const Scene& scene;
   const EmbreeScene& accel;
   const TextureCache* textures = nullptr;
@@ -44,6 +46,9 @@ struct ShadeContext {
   const VolumeSet* volumes = nullptr;  ///< null when the scene has no volume
   const CoherentShadows* shadows = nullptr;  ///< shadow rays' restrictions per light, or null
   RayCone camera_cone;  ///< a camera sample's cone (render/footprint): the MIP level of textures
+  // Per-render constants of every hit's shading, read once here instead of per hit.
+  glm::dvec3 frame_origin{0};  ///< accel.frame_origin(): where spawned origins are rounded
+  bool display = false;        ///< [render] shading_space = "display"
 };
 
 /// Shades `hit` seen along `direction` (unit) by a ray whose cone is `cone` (texture
@@ -76,6 +81,9 @@ struct ShadingPoint {
 
 /// (a) An implicit hit's point from its SurfacePoint (ImplicitObject::surface_at / surfaces_at).
 ShadingPoint implicit_point(const ImplicitObject& object, const SurfacePoint& s);
+/// (a) The same, written into `p` (which may hold another hit's point): the fields shading
+/// reads of an implicit hit, and no mesh fields (no uv, no colour).
+void implicit_point(const ImplicitObject& object, const SurfacePoint& s, ShadingPoint& p);
 /// (a) A mesh hit's point; `frame_origin` is Embree's (EmbreeScene::frame_origin).
 ShadingPoint mesh_point(const Scene& scene, const SceneHit& hit, const glm::dvec3& frame_origin);
 
@@ -96,6 +104,9 @@ struct LitPoint {
 /// lighting; counts a singular normal.
 LitPoint lit_point(const ShadeContext& context, const SceneHit& hit, const glm::dvec3& direction,
                    ShadingPoint& surface, ShadeStats& stats, const RayCone& cone);
+/// (b) The same, written into `point` (every field; a packet's points are reused).
+void lit_point(const ShadeContext& context, const SceneHit& hit, const glm::dvec3& direction,
+               ShadingPoint& surface, ShadeStats& stats, const RayCone& cone, LitPoint& point);
 
 /// (c) The shadow ray from a lit point toward a light.
 struct LightRay {
@@ -113,6 +124,8 @@ void add_light(const ShadeContext& context, const Light& light, const LightRay& 
                LitPoint& point, ShadeStats& stats);
 /// (e) The shaded sample of a lit point (clamped to 1 in display values).
 ShadedSample shaded_sample(const LitPoint& point);
+/// (e) The same, written into `sample`.
+void shaded_sample(const LitPoint& point, ShadedSample& sample);
 
 /// Texture coordinates (s, t) of an object-space point for spherical mapping: s from the
 /// longitude about +y, t from the polar angle (t = 0 at +y), both times `scale`.

@@ -1,6 +1,7 @@
 #include "render/integrator.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -84,6 +85,13 @@ struct TileGrid {
   int count() const { return columns * rows; }
 };
 
+/// A pixel's colour as the film stores it: the sRGB codes (a film of codes) or linear RGBA.
+struct FilmColour {
+  std::array<uint8_t, 3> codes{};
+  std::array<float, 4> rgba{};
+  uint64_t clamped = 0;  ///< channels film_radiance changed
+};
+
 /// What the pixel loop reads: the scene and what was built for it.
 struct Context {
   const Scene& scene;
@@ -102,6 +110,9 @@ struct Context {
   int max_depth = 0;             ///< mirror bounces ([render] max_depth)
   glm::dvec3 background{0};      ///< what an escaping ray sees without an environment
   const Srgb8Table* srgb8 = nullptr;  ///< the sRGB code table (image/srgb8), for a film of codes
+  /// The film's colour of a pixel whose samples all missed, where that is one colour for the
+  /// frame (no environment, no volume: each sample adds the background); null otherwise.
+  const FilmColour* missed = nullptr;
 };
 
 glm::dvec3 escaped(const Context& c, const glm::dvec3& direction, const RayCone& cone) {
@@ -207,24 +218,36 @@ float film_radiance(double v, uint64_t& clamped) {
   return std::isnan(v) ? 0.0f : static_cast<float>(std::copysign(kMaxFilmRadiance, v));
 }
 
-/// The film's pixel (x, y) from the sum of its `samples`, finite (film_radiance). In display
+/// The film's colour of the sum `p` of a pixel's samples, finite (film_radiance). In display
 /// values ([render] shading_space) the average is a display value: the film, linear, gets its
 /// decoded equivalent.
-void write_pixel(const Context& c, Film& film, int x, int y, const PixelSum& p,
-                 uint64_t& clamped) {
-  const FilmPlanes& planes = c.planes;
+FilmColour film_colour(const Context& c, const PixelSum& p) {
+  FilmColour f;
   const double inv = c.inv_samples;
-  glm::vec3 rgb(film_radiance(p.color.r * inv, clamped), film_radiance(p.color.g * inv, clamped),
-                film_radiance(p.color.b * inv, clamped));
+  glm::vec3 rgb(film_radiance(p.color.r * inv, f.clamped), film_radiance(p.color.g * inv, f.clamped),
+                film_radiance(p.color.b * inv, f.clamped));
   if (c.display)
     for (int i = 0; i < 3; ++i) rgb[i] = srgb_decode(std::clamp(rgb[i], 0.0f, 1.0f));
   // A PNG's film holds the codes of these floats (the ones srgb8_rgb would encode) and no
   // linear colour: 3 bytes a pixel to fault in and write instead of 16.
-  if (planes.srgb8) {
+  if (c.planes.srgb8) {
     const Srgb8Table& table = *c.srgb8;
-    film.srgb8(x, y) = {srgb8(rgb.r, table), srgb8(rgb.g, table), srgb8(rgb.b, table)};
+    f.codes = {srgb8(rgb.r, table), srgb8(rgb.g, table), srgb8(rgb.b, table)};
+  } else {
+    f.rgba = {rgb.r, rgb.g, rgb.b, static_cast<float>(p.hits * inv)};
   }
-  else film.rgba(x, y) = {rgb.r, rgb.g, rgb.b, static_cast<float>(p.hits * inv)};
+  return f;
+}
+
+/// The film's pixel (x, y) from the sum `p` of its samples (film_colour; a pixel whose samples
+/// all missed takes the frame's one such colour when it is constant, Context::missed).
+void write_pixel(const Context& c, Film& film, int x, int y, const PixelSum& p,
+                 uint64_t& clamped) {
+  const FilmPlanes& planes = c.planes;
+  const FilmColour colour = c.missed && p.hits == 0 ? *c.missed : film_colour(c, p);
+  clamped += colour.clamped;
+  if (planes.srgb8) film.srgb8(x, y) = colour.codes;
+  else film.rgba(x, y) = colour.rgba;
   if (planes.depth) film.depth(x, y) = static_cast<float>(p.depth);
   if (planes.normal) {
     const double length = glm::length(p.normal);
@@ -399,7 +422,7 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
   const CoherentShadows& shadows = *shadows_built;
   for (size_t i = 0; i < objects.size(); ++i) coherent_stats[i] += shadow_stats[i];
   if (shadows.serves_any()) shading.shadows = &shadows;
-  const Context context{scene, accel, camera, environment.get(), shading,
+  Context context{scene, accel, camera, environment.get(), shading,
                         coherent.empty() ? nullptr : &coherent,
                         checked_packet_shape(options.packets),
                         packet_shading_on(options.packet_shadows),
@@ -407,6 +430,14 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
                         result.film.planes(), settings.samples, 1.0 / settings.samples,
                         settings.max_depth, settings.background,
                         options.planes.srgb8 ? &srgb8_table() : nullptr};
+  // A pixel that no sample hit, summed as add_sample sums its misses: its colour, once.
+  FilmColour missed;
+  if (!environment && !volumes) {
+    PixelSum none;
+    for (int k = 0; k < settings.samples; ++k) none.color += settings.background;
+    missed = film_colour(context, none);
+    context.missed = &missed;
+  }
   const auto start = clock::now();
   const double cpu_start = process_cpu_seconds();
 

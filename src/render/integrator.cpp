@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -60,6 +61,9 @@ void add(TileStats& into, const TileStats& t) {
 /// each, was 4096 of them at 1024²: ~600 page faults in the main thread before the loop.)
 struct WorkerStats {
   TileStats tile, sum;
+  /// The worker's packet shader (with packet shading), reused tile after tile: its lanes'
+  /// arrays are ~6 KB that a shader made per tile zeroed 1024 times a 512² frame.
+  std::unique_ptr<PacketShader> shader;
 };
 
 double radical_inverse_base2(uint32_t k) {
@@ -266,7 +270,8 @@ uint64_t tile_work(const TileStats& stats, uint64_t EvalStats::*counter) {
   return sum;
 }
 
-void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, TileStats& stats) {
+void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, TileStats& stats,
+                 PacketShader* shader) {
   set_embree_thread_state();
   const EmbreeScene& accel = c.accel;
   const Camera& camera = c.camera;
@@ -288,8 +293,6 @@ void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, T
     // shaded as a single ray is (with packet shading, the hits together, to the same bits). A
     // pixel's samples still add up in sample order.
     CameraPacket packet(accel, camera, coherent ? &*coherent : nullptr, c.packets, count_work);
-    std::optional<PacketShader> shader;
-    if (c.packet_shading) shader.emplace(c.shading, count_work);
     PixelSum sums[max_packet_width];
     for (int y = y0; y < y1; y += c.packets.height)
       for (int x = x0; x < x1; x += c.packets.width) {
@@ -447,6 +450,8 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
     WorkerStats w;
     w.tile.objects.resize(objects.size());
     w.sum.objects.resize(objects.size());
+    if (context.packets.on() && context.packet_shading)
+      w.shader = std::make_unique<PacketShader>(shading, context.planes.work());
     return w;
   });
   std::vector<double> doubling_sums(static_cast<size_t>(grid.count()), 0.0);
@@ -465,7 +470,7 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
                           w.tile.render = {};
                           w.tile.shade = {};
                           for (EvalStats& e : w.tile.objects) e = {};
-                          render_tile(context, grid, tile, result.film, w.tile);
+                          render_tile(context, grid, tile, result.film, w.tile, w.shader.get());
                           doubling_sums[static_cast<size_t>(tile)] =
                               w.tile.shade.volume.doubling_sum;
                           add(w.sum, w.tile);

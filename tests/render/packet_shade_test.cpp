@@ -3,6 +3,7 @@
 // time, bit for bit; EmbreeScene::occluded_packet against occluded lane by lane.
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <random>
 
@@ -46,6 +47,59 @@ TEST(Packets, PacketShadowsMatchSingleRays) {
   EXPECT_GT(single.stats.reflection_rays, 10u);
   EXPECT_GT(single.stats.volumes.shadow_samples, 100u);
   EXPECT_GT(single.stats.shadow_pencils, 0);
+}
+
+/// A packet shader is reused packet after packet (and, per worker thread, tile after tile), so
+/// a lane that held a coloured mesh's hit before must not tint an implicit hit now: the
+/// implicit point written in place forgets the mesh's colour and uv (render/phong).
+TEST(Packets, AReusedLaneForgetsTheMeshItHeldBefore) {
+  Scratch s;
+  std::ofstream(s.dir / "red.off") << "OFF\n4 1 0\n-0.7 -0.9 0\n0.7 -0.9 0\n0.7 0.9 0\n-0.7 0.9 0\n"
+                                      "4 0 1 2 3 255 0 0\n";
+  const Scene scene = s.scene(R"toml(
+[render]
+width = 48
+height = 20
+samples = 1
+tile_size = 16
+[camera]
+eye = [0, 0, 5]
+target = [0, 0, 0]
+fov = 30
+[material.plain]
+diffuse = [0.2, 0.6, 0.3]
+specular = [0, 0, 0]
+[[object]]
+name = "ball"
+equation = "x^2 + y^2 + z^2 - 0.64"
+bounds = { sphere = 0.9 }
+strategy = "sturm"
+material = "plain"
+transform = [{ translate = [0.55, 0, 0] }]
+[[object]]
+mesh = "red.off"
+material = "plain"
+transform = [{ translate = [-0.6, 0, 0.3] }]
+)toml");
+  const RenderResult single = render_with(scene, Hints::off, {}, 1, true);
+  // Both kinds in the picture, side by side along the packets' rows: red mesh pixels (the
+  // face colour times the diffuse colour, and the ambient that follows it, leave no green)
+  // and untinted sphere pixels (green from the diffuse colour; no specular anywhere).
+  int red = 0, untinted = 0;
+  for (int y = 0; y < single.film.height(); ++y)
+    for (int x = 0; x < single.film.width(); ++x) {
+      const auto& c = single.film.rgba(x, y);
+      if (c[3] == 0) continue;
+      if (c[1] == 0 && c[2] == 0 && c[0] > 0) ++red;
+      else if (c[1] > 0) ++untinted;
+    }
+  EXPECT_GT(red, 40);
+  EXPECT_GT(untinted, 40);
+  for (const PacketShape& shape : kShapes)
+    for (int threads : {1, 2})
+      expect_same_render(single, render_with(scene, Hints::off, shape, threads, true),
+                         std::to_string(shape.width) + "x" + std::to_string(shape.height) + ", " +
+                             std::to_string(threads) + " threads");
 }
 
 TEST(Packets, PacketShadowsSwitch) {

@@ -86,7 +86,8 @@ std::optional<Root> hinted_first_root(const RayPolynomial& p, double tolerance, 
 /// Sturm sequence: counts distinct roots in (t0, t1], bisects on counts to isolate the first one,
 /// then refines by Illinois on the polynomial. Double (tangent) roots are counted and found by
 /// the count bisection. Certificates decide most rays before a sequence is built
-/// (roots/exclusion: the root hint's, the [0, 1] Bernstein form's, its halving isolation's).
+/// (roots/exclusion: the root hint's, the [0, 1] Bernstein form's, its halving isolation's); a
+/// ray that needs the sequence counts once in EvalStats::fallbacks.
 class SturmFinder final : public RootFinder {
  public:
   explicit SturmFinder(const PolynomialOptions& options) : options_(options) {}

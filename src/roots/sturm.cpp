@@ -171,6 +171,9 @@ std::optional<Root> SturmFinder::solve(const RayQuery& q, EvalStats& stats, bool
                                           options_.tolerance / p.span, stats));
     }
   }
+  // What the certificates leave: the ray counts once in `fallbacks` (the object's --stats), the
+  // figure that says how many rays pay for a sequence.
+  ++stats.fallbacks;
   const SturmSequence sturm(p);
   const double p_one = p(1.0);
   const bool end_sign_change = (p.c[0] < 0) != (p_one < 0) || p_one == 0;

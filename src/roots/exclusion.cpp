@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "roots/fixed_degree.h"
 
@@ -42,23 +43,34 @@ constexpr RatioTable make_ratio_table() {
 constexpr RatioTable ratio_table = make_ratio_table();
 
 /// b_i = Σ_{j ≤ i} ratio·c_j for degree N (N > 0: the loops unrolled) or p.degree (N = 0), in
-/// the same order either way; returns max |b_i|.
+/// the same order either way, into f.b; f.largest = max |b_i|, f.clear from Σ|c_k| summed in
+/// k's order (roots/polynomial_wide sums it so too).
 template <int N>
-double convert(const RayPolynomial& p, double* b) {
+void convert(const RayPolynomial& p, BernsteinForm& f) {
   const int n = N > 0 ? N : p.degree;
   const auto& ratio = ratio_table[static_cast<size_t>(n)];
-  double largest = 0;
+  double largest = 0, sum = 0;
   for (int i = 0; i <= n; ++i) {
     const auto& row = ratio[static_cast<size_t>(i)];
     double s = 0;
     for (int j = 0; j <= i; ++j) s += row[static_cast<size_t>(j)] * p.c[static_cast<size_t>(j)];
-    b[i] = s;
+    f.b[static_cast<size_t>(i)] = s;
     largest = std::max(largest, std::abs(s));
+    sum += std::abs(p.c[static_cast<size_t>(i)]);
   }
-  return largest;
+  f.largest = largest;
+  f.clear = bernstein_clearance(bernstein_clearance_factor(n), sum);
 }
 
 }  // namespace
+
+double bernstein_clearance_factor(int degree) {
+  constexpr double u = std::numeric_limits<double>::epsilon() / 2;
+  const double n = degree;
+  // conversion, halvings, the coefficients' rounding, the hint's scaling (exclusion.h)
+  const double m = (n + 2) + isolation_max_depth * n + (2 * n + 1) + (n + 1);
+  return m * u / (1 - m * u);
+}
 
 const double* bernstein_weights(int n, int i) {
   return ratio_table[static_cast<size_t>(n)][static_cast<size_t>(i)].data();
@@ -67,23 +79,22 @@ const double* bernstein_weights(int n, int i) {
 BernsteinForm bernstein_form(const RayPolynomial& p) {
   BernsteinForm f;
   f.degree = p.degree;
-  double* b = f.b.data();
-  f.largest = with_every_degree(p.degree, [&](auto n) { return convert<n()>(p, b); });
+  with_every_degree(p.degree, [&](auto n) { convert<n()>(p, f); });
   return f;
 }
 
 BernsteinForm generic_kernels::bernstein_form(const RayPolynomial& p) {
   BernsteinForm f;
   f.degree = p.degree;
-  f.largest = convert<0>(p, f.b.data());
+  convert<0>(p, f);
   return f;
 }
 
-int certain_variations(const BernsteinForm& f, double margin) {
+int certain_variations(const BernsteinForm& f) {
   // b_0 = P(0) = c_0 exactly (no conversion rounds it), so any nonzero b_0 has a certain sign:
   // a ray that starts on a surface (a shadow ray leaving its hit point) has a tiny P(0) and is
   // still decided here, as the Sturm count of the same polynomial would decide it.
-  const double clear = margin * f.largest;
+  const double clear = f.clear;
   int changes = 0;
   for (int i = 0; i <= f.degree; ++i) {
     const double b = f.b[static_cast<size_t>(i)];
@@ -93,8 +104,8 @@ int certain_variations(const BernsteinForm& f, double margin) {
   return changes;
 }
 
-int certain_bernstein_variations(const RayPolynomial& p, double margin) {
-  return certain_variations(bernstein_form(p), margin);
+int certain_bernstein_variations(const RayPolynomial& p) {
+  return certain_variations(bernstein_form(p));
 }
 
 namespace {
@@ -128,15 +139,16 @@ ZS_SCALAR_LOOPS void halves_of(const BernsteinForm& f, BernsteinForm& left, Bern
   right.b = f.b;
   halve<N>(right.b.data(), left.b.data(), f.degree);
   left.largest = right.largest = f.largest;
+  left.clear = right.clear = f.clear;
 }
 
 /// certain_first_isolation for degree N = n (N > 0: fixed, the loops unrolled) or any n ≤
 /// RayPolynomial::max_degree (N = 0).
 template <int N>
-ZS_SCALAR_LOOPS BernsteinIsolation isolate(const BernsteinForm& f, int max_depth, double margin) {
+ZS_SCALAR_LOOPS BernsteinIsolation isolate(const BernsteinForm& f, int max_depth) {
   constexpr int size = N > 0 ? N + 1 : cap;
   const int n = N > 0 ? N : f.degree;
-  constexpr int max_levels = 16;
+  constexpr int max_levels = isolation_max_depth;
   max_depth = std::clamp(max_depth, 0, max_levels);
   // A depth-first search, left half first; the right halves wait on a stack, one per level.
   struct Leaf {
@@ -149,7 +161,7 @@ ZS_SCALAR_LOOPS BernsteinIsolation isolate(const BernsteinForm& f, int max_depth
   for (int i = 0; i <= n; ++i) leaf->b[i] = f.b[static_cast<size_t>(i)];
   leaf->lo = 0;
   leaf->depth = 0;
-  const double clear = margin * f.largest;
+  const double clear = f.clear;
   int halvings = 0;
   for (;;) {
     double* b = leaf->b;
@@ -194,22 +206,19 @@ void generic_kernels::bernstein_halves(const BernsteinForm& f, BernsteinForm& le
   halves_of<0>(f, left, right);
 }
 
-BernsteinIsolation certain_first_isolation(const BernsteinForm& p, int max_depth, double margin) {
-  return with_every_degree(p.degree, [&](auto n) { return isolate<n()>(p, max_depth, margin); });
+BernsteinIsolation certain_first_isolation(const BernsteinForm& p, int max_depth) {
+  return with_every_degree(p.degree, [&](auto n) { return isolate<n()>(p, max_depth); });
 }
 
-BernsteinIsolation generic_kernels::certain_first_isolation(const BernsteinForm& f, int max_depth,
-                                                            double margin) {
-  return isolate<0>(f, max_depth, margin);
+BernsteinIsolation generic_kernels::certain_first_isolation(const BernsteinForm& f, int max_depth) {
+  return isolate<0>(f, max_depth);
 }
 
-BernsteinIsolation certain_first_isolation(const RayPolynomial& p, int max_depth, double margin) {
-  return certain_first_isolation(bernstein_form(p), max_depth, margin);
+BernsteinIsolation certain_first_isolation(const RayPolynomial& p, int max_depth) {
+  return certain_first_isolation(bernstein_form(p), max_depth);
 }
 
-bool certainly_no_root(const RayPolynomial& p, double margin) {
-  return certain_bernstein_variations(p, margin) == 0;
-}
+bool certainly_no_root(const RayPolynomial& p) { return certain_bernstein_variations(p) == 0; }
 
 bool certain_sign_change(const RayPolynomial& p) {
   const double a = p.c[0], b = p(1.0);

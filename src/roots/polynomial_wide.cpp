@@ -62,7 +62,7 @@ class Chunk {
   }
 
   /// certain_bernstein_variations(P(b·u)) == 1: the coefficients scaled by b^k, converted as
-  /// bernstein_form does, every one beyond the margin (b_0 beyond 0) and one sign change.
+  /// bernstein_form does, every one beyond the clearance (b_0 beyond 0) and one sign change.
   M one_certain_variation(V b) const {
     V scaled[cap];
     scaled[0] = c_[0];
@@ -77,29 +77,28 @@ class Chunk {
   }
 
   /// certain_variations(bernstein_form(P)) of the coefficients c[0..n] per lane: the sign
-  /// changes, and in `certain` whether every coefficient is beyond the margin (b_0 beyond 0).
+  /// changes, and in `certain` whether every coefficient is beyond the clearance (b_0 beyond 0).
   V certain_variations(const V* c, M& certain) const {
     V bern[cap];
-    const V largest = bernstein(c, bern);
-    return judge(bern, clear(largest), true, certain);
+    const V clear = bernstein(c, bern);
+    return judge(bern, clear, true, certain);
   }
 
-  /// bernstein_form's coefficients bern[0..n] of c[0..n] per lane; returns their largest
-  /// magnitude.
+  /// bernstein_form's coefficients bern[0..n] of c[0..n] per lane; returns their clearance
+  /// (BernsteinForm::clear: Σ|c_k| in k's order).
   V bernstein(const V* c, V* bern) const {
-    V largest = hn::Zero(d_);
+    V sum = hn::Zero(d_);
     for (int i = 0; i <= n_; ++i) {
       const double* w = bernstein_weights(n_, i);
       V s = hn::Zero(d_);
       for (int j = 0; j <= i; ++j) s = hn::Add(s, hn::Mul(hn::Set(d_, w[j]), c[j]));
       bern[i] = s;
-      largest = hn::Max(largest, hn::Abs(s));
+      sum = hn::Add(sum, hn::Abs(c[i]));
     }
-    return largest;
+    // bernstein_clearance(factor, sum)
+    return hn::Add(hn::Mul(hn::Set(d_, bernstein_clearance_factor(n_)), sum),
+                   hn::Set(d_, std::numeric_limits<double>::min()));
   }
-
-  /// certain_variations' default margin times the largest Bernstein coefficient.
-  V clear(V largest) const { return hn::Mul(hn::Set(d_, 1e-6), largest); }
 
   /// A leaf of the isolation judged as isolate (roots/exclusion) judges it: the sign changes of
   /// bern[0..n], and in `certain` whether every coefficient is beyond `clear` (b_0, on a leaf
@@ -135,14 +134,14 @@ class Chunk {
   /// certainly share a sign; `crossing` when P(0) and P(1) certainly differ in sign (a root,
   /// for a shadow ray), and `one` when moreover the coefficients certainly change sign once (the
   /// only root, for a camera ray). P(1) in `p_end`.
-  /// The Bernstein form goes to `bern` and its largest magnitude to `largest`, and the
-  /// verdict on [0, 1] as a leaf of the isolation (certain, at most one change) to `decided`.
-  void certificates(M& none, M& crossing, M& one, V& p_end, V* bern, V& largest,
+  /// The Bernstein form goes to `bern` and its clearance to `clear`, and the verdict on [0, 1]
+  /// as a leaf of the isolation (certain, at most one change) to `decided`.
+  void certificates(M& none, M& crossing, M& one, V& p_end, V* bern, V& clear,
                     M& decided) const {
     const V zero = hn::Zero(d_), unit = hn::Set(d_, 1.0);
     M certain;
-    largest = bernstein(c_, bern);
-    const V changes = judge(bern, clear(largest), true, certain);
+    clear = bernstein(c_, bern);
+    const V changes = judge(bern, clear, true, certain);
     decided = hn::And(certain, hn::Le(changes, unit));
     none = hn::And(certain, hn::Eq(changes, zero));
     p_end = (*this)(unit);
@@ -352,9 +351,9 @@ struct Isolated {
 
 /// solve's isolation (certain_first_isolation) for the lanes of `open`, the tree built level by
 /// level in lanes while a lane's depth-first search needs the next one. `bern`: the Bernstein
-/// form on [0, 1], `root_one` the lanes whose form there has one certain change; with `values`,
-/// P at the ends of each lane's leaf.
-HWY_NOINLINE void isolate(const Chunk& p, unsigned open, const V* bern, V largest, M root_one,
+/// form on [0, 1], `clear` its clearance, `root_one` the lanes whose form there has one certain
+/// change; with `values`, P at the ends of each lane's leaf.
+HWY_NOINLINE void isolate(const Chunk& p, unsigned open, const V* bern, V clear, M root_one,
                           bool values, Isolated& out) {
   const D& d = p.tag();
   const V zero = hn::Zero(d), unit = hn::Set(d, 1.0);
@@ -365,7 +364,6 @@ HWY_NOINLINE void isolate(const Chunk& p, unsigned open, const V* bern, V larges
   uint8_t bits[8] = {};
   hn::StoreMaskBits(d, root_one, bits);
   v.one[0][0] = bits[0];
-  const V clear = p.clear(largest);
   // Only the children of a node some open lane's search found undecided are built: no lane's
   // search reaches the others (their verdicts stay 0, and their children unbuilt).
   bool built[2][1 << lane_isolation_depth] = {{true}};
@@ -416,8 +414,8 @@ void any_chunk(const PolynomialLanes& lanes, size_t l0, AnyLanes& out) {
   const Chunk p(lanes, l0);
   const D& d = p.tag();
   M none, root, one, decided;
-  V p_end, bern[cap], largest;
-  p.certificates(none, root, one, p_end, bern, largest, decided);
+  V p_end, bern[cap], clear;
+  p.certificates(none, root, one, p_end, bern, clear, decided);
   uint8_t none_bits[8] = {}, root_bits[8] = {};
   hn::StoreMaskBits(d, none, none_bits);
   hn::StoreMaskBits(d, root, root_bits);
@@ -425,7 +423,7 @@ void any_chunk(const PolynomialLanes& lanes, size_t l0, AnyLanes& out) {
   // solve's isolation for the rest: no root, or a leaf holding one (a root for a shadow ray).
   Isolated isolated;
   if (const unsigned open = active & ~(none_bits[0] | root_bits[0]))
-    isolate(p, open, bern, largest, hn::AndNot(none, decided), false, isolated);
+    isolate(p, open, bern, clear, hn::AndNot(none, decided), false, isolated);
   for (size_t l = 0; l < p.lanes(); ++l) {
     if (!((active >> l) & 1u)) continue;
     const unsigned none_here = (none_bits[0] | isolated.none) >> l;
@@ -443,14 +441,14 @@ void first_chunk(const PolynomialLanes& lanes, size_t l0, FirstLanes& out) {
   const size_t count = p.lanes();
   const V zero = hn::Zero(d), unit = hn::Set(d, 1.0);
   M none, crossing, one, decided;
-  V p_end, largest, bern[cap];
-  p.certificates(none, crossing, one, p_end, bern, largest, decided);
+  V p_end, clear, bern[cap];
+  p.certificates(none, crossing, one, p_end, bern, clear, decided);
   const unsigned active = (lanes.active >> l0) & ((1u << count) - 1);
   uint8_t bits[8] = {};
   hn::StoreMaskBits(d, hn::Or(none, one), bits);
   Isolated isolated;
   if (const unsigned open = active & ~bits[0])
-    isolate(p, open, bern, largest, hn::AndNot(none, decided), true, isolated);
+    isolate(p, open, bern, clear, hn::AndNot(none, decided), true, isolated);
   // The one root: Illinois from [0, 1] and P(0), P(1); or, for an isolated leaf with a sign
   // change between its ends (neither 0), from the leaf.
   ChunkResult r;

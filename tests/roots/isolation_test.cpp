@@ -75,14 +75,17 @@ TEST(BernsteinIsolation, NoRealRootBetweenTwoSheets) {
   const RayPolynomial pair = from_roots({-0.5, 1.8}, {{0.5, 0.08}});
   EXPECT_NE(certain_bernstein_variations(pair), 0);
   EXPECT_EQ(certain_first_isolation(pair, 6).kind, Kind::none);
-  // Too close to a tangent for the halvings allowed: undecided, never "none" or "one". At
-  // the dyadic 0.5 the halves' coefficients are ≥ 1e-10 > 0, so only the margin (far above
-  // rounding, 1e-6·max|b|) keeps them undecided: P's minimum is within what rounding of a
-  // restriction could move.
-  for (double centre : {0.4, 0.5}) {
-    const RayPolynomial near_tangent = from_roots({}, {{centre, 1e-5}});
-    EXPECT_EQ(certain_first_isolation(near_tangent, 6).kind, Kind::undecided) << centre;
-  }
+  // A pair 1e-5 off the axis at the dyadic 0.5: the halves' coefficients there are ≥ 1e-10,
+  // far beyond their rounding (the clearance, ~1e-14 here), so the isolation proves P > 0 at
+  // once — a near-tangent that is a miss, as P says.
+  EXPECT_EQ(certain_first_isolation(from_roots({}, {{0.5, 1e-5}}), 6).kind, Kind::none);
+  // Off a dyadic point the leaf holding 0.4 keeps two variations to depth 6: too close to a
+  // tangent for the halvings allowed, undecided (never "none" or "one").
+  EXPECT_EQ(certain_first_isolation(from_roots({}, {{0.4, 1e-5}}), 6).kind, Kind::undecided);
+  // A pair 1e-8 off: P's minimum 1e-16 is within rounding, and only the clearance keeps the
+  // leaves at 0.5 undecided at any depth.
+  EXPECT_EQ(certain_first_isolation(from_roots({}, {{0.5, 1e-8}}), isolation_max_depth).kind,
+            Kind::undecided);
   // A double root (a tangent ray): never excluded.
   EXPECT_EQ(certain_first_isolation(from_roots({0.4, 0.4, 3}), 8).kind, Kind::undecided);
 }
@@ -160,6 +163,70 @@ TEST(BernsteinKernels, EveryDegreeGivesTheGenericLoopsBits) {
         EXPECT_EQ(a.halvings, b.halvings) << degree;
       }
     }
+}
+
+/// De Casteljau's halving at ½ in long double: left[0..n] and b the halves, as
+/// bernstein_halves does in double.
+void halve_long(std::vector<long double>& b, std::vector<long double>& left) {
+  const size_t n = b.size() - 1;
+  std::vector<long double> w = b;
+  left.assign(n + 1, 0);
+  left[0] = w[0];
+  for (size_t level = 1; level <= n; ++level) {
+    for (size_t i = 0; i + level <= n; ++i) w[i] = 0.5L * (w[i] + w[i + 1]);
+    left[level] = w[0];
+  }
+  b = w;
+}
+
+// The clearance bounds the rounding of the conversion and of isolation_max_depth halvings (the
+// coefficients themselves taken as exact): the same steps in long double (64-bit mantissa,
+// 2^11 times finer) stay within it of the double ones, down random paths of halves. The
+// polynomials have their roots clustered round ½, so their monomial coefficients nearly cancel
+// on [0, 1] (Σ|c_k| up to 10⁵ × max|b_i|): a clearance scaled by max|b_i| does not hold.
+TEST(BernsteinForm, TheClearanceBoundsTheRoundingOfConversionAndHalvings) {
+  std::mt19937 random(17);
+  std::uniform_real_distribution<double> near_half(0.35, 0.65), unit(0, 1);
+  double worst = 0;  // the largest error seen, as a fraction of the clearance
+  for (int degree = 2; degree <= RayPolynomial::max_degree; ++degree)
+    for (int trial = 0; trial < 40; ++trial) {
+      std::vector<double> roots(static_cast<size_t>(degree));
+      for (double& r : roots) r = near_half(random);
+      const RayPolynomial p = from_roots(roots);
+      BernsteinForm f = bernstein_form(p);
+      double sum = 0;
+      for (int k = 0; k <= degree; ++k) sum += std::abs(p.c[static_cast<size_t>(k)]);
+      ASSERT_EQ(f.clear, bernstein_clearance(bernstein_clearance_factor(degree), sum));
+      std::vector<long double> exact(static_cast<size_t>(degree) + 1), left;
+      for (int i = 0; i <= degree; ++i) {
+        long double b = 0;
+        for (int j = 0; j <= i; ++j) {
+          long double weight = 1;  // C(i, j)/C(n, j) = Π_{k<j} (i − k)/(n − k)
+          for (int k = 0; k < j; ++k) weight = weight * (i - k) / (degree - k);
+          b += weight * p.c[static_cast<size_t>(j)];
+        }
+        exact[static_cast<size_t>(i)] = b;
+      }
+      for (int depth = 0;; ++depth) {
+        for (int i = 0; i <= degree; ++i) {
+          const double error = static_cast<double>(std::abs(f.b[static_cast<size_t>(i)] -
+                                                            exact[static_cast<size_t>(i)]));
+          EXPECT_LE(error, f.clear) << "degree " << degree << " depth " << depth << " b_" << i;
+          worst = std::max(worst, error / f.clear);
+        }
+        if (depth == isolation_max_depth) break;
+        BernsteinForm l, r;
+        bernstein_halves(f, l, r);
+        halve_long(exact, left);  // exact becomes the right half
+        if (unit(random) < 0.5) {
+          f = l;
+          exact = left;
+        } else {
+          f = r;
+        }
+      }
+    }
+  RecordProperty("worst_error_over_clearance", std::to_string(worst));
 }
 
 // Random polynomials of degree 2…12 from real roots and complex pairs: whatever the isolation

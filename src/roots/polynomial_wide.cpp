@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "roots/exclusion.h"
+#include "roots/fixed_degree.h"
 #include "roots/polynomial.h"
 
 #ifndef HWY_DISABLED_TARGETS
@@ -116,18 +117,30 @@ class Chunk {
   }
 
   /// exclusion's halve: de Casteljau at ½ of b[0..n], the left half into `left`, the right
-  /// half into `right`.
+  /// half into `right`; per degree (roots/fixed_degree), as exclusion's kernels are, so the
+  /// triangle stays in registers (the generic loop's stores and reloads were most of the
+  /// isolation's time).
   void halve(const V* b, V* left, V* right) const {
+    with_every_degree(n_, [&](auto n) { halve_kernel<n()>(b, left, right); });
+  }
+
+  /// halve for degree N (N > 0: fixed, the loops unrolled) or n_ (N = 0), the same operations
+  /// in the same order either way.
+  template <int N>
+  HWY_INLINE void halve_kernel(const V* b, V* left, V* right) const {
+    constexpr int size = N > 0 ? N + 1 : cap;
+    const int n = N > 0 ? N : n_;
     const V half = hn::Set(d_, 0.5);
-    V w[cap];
-    w[0] = b[0];
-    for (int i = 1; i <= n_; ++i) w[i] = b[i];
+    V w[size] = {};  // zeros past n: what GCC cannot see set is set
+    for (int i = 0; i <= n; ++i) w[i] = b[i];
     left[0] = w[0];
-    for (int level = 1; level <= n_; ++level) {
-      for (int i = 0; i <= n_ - level; ++i) w[i] = hn::Mul(half, hn::Add(w[i], w[i + 1]));
+#pragma GCC unroll 16
+    for (int level = 1; level <= n; ++level) {
+#pragma GCC unroll 16
+      for (int i = 0; i <= n - level; ++i) w[i] = hn::Mul(half, hn::Add(w[i], w[i + 1]));
       left[level] = w[0];
     }
-    for (int i = 0; i <= n_; ++i) right[i] = w[i];
+    for (int i = 0; i <= n; ++i) right[i] = w[i];
   }
 
   /// SturmFinder::solve's certificates on [0, 1]: `none` when the Bernstein coefficients

@@ -104,6 +104,9 @@ class SturmFinder final : public RootFinder {
 
  private:
   std::optional<Root> solve(const RayQuery& query, EvalStats& stats, bool any) const;
+  /// solve's last step, for a ray every certificate left: the Sturm sequence's count
+  /// bisection (counted in `fallbacks`).
+  std::optional<Root> sequence_search(const RayPolynomial& p, EvalStats& stats, bool any) const;
   PolynomialOptions options_;
 };
 

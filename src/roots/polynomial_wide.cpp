@@ -404,9 +404,9 @@ HWY_NOINLINE void isolate(const Chunk& p, unsigned open, const V* bern, V clear,
       if (!((open >> l) & 1u)) continue;
       int h = 0, leaf[2] = {0, 0};
       const int r = visit(v, static_cast<int>(l), 0, 0, depth, h, leaf);
+      out.halvings[l] = h;  // for a lane left undecided too: the sequence's ray counts them
       if (r == 2) continue;
       open &= ~(1u << l);
-      out.halvings[l] = h;
       if (r == 0) {
         out.none |= 1u << l;
       } else {

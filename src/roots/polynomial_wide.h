@@ -56,22 +56,21 @@ enum class AnyOutcome : uint8_t {
 
 struct AnyLanes {
   AnyOutcome outcome[PolynomialLanes::lanes];
-  int halvings[PolynomialLanes::lanes];  ///< the isolation's, for `none` and `root` (solve's steps)
+  int halvings[PolynomialLanes::lanes];  ///< the isolation's (solve's steps), also for `undecided`
 };
 
-/// The levels of the isolation's tree certain_first_roots builds in lanes: every node to this
-/// depth (2^depth − 1 halvings a vector, a level only when a lane's search reaches it), enough
-/// for most rays the certificates on [0, 1] leave (Barth's sextic and octic: ~2 halvings a ray;
-/// measured on the sextic's frame, 4 levels cost 3 % less isolation CPU than 3); a lane whose
-/// search goes deeper is the scalar path's. A lane decided within it is decided as certain_first_isolation to this depth decides
-/// it, and so as sturm's deeper search does (the same leaves, visited in the same order).
-inline constexpr int lane_isolation_depth = 4;
+/// The levels of the isolation's tree certain_first_roots builds in lanes: sturm's whole
+/// isolation (a node is halved only when some lane's depth-first search reaches it undecided),
+/// so a lane decided here is decided as certain_first_isolation to sturm_isolation_depth
+/// decides it (the same leaves, visited in the same order), and a lane left undecided goes
+/// straight to the Sturm sequence (SturmFinder::sequence_search), the halvings counted.
+inline constexpr int lane_isolation_depth = sturm_isolation_depth;
 
 /// What certain_first_roots decided: `none` (bit l: lane l certainly has no root in [0, 1]),
 /// and in `refined` the lanes whose one root was refined (`root`, from [0, 1] or the leaf of
 /// the isolation holding it: its brackets +1), handed back (`scalar`), or left to the full
-/// search (`uncertified`, also `none`'s); `halvings`: the isolation's, for `none` and `root`
-/// (solve's steps).
+/// search (`uncertified`, also `none`'s); `halvings`: the isolation's (solve's steps), for
+/// every lane.
 struct FirstLanes {
   unsigned none = 0;
   HintedLanes refined;
@@ -81,11 +80,10 @@ struct FirstLanes {
 /// SturmFinder::first_root's steps after the hint, for each active lane of `p`: no root
 /// (certain_variations of the Bernstein form on [0, 1] is 0), or exactly one with a sign change
 /// (it is 1 and certain_sign_change holds), refined from [0, 1] by Illinois; else the Bernstein
-/// isolation (certain_first_isolation to sturm_isolation_depth) while it stays within its
-/// first levels: no root, or the leaf of the first one refined by Illinois when P changes sign
-/// between its ends. Lanes that need more (a deeper search, the Sturm sequence) are left.
+/// isolation (certain_first_isolation to sturm_isolation_depth): no root, or the leaf of the
+/// first one refined by Illinois when P changes sign between its ends. Lanes that need more
+/// (the Sturm sequence) are left.
 void certain_first_roots(const PolynomialLanes& p, FirstLanes& out);
-static_assert(lane_isolation_depth < sturm_isolation_depth);
 
 /// SturmFinder::any_root's first certificates (certain_variations of the Bernstein form on
 /// [0, 1], then certain_sign_change) for each active lane of `p`, then the Bernstein isolation

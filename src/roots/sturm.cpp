@@ -171,6 +171,11 @@ std::optional<Root> SturmFinder::solve(const RayQuery& q, EvalStats& stats, bool
                                           options_.tolerance / p.span, stats));
     }
   }
+  return sequence_search(p, stats, any);
+}
+
+std::optional<Root> SturmFinder::sequence_search(const RayPolynomial& p, EvalStats& stats,
+                                                 bool any) const {
   // What the certificates leave: the ray counts once in `fallbacks` (the object's --stats), the
   // figure that says how many rays pay for a sequence.
   ++stats.fallbacks;
@@ -317,8 +322,16 @@ void SturmFinder::first_roots_restricted(const RayQuery* const* queries, int cou
       roots[i] = polys[i]->root_of(decided.refined.bracket[i]);
       continue;
     }
-    // The full search, without the hint that proved nothing; it converts to Bernstein form and
-    // checks [0, 1]'s certificates again (undecided above) before it isolates.
+    // The lanes ran every certificate solve runs before the sequence (the isolation to its
+    // full depth): the sequence decides, with the halvings the isolation counted.
+    if (decided.refined.outcome[i] == HintedOutcome::uncertified) {
+      ++s.coherent;
+      s.steps += static_cast<uint64_t>(decided.halvings[i]);
+      roots[i] = sequence_search(*polys[i], s, false);
+      continue;
+    }
+    // The refinement needs the scalar path: the full search, without the hint that proved
+    // nothing.
     RayPolynomial unhinted = *polys[i];
     unhinted.hint = std::numeric_limits<double>::quiet_NaN();
     RayQuery q = *queries[i];
@@ -336,8 +349,14 @@ void SturmFinder::any_roots_restricted(const RayQuery* const* queries, int count
   certain_any_roots(lanes, decided);
   for (int i = 0; i < count; ++i) {
     EvalStats& s = *stats[i];
-    if (!polys[i] || decided.outcome[i] == AnyOutcome::undecided) {
+    if (!polys[i]) {
       any[i] = solve(*queries[i], s, true).has_value();
+      continue;
+    }
+    if (decided.outcome[i] == AnyOutcome::undecided) {  // as in first_roots_restricted
+      ++s.coherent;
+      s.steps += static_cast<uint64_t>(decided.halvings[i]);
+      any[i] = sequence_search(*polys[i], s, true).has_value();
       continue;
     }
     ++s.coherent;  // restrict_to_ray's count

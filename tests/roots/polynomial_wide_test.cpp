@@ -216,7 +216,7 @@ RayPolynomial near_pair(Random& rng, int degree, int* inside = nullptr) {
 
 TEST(PolynomialWide, ShadowLanesTakeAnyRootsCertificatesAndIsolation) {
   // Each lane's verdict is the scalar steps' (certain_variations of the Bernstein form, then
-  // certain_sign_change, then the isolation within lane_isolation_depth levels), and agrees
+  // certain_sign_change, then the isolation to lane_isolation_depth, sturm's), and agrees
   // with the roots the polynomial was built from: none means no root in [0, 1]; a root by the
   // ends' signs an odd number of them in (0, 1), by the isolation at least one.
   const auto targets = testing_support::hwy_targets();
@@ -260,7 +260,8 @@ TEST(PolynomialWide, ShadowLanesTakeAnyRootsCertificatesAndIsolation) {
           const bool isolated_none = isolated && isolation.kind == BernsteinIsolation::Kind::none;
           const bool isolated_root = isolated && isolation.kind == BernsteinIsolation::Kind::one;
           const std::string what = "degree " + std::to_string(degree) + " lane " + std::to_string(i);
-          EXPECT_EQ(got.halvings[i], isolated_none || isolated_root ? isolation.halvings : 0) << what;
+          // Every isolated lane's halvings, an undecided one's too (the sequence's ray counts them).
+          EXPECT_EQ(got.halvings[i], isolated ? isolation.halvings : 0) << what;
           switch (got.outcome[i]) {
             case AnyOutcome::none:
               ++none;
@@ -286,7 +287,7 @@ TEST(PolynomialWide, ShadowLanesTakeAnyRootsCertificatesAndIsolation) {
       }
     EXPECT_GT(none, 300);
     EXPECT_GT(root, 1000);
-    EXPECT_GT(undecided, 100);
+    EXPECT_GT(undecided, 50);
     EXPECT_GT(isolated_nones, 50);
     EXPECT_GT(isolated_roots, 100);
   }
@@ -296,9 +297,9 @@ TEST(PolynomialWide, ShadowLanesTakeAnyRootsCertificatesAndIsolation) {
 TEST(PolynomialWide, UnhintedCameraLanesTakeFirstRootsCertificatesAndIsolation) {
   // After the hint, solve's next steps: no root when the Bernstein form certainly has no sign
   // change; with exactly one and a certain sign change between the ends, Illinois from [0, 1];
-  // else the Bernstein isolation, in lanes while it stays within lane_isolation_depth levels —
-  // each lane the scalar steps' verdict (certain_first_isolation to that depth, which must
-  // agree with sturm's deeper one), halvings and refine_sign_change's bracket to the bit.
+  // else the Bernstein isolation to lane_isolation_depth (sturm's) — each lane the scalar
+  // steps' verdict (certain_first_isolation to that depth), halvings (an undecided lane's too)
+  // and refine_sign_change's bracket to the bit.
   for (int64_t target : testing_support::hwy_targets()) {
     hwy::SetSupportedTargetsForTest(target);
     SCOPED_TRACE(hwy::TargetName(target));
@@ -371,9 +372,10 @@ TEST(PolynomialWide, UnhintedCameraLanesTakeFirstRootsCertificatesAndIsolation) 
             EXPECT_EQ(static_cast<uint64_t>(got.refined.refine_iterations[i]), stats.refine_iterations) << what;
             continue;
           }
-          ++open;  // the scalar path's: deeper, or no sign change at the leaf's ends
+          ++open;  // the sequence's: undecided, or no sign change at the leaf's ends
           EXPECT_FALSE(got_none) << what;
           EXPECT_FALSE(got_root) << what;
+          EXPECT_EQ(got.halvings[i], shallow.halvings) << what;
         }
       }
     EXPECT_GT(none, 300);
@@ -381,6 +383,71 @@ TEST(PolynomialWide, UnhintedCameraLanesTakeFirstRootsCertificatesAndIsolation) 
     EXPECT_GT(isolated_none, 300);
     EXPECT_GT(isolated_root, 300);
     EXPECT_GT(open, 100);
+  }
+  hwy::SetSupportedTargetsForTest(0);
+}
+
+// SturmFinder's calls for eight restricted rays at once (the lanes, then the Sturm sequence
+// alone for the lanes they leave) against first_root and any_root ray by ray: the same roots to
+// the bit and the same counts, on every degree, with close pairs and near misses that the
+// isolation to sturm_isolation_depth cannot separate (they build a sequence: `fallbacks`).
+TEST(PolynomialWide, RestrictedRaysTogetherAreTheOneRayCalls) {
+  const SturmFinder sturm(PolynomialOptions{});
+  for (int64_t target : testing_support::hwy_targets()) {
+    hwy::SetSupportedTargetsForTest(target);
+    SCOPED_TRACE(hwy::TargetName(target));
+    Random rng(23);
+    uint64_t sequences = 0, hits = 0;
+    for (int degree = 2; degree <= RayPolynomial::max_degree; ++degree)
+      for (int batch = 0; batch < 20; ++batch) {
+        RayPolynomial polys[PolynomialLanes::lanes];
+        RayQuery queries[PolynomialLanes::lanes];
+        const RayQuery* pointers[PolynomialLanes::lanes];
+        for (int i = 0; i < PolynomialLanes::lanes; ++i) {
+          const double at = rng.uniform(0.05, 0.9);
+          if (i % 3 == 0) {  // two roots 1e-4 … 1e-2 apart: closer than a depth-6 leaf
+            std::vector<double> roots = {at, at + std::pow(10.0, rng.uniform(-4, -2))}, complex;
+            while (static_cast<int>(roots.size() + 2 * complex.size()) < degree) {
+              if (degree - static_cast<int>(roots.size() + 2 * complex.size()) >= 2) complex.push_back(rng.uniform(0.05, 2));
+              else roots.push_back(rng.uniform(-2, -0.01));
+            }
+            polys[i] = from_roots(roots, complex, rng.uniform() < 0.5 ? -1 : 1);
+          } else {
+            polys[i] = i % 3 == 1 ? near_pair(rng, degree) : random_polynomial(rng, degree, at);
+          }
+          polys[i].hint = i % 2 ? at + rng.uniform(-0.01, 0.01) : std::numeric_limits<double>::quiet_NaN();
+          queries[i].t0 = polys[i].t0;
+          queries[i].t1 = polys[i].t0 + polys[i].span;
+          queries[i].polynomial = &polys[i];
+          pointers[i] = &queries[i];
+        }
+        std::optional<Root> roots[PolynomialLanes::lanes];
+        bool any[PolynomialLanes::lanes];
+        EvalStats first_stats[PolynomialLanes::lanes], any_stats[PolynomialLanes::lanes];
+        EvalStats* first_pointers[PolynomialLanes::lanes];
+        EvalStats* any_pointers[PolynomialLanes::lanes];
+        for (int i = 0; i < PolynomialLanes::lanes; ++i)
+          first_pointers[i] = &first_stats[i], any_pointers[i] = &any_stats[i];
+        sturm.first_roots_restricted(pointers, PolynomialLanes::lanes, roots, first_pointers);
+        sturm.any_roots_restricted(pointers, PolynomialLanes::lanes, any, any_pointers);
+        for (int i = 0; i < PolynomialLanes::lanes; ++i) {
+          const std::string what = "degree " + std::to_string(degree) + " lane " + std::to_string(i);
+          EvalStats one_first, one_any;
+          const std::optional<Root> want = sturm.first_root(queries[i], one_first);
+          ASSERT_EQ(roots[i].has_value(), want.has_value()) << what;
+          if (want) {
+            EXPECT_EQ(roots[i]->t, want->t) << what;
+            EXPECT_EQ(roots[i]->t_err, want->t_err) << what;
+            ++hits;
+          }
+          EXPECT_EQ(to_string(first_stats[i]), to_string(one_first)) << what;
+          EXPECT_EQ(any[i], sturm.any_root(queries[i], one_any)) << what;
+          EXPECT_EQ(to_string(any_stats[i]), to_string(one_any)) << what;
+          sequences += one_first.fallbacks + one_any.fallbacks;
+        }
+      }
+    EXPECT_GT(sequences, 100u);
+    EXPECT_GT(hits, 500u);
   }
   hwy::SetSupportedTargetsForTest(0);
 }

@@ -64,14 +64,6 @@ void convert(const RayPolynomial& p, BernsteinForm& f) {
 
 }  // namespace
 
-double bernstein_clearance_factor(int degree) {
-  constexpr double u = std::numeric_limits<double>::epsilon() / 2;
-  const double n = degree;
-  // conversion, halvings, the coefficients' rounding, the hint's scaling (exclusion.h)
-  const double m = (n + 2) + isolation_max_depth * n + (2 * n + 1) + (n + 1);
-  return m * u / (1 - m * u);
-}
-
 const double* bernstein_weights(int n, int i) {
   return ratio_table[static_cast<size_t>(n)][static_cast<size_t>(i)].data();
 }

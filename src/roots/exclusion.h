@@ -33,8 +33,22 @@ inline constexpr int isolation_max_depth = 16;
 inline double bernstein_clearance(double factor, double sum) {
   return factor * sum + std::numeric_limits<double>::min();
 }
-/// γ_m for `degree`: bernstein_clearance(bernstein_clearance_factor(n), Σ|c_k|).
-double bernstein_clearance_factor(int degree);
+/// γ_m for `degree` ≤ RayPolynomial::max_degree: bernstein_clearance(bernstein_clearance_factor(n),
+/// Σ|c_k|). A table made at compile time: every conversion reads it.
+inline constexpr auto bernstein_clearance_factors = [] {
+  std::array<double, RayPolynomial::max_degree + 1> gamma{};
+  constexpr double u = std::numeric_limits<double>::epsilon() / 2;
+  for (int degree = 0; degree <= RayPolynomial::max_degree; ++degree) {
+    const double n = degree;
+    // conversion, halvings, the coefficients' rounding, the hint's scaling (above)
+    const double m = (n + 2) + isolation_max_depth * n + (2 * n + 1) + (n + 1);
+    gamma[static_cast<size_t>(degree)] = m * u / (1 - m * u);
+  }
+  return gamma;
+}();
+inline double bernstein_clearance_factor(int degree) {
+  return bernstein_clearance_factors[static_cast<size_t>(degree)];
+}
 
 /// P's Bernstein coefficients on [0, 1], b_i = Σ_{j ≤ i} C(i, j)/C(n, j)·c_j (Farouki & Rajan
 /// 1987), their largest magnitude, and the clearance their signs are judged by: computed once

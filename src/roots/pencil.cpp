@@ -200,8 +200,10 @@ bool LinePencil::locate(const RayQuery& q, Line& line) const {
   // The tile: clamped, so that a line in the margin of an outer tile still finds it.
   const double fu = (u - grid_u0_) * grid_u_scale_, fv = (v - grid_v0_) * grid_v_scale_;
   if (!(fu > -1 && fu < tiles_ + 1 && fv > -1 && fv < tiles_ + 1)) return false;
-  const int iu = std::clamp(static_cast<int>(std::floor(fu)), 0, tiles_ - 1);
-  const int iv = std::clamp(static_cast<int>(std::floor(fv)), 0, tiles_ - 1);
+  // One tile (a light not too near, the common case): tile 0 whatever fu and fv, so its
+  // fields load without waiting for them. fu > −1 above, so truncation is floor once clamped.
+  const int iu = tiles_ == 1 ? 0 : std::clamp(static_cast<int>(fu), 0, tiles_ - 1);
+  const int iv = tiles_ == 1 ? 0 : std::clamp(static_cast<int>(fv), 0, tiles_ - 1);
   line.tile = iv * tiles_ + iu;
   const Tile& tile = tile_[static_cast<size_t>(line.tile)];
   line.uh = (u - tile.u0) * tile.u_scale - 1;

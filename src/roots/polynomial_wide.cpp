@@ -209,7 +209,10 @@ void refine(const Chunk& p, M live, V tolerance, ChunkResult& r) {
   const V resolution = hn::Mul(hn::Set(d, 2 * std::numeric_limits<double>::epsilon()),
                                hn::Max(hn::Abs(r.a), hn::Abs(r.b)));
   const V tol = hn::IfThenElse(hn::Lt(tolerance, resolution), resolution, tolerance);
-  const V margin = hn::Div(tol, hn::Set(d, 2.0));
+  // x/2 is x·½ exactly (both the correctly rounded half), and a vector multiply costs a
+  // fraction of a vector division: the halvings below multiply.
+  const V half = hn::Set(d, 0.5);
+  const V margin = hn::Mul(tol, half);
   V fa = r.ga, fb = r.gb;
   M moved_a = hn::FirstN(d, 0), moved_b = hn::FirstN(d, 0);
   for (long iterations = 0;; ++iterations) {
@@ -221,7 +224,7 @@ void refine(const Chunk& p, M live, V tolerance, ChunkResult& r) {
     }
     const V width = hn::Sub(r.b, r.a);
     V c = hn::Add(r.a, hn::Mul(width, hn::Div(fa, hn::Sub(fa, fb))));
-    const V midpoint = hn::Add(r.a, hn::Div(width, hn::Set(d, 2.0)));
+    const V midpoint = hn::Add(r.a, hn::Mul(width, half));
     c = hn::IfThenElse(hn::IsFinite(c), c, midpoint);
     // std::clamp(c, a + margin, b − margin).
     const V low = hn::Add(r.a, margin), high = hn::Sub(r.b, margin);
@@ -246,11 +249,11 @@ void refine(const Chunk& p, M live, V tolerance, ChunkResult& r) {
     r.a = hn::IfThenElse(keep_b, c, r.a);
     r.ga = hn::IfThenElse(keep_b, gc, r.ga);
     fa = hn::IfThenElse(keep_b, gc, fa);
-    fb = hn::IfThenElse(hn::And(keep_b, moved_a), hn::Div(fb, hn::Set(d, 2.0)), fb);
+    fb = hn::IfThenElse(hn::And(keep_b, moved_a), hn::Mul(fb, half), fb);
     r.b = hn::IfThenElse(keep_a, c, r.b);
     r.gb = hn::IfThenElse(keep_a, gc, r.gb);
     fb = hn::IfThenElse(keep_a, gc, fb);
-    fa = hn::IfThenElse(hn::And(keep_a, moved_b), hn::Div(fa, hn::Set(d, 2.0)), fa);
+    fa = hn::IfThenElse(hn::And(keep_a, moved_b), hn::Mul(fa, half), fa);
     moved_a = hn::Or(keep_b, hn::AndNot(keep_a, moved_a));
     moved_b = hn::Or(keep_a, hn::AndNot(keep_b, moved_b));
   }

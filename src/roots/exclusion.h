@@ -29,7 +29,12 @@ inline constexpr int isolation_max_depth = 16;
 /// So a certain sign is the sign of the exact Bernstein coefficient of the polynomial the
 /// coefficients describe. At degree 12 that is 2.7e-14·Σ|c_k|; the sum, not max|b_i|, is the
 /// scale because near-cancelling monomial coefficients round at their own size (on the
-/// high-degree catalogue surfaces' rays Σ|c_k| is a median 10⁴ times max|b_i|).
+/// high-degree catalogue surfaces' rays Σ|c_k| is a median 10⁴ times max|b_i|). The coherent
+/// and pencil fits' coefficients differ from a Jet's by more (Σ|δc_k| on the 512² sarti view's
+/// rays that reached a Sturm sequence before: a median 1.4e-14·Σ|c_k|, at most 3.5e-11;
+/// tests/roots/pencil_test holds each to 2e-11): that is the restriction's error, which the
+/// Sturm sequence searching the same coefficients does not allow for either, and a verdict it
+/// could turn is a near-tangent.
 inline double bernstein_clearance(double factor, double sum) {
   return factor * sum + std::numeric_limits<double>::min();
 }

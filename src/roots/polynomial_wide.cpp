@@ -36,6 +36,12 @@ using M = hn::Mask<D>;
 
 constexpr int cap = RayPolynomial::max_degree + 1;
 
+/// A Bernstein form's verdict per lane: every coefficient beyond the clearance and no sign
+/// change (`none`: no root), or exactly one (`one`: one simple root).
+struct Verdict {
+  M none, one;
+};
+
 /// One vector of lanes [l0, l0 + Lanes(d)) of a PolynomialLanes.
 class Chunk {
  public:
@@ -72,17 +78,14 @@ class Chunk {
       power = hn::Mul(power, b);
       scaled[k] = hn::Mul(c_[k], power);
     }
-    M certain;
-    const V changes = certain_variations(scaled, certain);
-    return hn::And(certain, hn::Eq(changes, hn::Set(d_, 1.0)));
+    return certain_variations(scaled).one;
   }
 
-  /// certain_variations(bernstein_form(P)) of the coefficients c[0..n] per lane: the sign
-  /// changes, and in `certain` whether every coefficient is beyond the clearance (b_0 beyond 0).
-  V certain_variations(const V* c, M& certain) const {
+  /// certain_variations(bernstein_form(P)) of the coefficients c[0..n] per lane, as 0 and 1.
+  Verdict certain_variations(const V* c) const {
     V bern[cap];
     const V clear = bernstein(c, bern);
-    return judge(bern, clear, true, certain);
+    return judge(bern, clear, true);
   }
 
   /// bernstein_form's coefficients bern[0..n] of c[0..n] per lane; returns their clearance
@@ -101,19 +104,25 @@ class Chunk {
                    hn::Set(d_, std::numeric_limits<double>::min()));
   }
 
-  /// A leaf of the isolation judged as isolate (roots/exclusion) judges it: the sign changes of
-  /// bern[0..n], and in `certain` whether every coefficient is beyond `clear` (b_0, on a leaf
-  /// starting at 0, beyond 0).
-  V judge(const V* bern, V clear, bool at_zero, M& certain) const {
-    const V zero = hn::Zero(d_), one = hn::Set(d_, 1.0);
-    certain = hn::Gt(hn::Abs(bern[0]), at_zero ? zero : clear);
-    V changes = zero;
+  /// A leaf of the isolation judged as isolate (roots/exclusion) judges it: every coefficient
+  /// of bern[0..n] beyond `clear` (b_0, on a leaf starting at 0, beyond 0) and no sign change
+  /// (`none`) or exactly one (`one`). The changes are tracked in masks (any, two or more): a
+  /// mask operation takes a cycle where adding to a vector of counts took four a coefficient,
+  /// the chain most of isolate's own time went to.
+  Verdict judge(const V* bern, V clear, bool at_zero) const {
+    const V zero = hn::Zero(d_);
+    M certain = hn::Gt(hn::Abs(bern[0]), at_zero ? zero : clear);
+    M negative = hn::Lt(bern[0], zero);
+    M any = hn::FirstN(d_, 0), two = any;
     for (int i = 1; i <= n_; ++i) {
       certain = hn::And(certain, hn::Gt(hn::Abs(bern[i]), clear));
-      const M flip = hn::Xor(hn::Lt(bern[i], zero), hn::Lt(bern[i - 1], zero));
-      changes = hn::Add(changes, hn::IfThenElseZero(flip, one));
+      const M next = hn::Lt(bern[i], zero);
+      const M flip = hn::Xor(next, negative);
+      negative = next;
+      two = hn::Or(two, hn::And(flip, any));
+      any = hn::Or(any, flip);
     }
-    return changes;
+    return Verdict{hn::AndNot(any, certain), hn::And(certain, hn::AndNot(two, any))};
   }
 
   /// exclusion's halve: de Casteljau at ½ of b[0..n], the left half into `left`, the right
@@ -152,17 +161,16 @@ class Chunk {
   void certificates(M& none, M& crossing, M& one, V& p_end, V* bern, V& clear,
                     M& decided) const {
     const V zero = hn::Zero(d_), unit = hn::Set(d_, 1.0);
-    M certain;
     clear = bernstein(c_, bern);
-    const V changes = judge(bern, clear, true, certain);
-    decided = hn::And(certain, hn::Le(changes, unit));
-    none = hn::And(certain, hn::Eq(changes, zero));
+    const Verdict verdict = judge(bern, clear, true);
+    decided = hn::Or(verdict.none, verdict.one);
+    none = verdict.none;
     p_end = (*this)(unit);
     crossing = hn::AndNot(none, hn::Xor(hn::Lt(c_[0], zero), hn::Lt(p_end, zero)));
     crossing = hn::AndNot(hn::Eq(p_end, zero), crossing);
     crossing = hn::And(crossing, hn::Gt(hn::Abs(c_[0]), error_bound(zero)));
     crossing = hn::And(crossing, hn::Gt(hn::Abs(p_end), error_bound(unit)));
-    one = hn::And(crossing, hn::And(certain, hn::Eq(changes, unit)));
+    one = hn::And(crossing, verdict.one);
   }
 
   size_t lanes() const { return hn::Lanes(d_); }
@@ -372,7 +380,6 @@ struct Isolated {
 HWY_NOINLINE void isolate(const Chunk& p, unsigned open, const V* bern, V clear, M root_one,
                           bool values, Isolated& out) {
   const D& d = p.tag();
-  const V zero = hn::Zero(d), unit = hn::Set(d, 1.0);
   const int n = p.degree();
   V level[2][1 << lane_isolation_depth][cap];
   for (int i = 0; i <= n; ++i) level[0][0][i] = bern[i];
@@ -395,11 +402,10 @@ HWY_NOINLINE void isolate(const Chunk& p, unsigned open, const V* bern, V clear,
     }
     for (int i = 0; i < 1 << depth; ++i) {
       if (!node_built[i]) continue;
-      M certain;
-      const V changes = p.judge(nodes[i], clear, i == 0, certain);
+      const Verdict verdict = p.judge(nodes[i], clear, i == 0);
       uint8_t no[8] = {}, yes[8] = {};
-      hn::StoreMaskBits(d, hn::And(certain, hn::Eq(changes, zero)), no);
-      hn::StoreMaskBits(d, hn::And(certain, hn::Eq(changes, unit)), yes);
+      hn::StoreMaskBits(d, verdict.none, no);
+      hn::StoreMaskBits(d, verdict.one, yes);
       v.none[depth][i] = no[0];
       v.one[depth][i] = yes[0];
     }

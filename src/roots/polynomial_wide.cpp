@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "roots/exclusion.h"
+#include "roots/fixed_degree.h"
 #include "roots/polynomial.h"
 
 #ifndef HWY_DISABLED_TARGETS
@@ -34,6 +35,12 @@ using V = hn::Vec<D>;
 using M = hn::Mask<D>;
 
 constexpr int cap = RayPolynomial::max_degree + 1;
+
+/// A Bernstein form's verdict per lane: every coefficient beyond the clearance and no sign
+/// change (`none`: no root), or exactly one (`one`: one simple root).
+struct Verdict {
+  M none, one;
+};
 
 /// One vector of lanes [l0, l0 + Lanes(d)) of a PolynomialLanes.
 class Chunk {
@@ -62,7 +69,7 @@ class Chunk {
   }
 
   /// certain_bernstein_variations(P(b·u)) == 1: the coefficients scaled by b^k, converted as
-  /// bernstein_form does, every one beyond the margin (b_0 beyond 0) and one sign change.
+  /// bernstein_form does, every one beyond the clearance (b_0 beyond 0) and one sign change.
   M one_certain_variation(V b) const {
     V scaled[cap];
     scaled[0] = c_[0];
@@ -71,86 +78,99 @@ class Chunk {
       power = hn::Mul(power, b);
       scaled[k] = hn::Mul(c_[k], power);
     }
-    M certain;
-    const V changes = certain_variations(scaled, certain);
-    return hn::And(certain, hn::Eq(changes, hn::Set(d_, 1.0)));
+    return certain_variations(scaled).one;
   }
 
-  /// certain_variations(bernstein_form(P)) of the coefficients c[0..n] per lane: the sign
-  /// changes, and in `certain` whether every coefficient is beyond the margin (b_0 beyond 0).
-  V certain_variations(const V* c, M& certain) const {
+  /// certain_variations(bernstein_form(P)) of the coefficients c[0..n] per lane, as 0 and 1.
+  Verdict certain_variations(const V* c) const {
     V bern[cap];
-    const V largest = bernstein(c, bern);
-    return judge(bern, clear(largest), true, certain);
+    const V clear = bernstein(c, bern);
+    return judge(bern, clear, true);
   }
 
-  /// bernstein_form's coefficients bern[0..n] of c[0..n] per lane; returns their largest
-  /// magnitude.
+  /// bernstein_form's coefficients bern[0..n] of c[0..n] per lane; returns their clearance
+  /// (BernsteinForm::clear: Σ|c_k| in k's order).
   V bernstein(const V* c, V* bern) const {
-    V largest = hn::Zero(d_);
+    V sum = hn::Zero(d_);
     for (int i = 0; i <= n_; ++i) {
       const double* w = bernstein_weights(n_, i);
       V s = hn::Zero(d_);
       for (int j = 0; j <= i; ++j) s = hn::Add(s, hn::Mul(hn::Set(d_, w[j]), c[j]));
       bern[i] = s;
-      largest = hn::Max(largest, hn::Abs(s));
+      sum = hn::Add(sum, hn::Abs(c[i]));
     }
-    return largest;
+    // bernstein_clearance(factor, sum)
+    return hn::Add(hn::Mul(hn::Set(d_, bernstein_clearance_factor(n_)), sum),
+                   hn::Set(d_, std::numeric_limits<double>::min()));
   }
 
-  /// certain_variations' default margin times the largest Bernstein coefficient.
-  V clear(V largest) const { return hn::Mul(hn::Set(d_, 1e-6), largest); }
-
-  /// A leaf of the isolation judged as isolate (roots/exclusion) judges it: the sign changes of
-  /// bern[0..n], and in `certain` whether every coefficient is beyond `clear` (b_0, on a leaf
-  /// starting at 0, beyond 0).
-  V judge(const V* bern, V clear, bool at_zero, M& certain) const {
-    const V zero = hn::Zero(d_), one = hn::Set(d_, 1.0);
-    certain = hn::Gt(hn::Abs(bern[0]), at_zero ? zero : clear);
-    V changes = zero;
+  /// A leaf of the isolation judged as isolate (roots/exclusion) judges it: every coefficient
+  /// of bern[0..n] beyond `clear` (b_0, on a leaf starting at 0, beyond 0) and no sign change
+  /// (`none`) or exactly one (`one`). The changes are tracked in masks (any, two or more): a
+  /// mask operation takes a cycle where adding to a vector of counts took four a coefficient,
+  /// the chain most of isolate's own time went to.
+  Verdict judge(const V* bern, V clear, bool at_zero) const {
+    const V zero = hn::Zero(d_);
+    M certain = hn::Gt(hn::Abs(bern[0]), at_zero ? zero : clear);
+    M negative = hn::Lt(bern[0], zero);
+    M any = hn::FirstN(d_, 0), two = any;
     for (int i = 1; i <= n_; ++i) {
       certain = hn::And(certain, hn::Gt(hn::Abs(bern[i]), clear));
-      const M flip = hn::Xor(hn::Lt(bern[i], zero), hn::Lt(bern[i - 1], zero));
-      changes = hn::Add(changes, hn::IfThenElseZero(flip, one));
+      const M next = hn::Lt(bern[i], zero);
+      const M flip = hn::Xor(next, negative);
+      negative = next;
+      two = hn::Or(two, hn::And(flip, any));
+      any = hn::Or(any, flip);
     }
-    return changes;
+    return Verdict{hn::AndNot(any, certain), hn::And(certain, hn::AndNot(two, any))};
   }
 
   /// exclusion's halve: de Casteljau at ½ of b[0..n], the left half into `left`, the right
-  /// half into `right`.
+  /// half into `right`; per degree (roots/fixed_degree), as exclusion's kernels are, so the
+  /// triangle stays in registers (the generic loop's stores and reloads were most of the
+  /// isolation's time).
   void halve(const V* b, V* left, V* right) const {
+    with_every_degree(n_, [&](auto n) { halve_kernel<n()>(b, left, right); });
+  }
+
+  /// halve for degree N (N > 0: fixed, the loops unrolled) or n_ (N = 0), the same operations
+  /// in the same order either way.
+  template <int N>
+  HWY_INLINE void halve_kernel(const V* b, V* left, V* right) const {
+    constexpr int size = N > 0 ? N + 1 : cap;
+    const int n = N > 0 ? N : n_;
     const V half = hn::Set(d_, 0.5);
-    V w[cap];
-    w[0] = b[0];
-    for (int i = 1; i <= n_; ++i) w[i] = b[i];
+    V w[size] = {};  // zeros past n: what GCC cannot see set is set
+    for (int i = 0; i <= n; ++i) w[i] = b[i];
     left[0] = w[0];
-    for (int level = 1; level <= n_; ++level) {
-      for (int i = 0; i <= n_ - level; ++i) w[i] = hn::Mul(half, hn::Add(w[i], w[i + 1]));
+#pragma GCC unroll 16
+    for (int level = 1; level <= n; ++level) {
+#pragma GCC unroll 16
+      for (int i = 0; i <= n - level; ++i) w[i] = hn::Mul(half, hn::Add(w[i], w[i + 1]));
       left[level] = w[0];
     }
-    for (int i = 0; i <= n_; ++i) right[i] = w[i];
+    for (int i = 0; i <= n; ++i) right[i] = w[i];
   }
 
   /// SturmFinder::solve's certificates on [0, 1]: `none` when the Bernstein coefficients
   /// certainly share a sign; `crossing` when P(0) and P(1) certainly differ in sign (a root,
   /// for a shadow ray), and `one` when moreover the coefficients certainly change sign once (the
   /// only root, for a camera ray). P(1) in `p_end`.
-  /// The Bernstein form goes to `bern` and its largest magnitude to `largest`, and the
-  /// verdict on [0, 1] as a leaf of the isolation (certain, at most one change) to `decided`.
-  void certificates(M& none, M& crossing, M& one, V& p_end, V* bern, V& largest,
+  /// The Bernstein form goes to `bern` and its clearance to `clear`, and the verdict on [0, 1]
+  /// as a leaf of the isolation (certain, at most one change) to `decided`.
+  void certificates(M& none, M& crossing, M& one, V& p_end, V* bern, V& clear,
                     M& decided) const {
     const V zero = hn::Zero(d_), unit = hn::Set(d_, 1.0);
-    M certain;
-    largest = bernstein(c_, bern);
-    const V changes = judge(bern, clear(largest), true, certain);
-    decided = hn::And(certain, hn::Le(changes, unit));
-    none = hn::And(certain, hn::Eq(changes, zero));
+    clear = bernstein(c_, bern);
+    const Verdict verdict = judge(bern, clear, true);
+    decided = hn::Or(verdict.none, verdict.one);
+    none = verdict.none;
     p_end = (*this)(unit);
     crossing = hn::AndNot(none, hn::Xor(hn::Lt(c_[0], zero), hn::Lt(p_end, zero)));
     crossing = hn::AndNot(hn::Eq(p_end, zero), crossing);
     crossing = hn::And(crossing, hn::Gt(hn::Abs(c_[0]), error_bound(zero)));
     crossing = hn::And(crossing, hn::Gt(hn::Abs(p_end), error_bound(unit)));
-    one = hn::And(crossing, hn::And(certain, hn::Eq(changes, unit)));
+    one = hn::And(crossing, verdict.one);
   }
 
   size_t lanes() const { return hn::Lanes(d_); }
@@ -197,7 +217,10 @@ void refine(const Chunk& p, M live, V tolerance, ChunkResult& r) {
   const V resolution = hn::Mul(hn::Set(d, 2 * std::numeric_limits<double>::epsilon()),
                                hn::Max(hn::Abs(r.a), hn::Abs(r.b)));
   const V tol = hn::IfThenElse(hn::Lt(tolerance, resolution), resolution, tolerance);
-  const V margin = hn::Div(tol, hn::Set(d, 2.0));
+  // x/2 is x·½ exactly (both the correctly rounded half), and a vector multiply costs a
+  // fraction of a vector division: the halvings below multiply.
+  const V half = hn::Set(d, 0.5);
+  const V margin = hn::Mul(tol, half);
   V fa = r.ga, fb = r.gb;
   M moved_a = hn::FirstN(d, 0), moved_b = hn::FirstN(d, 0);
   for (long iterations = 0;; ++iterations) {
@@ -209,7 +232,7 @@ void refine(const Chunk& p, M live, V tolerance, ChunkResult& r) {
     }
     const V width = hn::Sub(r.b, r.a);
     V c = hn::Add(r.a, hn::Mul(width, hn::Div(fa, hn::Sub(fa, fb))));
-    const V midpoint = hn::Add(r.a, hn::Div(width, hn::Set(d, 2.0)));
+    const V midpoint = hn::Add(r.a, hn::Mul(width, half));
     c = hn::IfThenElse(hn::IsFinite(c), c, midpoint);
     // std::clamp(c, a + margin, b − margin).
     const V low = hn::Add(r.a, margin), high = hn::Sub(r.b, margin);
@@ -234,11 +257,11 @@ void refine(const Chunk& p, M live, V tolerance, ChunkResult& r) {
     r.a = hn::IfThenElse(keep_b, c, r.a);
     r.ga = hn::IfThenElse(keep_b, gc, r.ga);
     fa = hn::IfThenElse(keep_b, gc, fa);
-    fb = hn::IfThenElse(hn::And(keep_b, moved_a), hn::Div(fb, hn::Set(d, 2.0)), fb);
+    fb = hn::IfThenElse(hn::And(keep_b, moved_a), hn::Mul(fb, half), fb);
     r.b = hn::IfThenElse(keep_a, c, r.b);
     r.gb = hn::IfThenElse(keep_a, gc, r.gb);
     fb = hn::IfThenElse(keep_a, gc, fb);
-    fa = hn::IfThenElse(hn::And(keep_a, moved_b), hn::Div(fa, hn::Set(d, 2.0)), fa);
+    fa = hn::IfThenElse(hn::And(keep_a, moved_b), hn::Mul(fa, half), fa);
     moved_a = hn::Or(keep_b, hn::AndNot(keep_a, moved_a));
     moved_b = hn::Or(keep_a, hn::AndNot(keep_b, moved_b));
   }
@@ -352,12 +375,11 @@ struct Isolated {
 
 /// solve's isolation (certain_first_isolation) for the lanes of `open`, the tree built level by
 /// level in lanes while a lane's depth-first search needs the next one. `bern`: the Bernstein
-/// form on [0, 1], `root_one` the lanes whose form there has one certain change; with `values`,
-/// P at the ends of each lane's leaf.
-HWY_NOINLINE void isolate(const Chunk& p, unsigned open, const V* bern, V largest, M root_one,
+/// form on [0, 1], `clear` its clearance, `root_one` the lanes whose form there has one certain
+/// change; with `values`, P at the ends of each lane's leaf.
+HWY_NOINLINE void isolate(const Chunk& p, unsigned open, const V* bern, V clear, M root_one,
                           bool values, Isolated& out) {
   const D& d = p.tag();
-  const V zero = hn::Zero(d), unit = hn::Set(d, 1.0);
   const int n = p.degree();
   V level[2][1 << lane_isolation_depth][cap];
   for (int i = 0; i <= n; ++i) level[0][0][i] = bern[i];
@@ -365,7 +387,6 @@ HWY_NOINLINE void isolate(const Chunk& p, unsigned open, const V* bern, V larges
   uint8_t bits[8] = {};
   hn::StoreMaskBits(d, root_one, bits);
   v.one[0][0] = bits[0];
-  const V clear = p.clear(largest);
   // Only the children of a node some open lane's search found undecided are built: no lane's
   // search reaches the others (their verdicts stay 0, and their children unbuilt).
   bool built[2][1 << lane_isolation_depth] = {{true}};
@@ -381,11 +402,10 @@ HWY_NOINLINE void isolate(const Chunk& p, unsigned open, const V* bern, V larges
     }
     for (int i = 0; i < 1 << depth; ++i) {
       if (!node_built[i]) continue;
-      M certain;
-      const V changes = p.judge(nodes[i], clear, i == 0, certain);
+      const Verdict verdict = p.judge(nodes[i], clear, i == 0);
       uint8_t no[8] = {}, yes[8] = {};
-      hn::StoreMaskBits(d, hn::And(certain, hn::Eq(changes, zero)), no);
-      hn::StoreMaskBits(d, hn::And(certain, hn::Eq(changes, unit)), yes);
+      hn::StoreMaskBits(d, verdict.none, no);
+      hn::StoreMaskBits(d, verdict.one, yes);
       v.none[depth][i] = no[0];
       v.one[depth][i] = yes[0];
     }
@@ -393,9 +413,9 @@ HWY_NOINLINE void isolate(const Chunk& p, unsigned open, const V* bern, V larges
       if (!((open >> l) & 1u)) continue;
       int h = 0, leaf[2] = {0, 0};
       const int r = visit(v, static_cast<int>(l), 0, 0, depth, h, leaf);
+      out.halvings[l] = h;  // for a lane left undecided too: the sequence's ray counts them
       if (r == 2) continue;
       open &= ~(1u << l);
-      out.halvings[l] = h;
       if (r == 0) {
         out.none |= 1u << l;
       } else {
@@ -416,8 +436,8 @@ void any_chunk(const PolynomialLanes& lanes, size_t l0, AnyLanes& out) {
   const Chunk p(lanes, l0);
   const D& d = p.tag();
   M none, root, one, decided;
-  V p_end, bern[cap], largest;
-  p.certificates(none, root, one, p_end, bern, largest, decided);
+  V p_end, bern[cap], clear;
+  p.certificates(none, root, one, p_end, bern, clear, decided);
   uint8_t none_bits[8] = {}, root_bits[8] = {};
   hn::StoreMaskBits(d, none, none_bits);
   hn::StoreMaskBits(d, root, root_bits);
@@ -425,7 +445,7 @@ void any_chunk(const PolynomialLanes& lanes, size_t l0, AnyLanes& out) {
   // solve's isolation for the rest: no root, or a leaf holding one (a root for a shadow ray).
   Isolated isolated;
   if (const unsigned open = active & ~(none_bits[0] | root_bits[0]))
-    isolate(p, open, bern, largest, hn::AndNot(none, decided), false, isolated);
+    isolate(p, open, bern, clear, hn::AndNot(none, decided), false, isolated);
   for (size_t l = 0; l < p.lanes(); ++l) {
     if (!((active >> l) & 1u)) continue;
     const unsigned none_here = (none_bits[0] | isolated.none) >> l;
@@ -443,14 +463,14 @@ void first_chunk(const PolynomialLanes& lanes, size_t l0, FirstLanes& out) {
   const size_t count = p.lanes();
   const V zero = hn::Zero(d), unit = hn::Set(d, 1.0);
   M none, crossing, one, decided;
-  V p_end, largest, bern[cap];
-  p.certificates(none, crossing, one, p_end, bern, largest, decided);
+  V p_end, clear, bern[cap];
+  p.certificates(none, crossing, one, p_end, bern, clear, decided);
   const unsigned active = (lanes.active >> l0) & ((1u << count) - 1);
   uint8_t bits[8] = {};
   hn::StoreMaskBits(d, hn::Or(none, one), bits);
   Isolated isolated;
   if (const unsigned open = active & ~bits[0])
-    isolate(p, open, bern, largest, hn::AndNot(none, decided), true, isolated);
+    isolate(p, open, bern, clear, hn::AndNot(none, decided), true, isolated);
   // The one root: Illinois from [0, 1] and P(0), P(1); or, for an isolated leaf with a sign
   // change between its ends (neither 0), from the leaf.
   ChunkResult r;

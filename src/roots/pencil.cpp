@@ -240,8 +240,10 @@ void LinePencil::restrict_many(const PolynomialSource* const* /*sources: this*/,
   for (int first = 0; first < count; ++first) {
     if (!pending[first]) continue;
     const int tile = lines[first].tile;
-    alignas(64) double uh[pencil_max_lines] = {}, vh[pencil_max_lines] = {};
-    alignas(64) double shift[pencil_max_lines] = {}, span[pencil_max_lines] = {};
+    // The lanes past m are computed with and ignored: zeroed after the loop, not before it (a
+    // zeroing of all four arrays up front, as `= {}`, was a quarter of this function's time).
+    alignas(64) double uh[pencil_max_lines], vh[pencil_max_lines];
+    alignas(64) double shift[pencil_max_lines], span[pencil_max_lines];
     int lane_of[pencil_max_lines];
     int m = 0;
     for (int i = first; i < count; ++i) {
@@ -253,6 +255,7 @@ void LinePencil::restrict_many(const PolynomialSource* const* /*sources: this*/,
       lane_of[m++] = i;
       pending[i] = false;
     }
+    for (int l = m; l < pencil_max_lines; ++l) uh[l] = vh[l] = shift[l] = span[l] = 0;
     alignas(64) double c[(RayPolynomial::max_degree + 1) * pencil_max_lines];
     alignas(64) double degrees[pencil_max_lines];
     pencil_lines(tile_[static_cast<size_t>(tile)].t.data(), n_, uh, vh, shift, span, c, degrees);

@@ -107,10 +107,12 @@ class LinePencil final : public PolynomialSource {
   std::vector<Tile> tile_;                          ///< [iv·tiles + iu]
 
   /// Where a query's line meets the fit: its tile, (û, v̂) there, and the shift and span of σ
-  /// − σc over the query's [t0, t1].
+  /// − σc over the query's [t0, t1]. Left uninitialised (restrict_many's array of them is on
+  /// every shadow packet's path): locate sets every field when it returns true, and nothing
+  /// reads a Line it refused.
   struct Line {
-    int tile = 0;
-    double uh = 0, vh = 0, shift = 0, span = 0;
+    int tile;
+    double uh, vh, shift, span;
   };
   /// The query's Line, or false for what restrict refuses before its sums.
   bool locate(const RayQuery& query, Line& line) const;

@@ -47,6 +47,9 @@ class Chunk {
  public:
   Chunk(const PolynomialLanes& p, size_t l0) : n_(p.degree) {
     for (int k = 0; k <= n_; ++k) c_[k] = hn::LoadU(d_, &p.c[k][l0]);
+    // Zeros past n_, what GCC cannot see set being set: only those (a `= {}` of all of c_ ran
+    // as a rep stos before the loads, a sixth of any_chunk's own time on a cubic's shadows).
+    for (int k = n_ + 1; k < cap; ++k) c_[k] = hn::Zero(d_);
   }
 
   /// RayPolynomial::operator(): Horner's rule.
@@ -181,7 +184,7 @@ class Chunk {
  private:
   D d_;
   int n_;
-  V c_[cap] = {};  // zeros past n_: what GCC cannot see set is set
+  V c_[cap];  // set in full by the constructor
 };
 
 /// refine_detail::same_sign, per lane.
@@ -369,7 +372,10 @@ int visit(const Verdicts& v, int lane, int level, int index, int built, int& hal
 /// halvings.
 struct Isolated {
   unsigned none = 0, one = 0;
-  alignas(64) double lo[8] = {}, hi[8] = {}, p_lo[8] = {}, p_hi[8] = {};
+  /// Set by isolate: lo and hi in every lane (0 where no leaf holds one root), p_lo and p_hi
+  /// with `values` when some lane's does. Its callers read them only when isolate ran and set
+  /// `one` (zeroing them for every chunk, isolate or not, cost any_chunk 3 % of its time).
+  alignas(64) double lo[8], hi[8], p_lo[8], p_hi[8];
   int halvings[8] = {};
 };
 
@@ -380,6 +386,7 @@ struct Isolated {
 HWY_NOINLINE void isolate(const Chunk& p, unsigned open, const V* bern, V clear, M root_one,
                           bool values, Isolated& out) {
   const D& d = p.tag();
+  for (int l = 0; l < 8; ++l) out.lo[l] = out.hi[l] = 0;
   const int n = p.degree();
   V level[2][1 << lane_isolation_depth][cap];
   for (int i = 0; i <= n; ++i) level[0][0][i] = bern[i];

@@ -254,9 +254,13 @@ namespace {
 
 /// The lanes a wide certificate takes: the queries' polynomials with P(0) ≠ 0 of the first such
 /// one's degree (≥ 1), as solve would take them to its certificates. polys[i] is set for the
-/// lanes taken.
+/// lanes taken. `lanes` comes default-initialised (its arrays indeterminate: zeroing all of them
+/// up front was an eighth of any_roots_restricted's own time); every value the certificates read
+/// is set here, the lanes not taken to 0 as before — the rows past the degree they never read.
 void fill_lanes(const RayQuery* const* queries, int count, double tolerance,
                 PolynomialLanes& lanes, const RayPolynomial** polys) {
+  lanes.degree = 0;
+  lanes.active = 0;
   for (int i = 0; i < count && i < PolynomialLanes::lanes; ++i) {
     polys[i] = nullptr;
     const RayPolynomial* p = queries[i]->polynomial;
@@ -269,6 +273,11 @@ void fill_lanes(const RayQuery* const* queries, int count, double tolerance,
     lanes.active |= 1u << i;
     polys[i] = p;
   }
+  for (int i = 0; i < PolynomialLanes::lanes; ++i) {
+    if ((lanes.active >> i) & 1u) continue;
+    for (int k = 0; k <= lanes.degree; ++k) lanes.c[k][i] = 0;
+    lanes.hint[i] = lanes.tolerance[i] = 0;
+  }
 }
 
 }  // namespace
@@ -276,7 +285,7 @@ void fill_lanes(const RayQuery* const* queries, int count, double tolerance,
 void SturmFinder::first_roots_restricted(const RayQuery* const* queries, int count,
                                          std::optional<Root>* roots,
                                          EvalStats* const* stats) const {
-  PolynomialLanes lanes{};
+  PolynomialLanes lanes;  // fill_lanes sets what is read
   const RayPolynomial* polys[PolynomialLanes::lanes] = {};
   fill_lanes(queries, count, options_.tolerance, lanes, polys);
   // solve's steps in lanes: the hinted root; for the rays it leaves, no root, or one root with
@@ -342,7 +351,7 @@ void SturmFinder::first_roots_restricted(const RayQuery* const* queries, int cou
 
 void SturmFinder::any_roots_restricted(const RayQuery* const* queries, int count, bool* any,
                                        EvalStats* const* stats) const {
-  PolynomialLanes lanes{};
+  PolynomialLanes lanes;  // fill_lanes sets what is read
   const RayPolynomial* polys[PolynomialLanes::lanes] = {};
   fill_lanes(queries, count, options_.tolerance, lanes, polys);
   AnyLanes decided;

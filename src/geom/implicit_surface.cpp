@@ -165,11 +165,8 @@ void ImplicitObject::surfaces_from(int count, const glm::dvec3* o, const glm::dv
     s.position = o[l] + roots[l].t * d[l];
     s.object_position = p[l];
     s.object_normal = {ux[l], uy[l], uz[l]};
-    // std::max({…})'s order: the first of the largest.
-    double magnitude = std::abs(s.position.x);
-    if (magnitude < std::abs(s.position.y)) magnitude = std::abs(s.position.y);
-    if (magnitude < std::abs(s.position.z)) magnitude = std::abs(s.position.z);
-    if (magnitude < reach[l]) magnitude = reach[l];
+    const double magnitude = std::max({std::abs(s.position.x), std::abs(s.position.y),
+                                       std::abs(s.position.z), reach[l]});
     const double value = f[l].v;
     double off_surface = std::isfinite(value) ? std::abs(value) / length[l] : 0;
     if (precision == Precision::single) off_surface += float_band(p[l], length[l]);

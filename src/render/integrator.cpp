@@ -106,7 +106,6 @@ struct Context {
   const CoherentCamera* coherent = nullptr;  ///< primary rays' polynomial restrictions
   PacketShape packets{};  ///< camera rays by packets of this pixel block, or one by one
   bool packet_shading = false;  ///< packets' hits shaded together (render/packet_shade)
-  bool display = false;  ///< [render] shading_space = "display" (write_pixel)
   // Per-frame constants the pixel loop would otherwise fetch or compute per pixel.
   FilmPlanes planes{};           ///< the film's (write_pixel)
   int samples = 1;               ///< per pixel
@@ -230,7 +229,7 @@ FilmColour film_colour(const Context& c, const PixelSum& p) {
   const double inv = c.inv_samples;
   glm::vec3 rgb(film_radiance(p.color.r * inv, f.clamped), film_radiance(p.color.g * inv, f.clamped),
                 film_radiance(p.color.b * inv, f.clamped));
-  if (c.display)
+  if (c.shading.display)
     for (int i = 0; i < 3; ++i) rgb[i] = srgb_decode(std::clamp(rgb[i], 0.0f, 1.0f));
   // A PNG's film holds the codes of these floats (the ones srgb8_rgb would encode) and no
   // linear colour: 3 bytes a pixel to fault in and write instead of 16.
@@ -429,7 +428,6 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
                         coherent.empty() ? nullptr : &coherent,
                         checked_packet_shape(options.packets),
                         packet_shading_on(options.packet_shadows),
-                        settings.shading_space == RenderDesc::ShadingSpace::display,
                         result.film.planes(), settings.samples, 1.0 / settings.samples,
                         settings.max_depth, settings.background,
                         options.planes.srgb8 ? &srgb8_table() : nullptr};

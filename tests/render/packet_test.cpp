@@ -137,15 +137,28 @@ TEST(Packets, RootHintsKeepTheHits) {
   }
 }
 
-/// A packet's lanes share one row cache per object: each lane's source must still restrict its
-/// own ray, however the lanes' rows collide in or overflow the cache.
-TEST(Packets, CoherentTileLanesKeepTheirOwnRows) {
+/// The implicit scene's coherent camera, whose tiles the two tests below drive; `query()` the
+/// one span they restrict each lane's source to.
+class CoherentTiles : public testing::Test {
+ protected:
+  void SetUp() override { ASSERT_FALSE(coherent.empty()); }
+  static RayQuery query() {
+    RayQuery q;
+    q.t0 = 0.5;
+    q.t1 = 3.5;
+    q.t_offset = 4;
+    return q;
+  }
   Scratch s;
   const Scene scene = s.scene(kImplicit);
-  const Camera camera(scene.desc.camera, scene.desc.render.width, scene.desc.render.height);
-  ObjectStats stats(scene.objects.size());
-  const CoherentCamera coherent(scene, camera, stats);
-  ASSERT_FALSE(coherent.empty());
+  const Camera camera{scene.desc.camera, scene.desc.render.width, scene.desc.render.height};
+  ObjectStats stats = ObjectStats(scene.objects.size());
+  const CoherentCamera coherent{scene, camera, stats};
+};
+
+/// A packet's lanes share one row cache per object: each lane's source must still restrict its
+/// own ray, however the lanes' rows collide in or overflow the cache.
+TEST_F(CoherentTiles, LanesKeepTheirOwnRows) {
   CoherentCamera::Tile tile(coherent, max_packet_width);
   std::mt19937 random(3);
   std::uniform_int_distribution<int> column(0, 36), row(0, 22), distinct_rows(1, max_packet_width);
@@ -168,10 +181,7 @@ TEST(Packets, CoherentTileLanesKeepTheirOwnRows) {
         CoherentCamera::Tile fresh(coherent);
         const PolynomialSource* want = fresh.sources(px[lane], py[lane])[o];
         ASSERT_NE(want, nullptr);
-        RayQuery q;
-        q.t0 = 0.5;
-        q.t1 = 3.5;
-        q.t_offset = 4;
+        const RayQuery q = query();
         RayPolynomial got_p, want_p;
         const bool got_ok = sources[lane][o]->restrict(q, got_p);
         ASSERT_EQ(got_ok, want->restrict(q, want_p));
@@ -187,13 +197,7 @@ TEST(Packets, CoherentTileLanesKeepTheirOwnRows) {
 /// The packet form of Tile::sources (what a camera packet calls) gives each lane the source
 /// the lanes' calls one after the other give: the same restriction and the same hint, through
 /// row caches that fill, overflow and see lanes share a row, and hints that found() updates.
-TEST(Packets, CoherentTilePacketSourcesAreTheLanesOwn) {
-  Scratch s;
-  const Scene scene = s.scene(kImplicit);
-  const Camera camera(scene.desc.camera, scene.desc.render.width, scene.desc.render.height);
-  ObjectStats stats(scene.objects.size());
-  const CoherentCamera coherent(scene, camera, stats);
-  ASSERT_FALSE(coherent.empty());
+TEST_F(CoherentTiles, PacketSourcesAreTheLanesOwn) {
   CoherentCamera::Tile lanes(coherent, max_packet_width), packet(coherent, max_packet_width);
   std::mt19937 random(5);
   std::uniform_int_distribution<int> column(0, 36), row(0, 22), distinct_rows(1, 3),
@@ -225,10 +229,7 @@ TEST(Packets, CoherentTilePacketSourcesAreTheLanesOwn) {
       for (size_t o = 0; o < scene.objects.size(); ++o) {
         ASSERT_EQ(got[lane][o] == nullptr, want[lane][o] == nullptr);
         if (!want[lane][o]) continue;
-        RayQuery q;
-        q.t0 = 0.5;
-        q.t1 = 3.5;
-        q.t_offset = 4;
+        const RayQuery q = query();
         RayPolynomial got_p, want_p;
         const bool ok = want[lane][o]->restrict(q, want_p);
         ASSERT_EQ(got[lane][o]->restrict(q, got_p), ok);
@@ -236,8 +237,8 @@ TEST(Packets, CoherentTilePacketSourcesAreTheLanesOwn) {
         ++compared;
         EXPECT_EQ(got_p.c, want_p.c) << "lane " << lane << " object " << o;
         EXPECT_EQ(got_p.degree, want_p.degree);
-        const std::pair<size_t, int> column{o, static_cast<int>(std::floor(px[lane]))};
-        const auto model = last_root.find(column);
+        const std::pair<size_t, int> key{o, static_cast<int>(std::floor(px[lane]))};
+        const auto model = last_root.find(key);
         const double hint = model == last_root.end() ? std::nan("") : model->second;
         if (std::isnan(hint)) {
           EXPECT_TRUE(std::isnan(want_p.hint));
@@ -253,9 +254,9 @@ TEST(Packets, CoherentTilePacketSourcesAreTheLanesOwn) {
         if (random() % 3 != 0) root = Root{root_t(random), 0};
         want[lane][o]->found(q, root);
         got[lane][o]->found(q, root);
-        found.emplace_back(column, root ? q.t_offset + root->t : std::nan(""));
+        found.emplace_back(key, root ? q.t_offset + root->t : std::nan(""));
       }
-    for (const auto& [column, t] : found) last_root[column] = t;
+    for (const auto& [key, t] : found) last_root[key] = t;
   }
   EXPECT_GT(compared, 500);
   EXPECT_GT(hinted, 100);

@@ -67,6 +67,30 @@ std::vector<double> closed_form_roots(const RayPolynomial& p, int polish);
 /// Sturm sequence decides; roots/polynomial_wide runs the same search in lanes.
 inline constexpr int sturm_isolation_depth = 6;
 
+/// Where sturm's shadow rays (any root) look for a sign change inside (0, 1) before the
+/// isolation: the dyadic points of [0, 1] to sixteenths, coarsest first. A shadow ray through
+/// another part of its surface enters and leaves it, so P(0) and P(1) share a sign and the
+/// certificate on the ends says nothing; P at one of these of the other sign than P(0), both
+/// beyond their rounding bounds (RayPolynomial::error_bound), proves a root between at the cost
+/// of a Horner evaluation, where the isolation's leaf with one certain variation took a median
+/// 3 to 4 de Casteljau halvings (the 512² views of the degree 7–12 catalogue surfaces).
+inline constexpr int interior_sample_count = 15;
+inline constexpr std::array<double, interior_sample_count> interior_samples = [] {
+  std::array<double, interior_sample_count> s{};
+  int k = 0;
+  for (int level = 1; level <= 4; ++level)
+    for (int i = 1; i < 1 << level; i += 2) s[static_cast<size_t>(k++)] = static_cast<double>(i) / (1 << level);
+  return s;
+}();
+/// The number of interior_samples tried (each counted as a step) and whether one proved a root
+/// of P in (0, 1): the first whose value has the other sign than P(0), both beyond their error
+/// bounds. None is tried when P(0) is within its own.
+struct InteriorSignChange {
+  int tried = 0;
+  bool found = false;
+};
+InteriorSignChange interior_sign_change(const RayPolynomial& p);
+
 /// How far past a hint hinted_first_root's certificate reaches, and the half-width of the
 /// bracket it tries around the hint, as fractions of the span.
 inline constexpr double hint_reach = 1.0 / 128;

@@ -176,6 +176,34 @@ class Chunk {
     one = hn::And(crossing, verdict.one);
   }
 
+  /// interior_sign_change for the lanes of `open`: the lanes where it finds a root, with the
+  /// samples each lane tried in `tried` (added to it). The same points in the same order; a
+  /// lane stops at its first sign change.
+  unsigned interior_sign_changes(unsigned open, int* tried) const {
+    const V zero = hn::Zero(d_);
+    const uint8_t open_bits[8] = {static_cast<uint8_t>(open)};
+    const M negative = hn::Lt(c_[0], zero);
+    M searching = hn::And(hn::LoadMaskBits(d_, open_bits), hn::Gt(hn::Abs(c_[0]), error_bound(zero)));
+    M found = hn::FirstN(d_, 0);
+    V count = zero;
+    for (const double point : interior_samples) {
+      if (hn::AllFalse(d_, searching)) break;
+      const V s = hn::Set(d_, point);
+      const V v = (*this)(s);
+      count = hn::Add(count, hn::IfThenElseZero(searching, hn::Set(d_, 1.0)));
+      const M change = hn::And(searching, hn::And(hn::Xor(hn::Lt(v, zero), negative),
+                                                  hn::Gt(hn::Abs(v), error_bound(s))));
+      found = hn::Or(found, change);
+      searching = hn::AndNot(change, searching);
+    }
+    alignas(64) double counts[8];
+    hn::Store(count, d_, counts);
+    for (size_t l = 0; l < lanes(); ++l) tried[l] += static_cast<int>(counts[l]);
+    uint8_t bits[8] = {};
+    hn::StoreMaskBits(d_, found, bits);
+    return bits[0];
+  }
+
   size_t lanes() const { return hn::Lanes(d_); }
   int degree() const { return n_; }
   const D& tag() const { return d_; }
@@ -449,18 +477,22 @@ void any_chunk(const PolynomialLanes& lanes, size_t l0, AnyLanes& out) {
   hn::StoreMaskBits(d, none, none_bits);
   hn::StoreMaskBits(d, root, root_bits);
   const unsigned active = (lanes.active >> l0) & ((1u << p.lanes()) - 1);
-  // solve's isolation for the rest: no root, or a leaf holding one (a root for a shadow ray).
+  // solve's sign change inside (0, 1), then its isolation for the rest: no root, or a leaf
+  // holding one (a root for a shadow ray).
+  int tried[8] = {};
+  unsigned open = active & ~(none_bits[0] | root_bits[0]);
+  const unsigned inside = open ? p.interior_sign_changes(open, tried) : 0;
+  open &= ~inside;
   Isolated isolated;
-  if (const unsigned open = active & ~(none_bits[0] | root_bits[0]))
-    isolate(p, open, bern, clear, hn::AndNot(none, decided), false, isolated);
+  if (open) isolate(p, open, bern, clear, hn::AndNot(none, decided), false, isolated);
   for (size_t l = 0; l < p.lanes(); ++l) {
     if (!((active >> l) & 1u)) continue;
     const unsigned none_here = (none_bits[0] | isolated.none) >> l;
-    const unsigned root_here = (root_bits[0] | isolated.one) >> l;
+    const unsigned root_here = (root_bits[0] | inside | isolated.one) >> l;
     out.outcome[l0 + l] = none_here & 1u   ? AnyOutcome::none
                           : root_here & 1u ? AnyOutcome::root
                                            : AnyOutcome::undecided;
-    out.halvings[l0 + l] = isolated.halvings[l];
+    out.halvings[l0 + l] = tried[l] + isolated.halvings[l];
   }
 }
 

@@ -56,7 +56,8 @@ enum class AnyOutcome : uint8_t {
 
 struct AnyLanes {
   AnyOutcome outcome[PolynomialLanes::lanes];
-  int halvings[PolynomialLanes::lanes];  ///< the isolation's (solve's steps), also for `undecided`
+  /// solve's steps: the interior samples tried and the isolation's halvings, also for `undecided`
+  int halvings[PolynomialLanes::lanes];
 };
 
 /// The levels of the isolation's tree certain_first_roots builds in lanes: sturm's whole
@@ -86,9 +87,9 @@ struct FirstLanes {
 void certain_first_roots(const PolynomialLanes& p, FirstLanes& out);
 
 /// SturmFinder::any_root's first certificates (certain_variations of the Bernstein form on
-/// [0, 1], then certain_sign_change) for each active lane of `p`, then the Bernstein isolation
-/// as certain_first_roots runs it (no root; a leaf holding one: a root); hints and tolerances
-/// unused. Lanes with P(0) = 0 are the caller's (a root at once).
+/// [0, 1], then certain_sign_change, then interior_sign_change) for each active lane of `p`,
+/// then the Bernstein isolation as certain_first_roots runs it (no root; a leaf holding one: a
+/// root); hints and tolerances unused. Lanes with P(0) = 0 are the caller's (a root at once).
 void certain_any_roots(const PolynomialLanes& p, AnyLanes& out);
 
 }  // namespace zs

@@ -78,6 +78,21 @@ std::optional<Root> hinted_first_root(const RayPolynomial& p, double tolerance, 
   return p.root_of(refine_sign_change(p, lo, hi, p_lo, p_hi, tolerance, stats));
 }
 
+InteriorSignChange interior_sign_change(const RayPolynomial& p) {
+  InteriorSignChange result;
+  const double p0 = p.c[0];
+  if (!(std::abs(p0) > p.error_bound(0.0))) return result;
+  for (const double s : interior_samples) {
+    ++result.tried;
+    const double v = p(s);
+    if ((v < 0) != (p0 < 0) && std::abs(v) > p.error_bound(s)) {
+      result.found = true;
+      break;
+    }
+  }
+  return result;
+}
+
 SturmSequence::SturmSequence(const RayPolynomial& poly) {
   const int n = poly.degree;
   double* p0 = coef_;
@@ -154,8 +169,18 @@ std::optional<Root> SturmFinder::solve(const RayQuery& q, EvalStats& stats, bool
         return p.root_of(refine_sign_change(p, 0.0, 1.0, p.c[0], p_end, options_.tolerance / p.span, stats));
     }
   }
+  // A shadow ray through another part of its surface: P's sign inside (0, 1) proves the root
+  // without halving.
+  if (any) {
+    const InteriorSignChange inside = interior_sign_change(p);
+    stats.steps += static_cast<uint64_t>(inside.tried);
+    if (inside.found) {
+      ++stats.brackets;
+      return Root{p.t0, p.span};
+    }
+  }
   // Halving the Bernstein form decides most of the rest (two sheets, a ray between them, a
-  // shadow ray through another part of its surface) before any sequence is built.
+  // ray that grazes the surface) before any sequence is built.
   const BernsteinIsolation isolated = certain_first_isolation(bernstein, sturm_isolation_depth);
   stats.steps += static_cast<uint64_t>(isolated.halvings);
   if (isolated.kind == BernsteinIsolation::Kind::none) return std::nullopt;

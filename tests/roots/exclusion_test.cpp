@@ -7,6 +7,7 @@
 
 #include "known_roots.h"
 #include "roots/exclusion.h"
+#include "roots/polynomial.h"
 
 namespace zs {
 namespace {
@@ -66,6 +67,31 @@ TEST(Exclusion, SignChangeOnlyWhereThereIsOne) {
   EXPECT_FALSE(certain_sign_change(from_roots({0.2, 0.5})));  // two roots: no end sign change
   EXPECT_FALSE(certain_sign_change(from_roots({0, 0.5})));    // P(0) = 0 is not "beyond rounding"
   EXPECT_FALSE(certain_sign_change(from_roots({2})));
+}
+
+// A shadow ray's sign change inside (0, 1) (sturm's interior_sign_change), coarsest dyadic
+// point first: found at the first sample between two roots, never where none lies between.
+TEST(Exclusion, InteriorSignChangeAtTheFirstSampleBetweenTwoRoots) {
+  // Roots 0.3 and 0.4: P < 0 only on (0.3, 0.4); the samples ½, ¼, ¾, ⅛ fall outside, ⅜ inside.
+  InteriorSignChange in = interior_sign_change(from_roots({0.3, 0.4}));
+  EXPECT_TRUE(in.found);
+  EXPECT_EQ(in.tried, 5);
+  // Roots 0.55 and 0.6 hold no sixteenth between them (9/16 = 0.5625 does): found at the 12th
+  // sample, 9/16, the last level's second (1/2, 1/4, 3/4, 1/8 … 7/8, 1/16, 3/16, 5/16, 7/16, 9/16).
+  in = interior_sign_change(from_roots({0.55, 0.6}, -3));
+  EXPECT_TRUE(in.found);
+  EXPECT_EQ(in.tried, 12);
+  // Roots 0.3 and 0.31: no sample between (5/16 = 0.3125), so all fifteen fail.
+  in = interior_sign_change(from_roots({0.3, 0.31}));
+  EXPECT_FALSE(in.found);
+  EXPECT_EQ(in.tried, interior_sample_count);
+  // One root: the samples past it have the other sign (the end certificate's case as well).
+  EXPECT_TRUE(interior_sign_change(from_roots({0.7})).found);
+  // No root in (0, 1), or a double one: never a sign change.
+  EXPECT_FALSE(interior_sign_change(from_roots({-0.5, 1.5})).found);
+  EXPECT_FALSE(interior_sign_change(from_roots({0.5, 0.5})).found);
+  // P(0) = 0 is within its rounding: nothing is tried.
+  EXPECT_EQ(interior_sign_change(from_roots({0, 0.5})).tried, 0);
 }
 
 }  // namespace

@@ -216,15 +216,16 @@ RayPolynomial near_pair(Random& rng, int degree, int* inside = nullptr) {
 
 TEST(PolynomialWide, ShadowLanesTakeAnyRootsCertificatesAndIsolation) {
   // Each lane's verdict is the scalar steps' (certain_variations of the Bernstein form, then
-  // certain_sign_change, then the isolation to lane_isolation_depth, sturm's), and agrees
-  // with the roots the polynomial was built from: none means no root in [0, 1]; a root by the
-  // ends' signs an odd number of them in (0, 1), by the isolation at least one.
+  // certain_sign_change, then interior_sign_change, then the isolation to lane_isolation_depth,
+  // sturm's), and agrees with the roots the polynomial was built from: none means no root in
+  // [0, 1]; a root by the ends' signs an odd number of them in (0, 1), by an interior sign
+  // change or the isolation at least one.
   const auto targets = testing_support::hwy_targets();
   for (int64_t target : targets) {
     hwy::SetSupportedTargetsForTest(target);
     SCOPED_TRACE(hwy::TargetName(target));
     Random rng(99);
-    int none = 0, root = 0, undecided = 0, isolated_nones = 0, isolated_roots = 0;
+    int none = 0, root = 0, undecided = 0, isolated_nones = 0, isolated_roots = 0, interior_roots = 0;
     for (int degree = 1; degree <= RayPolynomial::max_degree; ++degree)
       for (int batch = 0; batch < 40; ++batch) {
         PolynomialLanes lanes{};
@@ -254,14 +255,18 @@ TEST(PolynomialWide, ShadowLanesTakeAnyRootsCertificatesAndIsolation) {
           const int variations = certain_variations(form);
           const double end = p(1.0);
           const bool certain_root = variations != 0 && end != 0 && certain_sign_change(p);
-          // What solve's isolation decides within the levels the lanes build.
+          // The interior samples, then what solve's isolation decides within the levels the
+          // lanes build.
+          const bool sampled = variations != 0 && !certain_root;
+          const InteriorSignChange interior = sampled ? interior_sign_change(p) : InteriorSignChange{};
           const BernsteinIsolation isolation = certain_first_isolation(form, lane_isolation_depth);
-          const bool isolated = variations != 0 && !certain_root;
+          const bool isolated = sampled && !interior.found;
           const bool isolated_none = isolated && isolation.kind == BernsteinIsolation::Kind::none;
           const bool isolated_root = isolated && isolation.kind == BernsteinIsolation::Kind::one;
           const std::string what = "degree " + std::to_string(degree) + " lane " + std::to_string(i);
-          // Every isolated lane's halvings, an undecided one's too (the sequence's ray counts them).
-          EXPECT_EQ(got.halvings[i], isolated ? isolation.halvings : 0) << what;
+          // Every lane's samples and halvings, an undecided one's too (the sequence's ray counts
+          // them).
+          EXPECT_EQ(got.halvings[i], interior.tried + (isolated ? isolation.halvings : 0)) << what;
           switch (got.outcome[i]) {
             case AnyOutcome::none:
               ++none;
@@ -272,14 +277,15 @@ TEST(PolynomialWide, ShadowLanesTakeAnyRootsCertificatesAndIsolation) {
             case AnyOutcome::root:
               ++root;
               isolated_roots += isolated_root;
-              EXPECT_TRUE(certain_root || isolated_root) << what;
+              interior_roots += interior.found;
+              EXPECT_TRUE(certain_root || interior.found || isolated_root) << what;
               if (certain_root) EXPECT_EQ(inside[i] % 2, 1) << what;
               else EXPECT_GE(inside[i], 1) << what;
               break;
             case AnyOutcome::undecided:
               ++undecided;
               EXPECT_NE(variations, 0) << what;
-              EXPECT_FALSE(certain_root) << what;
+              EXPECT_FALSE(certain_root || interior.found) << what;
               EXPECT_FALSE(isolated_none || isolated_root) << what;
               break;
           }
@@ -289,7 +295,8 @@ TEST(PolynomialWide, ShadowLanesTakeAnyRootsCertificatesAndIsolation) {
     EXPECT_GT(root, 1000);
     EXPECT_GT(undecided, 50);
     EXPECT_GT(isolated_nones, 50);
-    EXPECT_GT(isolated_roots, 100);
+    EXPECT_GT(isolated_roots, 50);  // most are found by the interior samples first
+    EXPECT_GT(interior_roots, 100);
   }
   hwy::SetSupportedTargetsForTest(0);
 }

@@ -3,6 +3,8 @@
 // One model is one file in src/scene/shading/ (docs/architecture.md §9).
 #pragma once
 
+#include <cmath>
+
 #include <string_view>
 #include <vector>
 
@@ -30,6 +32,25 @@ const ShadingModel& blinn_phong_model();
 const std::vector<const ShadingModel*>& shading_models();
 /// The model called `name`, or null.
 const ShadingModel* find_shading_model(std::string_view name);
+
+/// x^y for a lobe's x ∈ (0, 1] and exponent y (the material's shininess): by squaring when y is
+/// a whole number up to 256, as the catalogue's and most scenes' are (10–100): about eight
+/// products in a chain where libm's pow was the specular term's whole cost (3 % of a 512² hunt
+/// frame's). Each product rounds once and the later squarings raise that rounding to their
+/// powers, so the result is within about y·u of x^y (u = 2⁻⁵³: 4e-15 relative for y = 40,
+/// 3e-14 at 256) where pow's is within an ulp: far below an 8-bit colour's step or a
+/// half-float's. Any other exponent is pow's.
+inline double lobe_power(double x, double y) {
+  if (!(y >= 1 && y <= 256) || y != static_cast<double>(static_cast<int>(y))) return std::pow(x, y);
+  auto e = static_cast<unsigned>(y);
+  double result = 1, base = x;
+  for (;;) {
+    if (e & 1u) result *= base;
+    e >>= 1;
+    if (e == 0) return result;
+    base *= base;
+  }
+}
 
 /// What one light of unit radiance adds at a point: diffuse · (n·l), plus specular times the
 /// model's factor. A material without specular never calls the model, so its term is exactly

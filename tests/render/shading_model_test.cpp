@@ -4,6 +4,7 @@
 // the same vector, so every term of the colour has a closed form.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include <glm/geometric.hpp>
@@ -107,6 +108,26 @@ TEST(ShadingModel, TheTwoLobesInThePlaneOfIncidence) {
 // A small sphere off the picture, between the light and the big sphere, shadows the point of
 // the big sphere whose normal points at the light: ambient only with shadows, the full light
 // term without them — switched off for the scene or for the one light.
+// The lobes' power by squaring for a whole exponent: within its stated rounding of x^y
+// (computed in long double), exact where every product is (powers of two), and libm's pow for
+// any other exponent.
+TEST(ShadingModel, LobePowerIsXToTheYWithinItsRounding) {
+  constexpr double u = std::numeric_limits<double>::epsilon() / 2;
+  for (int y = 1; y <= 256; ++y) {
+    const double allowed = 2 * y * u;  // the stated ≈ y·u, with room for the products' own
+    for (double x : {1.0, 0.999, 0.97, 0.83, 0.5, 0.31, 0.0625}) {
+      const long double want = std::pow(static_cast<long double>(x), static_cast<long double>(y));
+      if (want < 1e-300L) continue;  // subnormal: neither keeps a relative error
+      const double got = lobe_power(x, y);
+      EXPECT_LE(std::abs(static_cast<long double>(got) - want) / want, allowed) << x << "^" << y;
+    }
+  }
+  EXPECT_EQ(lobe_power(0.5, 40), std::ldexp(1.0, -40));
+  EXPECT_EQ(lobe_power(1.0, 256), 1.0);
+  for (double y : {0.5, 2.5, 40.25, 300.0, 1e-3})
+    EXPECT_EQ(lobe_power(0.83, y), std::pow(0.83, y)) << y;
+}
+
 TEST(ShadingModel, ShadowsSwitchForTheSceneAndPerLight) {
   const glm::dvec3 to_light = glm::normalize(glm::dvec3(1, 0, 1));
   const std::string blocker =

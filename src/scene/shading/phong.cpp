@@ -15,9 +15,9 @@ double phong_specular(const glm::dvec3& n, const glm::dvec3& l, const glm::dvec3
   const glm::dvec3 reflected = 2 * n_dot_l * n - l;
   const double r_dot_v = std::max(0.0, glm::dot(reflected, v));
   if (!(shininess > 0)) return 1.0;
-  // pow(+0, y) = +0 for y > 0 (C17 F.10.4.4), so the lobe turned away (r·v ≤ 0, about half
-  // of the lit points of a light beside the eye) skips libm's pow with the same bits.
-  return r_dot_v > 0 ? std::pow(r_dot_v, shininess) : 0.0;
+  // The lobe turned away (r·v ≤ 0, about half of the lit points of a light beside the eye)
+  // is 0 without a power (pow(+0, y) = +0 for y > 0, C17 F.10.4.4).
+  return r_dot_v > 0 ? lobe_power(r_dot_v, shininess) : 0.0;
 }
 
 }  // namespace

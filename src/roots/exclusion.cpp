@@ -171,7 +171,8 @@ ZS_SCALAR_LOOPS BernsteinIsolation isolate(const BernsteinForm& f, int max_depth
       --leaf;  // the pending right half
       continue;
     }
-    if (leaf->depth == max_depth) return {BernsteinIsolation::Kind::undecided, 0, 1, halvings};
+    if (leaf->depth == max_depth)
+      return {BernsteinIsolation::Kind::undecided, leaf->lo, leaf->lo + width, halvings};
     ++halvings;
     Leaf& right = *leaf;
     Leaf& left = *(leaf + 1);

@@ -97,11 +97,13 @@ int certain_variations(const BernsteinForm& f);
 /// there; 1, exactly one root, simple, in (lo, hi). Leaves are visited in ray order, so
 /// `one` means every earlier leaf certainly has none: [lo, hi] holds the first root.
 /// `undecided` when a leaf within max_depth halvings could not be judged (a near-tangent, a
-/// root cluster, a coefficient too close to 0): the caller's full search decides.
+/// root cluster, a coefficient too close to 0): [lo, hi] is that leaf, the first in ray order
+/// not judged, so P certainly has no root before lo; the caller's full search decides from
+/// there.
 struct BernsteinIsolation {
   enum class Kind { none, one, undecided };
   Kind kind = Kind::undecided;
-  double lo = 0, hi = 1;  ///< the leaf holding the first root, for Kind::one
+  double lo = 0, hi = 1;  ///< the leaf holding the first root (Kind::one) or the first undecided one
   int halvings = 0;       ///< de Casteljau halvings done (a strategy's "steps")
 };
 BernsteinIsolation certain_first_isolation(const RayPolynomial& p, int max_depth);

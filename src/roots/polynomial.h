@@ -129,8 +129,10 @@ class SturmFinder final : public RootFinder {
  private:
   std::optional<Root> solve(const RayQuery& query, EvalStats& stats, bool any) const;
   /// solve's last step, for a ray every certificate left: the Sturm sequence's count
-  /// bisection (counted in `fallbacks`).
-  std::optional<Root> sequence_search(const RayPolynomial& p, EvalStats& stats, bool any) const;
+  /// bisection (counted in `fallbacks`) over [from, 1], `from` where the isolation's first leaf
+  /// not certainly without a root starts (none before it).
+  std::optional<Root> sequence_search(const RayPolynomial& p, EvalStats& stats, bool any,
+                                      double from) const;
   PolynomialOptions options_;
 };
 

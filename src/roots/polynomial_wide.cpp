@@ -379,7 +379,8 @@ struct Verdicts {
 };
 
 /// What isolate's depth-first search does for `lane` on the levels built so far: 0, no root in
-/// the node; 1, the first root in node (level, index) → `leaf`; 2, deeper than `built`.
+/// the node; 1, the first root in node (level, index) → `leaf`; 2, deeper than `built`, the
+/// first node undecided there → `leaf` (no root before it).
 /// Halvings counted as isolate counts them.
 int visit(const Verdicts& v, int lane, int level, int index, int built, int& halvings,
           int (&leaf)[2]) {
@@ -389,7 +390,10 @@ int visit(const Verdicts& v, int lane, int level, int index, int built, int& hal
     leaf[0] = level, leaf[1] = index;
     return 1;
   }
-  if (level == built) return 2;
+  if (level == built) {
+    leaf[0] = level, leaf[1] = index;
+    return 2;
+  }
   ++halvings;
   if (const int r = visit(v, lane, level + 1, 2 * index, built, halvings, leaf)) return r;
   return visit(v, lane, level + 1, 2 * index + 1, built, halvings, leaf);
@@ -404,6 +408,9 @@ struct Isolated {
   /// with `values` when some lane's does. Its callers read them only when isolate ran and set
   /// `one` (zeroing them for every chunk, isolate or not, cost any_chunk 3 % of its time).
   alignas(64) double lo[8], hi[8], p_lo[8], p_hi[8];
+  /// Set by isolate in every lane: where the first leaf not certainly without a root starts
+  /// (the one holding a root, or the first undecided at lane_isolation_depth; 0 for the rest).
+  double from[8];
   int halvings[8] = {};
 };
 
@@ -414,7 +421,7 @@ struct Isolated {
 HWY_NOINLINE void isolate(const Chunk& p, unsigned open, const V* bern, V clear, M root_one,
                           bool values, Isolated& out) {
   const D& d = p.tag();
-  for (int l = 0; l < 8; ++l) out.lo[l] = out.hi[l] = 0;
+  for (int l = 0; l < 8; ++l) out.lo[l] = out.hi[l] = out.from[l] = 0;
   const int n = p.degree();
   V level[2][1 << lane_isolation_depth][cap];
   for (int i = 0; i <= n; ++i) level[0][0][i] = bern[i];
@@ -449,6 +456,7 @@ HWY_NOINLINE void isolate(const Chunk& p, unsigned open, const V* bern, V clear,
       int h = 0, leaf[2] = {0, 0};
       const int r = visit(v, static_cast<int>(l), 0, 0, depth, h, leaf);
       out.halvings[l] = h;  // for a lane left undecided too: the sequence's ray counts them
+      out.from[l] = std::ldexp(static_cast<double>(leaf[1]), -leaf[0]);
       if (r == 2) continue;
       open &= ~(1u << l);
       if (r == 0) {
@@ -487,6 +495,7 @@ void any_chunk(const PolynomialLanes& lanes, size_t l0, AnyLanes& out) {
   if (open) isolate(p, open, bern, clear, hn::AndNot(none, decided), false, isolated);
   for (size_t l = 0; l < p.lanes(); ++l) {
     if (!((active >> l) & 1u)) continue;
+    out.from[l0 + l] = open ? isolated.from[l] : 0;
     const unsigned none_here = (none_bits[0] | isolated.none) >> l;
     const unsigned root_here = (root_bits[0] | inside | isolated.one) >> l;
     out.outcome[l0 + l] = none_here & 1u   ? AnyOutcome::none
@@ -508,8 +517,8 @@ void first_chunk(const PolynomialLanes& lanes, size_t l0, FirstLanes& out) {
   uint8_t bits[8] = {};
   hn::StoreMaskBits(d, hn::Or(none, one), bits);
   Isolated isolated;
-  if (const unsigned open = active & ~bits[0])
-    isolate(p, open, bern, clear, hn::AndNot(none, decided), true, isolated);
+  const unsigned open = active & ~bits[0];
+  if (open) isolate(p, open, bern, clear, hn::AndNot(none, decided), true, isolated);
   // The one root: Illinois from [0, 1] and P(0), P(1); or, for an isolated leaf with a sign
   // change between its ends (neither 0), from the leaf.
   ChunkResult r;
@@ -534,6 +543,7 @@ void first_chunk(const PolynomialLanes& lanes, size_t l0, FirstLanes& out) {
   for (size_t l = 0; l < count; ++l) {
     if (!((active >> l) & 1u)) continue;
     out.halvings[l0 + l] = isolated.halvings[l];
+    out.from[l0 + l] = open ? isolated.from[l] : 0;
     if (((bits[0] | isolated.none) >> l) & 1u) out.none |= 1u << (l0 + l);
   }
 }
@@ -577,6 +587,7 @@ void certain_first_roots(const PolynomialLanes& p, FirstLanes& out) {
   for (int l = 0; l < PolynomialLanes::lanes; ++l) {
     out.refined.outcome[l] = HintedOutcome::uncertified;
     out.halvings[l] = 0;
+    out.from[l] = 0;
   }
   if (p.active == 0 || p.degree < 1) return;
   HWY_DYNAMIC_DISPATCH(CertainFirstRoots)(p, out);
@@ -586,6 +597,7 @@ void certain_any_roots(const PolynomialLanes& p, AnyLanes& out) {
   for (int l = 0; l < PolynomialLanes::lanes; ++l) {
     out.outcome[l] = AnyOutcome::undecided;
     out.halvings[l] = 0;
+    out.from[l] = 0;
   }
   if (p.active == 0 || p.degree < 1) return;
   HWY_DYNAMIC_DISPATCH(CertainAnyRoots)(p, out);

@@ -56,6 +56,9 @@ enum class AnyOutcome : uint8_t {
 
 struct AnyLanes {
   AnyOutcome outcome[PolynomialLanes::lanes];
+  /// For `undecided`: where the isolation's first leaf not certainly without a root starts
+  /// (certain_first_isolation's lo), the sequence's start.
+  double from[PolynomialLanes::lanes];
   /// solve's steps: the interior samples tried and the isolation's halvings, also for `undecided`
   int halvings[PolynomialLanes::lanes];
 };
@@ -75,6 +78,8 @@ inline constexpr int lane_isolation_depth = sturm_isolation_depth;
 struct FirstLanes {
   unsigned none = 0;
   HintedLanes refined;
+  /// For `uncertified`: where the isolation stopped, as AnyLanes::from (0 when it did not run).
+  double from[PolynomialLanes::lanes];
   int halvings[PolynomialLanes::lanes];
 };
 

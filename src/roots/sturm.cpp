@@ -196,11 +196,13 @@ std::optional<Root> SturmFinder::solve(const RayQuery& q, EvalStats& stats, bool
                                           options_.tolerance / p.span, stats));
     }
   }
-  return sequence_search(p, stats, any);
+  // No root before the leaf the isolation stopped at (undecided, or one root whose ends'
+  // signs do not show it): the sequence searches from there.
+  return sequence_search(p, stats, any, isolated.lo);
 }
 
 std::optional<Root> SturmFinder::sequence_search(const RayPolynomial& p, EvalStats& stats,
-                                                 bool any) const {
+                                                 bool any, double from) const {
   // What the certificates leave: the ray counts once in `fallbacks` (the object's --stats), the
   // figure that says how many rays pay for a sequence.
   ++stats.fallbacks;
@@ -222,7 +224,6 @@ std::optional<Root> SturmFinder::sequence_search(const RayPolynomial& p, EvalSta
   // nearly vanishes there; otherwise the count was rounding's (a phantom) and the search goes on
   // past it.
   const double tol = options_.tolerance / p.span;
-  double from = 0;
   for (int restart = 0; restart <= p.degree; ++restart) {
     double lo = from, hi = 1;
     int v_lo = sturm.variations(lo), v_hi = sturm.variations(hi);
@@ -361,7 +362,7 @@ void SturmFinder::first_roots_restricted(const RayQuery* const* queries, int cou
     if (decided.refined.outcome[i] == HintedOutcome::uncertified) {
       ++s.coherent;
       s.steps += static_cast<uint64_t>(decided.halvings[i]);
-      roots[i] = sequence_search(*polys[i], s, false);
+      roots[i] = sequence_search(*polys[i], s, false, decided.from[i]);
       continue;
     }
     // The refinement needs the scalar path: the full search, without the hint that proved
@@ -390,7 +391,7 @@ void SturmFinder::any_roots_restricted(const RayQuery* const* queries, int count
     if (decided.outcome[i] == AnyOutcome::undecided) {  // as in first_roots_restricted
       ++s.coherent;
       s.steps += static_cast<uint64_t>(decided.halvings[i]);
-      any[i] = sequence_search(*polys[i], s, true).has_value();
+      any[i] = sequence_search(*polys[i], s, true, decided.from[i]).has_value();
       continue;
     }
     ++s.coherent;  // restrict_to_ray's count

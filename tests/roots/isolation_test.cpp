@@ -81,7 +81,12 @@ TEST(BernsteinIsolation, NoRealRootBetweenTwoSheets) {
   EXPECT_EQ(certain_first_isolation(from_roots({}, {{0.5, 1e-5}}), 6).kind, Kind::none);
   // Off a dyadic point the leaf holding 0.4 keeps two variations to depth 6: too close to a
   // tangent for the halvings allowed, undecided (never "none" or "one").
-  EXPECT_EQ(certain_first_isolation(from_roots({}, {{0.4, 1e-5}}), 6).kind, Kind::undecided);
+  const BernsteinIsolation near = certain_first_isolation(from_roots({}, {{0.4, 1e-5}}), 6);
+  EXPECT_EQ(near.kind, Kind::undecided);
+  // The leaf it stopped at is the depth-6 one holding 0.4: no root before it (the sequence
+  // searches from there).
+  EXPECT_EQ(near.lo, 25.0 / 64);
+  EXPECT_EQ(near.hi, 26.0 / 64);
   // A pair 1e-8 off: P's minimum 1e-16 is within rounding, and only the clearance keeps the
   // leaves at 0.5 undecided at any depth.
   EXPECT_EQ(certain_first_isolation(from_roots({}, {{0.5, 1e-8}}), isolation_max_depth).kind,
@@ -247,7 +252,15 @@ TEST(BernsteinIsolation, NeverWrongOnRandomPolynomials) {
       std::sort(inside.begin(), inside.end());
       const BernsteinIsolation iso = certain_first_isolation(p, 6);
       ++total;
-      if (iso.kind == Kind::undecided) continue;
+      if (iso.kind == Kind::undecided) {
+        // No root before the first leaf left undecided, a depth-6 one.
+        if (!inside.empty()) {
+          EXPECT_GE(inside[0], iso.lo - 1e-9) << "degree " << degree << " trial " << trial;
+        }
+        EXPECT_EQ(iso.hi - iso.lo, 1.0 / 64);
+        EXPECT_EQ(std::fmod(iso.lo, 1.0 / 64), 0.0);
+        continue;
+      }
       ++decided;
       if (iso.kind == Kind::none) {
         EXPECT_TRUE(inside.empty()) << "degree " << degree << " trial " << trial;

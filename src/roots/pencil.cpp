@@ -1,7 +1,9 @@
 #include "roots/pencil.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include <glm/geometric.hpp>
@@ -154,6 +156,29 @@ LinePencil::LinePencil(const expr::Tape& field, const glm::dvec3& lo, const glm:
             tile.t.push_back(k <= n_ && i + j <= limit(kind_, n_, k) ? fit.chebyshev(k, i, j) : 0.0);
     }
   tiles_ = tiles;
+  static_assert(max_tiles_per_side * max_tiles_per_side <= pencil_max_tiles);
+  frame_.point = kind_ == Kind::point;
+  for (int x = 0; x < 3; ++x) {
+    frame_.light[x] = point_[x];
+    frame_.centre[x] = centre_[x];
+    frame_.normal[x] = normal_[x];
+    frame_.a[x] = a_[x];
+    frame_.b[x] = b_[x];
+  }
+  frame_.e_length = e_length_;
+  frame_.tolerance_squared = line_tolerance * line_tolerance;
+  frame_.grid_u0 = grid_u0_;
+  frame_.grid_u_scale = grid_u_scale_;
+  frame_.grid_v0 = grid_v0_;
+  frame_.grid_v_scale = grid_v_scale_;
+  frame_.tiles = tiles_;
+  for (size_t i = 0; i < tile_.size(); ++i) {
+    frame_.u0[i] = tile_[i].u0;
+    frame_.u_scale[i] = tile_[i].u_scale;
+    frame_.v0[i] = tile_[i].v0;
+    frame_.v_scale[i] = tile_[i].v_scale;
+    frame_.sigma_c[i] = tile_[i].sigma_c;
+  }
   valid_ = true;
 }
 
@@ -230,39 +255,47 @@ bool LinePencil::restrict(const RayQuery& q, RayPolynomial& p) const {
 
 static_assert(PolynomialSource::max_restrict_many <= pencil_max_lines);
 
+void LinePencil::locate_many(const RayQuery* const* queries, int count,
+                             PencilLocated& lines) const {
+  lines.ok = 0;
+  if (!valid_) return;
+  // The queries into lanes; those past count get an empty span, which locate refuses.
+  PencilQueries q;
+  for (int i = 0; i < pencil_max_lines; ++i) {
+    if (i < count) {
+      const RayQuery& query = *queries[i];
+      q.ox[i] = query.origin.x, q.oy[i] = query.origin.y, q.oz[i] = query.origin.z;
+      q.dx[i] = query.direction.x, q.dy[i] = query.direction.y, q.dz[i] = query.direction.z;
+      q.t0[i] = query.t0, q.t1[i] = query.t1;
+    } else {
+      q.ox[i] = q.oy[i] = q.oz[i] = q.dx[i] = q.dy[i] = q.dz[i] = q.t0[i] = q.t1[i] = 0;
+    }
+  }
+  pencil_locate(frame_, q, lines);
+}
+
 void LinePencil::restrict_many(const PolynomialSource* const* /*sources: this*/,
                                const RayQuery* const* queries, int count, RayPolynomial* const* out,
                                bool* ok) const {
-  Line lines[max_restrict_many];
-  bool pending[max_restrict_many];
-  for (int i = 0; i < count; ++i) pending[i] = ok[i] = locate(*queries[i], lines[i]);
-  // The lines of one tile at a time (one tile for a light not too near), in lanes.
-  for (int first = 0; first < count; ++first) {
-    if (!pending[first]) continue;
-    const int tile = lines[first].tile;
-    // The lanes past m are computed with and ignored: zeroed after the loop, not before it (a
-    // zeroing of all four arrays up front, as `= {}`, was a quarter of this function's time).
-    alignas(64) double uh[pencil_max_lines], vh[pencil_max_lines];
-    alignas(64) double shift[pencil_max_lines], span[pencil_max_lines];
-    int lane_of[pencil_max_lines];
-    int m = 0;
-    for (int i = first; i < count; ++i) {
-      if (!pending[i] || lines[i].tile != tile) continue;
-      uh[m] = lines[i].uh;
-      vh[m] = lines[i].vh;
-      shift[m] = lines[i].shift;
-      span[m] = lines[i].span;
-      lane_of[m++] = i;
-      pending[i] = false;
-    }
-    for (int l = m; l < pencil_max_lines; ++l) uh[l] = vh[l] = shift[l] = span[l] = 0;
+  PencilLocated lines;
+  locate_many(queries, count, lines);
+  for (int i = 0; i < count; ++i) ok[i] = (lines.ok >> i) & 1u;
+  // The lines of one tile at a time (one tile for a light not too near), in the lanes
+  // pencil_locate left them in: pencil_lines computes all of its lanes whatever their tile (the
+  // refused ones zero), and each lane's bits are its own, so a lane of another tile costs
+  // nothing that moving the lines of this one together would save.
+  unsigned pending = lines.ok;
+  while (pending) {
+    const int64_t tile = lines.tile[std::countr_zero(pending)];
     alignas(64) double c[(RayPolynomial::max_degree + 1) * pencil_max_lines];
     alignas(64) double degrees[pencil_max_lines];
-    pencil_lines(tile_[static_cast<size_t>(tile)].t.data(), n_, uh, vh, shift, span, c, degrees);
-    for (int l = 0; l < m; ++l) {
-      const int i = lane_of[l];
+    pencil_lines(tile_[static_cast<size_t>(tile)].t.data(), n_, lines.uh, lines.vh, lines.shift,
+                 lines.span, c, degrees);
+    for (int i = 0; i < count; ++i) {
+      if (!((pending >> i) & 1u) || lines.tile[i] != tile) continue;
+      pending &= ~(1u << i);
       RayPolynomial& p = *out[i];
-      if (!(ok[i] = lane_restriction(c, degrees, l, p))) continue;
+      if (!(ok[i] = lane_restriction(c, degrees, i, p))) continue;
       p.t0 = queries[i]->t0;
       p.span = queries[i]->t1 - queries[i]->t0;
     }

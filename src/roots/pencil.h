@@ -11,6 +11,7 @@
 #include "core/stats.h"
 #include "expr/expr.h"
 #include "roots/coherent.h"
+#include "roots/pencil_sum.h"
 #include "roots/restrict.h"
 
 namespace zs {
@@ -83,6 +84,22 @@ class LinePencil final : public PolynomialSource {
   void restrict_many(const PolynomialSource* const* sources, const RayQuery* const* queries,
                      int count, RayPolynomial* const* out, bool* ok) const override;
 
+  /// Where a query's line meets the fit: its tile, (û, v̂) there, and the shift and span of σ
+  /// − σc over the query's [t0, t1]. Left uninitialised: locate sets every field when it
+  /// returns true, and nothing reads a Line it refused.
+  struct Line {
+    int tile;
+    double uh, vh, shift, span;
+  };
+  /// The query's Line, or false for what restrict refuses before its sums: restrict's path,
+  /// and the reference for locate_many.
+  bool locate(const RayQuery& query, Line& line) const;
+  /// locate for up to max_restrict_many queries at once, one a vector lane (roots/pencil_sum's
+  /// pencil_locate), as restrict_many takes them: bit i of lines.ok is locate's verdict on
+  /// queries[i], and lane i holds its Line's bits where served (zeros where refused, and in
+  /// the lanes past count).
+  void locate_many(const RayQuery* const* queries, int count, PencilLocated& lines) const;
+
  private:
   int n_ = 0;
   bool valid_ = false;
@@ -105,17 +122,9 @@ class LinePencil final : public PolynomialSource {
   /// A line crossing Π at (u, v) takes tile (⌊(u − grid_u0)·grid_u_scale⌋, ⌊(v − grid_v0)·grid_v_scale⌋).
   double grid_u0_ = 0, grid_u_scale_ = 1, grid_v0_ = 0, grid_v_scale_ = 1;
   std::vector<Tile> tile_;                          ///< [iv·tiles + iu]
+  /// What locate reads, copied for pencil_locate (set with valid_).
+  PencilFrame frame_;
 
-  /// Where a query's line meets the fit: its tile, (û, v̂) there, and the shift and span of σ
-  /// − σc over the query's [t0, t1]. Left uninitialised (restrict_many's array of them is on
-  /// every shadow packet's path): locate sets every field when it returns true, and nothing
-  /// reads a Line it refused.
-  struct Line {
-    int tile;
-    double uh, vh, shift, span;
-  };
-  /// The query's Line, or false for what restrict refuses before its sums.
-  bool locate(const RayQuery& query, Line& line) const;
 };
 
 }  // namespace zs

@@ -1,6 +1,7 @@
 // roots/pencil_sum: the pencils' sums over (i, j) with the k in vector lanes, up to four vectors
-// of them in registers at once. Compiled once per Highway target (hwy/foreach_target.h) and
-// dispatched at run time, as expr/batch_eval.cpp.
+// of them in registers at once; and a packet's shadow rays located on their pencil, a ray a lane.
+// Compiled once per Highway target (hwy/foreach_target.h) and dispatched at run time, as
+// expr/batch_eval.cpp.
 #include "roots/pencil_sum.h"
 
 #include <algorithm>
@@ -170,7 +171,119 @@ HWY_INLINE void RowLines(const double* row, int n_run, int first, const double* 
   Finish(q, n, first, shift, span, c, degrees);
 }
 
+/// glm::dot of two vectors of three lanes each: (x·x′ + y·y′) + z·z′.
+HWY_INLINE V Dot(V ax, V ay, V az, V bx, V by, V bz) {
+  return hn::Add(hn::Add(hn::Mul(ax, bx), hn::Mul(ay, by)), hn::Mul(az, bz));
+}
+
+/// pencil_locate for the lanes from `first`, a point pencil or a direction's: LinePencil::locate
+/// with every test's verdict anded into one mask instead of returning early (the values it
+/// computes for a refused lane are never stored).
+template <bool kPoint>
+HWY_INLINE void Locate(const PencilFrame& f, const PencilQueries& q, int first,
+                       PencilLocated& out) {
+  const D d;
+  const hn::RebindToSigned<D> di;
+  const V ox = hn::LoadU(d, q.ox + first), oy = hn::LoadU(d, q.oy + first);
+  const V oz = hn::LoadU(d, q.oz + first);
+  const V dx = hn::LoadU(d, q.dx + first), dy = hn::LoadU(d, q.dy + first);
+  const V dz = hn::LoadU(d, q.dz + first);
+  const V t0 = hn::LoadU(d, q.t0 + first);
+  const V span = hn::Sub(hn::LoadU(d, q.t1 + first), t0);
+  const V zero = hn::Zero(d), one = hn::Set(d, 1.0);
+  auto ok = hn::Gt(span, zero);
+  const V nx = hn::Set(d, f.normal[0]), ny = hn::Set(d, f.normal[1]), nz = hn::Set(d, f.normal[2]);
+  const V ax = hn::Set(d, f.a[0]), ay = hn::Set(d, f.a[1]), az = hn::Set(d, f.a[2]);
+  const V bx = hn::Set(d, f.b[0]), by = hn::Set(d, f.b[1]), bz = hn::Set(d, f.b[2]);
+  const V e_length = hn::Set(d, f.e_length);
+  const V dn = Dot(dx, dy, dz, nx, ny, nz);
+  const V dd = Dot(dx, dy, dz, dx, dy, dz);
+  // oc: the origin from the centre (locate's oc for a point, r for a direction).
+  const V ocx = hn::Sub(ox, hn::Set(d, f.centre[0]));
+  const V ocy = hn::Sub(oy, hn::Set(d, f.centre[1]));
+  const V ocz = hn::Sub(oz, hn::Set(d, f.centre[2]));
+  V u, v, sigma0;
+  if constexpr (kPoint) {
+    const V rx = hn::Sub(ox, hn::Set(d, f.light[0]));
+    const V ry = hn::Sub(oy, hn::Set(d, f.light[1]));
+    const V rz = hn::Sub(oz, hn::Set(d, f.light[2]));
+    // glm::cross(d, r)
+    const V offx = hn::Sub(hn::Mul(dy, rz), hn::Mul(ry, dz));
+    const V offy = hn::Sub(hn::Mul(dz, rx), hn::Mul(rz, dx));
+    const V offz = hn::Sub(hn::Mul(dx, ry), hn::Mul(rx, dy));
+    const V rr = Dot(rx, ry, rz, rx, ry, rz);
+    const V bound = hn::Mul(hn::Mul(hn::Set(d, f.tolerance_squared), dd), rr);
+    ok = hn::And(ok, hn::Le(Dot(offx, offy, offz, offx, offy, offz), bound));
+    const V along = Dot(ocx, ocy, ocz, nx, ny, nz);
+    const V h = hn::Add(e_length, along);
+    ok = hn::And(ok, hn::Gt(h, zero));
+    const V scale = hn::Div(e_length, h);
+    u = hn::Mul(Dot(ocx, ocy, ocz, ax, ay, az), scale);
+    v = hn::Mul(Dot(ocx, ocy, ocz, bx, by, bz), scale);
+    sigma0 = hn::Div(along, e_length);
+  } else {
+    // glm::cross(d, ê)
+    const V offx = hn::Sub(hn::Mul(dy, nz), hn::Mul(ny, dz));
+    const V offy = hn::Sub(hn::Mul(dz, nx), hn::Mul(nz, dx));
+    const V offz = hn::Sub(hn::Mul(dx, ny), hn::Mul(nx, dy));
+    const V bound = hn::Mul(hn::Set(d, f.tolerance_squared), dd);
+    ok = hn::And(ok, hn::Le(Dot(offx, offy, offz, offx, offy, offz), bound));
+    u = Dot(ocx, ocy, ocz, ax, ay, az);
+    v = Dot(ocx, ocy, ocz, bx, by, bz);
+    sigma0 = hn::Div(Dot(ocx, ocy, ocz, nx, ny, nz), e_length);
+  }
+  const V fu = hn::Mul(hn::Sub(u, hn::Set(d, f.grid_u0)), hn::Set(d, f.grid_u_scale));
+  const V fv = hn::Mul(hn::Sub(v, hn::Set(d, f.grid_v0)), hn::Set(d, f.grid_v_scale));
+  const V minus_one = hn::Set(d, -1.0), past = hn::Set(d, static_cast<double>(f.tiles + 1));
+  ok = hn::And(ok, hn::And(hn::And(hn::Gt(fu, minus_one), hn::Lt(fu, past)),
+                           hn::And(hn::Gt(fv, minus_one), hn::Lt(fv, past))));
+  V u0, u_scale, v0, v_scale, sigma_c;
+  auto tile = hn::Zero(di);
+  if (f.tiles == 1) {
+    u0 = hn::Set(d, f.u0[0]);
+    u_scale = hn::Set(d, f.u_scale[0]);
+    v0 = hn::Set(d, f.v0[0]);
+    v_scale = hn::Set(d, f.v_scale[0]);
+    sigma_c = hn::Set(d, f.sigma_c[0]);
+  } else {
+    // clamp(int(fu), 0, tiles − 1) in doubles, exact for these small integers: fu > −1 where
+    // served, so truncation is the floor once clamped. A refused lane (fu perhaps NaN) takes
+    // tile 0, so that the gathers stay within the tiles.
+    const V last = hn::Set(d, static_cast<double>(f.tiles - 1));
+    const V iu = hn::Min(hn::Max(hn::Trunc(hn::IfThenElseZero(ok, fu)), zero), last);
+    const V iv = hn::Min(hn::Max(hn::Trunc(hn::IfThenElseZero(ok, fv)), zero), last);
+    tile = hn::ConvertTo(di, hn::Add(hn::Mul(iv, hn::Set(d, static_cast<double>(f.tiles))), iu));
+    u0 = hn::GatherIndex(d, f.u0, tile);
+    u_scale = hn::GatherIndex(d, f.u_scale, tile);
+    v0 = hn::GatherIndex(d, f.v0, tile);
+    v_scale = hn::GatherIndex(d, f.v_scale, tile);
+    sigma_c = hn::GatherIndex(d, f.sigma_c, tile);
+  }
+  const V uh = hn::Sub(hn::Mul(hn::Sub(u, u0), u_scale), one);
+  const V vh = hn::Sub(hn::Mul(hn::Sub(v, v0), v_scale), one);
+  ok = hn::And(ok, hn::And(hn::Le(hn::Abs(uh), one), hn::Le(hn::Abs(vh), one)));
+  const V rate = hn::Div(dn, e_length);
+  hn::StoreU(hn::IfThenElseZero(ok, uh), d, out.uh + first);
+  hn::StoreU(hn::IfThenElseZero(ok, vh), d, out.vh + first);
+  hn::StoreU(hn::IfThenElseZero(ok, hn::Add(hn::Sub(sigma0, sigma_c), hn::Mul(t0, rate))), d,
+             out.shift + first);
+  hn::StoreU(hn::IfThenElseZero(ok, hn::Mul(span, rate)), d, out.span + first);
+  hn::StoreU(hn::IfThenElseZero(hn::RebindMask(di, ok), tile), di, out.tile + first);
+  uint8_t bits[8] = {};
+  hn::StoreMaskBits(d, ok, bits);
+  out.ok |= static_cast<unsigned>(bits[0]) << first;
+}
+
 }  // namespace
+
+void PencilLocate(const PencilFrame& frame, const PencilQueries& queries, PencilLocated& out) {
+  const int L = static_cast<int>(hn::Lanes(D()));
+  out.ok = 0;
+  for (int first = 0; first < pencil_max_lines; first += L) {
+    if (frame.point) Locate<true>(frame, queries, first, out);
+    else Locate<false>(frame, queries, first, out);
+  }
+}
 
 void PencilLines(const double* t, int n, const double* uh, const double* vh, const double* shift,
                  const double* span, double* c, double* degrees) {
@@ -222,6 +335,7 @@ HWY_EXPORT(PencilSums);
 HWY_EXPORT(PencilSumsRow);
 HWY_EXPORT(PencilLines);
 HWY_EXPORT(PencilRowLines);
+HWY_EXPORT(PencilLocate);
 
 void pencil_sums(const double* t, int n, const double* tu, const double* tv, double* sums) {
   HWY_DYNAMIC_DISPATCH(PencilSums)(t, n, tu, tv, sums);
@@ -239,6 +353,10 @@ void pencil_lines(const double* t, int n, const double* uh, const double* vh,
 void row_lines(const double* row, int n, const double* x, const double* shift, const double* span,
                double* c, double* degrees) {
   HWY_DYNAMIC_DISPATCH(PencilRowLines)(row, n, x, shift, span, c, degrees);
+}
+
+void pencil_locate(const PencilFrame& frame, const PencilQueries& queries, PencilLocated& out) {
+  HWY_DYNAMIC_DISPATCH(PencilLocate)(frame, queries, out);
 }
 
 }  // namespace zs

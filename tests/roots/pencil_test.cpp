@@ -7,10 +7,13 @@
 // strategy. Lights 1.05 … 1.5 radii away get tiled pencils (2×2 … 4×4 fits) held to the same
 // bound (measured: ≤ 5e-12 on the octic, ≤ 3e-13 up to degree 7). And what the pencil refuses
 // to serve. The pencil's sums in vector lanes (roots/pencil_sum) against the same sums one
-// coefficient at a time, to the bit, on every Highway target this CPU runs; and so are many lines restricted at once.
+// coefficient at a time, to the bit, on every Highway target this CPU runs; and so are many
+// lines restricted at once, and many lines located at once.
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -320,6 +323,115 @@ TEST(Pencil, ManyLinesAtOnceHaveTheOneAtATimeBits) {
   // Both kinds of answer were asked for.
   EXPECT_GT(served, 1000);
   EXPECT_GT(refused, 100);
+}
+
+TEST(Pencil, LinesLocatedInLanesHaveTheOneAtATimeBits) {
+  // locate_many (roots/pencil_sum's pencil_locate, a query a lane) against locate for each
+  // query alone: the same verdict, and for the lines served the same tile and the same bits of
+  // û, v̂, shift and span. The queries: through the light (or along the direction), turned off
+  // it by a sine just under and just over line_tolerance (1e-9) and by far more, from behind a
+  // point light, crossing Π past the fitted rectangle or in its margin, with an empty or a NaN
+  // span; counts 1 … 8 (not all multiples of a vector's 2, 4 or 8 lanes); pencils of one fit
+  // and of 2×2 and 3×3 tiles, of a ball and of a box, of both kinds, on every Highway target.
+  struct Case {
+    const char* equation;
+    double sphere_radius;  // 0: the box [−1, 1]³
+    LinePencil::Kind kind;
+    glm::dvec3 at;
+  };
+  const Case cases[] = {
+      {"x^2 + y^2 + z^2 - 1.2", 1, LinePencil::Kind::point, {0.3, 0.2, 6}},
+      {"x^2 + y^2 + z^2 - 1.2", 1, LinePencil::Kind::point, {0, 0, 1.05}},  // 3×3 tiles
+      {"x^2 + y^2 + z^2 - 1.2", 0, LinePencil::Kind::point, {4, -3, 5}},    // a box
+      {surfaces[5].equation, 1, LinePencil::Kind::point, {0, 0, 1.6}},      // 2×2 tiles
+      {surfaces[2].equation, 1, LinePencil::Kind::direction,
+       glm::normalize(glm::dvec3(1, -2, 0.5))},
+      {surfaces[2].equation, 0, LinePencil::Kind::direction, glm::dvec3(0, 0, -3)},
+  };
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> inside(-1, 1), unit(0, 1);
+  int served = 0, refused = 0, served_under = 0, refused_over = 0;
+  for (int64_t target : testing_support::hwy_targets()) {
+    hwy::SetSupportedTargetsForTest(target);
+    SCOPED_TRACE(hwy::TargetName(target));
+    for (const Case& c : cases) {
+      SCOPED_TRACE(c.equation);
+      EvalStats stats;
+      const expr::Tape field = expr::compile(c.equation, SourceLoc{"test", 1, 1});
+      const LinePencil pencil(field, glm::dvec3(-1), glm::dvec3(1), c.sphere_radius, c.kind, c.at,
+                              stats);
+      ASSERT_TRUE(pencil.valid());
+      const bool point = c.kind == LinePencil::Kind::point;
+      std::vector<bool> tile_seen(static_cast<size_t>(pencil.tiles() * pencil.tiles()));
+      for (int trial = 0; trial < 200; ++trial) {
+        const int count = 1 + trial % PolynomialSource::max_restrict_many;
+        RayQuery queries[PolynomialSource::max_restrict_many];
+        enum class Turn { none, under, over } turned[PolynomialSource::max_restrict_many] = {};
+        for (int i = 0; i < count; ++i) {
+          RayQuery& q = queries[i];
+          q.field = &field;
+          // Within the bounds' ball and a little past it: lines crossing Π in the outer tiles'
+          // margins, and some past them.
+          q.origin = glm::dvec3(inside(rng), inside(rng), inside(rng)) * 1.1;
+          q.direction = point ? c.at - q.origin : -c.at;
+          if (unit(rng) < 0.5) q.direction = glm::normalize(q.direction);
+          q.t0 = 0.3 * unit(rng);
+          q.t1 = q.t0 + 2 * unit(rng);
+          // A unit vector perpendicular to the direction, to turn it off its line by a sine s.
+          const glm::dvec3 across =
+              glm::normalize(glm::cross(q.direction, glm::dvec3(0.3, -0.7, 0.2)));
+          const auto turn = [&](double s) {
+            q.direction += (s * glm::length(q.direction)) * across;
+          };
+          const double u = unit(rng);
+          if (u < 0.08) turn(0.9e-9), turned[i] = Turn::under;
+          else if (u < 0.16) turn(1.1e-9), turned[i] = Turn::over;
+          else if (u < 0.2) turn(1e-5);
+          else if (u < 0.25) q.t1 = q.t0;  // empty
+          else if (u < 0.27) q.t1 = std::numeric_limits<double>::quiet_NaN();
+          else if (u < 0.32) q.origin *= 40;  // past the rectangle, mostly
+          else if (u < 0.36 && point) {
+            // Behind the light, on a line through it: h ≤ 0.
+            q.origin = c.at + (0.5 + unit(rng)) * (c.at - q.origin);
+            q.direction = c.at - q.origin;
+          }
+        }
+        const RayQuery* pointers[PolynomialSource::max_restrict_many];
+        for (int i = 0; i < count; ++i) pointers[i] = &queries[i];
+        PencilLocated many;
+        pencil.locate_many(pointers, count, many);
+        EXPECT_EQ(many.ok >> count, 0u) << "trial " << trial;
+        for (int i = 0; i < count; ++i) {
+          LinePencil::Line one;
+          const bool ok = pencil.locate(queries[i], one);
+          ASSERT_EQ(((many.ok >> i) & 1u) != 0, ok) << "trial " << trial << " lane " << i;
+          if (!ok) {
+            ++refused;
+            refused_over += turned[i] == Turn::over;
+            continue;
+          }
+          ++served;
+          served_under += turned[i] == Turn::under;
+          tile_seen[static_cast<size_t>(one.tile)] = true;
+          EXPECT_EQ(many.tile[i], one.tile) << "trial " << trial << " lane " << i;
+          EXPECT_EQ(std::bit_cast<uint64_t>(many.uh[i]), std::bit_cast<uint64_t>(one.uh));
+          EXPECT_EQ(std::bit_cast<uint64_t>(many.vh[i]), std::bit_cast<uint64_t>(one.vh));
+          EXPECT_EQ(std::bit_cast<uint64_t>(many.shift[i]), std::bit_cast<uint64_t>(one.shift));
+          EXPECT_EQ(std::bit_cast<uint64_t>(many.span[i]), std::bit_cast<uint64_t>(one.span));
+        }
+      }
+      // Every tile took some of the lines.
+      EXPECT_EQ(std::count(tile_seen.begin(), tile_seen.end(), true),
+                static_cast<long>(tile_seen.size()));
+    }
+  }
+  hwy::SetSupportedTargetsForTest(0);
+  // Both answers were asked for, and the turns on either side of the tolerance fell on either
+  // side of it.
+  EXPECT_GT(served, 2000);
+  EXPECT_GT(refused, 1000);
+  EXPECT_GT(served_under, 200);
+  EXPECT_GT(refused_over, 200);
 }
 
 TEST(Pencil, RefusesWhatItCannotServe) {

@@ -124,7 +124,6 @@ class LinePencil final : public PolynomialSource {
   std::vector<Tile> tile_;                          ///< [iv·tiles + iu]
   /// What locate reads, copied for pencil_locate (set with valid_).
   PencilFrame frame_;
-
 };
 
 }  // namespace zs

@@ -399,6 +399,23 @@ int visit(const Verdicts& v, int lane, int level, int index, int built, int& hal
   return visit(v, lane, level + 1, 2 * index + 1, built, halvings, leaf);
 }
 
+/// visit from node (level, index) on, in the search's order, for a lane whose search already
+/// found no root in every node before it: where the previous depth's search stopped, so that a
+/// deeper level resumes the search instead of walking the decided nodes again. (level, index)
+/// moves along; the result is visit's from the root.
+int resume(const Verdicts& v, int lane, int& level, int& index, int built, int& halvings,
+           int (&leaf)[2]) {
+  for (;;) {
+    if (const int r = visit(v, lane, level, index, built, halvings, leaf)) return r;
+    while (index & 1) index >>= 1, --level;  // the subtree is done: up past the right halves
+    if (level == 0) return 0;
+    ++index;  // and on to the right half
+  }
+}
+
+/// The start of the dyadic node `index` of `level`: index·2^−level, exact.
+double dyadic(int index, int level) { return static_cast<double>(index) / (1 << level); }
+
 /// What the isolation in lanes leaves for a chunk: lanes without a root (`none`), lanes whose
 /// first root lies in the leaf [lo, hi] (`one`, with P's values there), and per lane its
 /// halvings.
@@ -432,6 +449,8 @@ HWY_NOINLINE void isolate(const Chunk& p, unsigned open, const V* bern, V clear,
   // Only the children of a node some open lane's search found undecided are built: no lane's
   // search reaches the others (their verdicts stay 0, and their children unbuilt).
   bool built[2][1 << lane_isolation_depth] = {{true}};
+  // Per lane, where its search stopped at the last depth, and its halvings before that node.
+  int at_level[8] = {}, at_index[8] = {}, at_halvings[8] = {};
   for (int depth = 1; depth <= lane_isolation_depth && open; ++depth) {
     const auto& parents = level[(depth - 1) & 1];
     auto& nodes = level[depth & 1];
@@ -453,19 +472,21 @@ HWY_NOINLINE void isolate(const Chunk& p, unsigned open, const V* bern, V clear,
     }
     for (size_t l = 0; l < p.lanes(); ++l) {
       if (!((open >> l) & 1u)) continue;
-      int h = 0, leaf[2] = {0, 0};
-      const int r = visit(v, static_cast<int>(l), 0, 0, depth, h, leaf);
+      int h = at_halvings[l], leaf[2] = {0, 0};
+      const int r = resume(v, static_cast<int>(l), at_level[l], at_index[l], depth, h, leaf);
       out.halvings[l] = h;  // for a lane left undecided too: the sequence's ray counts them
-      out.from[l] = std::ldexp(static_cast<double>(leaf[1]), -leaf[0]);
-      if (r == 2) continue;
+      if (r == 2) {
+        at_level[l] = leaf[0], at_index[l] = leaf[1], at_halvings[l] = h;
+        out.from[l] = dyadic(leaf[1], leaf[0]);
+        continue;
+      }
       open &= ~(1u << l);
       if (r == 0) {
         out.none |= 1u << l;
       } else {
         out.one |= 1u << l;
-        const double width = std::ldexp(1.0, -leaf[0]);
-        out.lo[l] = leaf[1] * width;
-        out.hi[l] = out.lo[l] + width;
+        out.lo[l] = out.from[l] = dyadic(leaf[1], leaf[0]);
+        out.hi[l] = dyadic(leaf[1] + 1, leaf[0]);
       }
     }
   }

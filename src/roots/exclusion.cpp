@@ -43,22 +43,20 @@ constexpr RatioTable make_ratio_table() {
 constexpr RatioTable ratio_table = make_ratio_table();
 
 /// b_i = Σ_{j ≤ i} ratio·c_j for degree N (N > 0: the loops unrolled) or p.degree (N = 0), in
-/// the same order either way, into f.b; f.largest = max |b_i|, f.clear from Σ|c_k| summed in
-/// k's order (roots/polynomial_wide sums it so too).
+/// the same order either way, into f.b; f.clear from Σ|c_k| summed in k's order
+/// (roots/polynomial_wide sums it so too).
 template <int N>
 void convert(const RayPolynomial& p, BernsteinForm& f) {
   const int n = N > 0 ? N : p.degree;
   const auto& ratio = ratio_table[static_cast<size_t>(n)];
-  double largest = 0, sum = 0;
+  double sum = 0;
   for (int i = 0; i <= n; ++i) {
     const auto& row = ratio[static_cast<size_t>(i)];
     double s = 0;
     for (int j = 0; j <= i; ++j) s += row[static_cast<size_t>(j)] * p.c[static_cast<size_t>(j)];
     f.b[static_cast<size_t>(i)] = s;
-    largest = std::max(largest, std::abs(s));
     sum += std::abs(p.c[static_cast<size_t>(i)]);
   }
-  f.largest = largest;
   f.clear = bernstein_clearance(bernstein_clearance_factor(n), sum);
 }
 
@@ -130,7 +128,6 @@ ZS_SCALAR_LOOPS void halves_of(const BernsteinForm& f, BernsteinForm& left, Bern
   left.degree = right.degree = f.degree;
   right.b = f.b;
   halve<N>(right.b.data(), left.b.data(), f.degree);
-  left.largest = right.largest = f.largest;
   left.clear = right.clear = f.clear;
 }
 

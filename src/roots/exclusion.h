@@ -56,12 +56,11 @@ inline double bernstein_clearance_factor(int degree) {
 }
 
 /// P's Bernstein coefficients on [0, 1], b_i = Σ_{j ≤ i} C(i, j)/C(n, j)·c_j (Farouki & Rajan
-/// 1987), their largest magnitude, and the clearance their signs are judged by: computed once
+/// 1987), and the clearance their signs are judged by: computed once
 /// per ray and shared by the certificates below. Degrees 2…16 by unrolled loops per degree
 /// (roots/fixed_degree), the generic loop's sums in its order.
 struct BernsteinForm {
   std::array<double, RayPolynomial::max_degree + 1> b;  ///< b[0..degree]
-  double largest = 0;                                    ///< max |b_i|
   double clear = 0;  ///< the clearance of Σ|c_k| at `degree`, also for the halves
   int degree = 0;
 };
@@ -110,8 +109,7 @@ BernsteinIsolation certain_first_isolation(const RayPolynomial& p, int max_depth
 BernsteinIsolation certain_first_isolation(const BernsteinForm& f, int max_depth);
 
 /// De Casteljau's halving of f at 1/2: the Bernstein forms of P on [0, ½] and [½, 1], each as
-/// a polynomial in its own [0, 1] (largest and clear: f's, the bound the isolation judges
-/// leaves by).
+/// a polynomial in its own [0, 1] (clear: f's, the bound the isolation judges leaves by).
 void bernstein_halves(const BernsteinForm& f, BernsteinForm& left, BernsteinForm& right);
 /// The same on coefficients b[0..n], n ≤ RayPolynomial::max_degree: left[0..n] gets the left
 /// half's, b the right half's (the Descartes strategy's halvings).

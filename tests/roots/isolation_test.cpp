@@ -42,10 +42,12 @@ TEST(BernsteinForm, ReproducesThePolynomialAtEveryDegree) {
       const RayPolynomial p = from_roots(roots);
       const BernsteinForm f = bernstein_form(p);
       ASSERT_EQ(f.degree, degree);
-      double largest = 0;
-      for (int i = 0; i <= degree; ++i)
+      double largest = 0, sum = 0;
+      for (int i = 0; i <= degree; ++i) {
         largest = std::max(largest, std::abs(f.b[static_cast<size_t>(i)]));
-      EXPECT_EQ(f.largest, largest);
+        sum += std::abs(p.c[static_cast<size_t>(i)]);
+      }
+      EXPECT_EQ(f.clear, bernstein_clearance(bernstein_clearance_factor(degree), sum));
       EXPECT_EQ(f.b[0], p.c[0]);  // b_0 = P(0), exact
       for (double s : {0.0, 0.13, 0.5, 0.77, 1.0})
         EXPECT_NEAR(bernstein_sum(f, s), p(s), 1e-12 * (1 + largest))
@@ -134,7 +136,7 @@ RayPolynomial random_polynomial(std::mt19937& random, int degree) {
 
 void expect_same_bits(const BernsteinForm& a, const BernsteinForm& b, int degree) {
   ASSERT_EQ(a.degree, b.degree);
-  EXPECT_EQ(std::bit_cast<uint64_t>(a.largest), std::bit_cast<uint64_t>(b.largest)) << degree;
+  EXPECT_EQ(std::bit_cast<uint64_t>(a.clear), std::bit_cast<uint64_t>(b.clear)) << degree;
   for (int i = 0; i <= a.degree; ++i)
     EXPECT_EQ(std::bit_cast<uint64_t>(a.b[static_cast<size_t>(i)]),
               std::bit_cast<uint64_t>(b.b[static_cast<size_t>(i)]))
@@ -155,9 +157,12 @@ TEST(BernsteinKernels, EveryDegreeGivesTheGenericLoopsBits) {
       generic_kernels::bernstein_halves(f, generic_left, generic_right);
       expect_same_bits(left, generic_left, degree);
       expect_same_bits(right, generic_right, degree);
+      double largest = 0;
+      for (int i = 0; i <= degree; ++i)
+        largest = std::max(largest, std::abs(f.b[static_cast<size_t>(i)]));
       for (double s : {0.0, 0.3, 0.5, 0.9, 1.0}) {
-        EXPECT_NEAR(bernstein_sum(left, s), p(0.5 * s), 1e-12 * (1 + f.largest)) << degree;
-        EXPECT_NEAR(bernstein_sum(right, s), p(0.5 + 0.5 * s), 1e-12 * (1 + f.largest)) << degree;
+        EXPECT_NEAR(bernstein_sum(left, s), p(0.5 * s), 1e-12 * (1 + largest)) << degree;
+        EXPECT_NEAR(bernstein_sum(right, s), p(0.5 + 0.5 * s), 1e-12 * (1 + largest)) << degree;
       }
       for (int depth : {0, 2, 4, 8}) {
         const BernsteinIsolation a = certain_first_isolation(f, depth);

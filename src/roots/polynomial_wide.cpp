@@ -477,7 +477,6 @@ HWY_NOINLINE void isolate(const Chunk& p, unsigned open, const V* bern, V clear,
       out.halvings[l] = h;  // for a lane left undecided too: the sequence's ray counts them
       if (r == 2) {
         at_level[l] = leaf[0], at_index[l] = leaf[1], at_halvings[l] = h;
-        out.from[l] = dyadic(leaf[1], leaf[0]);
         continue;
       }
       open &= ~(1u << l);
@@ -490,6 +489,9 @@ HWY_NOINLINE void isolate(const Chunk& p, unsigned open, const V* bern, V clear,
       }
     }
   }
+  // The lanes still open stopped at an undecided leaf of the last level: no root before it.
+  for (size_t l = 0; l < p.lanes(); ++l)
+    if ((open >> l) & 1u) out.from[l] = dyadic(at_index[l], at_level[l]);
   if (values && out.one) {
     hn::Store(p(hn::Load(d, out.lo)), d, out.p_lo);
     hn::Store(p(hn::Load(d, out.hi)), d, out.p_hi);

@@ -194,19 +194,15 @@ void add_shaded(const Context& c, const CameraRay& ray, const ShadedSample& s,
 void add_sample(const Context& c, const CameraRay& ray, const std::optional<SceneHit>& hit,
                 PixelSum& pixel, TileStats& stats, const ShadedSample* shaded = nullptr) {
   glm::dvec3& color = pixel.color;
-  if (!hit && !c.shading.volumes) {  // the common miss: nothing to march
-    ++stats.render.misses;
-    color += escaped(c, ray.direction, c.shading.camera_cone);
-    return;
-  }
   const glm::dvec3 color_before = color;
-  const VolumeSegment fog = volumes_along(c, ray.origin, ray.direction, hit, stats);
-  if (!hit) {
+  if (!hit) {  // volumes to march only when the scene has them: the common miss has none
     ++stats.render.misses;
     color += escaped(c, ray.direction, c.shading.camera_cone);
-    through_volumes(fog, color_before, color);
+    if (c.shading.volumes)
+      through_volumes(volumes_along(c, ray.origin, ray.direction, hit, stats), color_before, color);
     return;
   }
+  const VolumeSegment fog = volumes_along(c, ray.origin, ray.direction, hit, stats);
   if (shaded) return add_shaded(c, ray, *shaded, fog, color_before, pixel, stats);
   const ShadedSample s =
       shade(c.shading, *hit, ray.direction, stats.objects, stats.shade, c.shading.camera_cone);

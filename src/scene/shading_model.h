@@ -52,6 +52,15 @@ inline double lobe_power(double x, double y) {
   }
 }
 
+/// A specular model's lobe factor from its cosine c = max(0, r·v) or max(0, n·h) and the
+/// material's shininess: 1 for a shininess ≤ 0 (no lobe shape), 0 for a lobe turned away
+/// without a power (pow(+0, y) = +0 for y > 0, C17 F.10.4.4: about half of the lit points of a
+/// light beside the eye), else lobe_power(c, shininess).
+inline double lobe(double c, double shininess) {
+  if (!(shininess > 0)) return 1.0;
+  return c > 0 ? lobe_power(c, shininess) : 0.0;
+}
+
 /// What one light of unit radiance adds at a point: diffuse · (n·l), plus specular times the
 /// model's factor. A material without specular never calls the model, so its term is exactly
 /// diffuse · (n·l) (no pow of anything).

@@ -19,9 +19,7 @@ double blinn_phong_specular(const glm::dvec3& n, const glm::dvec3& l, const glm:
   const double length = std::sqrt(glm::dot(sum, sum));
   if (!(length > 0)) return 0;  // light exactly behind the viewer's line: no half vector
   const double n_dot_h = std::max(0.0, glm::dot(n, sum) / length);
-  if (!(shininess > 0)) return 1.0;
-  // pow(+0, y) = +0 for y > 0 (C17 F.10.4.4): no power.
-  return n_dot_h > 0 ? lobe_power(n_dot_h, shininess) : 0.0;
+  return lobe(n_dot_h, shininess);
 }
 
 }  // namespace

@@ -1,6 +1,5 @@
 // scene/shading/phong: Phong's specular lobe (r·v)^n, zeroset's default model.
 #include <algorithm>
-#include <cmath>
 
 #include <glm/geometric.hpp>
 
@@ -14,10 +13,7 @@ double phong_specular(const glm::dvec3& n, const glm::dvec3& l, const glm::dvec3
   // B. T. Phong, "Illumination for computer generated pictures", CACM 18(6), 1975.
   const glm::dvec3 reflected = 2 * n_dot_l * n - l;
   const double r_dot_v = std::max(0.0, glm::dot(reflected, v));
-  if (!(shininess > 0)) return 1.0;
-  // The lobe turned away (r·v ≤ 0, about half of the lit points of a light beside the eye)
-  // is 0 without a power (pow(+0, y) = +0 for y > 0, C17 F.10.4.4).
-  return r_dot_v > 0 ? lobe_power(r_dot_v, shininess) : 0.0;
+  return lobe(r_dot_v, shininess);
 }
 
 }  // namespace

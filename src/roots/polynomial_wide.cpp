@@ -59,11 +59,37 @@ class Chunk {
     return r;
   }
 
+  /// operator() and error_bound at the points s[0..size), the same operations for each, the
+  /// chains of the points interleaved.
+  template <int B>
+  HWY_INLINE void values_and_bounds(const double* s, int size, V* v, V* bound) const {
+    V x[B], ax[B], m[B];
+    for (int i = 0; i < B; ++i) {
+      x[i] = hn::Set(d_, s[i < size ? i : 0]);
+      ax[i] = hn::Abs(x[i]);
+      v[i] = c_[n_];
+      m[i] = hn::Abs(c_[n_]);
+    }
+    for (int k = n_ - 1; k >= 0; --k) {
+      const V a = hn::Abs(c_[k]);
+      for (int i = 0; i < B; ++i) {
+        v[i] = hn::Add(hn::Mul(v[i], x[i]), c_[k]);
+        m[i] = hn::Add(hn::Mul(m[i], ax[i]), a);
+      }
+    }
+    for (int i = 0; i < B; ++i) bound[i] = scaled_bound(m[i]);
+  }
+
   /// RayPolynomial::error_bound.
   V error_bound(V s) const {
     const V as = hn::Abs(s);
     V m = hn::Abs(c_[n_]);
     for (int k = n_ - 1; k >= 0; --k) m = hn::Add(hn::Mul(m, as), hn::Abs(c_[k]));
+    return scaled_bound(m);
+  }
+
+  /// error_bound from m = Σ|c_k|·|s|^k (by Horner's rule).
+  V scaled_bound(V m) const {
     constexpr double u = std::numeric_limits<double>::epsilon() / 2;
     const double n = 2.0 * n_ + 1;
     const double gamma = n * u / (1 - n * u);
@@ -179,6 +205,8 @@ class Chunk {
   /// interior_sign_change for the lanes of `open`: the lanes where it finds a root, with the
   /// samples each lane tried in `tried` (added to it). The same points in the same order; a
   /// lane stops at its first sign change.
+  /// The samples are evaluated a block at a time, their Horner chains side by side (one after
+  /// another, each waited on its own chain's latency), and judged in order.
   unsigned interior_sign_changes(unsigned open, int* tried) const {
     const V zero = hn::Zero(d_);
     const uint8_t open_bits[8] = {static_cast<uint8_t>(open)};
@@ -186,15 +214,19 @@ class Chunk {
     M searching = hn::And(hn::LoadMaskBits(d_, open_bits), hn::Gt(hn::Abs(c_[0]), error_bound(zero)));
     M found = hn::FirstN(d_, 0);
     V count = zero;
-    for (const double point : interior_samples) {
+    constexpr int block = 4;
+    for (int first = 0; first < interior_sample_count; first += block) {
       if (hn::AllFalse(d_, searching)) break;
-      const V s = hn::Set(d_, point);
-      const V v = (*this)(s);
-      count = hn::Add(count, hn::IfThenElseZero(searching, hn::Set(d_, 1.0)));
-      const M change = hn::And(searching, hn::And(hn::Xor(hn::Lt(v, zero), negative),
-                                                  hn::Gt(hn::Abs(v), error_bound(s))));
-      found = hn::Or(found, change);
-      searching = hn::AndNot(change, searching);
+      const int size = std::min(block, interior_sample_count - first);
+      V v[block], bound[block];
+      values_and_bounds<block>(&interior_samples[static_cast<size_t>(first)], size, v, bound);
+      for (int i = 0; i < size; ++i) {
+        count = hn::Add(count, hn::IfThenElseZero(searching, hn::Set(d_, 1.0)));
+        const M change = hn::And(searching, hn::And(hn::Xor(hn::Lt(v[i], zero), negative),
+                                                    hn::Gt(hn::Abs(v[i]), bound[i])));
+        found = hn::Or(found, change);
+        searching = hn::AndNot(change, searching);
+      }
     }
     alignas(64) double counts[8];
     hn::Store(count, d_, counts);

@@ -8,13 +8,18 @@
 // which refine_per_ray shows), hit_rate (rays with a root / rays; sturm's is the reference, it
 // misses no crossing), refine_per_ray (bracket refinement iterations / rays), and where nonzero
 // exhausted_per_ray, unresolved_per_ray and max_slope. Names: roots/<strategy>/<surface>.
+//
+// Beside them, the shadow pencil's kernel alone: pencil/lines/<degree>, one item one
+// pencil_lines call (8 lines of one fit of random coefficients: roots/pencil_sum).
 #include <benchmark/benchmark.h>
 
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "bench/surfaces.h"
+#include "roots/pencil_sum.h"
 #include "roots/root_finder.h"
 
 namespace zs::bench {
@@ -70,7 +75,27 @@ void first_roots(benchmark::State& state, const Case& c) {
   if (stats.max_slope > 0) state.counters["max_slope"] = benchmark::Counter(stats.max_slope);
 }
 
+void pencil_lines_kernel(benchmark::State& state, int n) {
+  std::mt19937_64 random(7);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  std::vector<double> t(static_cast<size_t>((n + 1) * (n + 2) / 2 * pencil_lanes(n)));
+  for (double& x : t) x = unit(random);
+  double uh[pencil_max_lines], vh[pencil_max_lines], shift[pencil_max_lines], span[pencil_max_lines];
+  for (int l = 0; l < pencil_max_lines; ++l)
+    uh[l] = unit(random), vh[l] = unit(random), shift[l] = unit(random), span[l] = 0.5;
+  std::vector<double> c(static_cast<size_t>((n + 1) * pencil_max_lines));
+  double degrees[pencil_max_lines];
+  for (auto _ : state) {
+    pencil_lines(t.data(), n, uh, vh, shift, span, c.data(), degrees);
+    benchmark::DoNotOptimize(c.data());
+    benchmark::ClobberMemory();
+  }
+}
+
 void register_all() {
+  for (const int n : {4, 6, 8, 10, 12})
+    benchmark::RegisterBenchmark(("pencil/lines/" + std::to_string(n)).c_str(),
+                                 [n](benchmark::State& state) { pencil_lines_kernel(state, n); });
   static std::vector<Case> cases;  // outlives the benchmarks, which hold pointers into it
   std::vector<expr::Tape> tapes;
   for (const Surface& s : surfaces()) tapes.push_back(compile_surface(s));

@@ -138,8 +138,14 @@ HWY_INLINE void Lines(const double* t, int n_run, int first, const double* uh, c
   V tu[size], tv[size], q[size];
   Chebyshev(hn::LoadU(d, uh + first), n, tu);
   Chebyshev(hn::LoadU(d, vh + first), n, tv);
-  for (int k0 = 0; k0 <= n; k0 += 8) {
-    switch (std::min(n + 1 - k0, 8)) {
+  // The k in groups of at most 6, as even as they come (5 + 5 + 3 for n = 12): groups of 8
+  // (8 + 5) left GCC one row accumulator short of registers, spilled and reloaded at every
+  // term (a fifth of the kernel's samples on that one add); 7 + 6 still spilled one. Each
+  // q_k's sum is the same either way. pencil/lines/12 in zs_bench_roots (bench/README.md).
+  constexpr int widest = 6;
+  const int groups = (n + widest) / widest, group = (n + groups) / groups;
+  for (int k0 = 0; k0 <= n; k0 += group) {
+    switch (std::min(n + 1 - k0, group)) {
       case 1: LineGroup<1>(t, n, lanes, k0, tu, tv, q + k0); break;
       case 2: LineGroup<2>(t, n, lanes, k0, tu, tv, q + k0); break;
       case 3: LineGroup<3>(t, n, lanes, k0, tu, tv, q + k0); break;

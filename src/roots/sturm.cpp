@@ -206,13 +206,13 @@ std::optional<Root> SturmFinder::sequence_search(const RayPolynomial& p, EvalSta
   // What the certificates leave: the ray counts once in `fallbacks` (the object's --stats), the
   // figure that says how many rays pay for a sequence.
   ++stats.fallbacks;
-  const SturmSequence sturm(p);
   const double p_one = p(1.0);
   const bool end_sign_change = (p.c[0] < 0) != (p_one < 0) || p_one == 0;
   if (any && end_sign_change) {
     ++stats.brackets;
     return Root{p.t0, p.span};
   }
+  const SturmSequence sturm(p);  // built only when the ends have not settled a shadow ray
 
   // Bisect on counts: keep (lo, hi] holding the first root, until it holds one root with a sign
   // change (→ Illinois) or is narrower than the tolerance (a double root, or a cluster).

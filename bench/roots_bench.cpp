@@ -93,7 +93,7 @@ void pencil_lines_kernel(benchmark::State& state, int n) {
 }
 
 void register_all() {
-  for (const int n : {4, 6, 8, 10, 12})
+  for (int n = 4; n <= 12; ++n)
     benchmark::RegisterBenchmark(("pencil/lines/" + std::to_string(n)).c_str(),
                                  [n](benchmark::State& state) { pencil_lines_kernel(state, n); });
   static std::vector<Case> cases;  // outlives the benchmarks, which hold pointers into it

@@ -138,11 +138,13 @@ HWY_INLINE void Lines(const double* t, int n_run, int first, const double* uh, c
   V tu[size], tv[size], q[size];
   Chebyshev(hn::LoadU(d, uh + first), n, tu);
   Chebyshev(hn::LoadU(d, vh + first), n, tv);
-  // The k in groups of at most 6, as even as they come (5 + 5 + 3 for n = 12): groups of 8
-  // (8 + 5) left GCC one row accumulator short of registers, spilled and reloaded at every
-  // term (a fifth of the kernel's samples on that one add); 7 + 6 still spilled one. Each
-  // q_k's sum is the same either way. pencil/lines/12 in zs_bench_roots (bench/README.md).
-  constexpr int widest = 6;
+  // The k in as few groups as keep a group's 2·G accumulators and the n + 1 T_i(u) within 26
+  // of AVX-512's 32 vector registers, as even as they come (one group of 7 for n = 6, 5 + 4 for
+  // n = 8, 5 + 5 + 3 for n = 12). Groups of 8 (8 + 5 for n = 12) left GCC one row accumulator
+  // short of a register, stored and reloaded at every term: a fifth of the kernel's samples on
+  // that one add; 7 + 6 still spilled one. Each q_k's sum is the same either way.
+  // pencil/lines/<n> in zs_bench_roots (bench/README.md).
+  const int widest = std::clamp((26 - (n + 1)) / 2, 1, 8);
   const int groups = (n + widest) / widest, group = (n + groups) / groups;
   for (int k0 = 0; k0 <= n; k0 += group) {
     switch (std::min(n + 1 - k0, group)) {

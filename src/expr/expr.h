@@ -31,6 +31,9 @@ class Tape {
   size_t size() const;
   /// True when f is a polynomial in x, y, z (after parameter substitution and folding).
   bool is_polynomial() const;
+  /// True when f has no pole and no jump (expr::TapeProgram::continuous; every polynomial):
+  /// a sign change of f along a ray then brackets a root.
+  bool is_continuous() const;
   /// Total degree of the polynomial, or -1 when f is not a polynomial.
   int degree() const;
   /// The equation as parsed, fully parenthesised where precedence needs it.

@@ -18,7 +18,28 @@ TapeProgram::TapeProgram(std::vector<Instruction> code, uint32_t result, int deg
       case Op::ATAN2: ++libm_calls_; break;
       default: break;
     }
+    continuous_ = continuous_ && continuous_op(in);
   }
+}
+
+bool TapeProgram::continuous_op(const Instruction& in) const {
+  switch (in.op) {
+    case Op::DIV: return code_[in.b].op == Op::CONST;  // a pole where a varying divisor is 0
+    case Op::POW_INT: return in.k >= 0;
+    case Op::POW:    // x^y with y < 0 has a pole at x = 0
+    case Op::TAN:    // poles at π/2 + kπ
+    case Op::LOG:    // −∞ at 0
+    case Op::ATAN2:  // jumps by 2π across its branch cut
+    case Op::FLOOR:
+    case Op::SIGN:
+    case Op::MOD: return false;
+    case Op::CONST: case Op::VAR_X: case Op::VAR_Y: case Op::VAR_Z: case Op::NEG: case Op::ADD:
+    case Op::SUB: case Op::MUL: case Op::SQRT: case Op::ABS: case Op::SIN: case Op::COS:
+    case Op::ASIN: case Op::ACOS: case Op::ATAN: case Op::EXP: case Op::MIN: case Op::MAX:
+    case Op::LENGTH2: case Op::LENGTH3: case Op::CLAMP:
+    case Op::SMIN: return true;  // min(a, b) as its smoothing k falls to 0
+  }
+  return false;
 }
 
 std::shared_ptr<const TapeProgram> TapeProgram::lower(const Graph& graph, NodeId root) {
@@ -55,6 +76,7 @@ Tape::Tape(std::shared_ptr<const TapeProgram> program) : program_(std::move(prog
 
 size_t Tape::size() const { return program_ ? program_->code().size() : 0; }
 bool Tape::is_polynomial() const { return degree() >= 0; }
+bool Tape::is_continuous() const { return !program_ || program_->continuous(); }
 int Tape::degree() const { return program_ ? program_->degree() : -1; }
 std::string Tape::to_string() const { return program_ ? program_->text() : std::string(); }
 

@@ -44,17 +44,24 @@ class TapeProgram {
   /// Instructions that still call libm lane by lane in a batched evaluation (pow, atan2: no
   /// vector version in Highway 1.0.3; expr/batch_eval runs sin … log on Highway's vector math).
   size_t libm_calls() const { return libm_calls_; }
+  /// Whether every instruction is continuous wherever it is defined: no division but by a
+  /// constant, no negative or varying power, no tan, log, atan2, floor, sign or mod. Such an f
+  /// has no pole, so a sign change along a ray brackets a root (no pole test needed there).
+  bool continuous() const { return continuous_; }
   /// A number no program made by another construction has: programs of the same id hold the
   /// same instructions (copies share it), so what is derived from a program's instructions can
   /// be kept by id (expr::BatchFrame::bind) even where another program reuses its address.
   uint64_t id() const { return id_; }
 
  private:
+  bool continuous_op(const Instruction& in) const;
+
   std::vector<Instruction> code_;
   uint32_t result_;
   int degree_;
   std::string text_;
   size_t libm_calls_ = 0;
+  bool continuous_ = true;
   uint64_t id_;
 };
 

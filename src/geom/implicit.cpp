@@ -18,7 +18,7 @@ glm::dvec3 transform_point(const glm::dmat4& m, const glm::dvec3& p) {
   return glm::dvec3(m * glm::dvec4(p, 1.0));
 }
 
-/// Whether a root bracket [t, t + t_err] of a non-polynomial field encloses a pole (1/x across
+/// Whether a root bracket [t, t + t_err] of a field that is not continuous encloses a pole (1/x across
 /// 0) rather than a zero: |g| peaks at the bracket, smaller a step δ outside it on both sides,
 /// where at a zero it is smallest. Two evaluations beyond the bracket ends; undecided (NaN) is
 /// not a pole.
@@ -159,7 +159,7 @@ unsigned ImplicitObject::local_queries(HitRays& rays, int count, RayQuery* queri
 std::optional<Root> ImplicitObject::search(const RayQuery& q, EvalStats& stats) const {
   auto root = finder_->first_root(q, stats);
   // A sign change across a pole is no surface: look on past it (a few poles per ray at most).
-  for (int pole = 0; root && pole < 8 && !field_.is_polynomial() && encloses_pole(q, *root, stats); ++pole) {
+  for (int pole = 0; root && pole < 8 && !field_.is_continuous() && encloses_pole(q, *root, stats); ++pole) {
     RayQuery rest = q;
     rest.t0 = std::nextafter(root->t + root->t_err, q.t1);
     if (!(rest.t0 < rest.t1)) return std::nullopt;
@@ -431,7 +431,7 @@ void ImplicitObject::first_hits(HitRays& rays, int count, double spread,
     if (settled && batch.results[k].outcome == WideOutcome::root) {
       root = batch.results[k].root;
       // search's test, on the run the root lies in: past a pole, first_hit's path looks on.
-      if (!field_.is_polynomial() && encloses_pole(batch.run_of(k), *root, batch.work[k])) settled = false;
+      if (!field_.is_continuous() && encloses_pole(batch.run_of(k), *root, batch.work[k])) settled = false;
     }
     if (!settled) {
       roots[batch.index[k]] = first_in(q, batch.offsets[k], stats, source);

@@ -122,6 +122,25 @@ TEST(Graph, PolynomialDegree) {
   EXPECT_EQ(unfolded("x/(1 + 1)").degree(), 1);
 }
 
+TEST(Graph, ContinuityKnowsEveryPoleAndJump) {
+  // Continuous where defined: a sign change brackets a root, so the renderer skips its pole
+  // test (geom/implicit). Anything that can have a pole or a jump is not.
+  for (const char* text :
+       {"(x^2 + y^2 + z^2 - 1)^2", "x/2", "x/(1 + 1)", "sqrt(x) - y", "abs(x) + min(y, z)",
+        "sin(2*x)*cos(2*y) + sin(2*y)*cos(2*z) + sin(2*z)*cos(2*x)", "exp(x) - asin(y) + atan(z)",
+        "length(x, y, z) - 1", "clamp(x, -1, 1) + max(y, z)", "smin(x, y, 0.3) - length(x, z)",
+        "x^0"}) {
+    SCOPED_TRACE(text);
+    EXPECT_TRUE(tape_of(text).is_continuous());
+  }
+  for (const char* text : {"1/x", "x/y", "x^-1", "x^-2 + y", "pow(x, y)", "x^0.5", "tan(x)",
+                           "log(x)", "atan2(y, x)", "floor(x)", "sign(x)", "mod(x, 1)",
+                           "sin(x) + 1/(y - 0.3)"}) {
+    SCOPED_TRACE(text);
+    EXPECT_FALSE(tape_of(text).is_continuous());
+  }
+}
+
 TEST(Graph, PrinterUsesMinimalParentheses) {
   const struct {
     const char* text;

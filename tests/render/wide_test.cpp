@@ -32,7 +32,7 @@ equation = "(1 + 2*phi)*(x^2 + y^2 + z^2 - 1)^2 - 4*(phi^2*x^2 - y^2)*(phi^2*y^2
 bounds = { sphere = 1.8 }
 )toml";
 
-// One march-bisect object (a gyroid slab: non-polynomial, so the pole test runs) beside a mesh
+// One march-bisect object (a gyroid slab: not a polynomial) beside a mesh
 // quad in front of it and a floor under it: Embree traces the meshes, the wide path the rest of
 // each ray, and shadows fall both ways.
 constexpr const char* kBesideMesh = R"toml(

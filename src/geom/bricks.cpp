@@ -42,6 +42,9 @@ BrickGrid::BrickGrid(const expr::Tape& field, const glm::dvec3& lo, const glm::d
     classify(field, nodes[n].i, nodes[n].j, nodes[n].k, nodes[n].size, counts[n]);
   });
   for (const Counts& c : counts) occupied_count_ += c.occupied, evaluations_ += c.evaluations;
+  occupied_bricks_.reserve(occupied_count_);
+  for (size_t b = 0; b < skip_.size(); ++b)
+    if (skip_[b] == 0) occupied_bricks_.push_back(static_cast<uint32_t>(b));
 }
 
 glm::dvec3 BrickGrid::corner(int i, int j, int k) const {

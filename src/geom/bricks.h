@@ -44,6 +44,9 @@ class BrickGrid {
   }
   /// Bricks that may hold a root, of res³.
   size_t occupied_count() const { return occupied_count_; }
+  /// Their indices (k·res + j)·res + i, ascending: what a pass over the occupied bricks every
+  /// render (render/brick_spans, each frame of a view) reads instead of a scan of all res³.
+  const std::vector<uint32_t>& occupied_bricks() const { return occupied_bricks_; }
   /// Interval evaluations the classification took.
   size_t evaluations() const { return evaluations_; }
   /// Corners of brick (i, j, k): the same expression for a brick's far face and its
@@ -80,6 +83,7 @@ class BrickGrid {
   std::vector<uint8_t> skip_;
   size_t occupied_count_ = 0;
   size_t evaluations_ = 0;
+  std::vector<uint32_t> occupied_bricks_;
 };
 
 /// What bench/HISTORY.md ("Interval culling of empty space", "Brick spans") measured to pay,

@@ -1,6 +1,8 @@
 #include "render/brick_spans.h"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -22,6 +24,45 @@ struct Footprint {
   double x0 = 0, y0 = 0, x1 = -1, y1 = -1;  ///< empty when x1 < x0: not in the image
   DistanceSpan span;
 };
+
+/// A lattice point of the grid (a brick's corner) in the world and in the image.
+struct Corner {
+  glm::dvec3 world;
+  double px, py;
+  bool in_front;  ///< Camera::project's answer: px, py are set
+};
+
+/// The bricks in the image (footprints[b], x1 ≥ x0), nearest span first, ties in brick order:
+/// the same for any thread count. An LSD radix sort on the near end's bits (8 bits a pass,
+/// passes where every key has the same byte skipped), stable from brick order: a third of
+/// std::sort's time on the catalogue's 26–43 K bricks. (Spans of equal near ends merge into
+/// the same span in either order, so the far ends need no sorting.)
+std::vector<uint32_t> nearest_first(const PageVector<Footprint>& footprints) {
+  struct Key {
+    uint64_t near;  ///< the near end's bits, ordered as the doubles are
+    uint32_t brick;
+  };
+  std::vector<Key> keys, scratch;
+  keys.reserve(footprints.size());
+  for (size_t b = 0; b < footprints.size(); ++b) {
+    const Footprint& f = footprints[b];
+    if (f.x1 < f.x0) continue;
+    const uint64_t bits = std::bit_cast<uint64_t>(f.span.near == 0 ? 0.0 : f.span.near);  // −0 as 0
+    keys.push_back({bits >> 63 ? ~bits : bits | (uint64_t{1} << 63), static_cast<uint32_t>(b)});
+  }
+  scratch.resize(keys.size());
+  for (int shift = 0; shift < 64; shift += 8) {
+    size_t count[257] = {};
+    for (const Key& k : keys) ++count[(k.near >> shift & 0xff) + 1];
+    if (std::find(count + 1, count + 257, keys.size()) != count + 257) continue;  // one byte value
+    for (int d = 0; d < 256; ++d) count[d + 1] += count[d];
+    for (const Key& k : keys) scratch[count[k.near >> shift & 0xff]++] = k;
+    keys.swap(scratch);
+  }
+  std::vector<uint32_t> order(keys.size());
+  for (size_t n = 0; n < keys.size(); ++n) order[n] = keys[n].brick;
+  return order;
+}
 
 }  // namespace
 
@@ -56,28 +97,43 @@ std::unique_ptr<CameraBrickSpans> CameraBrickSpans::build(const ImplicitObject& 
   const double scale = std::sqrt(s2) * (1 - 1e-12);
   const glm::dvec3 eye_object(glm::inverse(m) * glm::dvec4(eye, 1.0));
 
-  // The occupied bricks in the grid's order, then per brick (in parallel, each on its own)
-  // the tiles its image covers and its distances.
-  PageVector<uint32_t> occupied;
-  occupied.reserve(grid->occupied_count());
-  for (int k = 0; k < res; ++k)
-    for (int j = 0; j < res; ++j)
-      for (int i = 0; i < res; ++i)
-        if (grid->occupied(i, j, k)) occupied.push_back(static_cast<uint32_t>((k * res + j) * res + i));
+  // Per occupied brick (in the grid's order) the tiles its image covers and its distances.
+  // Its corners are lattice points that up to eight bricks share: each run of layers k (the
+  // runs in parallel) projects the lattice points of planes k and k + 1 once and hands plane
+  // k + 1 on to layer k + 1. The same bits as each brick projecting its own corners, with a
+  // few times fewer projections.
+  const std::vector<uint32_t>& occupied = grid->occupied_bricks();
+  const size_t layer = static_cast<size_t>(res) * res, side = static_cast<size_t>(res) + 1;
   PageVector<Footprint> footprints(occupied.size());
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, occupied.size(), 256),
-                    [&](const tbb::blocked_range<size_t>& bricks) {
-    for (size_t b = bricks.begin(); b != bricks.end(); ++b) {
-      const int i = static_cast<int>(occupied[b] % res), j = static_cast<int>(occupied[b] / res % res),
-                k = static_cast<int>(occupied[b] / res / res);
-      Footprint& f = footprints[b];
+  tbb::parallel_for(tbb::blocked_range<int>(0, res, std::max(1, res / 8)),
+                    [&](const tbb::blocked_range<int>& layers) {
+    // Plane z's lattice points in plane[z % 2], each set when first asked for (made[] says
+    // for which plane).
+    const std::unique_ptr<Corner[]> plane[2] = {std::make_unique_for_overwrite<Corner[]>(side * side),
+                                                std::make_unique_for_overwrite<Corner[]>(side * side)};
+    std::vector<int> made[2] = {std::vector<int>(side * side, -1), std::vector<int>(side * side, -1)};
+    auto corner = [&](int i, int j, int z) -> const Corner& {
+      const size_t at = static_cast<size_t>(j) * side + static_cast<size_t>(i);
+      Corner& c = plane[z & 1][at];
+      if (made[z & 1][at] != z) {
+        made[z & 1][at] = z;
+        c.world = glm::dvec3(m * glm::dvec4(grid->corner(i, j, z), 1.0));
+        c.in_front = camera.project(c.world, c.px, c.py);
+      }
+      return c;
+    };
+    const auto first = std::lower_bound(occupied.begin(), occupied.end(), layers.begin() * layer);
+    const auto last = std::lower_bound(first, occupied.end(), layers.end() * layer);
+    for (auto b = first; b != last; ++b) {
+      const int i = static_cast<int>(*b % res), j = static_cast<int>(*b / res % res),
+                k = static_cast<int>(*b / layer);
+      Footprint& f = footprints[static_cast<size_t>(b - occupied.begin())];
       const glm::dvec3 lo = grid->corner(i, j, k), hi = grid->corner(i + 1, j + 1, k + 1);
-      glm::dvec3 corners[8];
+      const Corner* corners[8];
       glm::dvec3 centre(0);
       for (int c = 0; c < 8; ++c) {
-        const glm::dvec3 p(c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y, c & 4 ? hi.z : lo.z);
-        corners[c] = glm::dvec3(m * glm::dvec4(p, 1.0));
-        centre += corners[c] / 8.0;
+        corners[c] = &corner(i + (c & 1), j + (c >> 1 & 1), k + (c >> 2 & 1));
+        centre += corners[c]->world / 8.0;
       }
       // The image of a convex brick in front of the eye is the hull of its corners' images; a
       // brick reaching behind the eye may be seen anywhere.
@@ -87,16 +143,16 @@ std::unique_ptr<CameraBrickSpans> CameraBrickSpans::build(const ImplicitObject& 
       // The largest squares, then one root each: the same bits as the largest of the lengths
       // (glm::length is the root of the dot product, and the root is monotonic).
       double radius2 = 0, far2 = 0;
-      for (const glm::dvec3& corner : corners) {
-        radius2 = std::max(radius2, glm::dot(corner - centre, corner - centre));
-        far2 = std::max(far2, glm::dot(corner - eye, corner - eye));  // convex: largest at a corner
-        double px, py;
-        if (!camera.project(corner, px, py)) {
+      for (const Corner* c : corners) {
+        const glm::dvec3& w = c->world;
+        radius2 = std::max(radius2, glm::dot(w - centre, w - centre));
+        far2 = std::max(far2, glm::dot(w - eye, w - eye));  // convex: largest at a corner
+        if (!c->in_front) {
           in_front = false;
           continue;
         }
-        px0 = std::min(px0, px), px1 = std::max(px1, px);
-        py0 = std::min(py0, py), py1 = std::max(py1, py);
+        px0 = std::min(px0, c->px), px1 = std::max(px1, c->px);
+        py0 = std::min(py0, c->py), py1 = std::max(py1, c->py);
       }
       const double radius = std::sqrt(radius2), far = std::sqrt(far2);
       if (!in_front) px0 = 0, py0 = 0, px1 = width, py1 = height;
@@ -137,20 +193,10 @@ std::unique_ptr<CameraBrickSpans> CameraBrickSpans::build(const ImplicitObject& 
     ranges[b] = {tile_of(f.x0, spans->columns_), tile_of(f.y0, spans->rows_),
                  tile_of(f.x1, spans->columns_), tile_of(f.y1, spans->rows_)};
   }
-  // The bricks in the image, nearest span first (ties by far end, then by brick: a total
-  // order, so the same for any thread count). Binned in that order, each tile's spans arrive
+  // The bricks in the image, nearest span first. Binned in that order, each tile's spans arrive
   // sorted and merge as they come: a span that starts before the tile's last one ends extends
   // it. That is what sorting and merging each tile's spans gave, without the sorts.
-  std::vector<uint32_t> order;
-  order.reserve(footprints.size());
-  for (size_t b = 0; b < footprints.size(); ++b)
-    if (footprints[b].x1 >= footprints[b].x0) order.push_back(static_cast<uint32_t>(b));
-  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
-    const DistanceSpan &sa = footprints[a].span, &sb = footprints[b].span;
-    if (sa.near != sb.near) return sa.near < sb.near;
-    if (sa.far != sb.far) return sa.far < sb.far;
-    return a < b;
-  });
+  const std::vector<uint32_t> order = nearest_first(footprints);
   const size_t tiles = static_cast<size_t>(spans->columns_) * spans->rows_;
   PageVector<uint32_t> count(tiles + 1, 0);
   for (const Range& r : ranges)
@@ -192,7 +238,7 @@ std::span<const DistanceSpan> CameraBrickSpans::at(double px, double py) const {
 }
 
 std::unique_ptr<LightBrickSpans> LightBrickSpans::build(const ImplicitObject& object,
-                                                        const glm::dvec3& light) {
+                                                        const glm::dvec3& light, double budget) {
   if (!object.bricks()) return nullptr;
   // The world bounding sphere of the object's box (its corners through the placement).
   const glm::dmat4& m = object.world_from_object();

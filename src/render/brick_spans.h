@@ -27,11 +27,15 @@ class CameraBrickSpans {
   /// build: the edge is the smallest power of two whose spans stay within a budget, 1 … this.
   static constexpr int max_tile = 16;
 
+  /// The most spans binned over all tiles by default (RenderOptions::brick_spans_share scales it).
+  static constexpr double default_budget = 1 << 21;
+
   /// For an object with bricks seen by a perspective camera on a W×H image; null otherwise
   /// (the rays then walk the grid themselves). `budget`: the most spans binned over all tiles
   /// before merging (the tile grows until they fit, up to max_tile).
   static std::unique_ptr<CameraBrickSpans> build(const ImplicitObject& object, const Camera& camera,
-                                                 int width, int height, double budget = 1 << 21);
+                                                 int width, int height,
+                                                 double budget = default_budget);
 
   /// The spans of world t (distance from the eye along a unit direction) of the tile holding
   /// image position (px, py), nearest first and disjoint: every occupied brick that a ray
@@ -58,14 +62,16 @@ class CameraBrickSpans {
 /// image, or whose start lies behind the light, misses every brick.
 class LightBrickSpans final : public PolynomialSource {
  public:
-  /// The image's edge in pixels, and the budget its tiles are chosen within (CameraBrickSpans):
-  /// a quarter of the camera's, since a point's shadow rays are fewer than its camera rays.
+  /// The image's edge in pixels.
   static constexpr int image_size = 512;
-  static constexpr double budget = 1 << 19;
+  /// The budget its tiles are chosen within by default (CameraBrickSpans): a quarter of the
+  /// camera's, since a point's shadow rays are fewer than its camera rays.
+  static constexpr double default_budget = CameraBrickSpans::default_budget / 4;
 
-  /// For an object with bricks and a point light at `light` (world); null where the light is
-  /// not clearly outside the object's bounding sphere.
-  static std::unique_ptr<LightBrickSpans> build(const ImplicitObject& object, const glm::dvec3& light);
+  /// For an object with bricks and a point light at `light` (world), the tiles chosen within
+  /// `budget`; null where the light is not clearly outside the object's bounding sphere.
+  static std::unique_ptr<LightBrickSpans> build(const ImplicitObject& object, const glm::dvec3& light,
+                                                double budget = default_budget);
 
   /// The spans of the tile of the query's ray, in world t along it (CandidateSpans).
   std::optional<CandidateSpans> candidate_spans(const RayQuery& query) const override;

@@ -27,17 +27,18 @@ bool takes_coherent_restriction(const ImplicitObject& object) {
 }
 
 CoherentCamera::CoherentCamera(const Scene& scene, const Camera& camera, ObjectStats& stats,
-                               bool enabled, bool root_hints, bool brick_spans)
+                               bool enabled, bool root_hints, bool brick_spans,
+                               double spans_share)
     : objects_(scene.objects.size()),
       spans_(scene.objects.size()),
       world_(camera.affine_rays()),
       hints_(root_hints) {
   const double width = scene.desc.render.width, height = scene.desc.render.height;
   if (brick_spans) {
-    for (size_t i = 0; i < scene.objects.size(); ++i) {
+    const double budget = spans_share * CameraBrickSpans::default_budget;
+    for (size_t i = 0; i < scene.objects.size(); ++i)
       spans_[i] = CameraBrickSpans::build(*scene.objects[i], camera, scene.desc.render.width,
-                                          scene.desc.render.height);
-    }
+                                          scene.desc.render.height, budget);
   }
   if (enabled) build_restrictions(scene, width, height, stats);
   // The objects served: by spans, a restriction or both.

@@ -30,9 +30,10 @@ class CoherentCamera {
   /// The restrictions' Jet evaluations ((n+1)² per object) are counted in `stats`. With
   /// `enabled` false there are none. With `root_hints`, each restriction starts from the root
   /// the previous ray of its tile found (which makes a root's last bits depend on ray order).
-  /// With `brick_spans`, objects with bricks (geom/bricks) get their tiles' spans.
+  /// With `brick_spans`, objects with bricks (geom/bricks) get their tiles' spans, binned
+  /// within `spans_share` of CameraBrickSpans::default_budget.
   CoherentCamera(const Scene& scene, const Camera& camera, ObjectStats& stats, bool enabled = true,
-                 bool root_hints = true, bool brick_spans = true);
+                 bool root_hints = true, bool brick_spans = true, double spans_share = 1);
 
   bool empty() const { return active_ == 0; }
 

@@ -7,7 +7,7 @@
 
 namespace zs {
 CoherentShadows::CoherentShadows(const Scene& scene, ObjectStats& stats, bool enabled,
-                                 bool light_spans)
+                                 bool light_spans, double spans_share)
     : objects_(scene.objects.size()),
       pencils_(scene.lights.size() * scene.objects.size()),
       pointers_(pencils_.size(), nullptr),
@@ -25,9 +25,10 @@ CoherentShadows::CoherentShadows(const Scene& scene, ObjectStats& stats, bool en
   }
   // The pairs side by side: each build is partly serial (its binning).
   std::vector<std::unique_ptr<LightBrickSpans>> built(slots.size());
+  const double budget = spans_share * LightBrickSpans::default_budget;
   tbb::parallel_for(size_t{0}, slots.size(), [&](size_t k) {
     built[k] = LightBrickSpans::build(*scene.objects[slots[k] % objects_],
-                                      scene.lights[slots[k] / objects_].position);
+                                      scene.lights[slots[k] / objects_].position, budget);
   });
   for (size_t k = 0; k < slots.size(); ++k) {
     if (!built[k]) continue;

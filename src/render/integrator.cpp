@@ -410,11 +410,11 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
   tbb::parallel_invoke(
       [&] {
         coherent_built.emplace(scene, camera, coherent_stats, options.coherent, options.root_hints,
-                               options.brick_spans);
+                               options.brick_spans, options.brick_spans_share);
       },
       [&] {
         shadows_built.emplace(scene, shadow_stats, options.coherent && options.coherent_shadows,
-                              options.brick_spans);
+                              options.brick_spans, options.brick_spans_share);
       });
   const CoherentCamera& coherent = *coherent_built;
   const CoherentShadows& shadows = *shadows_built;

@@ -41,6 +41,10 @@ struct RenderOptions {
   /// of their tile of the camera's or the light's image (render/brick_spans), not runs of their
   /// own walk of the grid.
   bool brick_spans = true;
+  /// The share of the spans' default budgets (CameraBrickSpans, LightBrickSpans) they are
+  /// binned within: their build is paid by every render, finer tiles save few steps. The
+  /// view's coarse frames take a quarter (app/view/view_frames).
+  double brick_spans_share = 1;
   /// A packet's camera rays search an object together where its strategy has a wide path
   /// (roots/march_wide: the march-* strategies), with the hits and counts of one by one.
   bool wide = true;

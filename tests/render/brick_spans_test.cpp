@@ -111,14 +111,18 @@ bounds = { box = [[-1.2, -1.2, -0.4], [1.2, 1.2, 0.4]] }
 transform = [{ rotate = { axis = [1, 0, 0], angle = 60 } }, { scale = [1.1, 0.9, 1] }, { translate = [0.4, -0.5, 0.2] }]
 )toml";
 
-TEST(CameraBrickSpans, HoldEveryOccupiedBrickARayMeets) {
+/// That the camera spans of the torus scene, binned within `budget`, hold every occupied brick
+/// that 20 000 random rays meet; their tile edge.
+int expect_spans_hold_every_brick(double budget) {
   const Scene scene = build_scene(parse_scene_text(kTorus, "torus.toml"));
   const ImplicitObject& object = *scene.objects.at(0);
   const BrickGrid* grid = object.bricks();
-  ASSERT_NE(grid, nullptr);
+  EXPECT_NE(grid, nullptr);
+  if (!grid) return 0;
   const Camera camera(scene.desc.camera, 120, 80);
-  const auto spans = CameraBrickSpans::build(object, camera, 120, 80);
-  ASSERT_NE(spans, nullptr);
+  const auto spans = CameraBrickSpans::build(object, camera, 120, 80, budget);
+  EXPECT_NE(spans, nullptr);
+  if (!spans) return 0;
   EXPECT_EQ(CameraBrickSpans::build(object, Camera(camera_desc(true), 120, 80), 120, 80), nullptr);
   // The rays in object space, t the world distance from the eye (unit world directions).
   const glm::dmat4 inverse = glm::inverse(object.world_from_object());
@@ -155,6 +159,18 @@ TEST(CameraBrickSpans, HoldEveryOccupiedBrickARayMeets) {
   EXPECT_GT(rays_with_runs, 1000);
   // Loose enough to hold every brick of an 8 × 8 tile, tight enough to skip most empty space.
   EXPECT_LT(span_length, 3 * run_length);
+  return spans->tile();
+}
+
+TEST(CameraBrickSpans, HoldEveryOccupiedBrickARayMeets) {
+  EXPECT_EQ(expect_spans_hold_every_brick(CameraBrickSpans::default_budget), 1);
+}
+
+TEST(CameraBrickSpans, ASmallerBudgetBinsCoarserTilesThatStillHoldEveryBrick) {
+  // What a view's coarse frames take (RenderOptions::brick_spans_share).
+  const int coarse = expect_spans_hold_every_brick(CameraBrickSpans::default_budget / 256);
+  EXPECT_GT(coarse, 1);
+  EXPECT_LE(coarse, CameraBrickSpans::max_tile);
 }
 
 constexpr const char* kSphere = R"toml(

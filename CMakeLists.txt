@@ -40,6 +40,12 @@ if(ZS_PYTHON)
 endif()
 if(ZS_NATIVE)
   target_compile_options(zs_options INTERFACE -march=native)
+  # On a CPU with AVX-512 VNNI/VBMI2 (Zen 4/5, Ice Lake on) -march=native makes Highway's static
+  # target AVX3_DL, which Highway 1.0.3 compiles only on request: without it every file that
+  # includes Highway stops at "best baseline should be included in dynamic targets". The
+  # targets below the static one are kept too (by default Highway drops them): the tests and
+  # benchmarks run each BatchIsa (expr/batch_eval.h) by name.
+  target_compile_definitions(zs_options INTERFACE HWY_WANT_AVX3_DL HWY_COMPILE_ALL_ATTAINABLE)
 endif()
 if(ZS_SANITIZE)
   target_compile_options(zs_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)

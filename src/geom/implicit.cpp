@@ -18,10 +18,10 @@ glm::dvec3 transform_point(const glm::dmat4& m, const glm::dvec3& p) {
   return glm::dvec3(m * glm::dvec4(p, 1.0));
 }
 
-/// Whether a root bracket [t, t + t_err] of a field that is not continuous encloses a pole (1/x across
-/// 0) rather than a zero: |g| peaks at the bracket, smaller a step δ outside it on both sides,
-/// where at a zero it is smallest. Two evaluations beyond the bracket ends; undecided (NaN) is
-/// not a pole.
+/// Whether a root bracket [t, t + t_err] of a field that is not continuous (Tape::is_continuous)
+/// encloses a pole (1/x across 0) rather than a zero: |g| peaks at the bracket, smaller a step δ
+/// outside it on both sides, where at a zero it is smallest. Two evaluations beyond the bracket
+/// ends; undecided (NaN) is not a pole.
 bool encloses_pole(const RayQuery& q, const Root& root, EvalStats& stats) {
   if (!(root.t_err > 0)) return false;  // an exact zero
   auto g = [&](double t) {

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <bit>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 #include <vector>
@@ -34,9 +34,9 @@ struct Corner {
 
 /// The bricks in the image (footprints[b], x1 ≥ x0), nearest span first, ties in brick order:
 /// the same for any thread count. An LSD radix sort on the near end's bits (8 bits a pass,
-/// passes where every key has the same byte skipped), stable from brick order: a third of
-/// std::sort's time on the catalogue's 26–43 K bricks. (Spans of equal near ends merge into
-/// the same span in either order, so the far ends need no sorting.)
+/// passes where every key has the same byte skipped), stable from brick order, without
+/// std::sort's comparisons through the footprints. (Spans of equal near ends merge into the
+/// same span in either order, so the far ends need no sorting.)
 std::vector<uint32_t> nearest_first(const PageVector<Footprint>& footprints) {
   struct Key {
     uint64_t near;  ///< the near end's bits, ordered as the doubles are

@@ -113,8 +113,8 @@ RenderOptions ViewRenderer::options(const std::atomic<bool>* cancel, const ViewR
   o.planes = FilmPlanes::colour_only();
   // Brick spans project every occupied brick into the image once per render: on a coarse
   // frame that may cost more than it saves (--tune brick_spans decides over this). Where they
-  // are used, a quarter of their budget bins them: coarser tiles, a third of the build's time
-  // (bench/README.md, "zeroset view", session 16), a few more steps.
+  // are used, a quarter of their budget bins them: tiles one size coarser, a quarter of the
+  // binning, a few more steps (bench/README.md, "zeroset view", session 16).
   if (coarse) {
     o.brick_spans = spans_choice_.next(static_cast<long>(coarse->width) * coarse->height *
                                        coarse->samples);

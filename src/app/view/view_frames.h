@@ -35,7 +35,7 @@ struct ViewFrame {
 
 /// Whether coarse frames use brick spans (refined frames always do, as `zeroset render`). Their
 /// cost is about fixed per render — every occupied brick projected into the camera's image and
-/// into each point light's 512² one: 30–170 ms here, by surface — and what they save grows with
+/// into each point light's 512² one, and binned — and what they save grows with
 /// the camera samples and differs by surface too. Measured (bench/README.md, march-bisect, two
 /// threads, seven catalogue surfaces): without them every surface was faster up to 256² samples
 /// and most at 320²; at 512² kummer, barth_sextic and endrass_octic were faster with them

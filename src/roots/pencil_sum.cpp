@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <type_traits>
 
 #include "roots/fixed_degree.h"
 
@@ -146,16 +147,21 @@ HWY_INLINE void Lines(const double* t, int n_run, int first, const double* uh, c
   // pencil/lines/<n> in zs_bench_roots (bench/README.md).
   const int widest = std::clamp((26 - (n + 1)) / 2, 1, 8);
   const int groups = (n + widest) / widest, group = (n + groups) / groups;
+  // Only groups that fit q are compiled: a fixed degree's switch would otherwise hold wider
+  // ones it never takes, which GCC's -Warray-bounds reports.
+  auto line_group = [&](auto width, int k0) {
+    if constexpr (width() <= size) LineGroup<width()>(t, n, lanes, k0, tu, tv, q + k0);
+  };
   for (int k0 = 0; k0 <= n; k0 += group) {
     switch (std::min(n + 1 - k0, group)) {
-      case 1: LineGroup<1>(t, n, lanes, k0, tu, tv, q + k0); break;
-      case 2: LineGroup<2>(t, n, lanes, k0, tu, tv, q + k0); break;
-      case 3: LineGroup<3>(t, n, lanes, k0, tu, tv, q + k0); break;
-      case 4: LineGroup<4>(t, n, lanes, k0, tu, tv, q + k0); break;
-      case 5: LineGroup<5>(t, n, lanes, k0, tu, tv, q + k0); break;
-      case 6: LineGroup<6>(t, n, lanes, k0, tu, tv, q + k0); break;
-      case 7: LineGroup<7>(t, n, lanes, k0, tu, tv, q + k0); break;
-      default: LineGroup<8>(t, n, lanes, k0, tu, tv, q + k0); break;
+      case 1: line_group(std::integral_constant<int, 1>{}, k0); break;
+      case 2: line_group(std::integral_constant<int, 2>{}, k0); break;
+      case 3: line_group(std::integral_constant<int, 3>{}, k0); break;
+      case 4: line_group(std::integral_constant<int, 4>{}, k0); break;
+      case 5: line_group(std::integral_constant<int, 5>{}, k0); break;
+      case 6: line_group(std::integral_constant<int, 6>{}, k0); break;
+      case 7: line_group(std::integral_constant<int, 7>{}, k0); break;
+      default: line_group(std::integral_constant<int, 8>{}, k0); break;
     }
   }
   Finish(q, n, first, shift, span, c, degrees);

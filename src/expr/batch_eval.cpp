@@ -20,6 +20,7 @@
 //     scalar interpreter has them.
 #include "expr/batch_eval.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -340,7 +341,7 @@ HWY_INLINE void fill_constants(const TapeProgram& program, T* HWY_RESTRICT s) {
 }
 
 // BatchFrame's: its constants, once; the tape over slots already holding x, y, z and them —
-// 64 lanes of 64, or 128 lanes (or the first 64) of 128.
+// the first 32, 64, 96 or 128 lanes of a frame of 64 or 128 (BatchFrame::run).
 void FrameFillF64(const TapeProgram& program, float* slots) { fill_constants<float, 64>(program, slots); }
 void FrameFillD64(const TapeProgram& program, double* slots) { fill_constants<double, 64>(program, slots); }
 void FrameFillF128(const TapeProgram& program, float* slots) { fill_constants<float, 128>(program, slots); }
@@ -349,12 +350,18 @@ void FrameFillD128(const TapeProgram& program, double* slots) { fill_constants<d
   void NAME(const TapeProgram& program, T* slots) {                                 \
     run_code<T, N, false, S>(program.code().data(), program.code().size(), slots); \
   }
+ZS_FRAME(FrameF64x32, float, 32, 64)
 ZS_FRAME(FrameF64, float, 64, 64)
+ZS_FRAME(FrameD64x32, double, 32, 64)
 ZS_FRAME(FrameD64, double, 64, 64)
+ZS_FRAME(FrameF128x32, float, 32, 128)
+ZS_FRAME(FrameF128x64, float, 64, 128)
+ZS_FRAME(FrameF128x96, float, 96, 128)
 ZS_FRAME(FrameF128, float, 128, 128)
+ZS_FRAME(FrameD128x32, double, 32, 128)
+ZS_FRAME(FrameD128x64, double, 64, 128)
+ZS_FRAME(FrameD128x96, double, 96, 128)
 ZS_FRAME(FrameD128, double, 128, 128)
-ZS_FRAME(FrameF128Half, float, 64, 128)
-ZS_FRAME(FrameD128Half, double, 64, 128)
 #undef ZS_FRAME
 
 }  // namespace HWY_NAMESPACE
@@ -372,14 +379,20 @@ HWY_EXPORT(EvalD4);
 HWY_EXPORT(EvalD8);
 HWY_EXPORT(EvalD16);
 HWY_EXPORT(EvalD64);
+HWY_EXPORT(FrameF64x32);
 HWY_EXPORT(FrameF64);
+HWY_EXPORT(FrameD64x32);
 HWY_EXPORT(FrameD64);
 HWY_EXPORT(FrameFillF64);
 HWY_EXPORT(FrameFillD64);
+HWY_EXPORT(FrameF128x32);
+HWY_EXPORT(FrameF128x64);
+HWY_EXPORT(FrameF128x96);
 HWY_EXPORT(FrameF128);
+HWY_EXPORT(FrameD128x32);
+HWY_EXPORT(FrameD128x64);
+HWY_EXPORT(FrameD128x96);
 HWY_EXPORT(FrameD128);
-HWY_EXPORT(FrameF128Half);
-HWY_EXPORT(FrameD128Half);
 HWY_EXPORT(FrameFillF128);
 HWY_EXPORT(FrameFillD128);
 
@@ -394,15 +407,17 @@ using FrameFn = void (*)(const TapeProgram&, T*);
 struct Entries {
   EvalFn<float> f4, f8, f16, f64;
   EvalFn<double> d4, d8, d16, d64;
-  FrameFn<float> frame_f64, frame_f128, frame_f128_half;
-  FrameFn<double> frame_d64, frame_d128, frame_d128_half;
-  /// A frame of N lanes run over its first `lanes` (64 or N).
+  /// A frame's runs over its first 32, 64, (96, 128) lanes.
+  FrameFn<float> frame_f64[2], frame_f128[4];
+  FrameFn<double> frame_d64[2], frame_d128[4];
+  /// A frame of N lanes run over its first `lanes` (1 … N), rounded up to a multiple of 32.
   template <class T, int N>
   FrameFn<T> frame(int lanes) const {
+    const int quarter = (std::clamp(lanes, 1, N) + 31) / 32 - 1;
     if constexpr (std::is_same_v<T, float>)
-      return N == 64 ? frame_f64 : lanes <= 64 ? frame_f128_half : frame_f128;
+      return N == 64 ? frame_f64[quarter] : frame_f128[quarter];
     else
-      return N == 64 ? frame_d64 : lanes <= 64 ? frame_d128_half : frame_d128;
+      return N == 64 ? frame_d64[quarter] : frame_d128[quarter];
   }
   template <class T, int N>
   EvalFn<T> get() const {
@@ -413,7 +428,12 @@ struct Entries {
   }
 };
 
-#define ZS_ENTRIES(NS) Entries{&NS::EvalF4, &NS::EvalF8, &NS::EvalF16, &NS::EvalF64, &NS::EvalD4, &NS::EvalD8, &NS::EvalD16, &NS::EvalD64, &NS::FrameF64, &NS::FrameF128, &NS::FrameF128Half, &NS::FrameD64, &NS::FrameD128, &NS::FrameD128Half}
+#define ZS_ENTRIES(NS)                                                                         \
+  Entries{&NS::EvalF4, &NS::EvalF8, &NS::EvalF16, &NS::EvalF64, &NS::EvalD4, &NS::EvalD8,       \
+          &NS::EvalD16, &NS::EvalD64, {&NS::FrameF64x32, &NS::FrameF64},                          \
+          {&NS::FrameF128x32, &NS::FrameF128x64, &NS::FrameF128x96, &NS::FrameF128},              \
+          {&NS::FrameD64x32, &NS::FrameD64},                                                      \
+          {&NS::FrameD128x32, &NS::FrameD128x64, &NS::FrameD128x96, &NS::FrameD128}}
 
 /// The compiled code of `isa`, or null where this build has none.
 const Entries* entries(BatchIsa isa) {
@@ -557,20 +577,30 @@ void BatchFrame<T, N>::bind(const TapeProgram& program) {
 
 template <class T, int N>
 const T* BatchFrame<T, N>::run(int lanes) {
+  // HWY_DYNAMIC_DISPATCH's table, by the quarter of the frame run.
+  const int quarter = (std::clamp(lanes, 1, N) + 31) / 32 - 1;
   if constexpr (std::is_same_v<T, float>) {
-    if constexpr (N == 64)
-      HWY_DYNAMIC_DISPATCH(FrameF64)(*program_, slots_);
-    else if (lanes <= 64)
-      HWY_DYNAMIC_DISPATCH(FrameF128Half)(*program_, slots_);
-    else
-      HWY_DYNAMIC_DISPATCH(FrameF128)(*program_, slots_);
+    if constexpr (N == 64) {
+      (quarter == 0 ? HWY_DYNAMIC_DISPATCH(FrameF64x32) : HWY_DYNAMIC_DISPATCH(FrameF64))(*program_, slots_);
+    } else {
+      switch (quarter) {
+        case 0: HWY_DYNAMIC_DISPATCH(FrameF128x32)(*program_, slots_); break;
+        case 1: HWY_DYNAMIC_DISPATCH(FrameF128x64)(*program_, slots_); break;
+        case 2: HWY_DYNAMIC_DISPATCH(FrameF128x96)(*program_, slots_); break;
+        default: HWY_DYNAMIC_DISPATCH(FrameF128)(*program_, slots_); break;
+      }
+    }
   } else {
-    if constexpr (N == 64)
-      HWY_DYNAMIC_DISPATCH(FrameD64)(*program_, slots_);
-    else if (lanes <= 64)
-      HWY_DYNAMIC_DISPATCH(FrameD128Half)(*program_, slots_);
-    else
-      HWY_DYNAMIC_DISPATCH(FrameD128)(*program_, slots_);
+    if constexpr (N == 64) {
+      (quarter == 0 ? HWY_DYNAMIC_DISPATCH(FrameD64x32) : HWY_DYNAMIC_DISPATCH(FrameD64))(*program_, slots_);
+    } else {
+      switch (quarter) {
+        case 0: HWY_DYNAMIC_DISPATCH(FrameD128x32)(*program_, slots_); break;
+        case 1: HWY_DYNAMIC_DISPATCH(FrameD128x64)(*program_, slots_); break;
+        case 2: HWY_DYNAMIC_DISPATCH(FrameD128x96)(*program_, slots_); break;
+        default: HWY_DYNAMIC_DISPATCH(FrameD128)(*program_, slots_); break;
+      }
+    }
   }
   return slots_ + size_t{program_->result()} * N;
 }

@@ -68,7 +68,7 @@ void eval_batch(const Tape& tape, const T* x, const T* y, const T* z, T* out);
 /// constants and f out for every block; on a short tape those stores are a third of the
 /// interpreter's (Barth's sextic: 25 instructions, four of them constants). Each lane is
 /// eval_batch's value at the same point, bit for bit. Defined for T in {float, double} and
-/// N = 64 or 128 (roots/march_wide's blocks); a frame of 128 runs its first 64 lanes alone
+/// N = 64 or 128 (roots/march_wide's blocks); a frame runs its first 32, 64 or 96 lanes alone
 /// when a block has no more. The tape must outlive the frame.
 template <class T, int N>
 class BatchFrame {
@@ -85,8 +85,9 @@ class BatchFrame {
   T* y() { return slots_ + N; }
   T* z() { return slots_ + 2 * N; }
 
-  /// f at the block's points, the first `lanes` (N, or 64 of 128) of N (valid until the next
-  /// run or the frame's end), on the best target of the CPU.
+  /// f at the block's points, the first `lanes` of N (valid until the next run or the frame's
+  /// end), on the best target of the CPU. The tape runs over the first `lanes` rounded up to a
+  /// multiple of 32: a block of 40 lanes costs about what 64 cost, not what 128 do.
   const T* run(int lanes = N);
   /// The same on a chosen target (tests).
   const T* run(BatchIsa isa, int lanes = N);

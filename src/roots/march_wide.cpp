@@ -223,11 +223,12 @@ class WideMarch {
       offset_[s] = total;
       total += lanes_[slot_[s]].width;
     }
-    // The narrowest block that holds every slot (8, 16, 64 or 128 lanes: most passes have 7 or
-    // 8 rays); lanes past the last slot repeat its last point. The blocks of 64 and 128 lanes
-    // are written straight into the frame's slots (expr::BatchFrame).
-    const int width = total <= 8 ? 8 : total <= 16 ? 16 : total <= 64 ? 64 : 128;
-    const bool framed = width >= 64;
+    // The narrowest block that holds every slot (8 or 16 lanes, else a multiple of 32: most
+    // passes have 7 or 8 rays, fewer as they settle); lanes past the last slot repeat its last
+    // point. The blocks of 32 lanes and more are written straight into the frame's slots
+    // (expr::BatchFrame).
+    const int width = total <= 8 ? 8 : total <= 16 ? 16 : (total + 31) / 32 * 32;
+    const bool framed = width >= 32;
     T* x = framed ? frame_.x() : x_;
     T* y = framed ? frame_.y() : y_;
     T* z = framed ? frame_.z() : z_;

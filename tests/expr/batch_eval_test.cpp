@@ -372,26 +372,28 @@ TEST(BatchEval, LargeTapesUseTheHeapFallback) {
 }
 
 /// A frame run block after block on each target gives eval_batch's lanes bit for bit: the
-/// constants written once stay, and each block's coordinates replace the last's. A frame of
-/// 128 lanes runs all of them or its first 64, by turns (the wide march's blocks).
+/// constants written once stay, and each block's coordinates replace the last's. The blocks
+/// run all of a frame's lanes or its first 32, 64 or 96 (and a count between, which runs the
+/// next multiple of 32), by turns: the wide march's blocks.
 template <class T, int N>
 void check_frame_of(const TapeProgram& program, const std::string& name, uint64_t seed) {
-  constexpr int blocks = 4;
+  constexpr int blocks = 6;
+  constexpr int block_lanes[blocks] = {N, 32, N == 128 ? 96 : 64, 64, 17, N - 5};
   const std::vector<T> x = lane_inputs<T>(blocks * N, seed), y = lane_inputs<T>(blocks * N, seed + 1),
                        z = lane_inputs<T>(blocks * N, seed + 2);
   for (BatchIsa isa : batch_isas()) {
     BatchFrame<T, N> frame(program);
     for (int block = 0; block < blocks; ++block) {
-      const int lanes = N == 128 && block % 2 == 1 ? 64 : N;
+      const int lanes = block_lanes[block];
       const size_t i = static_cast<size_t>(block) * N;
       std::copy_n(&x[i], lanes, frame.x());
       std::copy_n(&y[i], lanes, frame.y());
       std::copy_n(&z[i], lanes, frame.z());
       const T* got = frame.run(isa, lanes);
-      T want[64];
-      for (int at = 0; at < lanes; at += 64) {
-        eval_batch<T, 64>(isa, program, &x[i + at], &y[i + at], &z[i + at], want);
-        for (int l = 0; l < 64; ++l)
+      T want[16];
+      for (int at = 0; at + 16 <= lanes; at += 16) {
+        eval_batch<T, 16>(isa, program, &x[i + at], &y[i + at], &z[i + at], want);
+        for (int l = 0; l < 16; ++l)
           ASSERT_TRUE(same(got[at + l], want[l]))
               << name << " " << to_string(isa) << " " << N << " lanes, block " << block
               << " lane " << at + l << ": " << got[at + l] << " against " << want[l];

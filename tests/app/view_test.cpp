@@ -331,6 +331,42 @@ TEST(View, CoarseFramesTakeTheFasterWayOfBrickSpans) {
   EXPECT_FALSE(other.next(large));
 }
 
+TEST(View, ProbesOfAClearlySlowerWayOfBrickSpansSpaceOut) {
+  // A probe frame may take twice the others (a hitch in the drag): each that finds the slower
+  // way clearly slower doubles the frames to the next, up to max_probe_every.
+  const long large = 512 * 512;
+  CoarseSpansChoice choice;
+  choice.record(choice.next(large), 50);   // spans
+  choice.record(choice.next(large), 130);  // without: the first measure of each way
+  // Frames with the faster way (spans) until the next probe; the probe's ms.
+  auto frames_to_probe = [&](double probe_ms) {
+    int frames = 0;
+    while (choice.next(large)) {
+      choice.record(true, 50);
+      if (++frames > 4 * CoarseSpansChoice::max_probe_every) return -1;
+    }
+    choice.record(false, probe_ms);
+    return frames;
+  };
+  const int first = CoarseSpansChoice::probe_every - 1;
+  EXPECT_EQ(frames_to_probe(130), first);
+  EXPECT_EQ(frames_to_probe(130), 2 * first + 1);  // 63: the interval doubled to 64
+  EXPECT_EQ(frames_to_probe(130), 127);
+  EXPECT_EQ(frames_to_probe(130), 255);
+  EXPECT_EQ(frames_to_probe(130), CoarseSpansChoice::max_probe_every - 1);
+  EXPECT_EQ(frames_to_probe(130), CoarseSpansChoice::max_probe_every - 1);  // no further
+  // A probe within the margin (55 against 50: the two ways close) measures again soon.
+  EXPECT_EQ(frames_to_probe(55), CoarseSpansChoice::max_probe_every - 1);
+  EXPECT_EQ(choice.probe_interval(), CoarseSpansChoice::probe_every);
+  EXPECT_EQ(frames_to_probe(130), first);
+  EXPECT_EQ(choice.probe_interval(), 2 * CoarseSpansChoice::probe_every);
+  // A probe that finds the other way faster changes the choice and starts again from
+  // probe_every.
+  EXPECT_EQ(frames_to_probe(40), 2 * first + 1);
+  EXPECT_FALSE(choice.next(large));
+  EXPECT_EQ(choice.probe_interval(), CoarseSpansChoice::probe_every);
+}
+
 TEST(View, SigtermStopsCleanly) {
   const fs::path dir = test_dir("stop");
   ViewServer server("kummer", dir);

@@ -78,14 +78,26 @@ bool CoarseSpansChoice::next(long samples) const {
   if (ms_[1] < 0) return true;
   if (ms_[0] < 0) return false;
   const bool faster = ms_[1] < ms_[0];
-  return since_probe_ + 1 >= probe_every ? !faster : faster;
+  return since_probe_ + 1 >= interval_ ? !faster : faster;
 }
 
 void CoarseSpansChoice::record(bool spans, double ms) {
   // The first try of each way counts as a probe, as does a try of the slower way.
-  const bool probe = ms_[0] < 0 || ms_[1] < 0 || spans != (ms_[1] < ms_[0]);
+  const bool first = ms_[0] < 0 || ms_[1] < 0;
+  const bool probe = first || spans != (ms_[1] < ms_[0]);
   ms_[spans ? 1 : 0] = ms;
-  since_probe_ = probe ? 0 : since_probe_ + 1;
+  if (!probe) {
+    ++since_probe_;
+    return;
+  }
+  since_probe_ = 0;
+  // Both ways measured: a probe of the slower way that stays clearly slower spaces the
+  // probes out; anything closer (or a change of choice) measures again soon.
+  if (ms_[0] >= 0 && ms_[1] >= 0) {
+    const double slower = std::max(ms_[0], ms_[1]), faster = std::min(ms_[0], ms_[1]);
+    const bool clear = !first && ms == slower && slower >= clear_margin * faster;
+    interval_ = clear ? std::min(2 * interval_, max_probe_every) : probe_every;
+  }
 }
 
 std::vector<uint8_t> film_rgba(const Film& film) {

@@ -41,21 +41,30 @@ struct ViewFrame {
 /// and most at 320²; at 512² kummer, barth_sextic and endrass_octic were faster with them
 /// (kummer 114 against 181 ms a frame), clebsch_cubic, sphere and chmutov_octic without (clebsch
 /// 285 against 127). So: never below kMinSamples; from there, measured per scene and frame size —
-/// each way once, then the faster one, the other tried again every probe_every frames (the view
-/// changes as the user drags; so may the machine's load).
+/// each way once, then the faster one, the other tried again after probe_every frames (the view
+/// changes as the user drags; so may the machine's load). A probe is a frame that may take
+/// twice the others (a march without spans walks the grid per ray: gyroid 133 against 52 ms,
+/// one thread), a hitch in the drag: each probe that finds the slower way clearly slower
+/// (by clear_margin) doubles the frames to the next one, up to max_probe_every; one that does
+/// not starts again from probe_every.
 class CoarseSpansChoice {
  public:
   static constexpr long kMinSamples = 320L * 320;
   static constexpr int probe_every = 32;
+  static constexpr int max_probe_every = 512;
+  static constexpr double clear_margin = 1.25;
 
   /// Whether the next coarse frame of `samples` (width · height · samples) uses the spans.
   bool next(long samples) const;
   /// A coarse frame's cost (setup and pixel loop, ms) with or without the spans.
   void record(bool spans, double ms);
+  /// The frames from one probe to the next, now.
+  int probe_interval() const { return interval_; }
 
  private:
   double ms_[2] = {-1, -1};  ///< the latest frame's cost without [0] and with [1] the spans
   int since_probe_ = 0;      ///< frames since the slower way was last tried
+  int interval_ = probe_every;
 };
 
 class ViewRenderer {

@@ -45,6 +45,14 @@ BrickGrid::BrickGrid(const expr::Tape& field, const glm::dvec3& lo, const glm::d
   occupied_bricks_.reserve(occupied_count_);
   for (size_t b = 0; b < skip_.size(); ++b)
     if (skip_[b] == 0) occupied_bricks_.push_back(static_cast<uint32_t>(b));
+  const size_t n = static_cast<size_t>(node_resolution());
+  std::vector<uint8_t> held(n * n * n, 0);
+  for (const uint32_t b : occupied_bricks_) {
+    const size_t i = b % res_, j = b / res_ % res_, k = b / (static_cast<size_t>(res_) * res_);
+    held[(k / 2 * n + j / 2) * n + i / 2] = 1;
+  }
+  for (size_t node = 0; node < held.size(); ++node)
+    if (held[node]) occupied_nodes_.push_back(static_cast<uint32_t>(node));
 }
 
 glm::dvec3 BrickGrid::corner(int i, int j, int k) const {

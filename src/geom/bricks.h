@@ -47,6 +47,13 @@ class BrickGrid {
   /// Their indices (k·res + j)·res + i, ascending: what a pass over the occupied bricks every
   /// render (render/brick_spans, each frame of a view) reads instead of a scan of all res³.
   const std::vector<uint32_t>& occupied_bricks() const { return occupied_bricks_; }
+  /// The octree's nodes of 2 × 2 × 2 bricks, node_resolution() along each axis (one brick when
+  /// res is 1), that hold an occupied brick: their indices (k·n + j)·n + i, ascending. Node
+  /// (i, j, k) spans the lattice points 2i … min(2i + 2, res) along x, and so on: about an
+  /// eighth of the lattice points and a quarter to an eighth of the bricks, for spans that
+  /// may be a brick looser (render/brick_spans, the lights of a view's coarse frames).
+  const std::vector<uint32_t>& occupied_nodes() const { return occupied_nodes_; }
+  int node_resolution() const { return std::max(1, res_ / 2); }
   /// Interval evaluations the classification took.
   size_t evaluations() const { return evaluations_; }
   /// Corners of brick (i, j, k): the same expression for a brick's far face and its
@@ -84,6 +91,7 @@ class BrickGrid {
   size_t occupied_count_ = 0;
   size_t evaluations_ = 0;
   std::vector<uint32_t> occupied_bricks_;
+  std::vector<uint32_t> occupied_nodes_;
 };
 
 /// What bench/HISTORY.md ("Interval culling of empty space", "Brick spans") measured to pay,

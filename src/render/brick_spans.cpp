@@ -68,11 +68,20 @@ std::vector<uint32_t> nearest_first(const PageVector<Footprint>& footprints) {
 
 std::unique_ptr<CameraBrickSpans> CameraBrickSpans::build(const ImplicitObject& object,
                                                           const Camera& camera, int width,
-                                                          int height, double budget) {
+                                                          int height, double budget, int node) {
   const BrickGrid* grid = object.bricks();
   if (!grid || camera.orthographic() || width <= 0 || height <= 0) return nullptr;
   auto spans = std::make_unique<CameraBrickSpans>();
-  const int res = grid->resolution();
+  const int bricks = grid->resolution();
+  // What is projected: bricks, or nodes of `node` bricks a side (the last along an axis cut
+  // at the grid's edge), res a side; lattice point n of the cells is the grid's n·node.
+  const bool nodes = node == 2 && bricks > 1;
+  const int res = nodes ? grid->node_resolution() : bricks;
+  const int stride = nodes ? 2 : 1;
+  const auto lattice = [&](int i, int j, int k) {
+    return grid->corner(std::min(stride * i, bricks), std::min(stride * j, bricks),
+                        std::min(stride * k, bricks));
+  };
   const glm::dmat4& m = object.world_from_object();
   const glm::dvec3 eye = camera.eye();
   // The bricks' own rounding allowance (BrickGrid::pad_for), in world units: a millionth of
@@ -80,7 +89,7 @@ std::unique_ptr<CameraBrickSpans> CameraBrickSpans::build(const ImplicitObject& 
   const glm::dvec3 box = object.bounds().hi - object.bounds().lo;
   double edge = std::numeric_limits<double>::infinity();
   for (int a = 0; a < 3; ++a)
-    if (box[a] > 0) edge = std::min(edge, box[a] / res);
+    if (box[a] > 0) edge = std::min(edge, box[a] / bricks);
   const double stretch = std::max({glm::length(glm::dvec3(m[0])), glm::length(glm::dvec3(m[1])),
                                    glm::length(glm::dvec3(m[2]))});
   const double pad = std::isfinite(edge) ? 1e-6 * edge * stretch : 0;
@@ -102,7 +111,7 @@ std::unique_ptr<CameraBrickSpans> CameraBrickSpans::build(const ImplicitObject& 
   // runs in parallel) projects the lattice points of planes k and k + 1 once and hands plane
   // k + 1 on to layer k + 1. The same bits as each brick projecting its own corners, with a
   // few times fewer projections.
-  const std::vector<uint32_t>& occupied = grid->occupied_bricks();
+  const std::vector<uint32_t>& occupied = nodes ? grid->occupied_nodes() : grid->occupied_bricks();
   const size_t layer = static_cast<size_t>(res) * res, side = static_cast<size_t>(res) + 1;
   PageVector<Footprint> footprints(occupied.size());
   tbb::parallel_for(tbb::blocked_range<int>(0, res, std::max(1, res / 8)),
@@ -117,7 +126,7 @@ std::unique_ptr<CameraBrickSpans> CameraBrickSpans::build(const ImplicitObject& 
       Corner& c = plane[z & 1][at];
       if (made[z & 1][at] != z) {
         made[z & 1][at] = z;
-        c.world = glm::dvec3(m * glm::dvec4(grid->corner(i, j, z), 1.0));
+        c.world = glm::dvec3(m * glm::dvec4(lattice(i, j, z), 1.0));
         c.in_front = camera.project(c.world, c.px, c.py);
       }
       return c;
@@ -128,7 +137,7 @@ std::unique_ptr<CameraBrickSpans> CameraBrickSpans::build(const ImplicitObject& 
       const int i = static_cast<int>(*b % res), j = static_cast<int>(*b / res % res),
                 k = static_cast<int>(*b / layer);
       Footprint& f = footprints[static_cast<size_t>(b - occupied.begin())];
-      const glm::dvec3 lo = grid->corner(i, j, k), hi = grid->corner(i + 1, j + 1, k + 1);
+      const glm::dvec3 lo = lattice(i, j, k), hi = lattice(i + 1, j + 1, k + 1);
       const Corner* corners[8];
       glm::dvec3 centre(0);
       for (int c = 0; c < 8; ++c) {
@@ -238,7 +247,8 @@ std::span<const DistanceSpan> CameraBrickSpans::at(double px, double py) const {
 }
 
 std::unique_ptr<LightBrickSpans> LightBrickSpans::build(const ImplicitObject& object,
-                                                        const glm::dvec3& light, double budget) {
+                                                        const glm::dvec3& light, double budget,
+                                                        int node) {
   if (!object.bricks()) return nullptr;
   // The world bounding sphere of the object's box (its corners through the placement).
   const glm::dmat4& m = object.world_from_object();
@@ -265,7 +275,7 @@ std::unique_ptr<LightBrickSpans> LightBrickSpans::build(const ImplicitObject& ob
   desc.fov = std::min(179.0, 2 * half_angle * 180 / std::numbers::pi * 1.05 + 0.5);
   const Camera camera(desc, image_size, image_size);
   std::unique_ptr<LightBrickSpans> spans(new LightBrickSpans(camera, m, light));
-  spans->spans_ = CameraBrickSpans::build(object, camera, image_size, image_size, budget);
+  spans->spans_ = CameraBrickSpans::build(object, camera, image_size, image_size, budget, node);
   if (!spans->spans_) return nullptr;
   return spans;
 }

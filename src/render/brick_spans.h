@@ -32,10 +32,12 @@ class CameraBrickSpans {
 
   /// For an object with bricks seen by a perspective camera on a W×H image; null otherwise
   /// (the rays then walk the grid themselves). `budget`: the most spans binned over all tiles
-  /// before merging (the tile grows until they fit, up to max_tile).
+  /// before merging (the tile grows until they fit, up to max_tile). `node` 2 projects the
+  /// grid's occupied 2 × 2 × 2 nodes (BrickGrid::occupied_nodes) instead of its bricks: a few
+  /// times fewer to project and bin, spans up to a brick looser.
   static std::unique_ptr<CameraBrickSpans> build(const ImplicitObject& object, const Camera& camera,
                                                  int width, int height,
-                                                 double budget = default_budget);
+                                                 double budget = default_budget, int node = 1);
 
   /// The spans of world t (distance from the eye along a unit direction) of the tile holding
   /// image position (px, py), nearest first and disjoint: every occupied brick that a ray
@@ -69,9 +71,10 @@ class LightBrickSpans final : public PolynomialSource {
   static constexpr double default_budget = CameraBrickSpans::default_budget / 4;
 
   /// For an object with bricks and a point light at `light` (world), the tiles chosen within
-  /// `budget`; null where the light is not clearly outside the object's bounding sphere.
+  /// `budget`, of its bricks or (`node` 2) its 2 × 2 × 2 nodes (CameraBrickSpans::build); null
+  /// where the light is not clearly outside the object's bounding sphere.
   static std::unique_ptr<LightBrickSpans> build(const ImplicitObject& object, const glm::dvec3& light,
-                                                double budget = default_budget);
+                                                double budget = default_budget, int node = 1);
 
   /// The spans of the tile of the query's ray, in world t along it (CandidateSpans).
   std::optional<CandidateSpans> candidate_spans(const RayQuery& query) const override;

@@ -7,7 +7,7 @@
 
 namespace zs {
 CoherentShadows::CoherentShadows(const Scene& scene, ObjectStats& stats, bool enabled,
-                                 bool light_spans, double spans_share)
+                                 bool light_spans, double spans_share, int spans_node)
     : objects_(scene.objects.size()),
       pencils_(scene.lights.size() * scene.objects.size()),
       pointers_(pencils_.size(), nullptr),
@@ -28,7 +28,7 @@ CoherentShadows::CoherentShadows(const Scene& scene, ObjectStats& stats, bool en
   const double budget = spans_share * LightBrickSpans::default_budget;
   tbb::parallel_for(size_t{0}, slots.size(), [&](size_t k) {
     built[k] = LightBrickSpans::build(*scene.objects[slots[k] % objects_],
-                                      scene.lights[slots[k] / objects_].position, budget);
+                                      scene.lights[slots[k] / objects_].position, budget, spans_node);
   });
   for (size_t k = 0; k < slots.size(); ++k) {
     if (!built[k]) continue;

@@ -22,13 +22,14 @@ namespace zs {
 /// get none, and their rays keep the Jet evaluation. Off with `enabled` false
 /// (RenderOptions::coherent or coherent_shadows false). With `light_spans`, each pair of a
 /// point light and an object with bricks (geom/bricks) that has no pencil gets the light's brick
-/// spans (LightBrickSpans, binned within `spans_share` of its default budget) instead of a walk
-/// of the grid per ray (RenderOptions::brick_spans).
+/// spans (LightBrickSpans, binned within `spans_share` of its default budget, of the grid's
+/// bricks or, `spans_node` 2, its 2 × 2 × 2 nodes) instead of a walk of the grid per ray
+/// (RenderOptions::brick_spans, light_spans_node).
 class CoherentShadows {
  public:
   /// The pencils' Jet evaluations ((n+1)² per tile) are counted in `stats`.
   CoherentShadows(const Scene& scene, ObjectStats& stats, bool enabled = true,
-                  bool light_spans = true, double spans_share = 1);
+                  bool light_spans = true, double spans_share = 1, int spans_node = 1);
 
   /// Pencils built (light × object pairs served, tiled or not): RenderStats::shadow_pencils.
   int count() const { return active_; }

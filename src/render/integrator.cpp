@@ -414,7 +414,8 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
       },
       [&] {
         shadows_built.emplace(scene, shadow_stats, options.coherent && options.coherent_shadows,
-                              options.brick_spans, options.brick_spans_share);
+                              options.brick_spans, options.brick_spans_share,
+                              options.light_spans_node);
       });
   const CoherentCamera& coherent = *coherent_built;
   const CoherentShadows& shadows = *shadows_built;

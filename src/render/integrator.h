@@ -45,6 +45,10 @@ struct RenderOptions {
   /// binned within: their build is paid by every render, finer tiles save few steps. The
   /// view's coarse frames take a quarter (app/view/view_frames).
   double brick_spans_share = 1;
+  /// 2: a point light's spans project the grid's 2 × 2 × 2 nodes, not its bricks (an eighth of
+  /// the lattice points, shadow rays that march a little more). The view's coarse frames take
+  /// it: the lights follow the camera, so every frame builds them again (app/view/view_frames).
+  int light_spans_node = 1;
   /// A packet's camera rays search an object together where its strategy has a wide path
   /// (roots/march_wide: the march-* strategies), with the hits and counts of one by one.
   bool wide = true;

@@ -82,6 +82,33 @@ TEST(BrickGrid, SphereKeepsExactlyTheBricksItCrosses) {
   }
 }
 
+TEST(BrickGrid, ItsNodesAreThoseHoldingAnOccupiedBrick) {
+  // The 2 × 2 × 2 nodes the lights' spans of a view's coarse frames project: node (i, j, k)
+  // is listed, in index order, exactly when one of its eight bricks is occupied.
+  const expr::Tape field = expr::compile("x^2 + y^2 + z^2 - 1", {});
+  for (int res : {1, 2, 16, 32}) {
+    const BrickGrid grid(field, glm::dvec3(-1.3), glm::dvec3(1.7), res);
+    const int n = grid.node_resolution();
+    EXPECT_EQ(n, std::max(1, res / 2));
+    std::vector<uint32_t> want;
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+          bool held = false;
+          for (int c = 0; c < 8; ++c) {
+            const int bi = 2 * i + (c & 1), bj = 2 * j + (c >> 1 & 1), bk = 2 * k + (c >> 2 & 1);
+            if (bi < res && bj < res && bk < res) held = held || grid.occupied(bi, bj, bk);
+          }
+          if (held) want.push_back(static_cast<uint32_t>((k * n + j) * n + i));
+        }
+    EXPECT_EQ(grid.occupied_nodes(), want) << res;
+    EXPECT_FALSE(want.empty());
+    if (res >= 16) {
+      EXPECT_LT(want.size(), grid.occupied_count());  // fewer nodes than bricks
+    }
+  }
+}
+
 TEST(BrickGrid, UndefinedFieldKeepsItsBricks) {
   // sqrt(x) − 2 is undefined for x < 0 and positive-or-NaN there; a brick that may be undefined
   // claims no sign. For x ∈ [0, 1] it is < 0 everywhere: proven empty.

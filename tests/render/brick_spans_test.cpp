@@ -111,16 +111,17 @@ bounds = { box = [[-1.2, -1.2, -0.4], [1.2, 1.2, 0.4]] }
 transform = [{ rotate = { axis = [1, 0, 0], angle = 60 } }, { scale = [1.1, 0.9, 1] }, { translate = [0.4, -0.5, 0.2] }]
 )toml";
 
-/// That the camera spans of the torus scene, binned within `budget`, hold every occupied brick
-/// that 20 000 random rays meet; their tile edge.
-int expect_spans_hold_every_brick(double budget) {
+/// That the camera spans of the torus scene, binned within `budget` from its bricks (`node` 1)
+/// or its 2 × 2 × 2 nodes (2), hold every occupied brick that 20 000 random rays meet; their
+/// tile edge.
+int expect_spans_hold_every_brick(double budget, int node = 1) {
   const Scene scene = build_scene(parse_scene_text(kTorus, "torus.toml"));
   const ImplicitObject& object = *scene.objects.at(0);
   const BrickGrid* grid = object.bricks();
   EXPECT_NE(grid, nullptr);
   if (!grid) return 0;
   const Camera camera(scene.desc.camera, 120, 80);
-  const auto spans = CameraBrickSpans::build(object, camera, 120, 80, budget);
+  const auto spans = CameraBrickSpans::build(object, camera, 120, 80, budget, node);
   EXPECT_NE(spans, nullptr);
   if (!spans) return 0;
   EXPECT_EQ(CameraBrickSpans::build(object, Camera(camera_desc(true), 120, 80), 120, 80), nullptr);
@@ -158,7 +159,7 @@ int expect_spans_hold_every_brick(double budget) {
   }
   EXPECT_GT(rays_with_runs, 1000);
   // Loose enough to hold every brick of an 8 × 8 tile, tight enough to skip most empty space.
-  EXPECT_LT(span_length, 3 * run_length);
+  EXPECT_LT(span_length, 3 * node * run_length);
   return spans->tile();
 }
 
@@ -171,6 +172,12 @@ TEST(CameraBrickSpans, ASmallerBudgetBinsCoarserTilesThatStillHoldEveryBrick) {
   const int coarse = expect_spans_hold_every_brick(CameraBrickSpans::default_budget / 256);
   EXPECT_GT(coarse, 1);
   EXPECT_LE(coarse, CameraBrickSpans::max_tile);
+}
+
+TEST(CameraBrickSpans, TheGridsNodesHoldEveryBrickToo) {
+  // What the lights of a view's coarse frames project (RenderOptions::light_spans_node).
+  EXPECT_GE(expect_spans_hold_every_brick(CameraBrickSpans::default_budget, 2), 1);
+  EXPECT_GT(expect_spans_hold_every_brick(CameraBrickSpans::default_budget / 256, 2), 1);
 }
 
 constexpr const char* kSphere = R"toml(
@@ -222,13 +229,15 @@ TEST(CameraBrickSpans, MarchThroughThemFindsTheClosedFormSphere) {
   EXPECT_LT(spans.stats.eval.steps, 3 * walk.stats.eval.steps);
 }
 
-TEST(LightBrickSpans, HoldEveryOccupiedBrickAShadowRayMeets) {
+/// That a point light's spans of the torus, from its bricks (`node` 1) or its 2 × 2 × 2 nodes
+/// (2), hold every occupied brick that 20 000 shadow rays toward the light meet.
+void expect_light_spans_hold_every_brick(int node) {
   const Scene scene = build_scene(parse_scene_text(kTorus, "torus.toml"));
   const ImplicitObject& object = *scene.objects.at(0);
   const BrickGrid* grid = object.bricks();
   ASSERT_NE(grid, nullptr);
   const glm::dvec3 light(6, 8, 7);
-  const auto spans = LightBrickSpans::build(object, light);
+  const auto spans = LightBrickSpans::build(object, light, LightBrickSpans::default_budget, node);
   ASSERT_NE(spans, nullptr);
   // A light inside the bounding sphere gets none (its rays walk the grid).
   EXPECT_EQ(LightBrickSpans::build(object, glm::dvec3(0.4, -0.5, 0.2)), nullptr);
@@ -277,7 +286,14 @@ TEST(LightBrickSpans, HoldEveryOccupiedBrickAShadowRayMeets) {
     span_length += length_within(in_t, clip->first, clip->second);
   }
   EXPECT_GT(rays_with_runs, 1000);
-  EXPECT_LT(span_length, 3 * run_length);  // a bound against spans gone loose
+  EXPECT_LT(span_length, 3 * node * run_length);  // a bound against spans gone loose
+}
+
+TEST(LightBrickSpans, HoldEveryOccupiedBrickAShadowRayMeets) { expect_light_spans_hold_every_brick(1); }
+
+TEST(LightBrickSpans, TheGridsNodesHoldEveryBrickAShadowRayMeets) {
+  // What the lights of a view's coarse frames project (RenderOptions::light_spans_node).
+  expect_light_spans_hold_every_brick(2);
 }
 
 constexpr const char* kShadowedSphere = R"toml(
@@ -312,44 +328,48 @@ TEST(LightBrickSpans, ShadowsThroughThemAreTheClosedFormOnes) {
   const Scene scene = build_scene(parse_scene_text(kShadowedSphere, "shadow.toml"));
   ASSERT_NE(scene.objects.at(0)->bricks(), nullptr);
   ASSERT_NE(scene.objects.at(1)->bricks(), nullptr);
-  const RenderResult spans = render(scene, RenderOptions{.threads = 2, .brick_spans = true});
-  const Camera camera(scene.desc.camera, 96, 72);
-  const glm::dvec3 light(4, 6, 5), ball(0, -41, 0), caster(0.2, 0.4, 0);
-  // The first root of |o + t·d − c|² = r² (unit d), or −1.
-  auto sphere_hit = [](const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& c, double r) {
-    const glm::dvec3 oc = o - c;
-    const double b = glm::dot(d, oc), disc = b * b - (glm::dot(oc, oc) - r * r);
-    return disc < 0 ? -1.0 : -b - std::sqrt(disc);
-  };
-  int shadowed = 0, lit = 0;
-  for (int y = 0; y < 72; ++y)
-    for (int x = 0; x < 96; ++x) {
-      const CameraRay ray = camera.ray(x + 0.5, y + 0.5);
-      if (sphere_hit(ray.origin, ray.direction, caster, 0.6) > 0) continue;
-      const double t = sphere_hit(ray.origin, ray.direction, ball, 40);
-      if (t < 0) continue;
-      const glm::dvec3 p = ray.origin + t * ray.direction;
-      if (std::abs(p.x) > 3.9 || std::abs(p.z) > 3.9) continue;  // the floor's box edge
-      const glm::dvec3 n = glm::normalize(p - ball), l = glm::normalize(light - p);
-      if (glm::dot(n, l) < 0.05) continue;
-      // In shadow when the segment to the light crosses the caster; skip the penumbra's
-      // closed-form ambiguity near its rim (the segment's distance to the centre ≈ r).
-      const glm::dvec3 pc = caster - p;
-      const double along = glm::dot(pc, l);
-      const double miss = glm::length(pc - along * l);
-      if (std::abs(miss - 0.6) < 0.02) continue;
-      const bool in_shadow = along > 0 && miss < 0.6;
-      const float r = spans.film.rgba(x, y)[0];
-      if (in_shadow) {
-        ++shadowed;
-        EXPECT_EQ(r, 0.0f) << x << ", " << y;  // no ambient, no specular: black
-      } else {
-        ++lit;
-        EXPECT_NEAR(r, 0.8 * glm::dot(n, l) / 1.0, 0.02) << x << ", " << y;
+  // From the bricks, and from the 2 × 2 × 2 nodes as a view's coarse frames take them.
+  for (const int node : {1, 2}) {
+    const RenderResult spans =
+        render(scene, RenderOptions{.threads = 2, .brick_spans = true, .light_spans_node = node});
+    const Camera camera(scene.desc.camera, 96, 72);
+    const glm::dvec3 light(4, 6, 5), ball(0, -41, 0), caster(0.2, 0.4, 0);
+    // The first root of |o + t·d − c|² = r² (unit d), or −1.
+    auto sphere_hit = [](const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& c, double r) {
+      const glm::dvec3 oc = o - c;
+      const double b = glm::dot(d, oc), disc = b * b - (glm::dot(oc, oc) - r * r);
+      return disc < 0 ? -1.0 : -b - std::sqrt(disc);
+    };
+    int shadowed = 0, lit = 0;
+    for (int y = 0; y < 72; ++y)
+      for (int x = 0; x < 96; ++x) {
+        const CameraRay ray = camera.ray(x + 0.5, y + 0.5);
+        if (sphere_hit(ray.origin, ray.direction, caster, 0.6) > 0) continue;
+        const double t = sphere_hit(ray.origin, ray.direction, ball, 40);
+        if (t < 0) continue;
+        const glm::dvec3 p = ray.origin + t * ray.direction;
+        if (std::abs(p.x) > 3.9 || std::abs(p.z) > 3.9) continue;  // the floor's box edge
+        const glm::dvec3 n = glm::normalize(p - ball), l = glm::normalize(light - p);
+        if (glm::dot(n, l) < 0.05) continue;
+        // In shadow when the segment to the light crosses the caster; skip the penumbra's
+        // closed-form ambiguity near its rim (the segment's distance to the centre ≈ r).
+        const glm::dvec3 pc = caster - p;
+        const double along = glm::dot(pc, l);
+        const double miss = glm::length(pc - along * l);
+        if (std::abs(miss - 0.6) < 0.02) continue;
+        const bool in_shadow = along > 0 && miss < 0.6;
+        const float r = spans.film.rgba(x, y)[0];
+        if (in_shadow) {
+          ++shadowed;
+          EXPECT_EQ(r, 0.0f) << x << ", " << y;  // no ambient, no specular: black
+        } else {
+          ++lit;
+          EXPECT_NEAR(r, 0.8 * glm::dot(n, l) / 1.0, 0.02) << x << ", " << y;
+        }
       }
-    }
-  EXPECT_GT(shadowed, 50);
-  EXPECT_GT(lit, 1000);
+    EXPECT_GT(shadowed, 50) << node;
+    EXPECT_GT(lit, 1000) << node;
+  }
   // Both objects' shadow rays read the light's spans.
   ObjectStats stats(scene.objects.size());
   EXPECT_EQ(CoherentShadows(scene, stats, true, true).light_spans(), 2);

@@ -126,11 +126,14 @@ RenderOptions ViewRenderer::options(const std::atomic<bool>* cancel, const ViewR
   // Brick spans project every occupied brick into the image once per render: on a coarse
   // frame that may cost more than it saves (--tune brick_spans decides over this). Where they
   // are used, a quarter of their budget bins them: tiles one size coarser, a quarter of the
-  // binning, a few more steps (bench/README.md, "zeroset view", session 16).
+  // binning, a few more steps (bench/README.md, "zeroset view", session 16); the lights'
+  // spans project the grid's 2 × 2 × 2 nodes, which cost the shadow rays fewer steps than the
+  // projections they save (session 17).
   if (coarse) {
     o.brick_spans = spans_choice_.next(static_cast<long>(coarse->width) * coarse->height *
                                        coarse->samples);
     o.brick_spans_share = 0.25;
+    o.light_spans_node = 2;
   }
   apply_tuning(tuning_, o);
   o.cancel = cancel;

@@ -36,13 +36,14 @@ BrickGrid::BrickGrid(const expr::Tape& field, const glm::dvec3& lo, const glm::d
     }
     nodes.swap(children);
   }
-  occupied_count_ = top.occupied, evaluations_ = top.evaluations;
+  size_t occupied = top.occupied;
+  evaluations_ = top.evaluations;
   std::vector<Counts> counts(nodes.size());
   tbb::parallel_for(size_t(0), nodes.size(), [&](size_t n) {
     classify(field, nodes[n].i, nodes[n].j, nodes[n].k, nodes[n].size, counts[n]);
   });
-  for (const Counts& c : counts) occupied_count_ += c.occupied, evaluations_ += c.evaluations;
-  occupied_bricks_.reserve(occupied_count_);
+  for (const Counts& c : counts) occupied += c.occupied, evaluations_ += c.evaluations;
+  occupied_bricks_.reserve(occupied);
   for (size_t b = 0; b < skip_.size(); ++b)
     if (skip_[b] == 0) occupied_bricks_.push_back(static_cast<uint32_t>(b));
   const size_t n = static_cast<size_t>(node_resolution());

@@ -43,7 +43,7 @@ class BrickGrid {
     return level == 0 ? 0 : 1 << (level - 1);
   }
   /// Bricks that may hold a root, of res³.
-  size_t occupied_count() const { return occupied_count_; }
+  size_t occupied_count() const { return occupied_bricks_.size(); }
   /// Their indices (k·res + j)·res + i, ascending: what a pass over the occupied bricks every
   /// render (render/brick_spans, each frame of a view) reads instead of a scan of all res³.
   const std::vector<uint32_t>& occupied_bricks() const { return occupied_bricks_; }
@@ -88,7 +88,6 @@ class BrickGrid {
   /// Per brick: 0 when it may hold a root, else 1 + log2 of the edge of the largest empty
   /// octree node holding it (empty_node_size).
   std::vector<uint8_t> skip_;
-  size_t occupied_count_ = 0;
   size_t evaluations_ = 0;
   std::vector<uint32_t> occupied_bricks_;
   std::vector<uint32_t> occupied_nodes_;

@@ -367,6 +367,30 @@ TEST(View, ProbesOfAClearlySlowerWayOfBrickSpansSpaceOut) {
   EXPECT_EQ(choice.probe_interval(), CoarseSpansChoice::probe_every);
 }
 
+TEST(View, AFrameThatChangesTheChoiceOfBrickSpansProbesSoonAgain) {
+  // Probes spaced out to 128 frames; then one frame with spans (the faster way) comes out slower
+  // than the last one without (the machine's load): the choice changes, and spans are tried
+  // again after probe_every frames, not 128.
+  const long large = 512 * 512;
+  CoarseSpansChoice choice;
+  choice.record(choice.next(large), 50);
+  choice.record(choice.next(large), 130);
+  for (int probes = 0; probes < 3; ++probes) {
+    while (choice.next(large)) choice.record(true, 50);
+    choice.record(false, 130);
+  }
+  ASSERT_EQ(choice.probe_interval(), 8 * CoarseSpansChoice::probe_every);
+  ASSERT_TRUE(choice.next(large));
+  choice.record(true, 140);
+  EXPECT_EQ(choice.probe_interval(), CoarseSpansChoice::probe_every);
+  int without = 0;
+  while (!choice.next(large) && without < 1000) {
+    ++without;
+    choice.record(false, 130);
+  }
+  EXPECT_EQ(without, CoarseSpansChoice::probe_every - 1);
+}
+
 TEST(View, SigtermStopsCleanly) {
   const fs::path dir = test_dir("stop");
   ViewServer server("kummer", dir);

@@ -88,6 +88,9 @@ void CoarseSpansChoice::record(bool spans, double ms) {
   ms_[spans ? 1 : 0] = ms;
   if (!probe) {
     ++since_probe_;
+    // A frame of the faster way that came out slower than the other's last measure changes the
+    // choice too: the way left measures again soon, not after a spaced-out interval.
+    if (spans != (ms_[1] < ms_[0])) since_probe_ = 0, interval_ = probe_every;
     return;
   }
   since_probe_ = 0;

@@ -42,11 +42,11 @@ struct ViewFrame {
 /// (kummer 114 against 181 ms a frame), clebsch_cubic, sphere and chmutov_octic without (clebsch
 /// 285 against 127). So: never below kMinSamples; from there, measured per scene and frame size —
 /// each way once, then the faster one, the other tried again after probe_every frames (the view
-/// changes as the user drags; so may the machine's load). A probe is a frame that may take
-/// twice the others (a march without spans walks the grid per ray: gyroid 133 against 52 ms,
-/// one thread), a hitch in the drag: each probe that finds the slower way clearly slower
+/// changes as the user drags; so may the machine's load). A probe is a frame that may take two
+/// or three times the others (a march without spans walks the grid per ray: gyroid 133 against
+/// 52 ms, one thread), a hitch in the drag: each probe that finds the slower way clearly slower
 /// (by clear_margin) doubles the frames to the next one, up to max_probe_every; one that does
-/// not starts again from probe_every.
+/// not, or any frame that changes the choice, starts again from probe_every.
 class CoarseSpansChoice {
  public:
   static constexpr long kMinSamples = 320L * 320;

@@ -390,10 +390,16 @@ void check_frame_of(const TapeProgram& program, const std::string& name, uint64_
       std::copy_n(&y[i], lanes, frame.y());
       std::copy_n(&z[i], lanes, frame.z());
       const T* got = frame.run(isa, lanes);
-      T want[16];
-      for (int at = 0; at + 16 <= lanes; at += 16) {
-        eval_batch<T, 16>(isa, program, &x[i + at], &y[i + at], &z[i + at], want);
-        for (int l = 0; l < 16; ++l)
+      for (int at = 0; at < lanes; at += 16) {
+        // Blocks of 16 as eval_batch takes them, the last one's tail padded with its last point.
+        T bx[16], by[16], bz[16], want[16];
+        const int n = std::min(16, lanes - at);
+        for (int l = 0; l < 16; ++l) {
+          const size_t from = i + static_cast<size_t>(at + std::min(l, n - 1));
+          bx[l] = x[from], by[l] = y[from], bz[l] = z[from];
+        }
+        eval_batch<T, 16>(isa, program, bx, by, bz, want);
+        for (int l = 0; l < n; ++l)
           ASSERT_TRUE(same(got[at + l], want[l]))
               << name << " " << to_string(isa) << " " << N << " lanes, block " << block
               << " lane " << at + l << ": " << got[at + l] << " against " << want[l];

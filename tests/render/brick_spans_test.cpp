@@ -111,19 +111,25 @@ bounds = { box = [[-1.2, -1.2, -0.4], [1.2, 1.2, 0.4]] }
 transform = [{ rotate = { axis = [1, 0, 0], angle = 60 } }, { scale = [1.1, 0.9, 1] }, { translate = [0.4, -0.5, 0.2] }]
 )toml";
 
+/// What expect_spans_hold_every_brick measured: the spans' tile edge, and the length of the
+/// rays' clipped segments within them.
+struct SpansHeld {
+  int tile = 0;
+  double length = 0;
+};
+
 /// That the camera spans of the torus scene, binned within `budget` from its bricks (`node` 1)
-/// or its 2 × 2 × 2 nodes (2), hold every occupied brick that 20 000 random rays meet; their
-/// tile edge.
-int expect_spans_hold_every_brick(double budget, int node = 1) {
+/// or its 2 × 2 × 2 nodes (2), hold every occupied brick that 20 000 random rays meet.
+SpansHeld expect_spans_hold_every_brick(double budget, int node = 1) {
   const Scene scene = build_scene(parse_scene_text(kTorus, "torus.toml"));
   const ImplicitObject& object = *scene.objects.at(0);
   const BrickGrid* grid = object.bricks();
   EXPECT_NE(grid, nullptr);
-  if (!grid) return 0;
+  if (!grid) return {};
   const Camera camera(scene.desc.camera, 120, 80);
   const auto spans = CameraBrickSpans::build(object, camera, 120, 80, budget, node);
   EXPECT_NE(spans, nullptr);
-  if (!spans) return 0;
+  if (!spans) return {};
   EXPECT_EQ(CameraBrickSpans::build(object, Camera(camera_desc(true), 120, 80), 120, 80), nullptr);
   // The rays in object space, t the world distance from the eye (unit world directions).
   const glm::dmat4 inverse = glm::inverse(object.world_from_object());
@@ -160,24 +166,27 @@ int expect_spans_hold_every_brick(double budget, int node = 1) {
   EXPECT_GT(rays_with_runs, 1000);
   // Loose enough to hold every brick of an 8 × 8 tile, tight enough to skip most empty space.
   EXPECT_LT(span_length, 3 * node * run_length);
-  return spans->tile();
+  return {spans->tile(), span_length};
 }
 
 TEST(CameraBrickSpans, HoldEveryOccupiedBrickARayMeets) {
-  EXPECT_EQ(expect_spans_hold_every_brick(CameraBrickSpans::default_budget), 1);
+  EXPECT_EQ(expect_spans_hold_every_brick(CameraBrickSpans::default_budget).tile, 1);
 }
 
 TEST(CameraBrickSpans, ASmallerBudgetBinsCoarserTilesThatStillHoldEveryBrick) {
   // What a view's coarse frames take (RenderOptions::brick_spans_share).
-  const int coarse = expect_spans_hold_every_brick(CameraBrickSpans::default_budget / 256);
+  const int coarse = expect_spans_hold_every_brick(CameraBrickSpans::default_budget / 256).tile;
   EXPECT_GT(coarse, 1);
   EXPECT_LE(coarse, CameraBrickSpans::max_tile);
 }
 
 TEST(CameraBrickSpans, TheGridsNodesHoldEveryBrickToo) {
-  // What the lights of a view's coarse frames project (RenderOptions::light_spans_node).
-  EXPECT_GE(expect_spans_hold_every_brick(CameraBrickSpans::default_budget, 2), 1);
-  EXPECT_GT(expect_spans_hold_every_brick(CameraBrickSpans::default_budget / 256, 2), 1);
+  // What the lights of a view's coarse frames project (RenderOptions::light_spans_node): looser
+  // than the bricks' spans (nodes were projected, not bricks), and holding every brick.
+  const SpansHeld bricks = expect_spans_hold_every_brick(CameraBrickSpans::default_budget);
+  const SpansHeld nodes = expect_spans_hold_every_brick(CameraBrickSpans::default_budget, 2);
+  EXPECT_GT(nodes.length, 1.05 * bricks.length);
+  EXPECT_GT(expect_spans_hold_every_brick(CameraBrickSpans::default_budget / 256, 2).tile, 1);
 }
 
 constexpr const char* kSphere = R"toml(
@@ -230,15 +239,18 @@ TEST(CameraBrickSpans, MarchThroughThemFindsTheClosedFormSphere) {
 }
 
 /// That a point light's spans of the torus, from its bricks (`node` 1) or its 2 × 2 × 2 nodes
-/// (2), hold every occupied brick that 20 000 shadow rays toward the light meet.
-void expect_light_spans_hold_every_brick(int node) {
+/// (2), hold every occupied brick that 20 000 shadow rays toward the light meet; the length of
+/// the rays' clipped segments within them.
+double expect_light_spans_hold_every_brick(int node) {
   const Scene scene = build_scene(parse_scene_text(kTorus, "torus.toml"));
   const ImplicitObject& object = *scene.objects.at(0);
   const BrickGrid* grid = object.bricks();
-  ASSERT_NE(grid, nullptr);
+  EXPECT_NE(grid, nullptr);
+  if (!grid) return 0;
   const glm::dvec3 light(6, 8, 7);
   const auto spans = LightBrickSpans::build(object, light, LightBrickSpans::default_budget, node);
-  ASSERT_NE(spans, nullptr);
+  EXPECT_NE(spans, nullptr);
+  if (!spans) return 0;
   // A light inside the bounding sphere gets none (its rays walk the grid).
   EXPECT_EQ(LightBrickSpans::build(object, glm::dvec3(0.4, -0.5, 0.2)), nullptr);
   const glm::dmat4 inverse = glm::inverse(object.world_from_object());
@@ -264,7 +276,8 @@ void expect_light_spans_hold_every_brick(int node) {
     q.t1 = clip->second - clip->first;
     q.t_offset = clip->first;
     const auto candidates = spans->candidate_spans(q);
-    ASSERT_TRUE(candidates.has_value());
+    EXPECT_TRUE(candidates.has_value());
+    if (!candidates) return 0;
     // The spans in the query's t, as ImplicitObject::search_bricks reads them.
     std::vector<DistanceSpan> in_t;
     for (const DistanceSpan& s : candidates->spans) {
@@ -287,13 +300,16 @@ void expect_light_spans_hold_every_brick(int node) {
   }
   EXPECT_GT(rays_with_runs, 1000);
   EXPECT_LT(span_length, 3 * node * run_length);  // a bound against spans gone loose
+  return span_length;
 }
 
 TEST(LightBrickSpans, HoldEveryOccupiedBrickAShadowRayMeets) { expect_light_spans_hold_every_brick(1); }
 
 TEST(LightBrickSpans, TheGridsNodesHoldEveryBrickAShadowRayMeets) {
-  // What the lights of a view's coarse frames project (RenderOptions::light_spans_node).
-  expect_light_spans_hold_every_brick(2);
+  // What the lights of a view's coarse frames project (RenderOptions::light_spans_node): looser
+  // than the bricks' spans, and holding every brick.
+  const double bricks = expect_light_spans_hold_every_brick(1);
+  EXPECT_GT(expect_light_spans_hold_every_brick(2), 1.05 * bricks);
 }
 
 constexpr const char* kShadowedSphere = R"toml(
@@ -328,7 +344,9 @@ TEST(LightBrickSpans, ShadowsThroughThemAreTheClosedFormOnes) {
   const Scene scene = build_scene(parse_scene_text(kShadowedSphere, "shadow.toml"));
   ASSERT_NE(scene.objects.at(0)->bricks(), nullptr);
   ASSERT_NE(scene.objects.at(1)->bricks(), nullptr);
-  // From the bricks, and from the 2 × 2 × 2 nodes as a view's coarse frames take them.
+  // From the bricks, and from the 2 × 2 × 2 nodes as a view's coarse frames take them: the
+  // same shadows, the looser spans marched in more steps.
+  uint64_t steps[3] = {};
   for (const int node : {1, 2}) {
     const RenderResult spans =
         render(scene, RenderOptions{.threads = 2, .brick_spans = true, .light_spans_node = node});
@@ -369,7 +387,9 @@ TEST(LightBrickSpans, ShadowsThroughThemAreTheClosedFormOnes) {
       }
     EXPECT_GT(shadowed, 50) << node;
     EXPECT_GT(lit, 1000) << node;
+    steps[node] = spans.stats.eval.steps;
   }
+  EXPECT_GT(steps[2], steps[1]);
   // Both objects' shadow rays read the light's spans.
   ObjectStats stats(scene.objects.size());
   EXPECT_EQ(CoherentShadows(scene, stats, true, true).light_spans(), 2);

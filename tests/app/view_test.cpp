@@ -303,7 +303,7 @@ TEST(View, HeatMapsColourByCostAndByErrorClass) {
 TEST(View, CoarseFramesTakeTheFasterWayOfBrickSpans) {
   const long small = 128 * 128, large = 512 * 512;
   CoarseSpansChoice choice;
-  // Below 320² samples never: their fixed cost exceeds what a small frame's rays save.
+  // Below 256² samples never: their fixed cost exceeds what a small frame's rays save.
   EXPECT_FALSE(choice.next(small));
   EXPECT_FALSE(choice.next(CoarseSpansChoice::kMinSamples - 1));
   // From there each way once, spans first.

@@ -37,10 +37,11 @@ struct ViewFrame {
 /// cost is about fixed per render — every occupied brick projected into the camera's image and
 /// into each point light's 512² one, and binned — and what they save grows with
 /// the camera samples and differs by surface too. Measured (bench/README.md, march-bisect, two
-/// threads, seven catalogue surfaces): without them every surface was faster up to 256² samples
-/// and most at 320²; at 512² kummer, barth_sextic and endrass_octic were faster with them
-/// (kummer 114 against 181 ms a frame), clebsch_cubic, sphere and chmutov_octic without (clebsch
-/// 285 against 127). So: never below kMinSamples; from there, measured per scene and frame size —
+/// threads): in session 11, without them every surface of seven was faster up to 256² samples
+/// and most at 320² (clebsch_cubic 285 against 127 ms at 512²). Since session 16's faster build,
+/// with them every one of thirteen is faster from 256² (gyroid 41 against 29 fps, clebsch 36.5
+/// against 32) and at 512² (clebsch 76 against 112 ms), and about half of eleven still at 160².
+/// So: never below kMinSamples; from there, measured per scene and frame size —
 /// each way once, then the faster one, the other tried again after probe_every frames (the view
 /// changes as the user drags; so may the machine's load). A probe is a frame that may take two
 /// or three times the others (a march without spans walks the grid per ray: gyroid 133 against
@@ -49,7 +50,7 @@ struct ViewFrame {
 /// not, or any frame that changes the choice, starts again from probe_every.
 class CoarseSpansChoice {
  public:
-  static constexpr long kMinSamples = 320L * 320;
+  static constexpr long kMinSamples = 256L * 256;
   static constexpr int probe_every = 32;
   static constexpr int max_probe_every = 512;
   static constexpr double clear_margin = 1.25;

@@ -94,13 +94,11 @@ void CoarseSpansChoice::record(bool spans, double ms) {
     return;
   }
   since_probe_ = 0;
-  // Both ways measured: a probe of the slower way that stays clearly slower spaces the
-  // probes out; anything closer (or a change of choice) measures again soon.
-  if (ms_[0] >= 0 && ms_[1] >= 0) {
-    const double slower = std::max(ms_[0], ms_[1]), faster = std::min(ms_[0], ms_[1]);
-    const bool clear = !first && ms == slower && slower >= clear_margin * faster;
-    interval_ = clear ? std::min(2 * interval_, max_probe_every) : probe_every;
-  }
+  if (first) return;  // a way's first measure: the interval is still probe_every
+  // A probe of the slower way that stays clearly slower than the other spaces the probes out;
+  // anything closer (or a change of choice) measures again soon.
+  const bool clear = ms >= clear_margin * ms_[spans ? 0 : 1];
+  interval_ = clear ? std::min(2 * interval_, max_probe_every) : probe_every;
 }
 
 std::vector<uint8_t> film_rgba(const Film& film) {

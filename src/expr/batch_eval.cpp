@@ -404,6 +404,13 @@ using EvalFn = void (*)(const TapeProgram&, const T*, const T*, const T*, T*);
 template <class T>
 using FrameFn = void (*)(const TapeProgram&, T*);
 
+/// Which of a frame of N lanes' runs serves a block of `lanes` (1 … N): its first 32, 64, 96 or
+/// 128 lanes, the block rounded up to a multiple of 32.
+template <int N>
+int frame_quarter(int lanes) {
+  return (std::clamp(lanes, 1, N) + 31) / 32 - 1;
+}
+
 struct Entries {
   EvalFn<float> f4, f8, f16, f64;
   EvalFn<double> d4, d8, d16, d64;
@@ -413,7 +420,7 @@ struct Entries {
   /// A frame of N lanes run over its first `lanes` (1 … N), rounded up to a multiple of 32.
   template <class T, int N>
   FrameFn<T> frame(int lanes) const {
-    const int quarter = (std::clamp(lanes, 1, N) + 31) / 32 - 1;
+    const int quarter = frame_quarter<N>(lanes);
     if constexpr (std::is_same_v<T, float>)
       return N == 64 ? frame_f64[quarter] : frame_f128[quarter];
     else
@@ -577,8 +584,9 @@ void BatchFrame<T, N>::bind(const TapeProgram& program) {
 
 template <class T, int N>
 const T* BatchFrame<T, N>::run(int lanes) {
-  // HWY_DYNAMIC_DISPATCH's table, by the quarter of the frame run.
-  const int quarter = (std::clamp(lanes, 1, N) + 31) / 32 - 1;
+  // HWY_DYNAMIC_DISPATCH's table (which follows the targets a test forces), by the quarter of
+  // the frame run.
+  const int quarter = frame_quarter<N>(lanes);
   if constexpr (std::is_same_v<T, float>) {
     if constexpr (N == 64) {
       (quarter == 0 ? HWY_DYNAMIC_DISPATCH(FrameF64x32) : HWY_DYNAMIC_DISPATCH(FrameF64))(*program_, slots_);

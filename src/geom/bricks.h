@@ -49,9 +49,9 @@ class BrickGrid {
   const std::vector<uint32_t>& occupied_bricks() const { return occupied_bricks_; }
   /// The octree's nodes of 2 × 2 × 2 bricks, node_resolution() along each axis (one brick when
   /// res is 1), that hold an occupied brick: their indices (k·n + j)·n + i, ascending. Node
-  /// (i, j, k) spans the lattice points 2i … min(2i + 2, res) along x, and so on: about an
-  /// eighth of the lattice points and a quarter to an eighth of the bricks, for spans that
-  /// may be a brick looser (render/brick_spans, the lights of a view's coarse frames).
+  /// (i, j, k) spans the lattice points 2i … 2i + 2 along x (0 … 1 when res is 1), and so on:
+  /// about an eighth of the lattice points and a quarter to an eighth of the bricks, for spans
+  /// that may be a brick looser (render/brick_spans, the lights of a view's coarse frames).
   const std::vector<uint32_t>& occupied_nodes() const { return occupied_nodes_; }
   int node_resolution() const { return std::max(1, res_ / 2); }
   /// Interval evaluations the classification took.

@@ -73,14 +73,13 @@ std::unique_ptr<CameraBrickSpans> CameraBrickSpans::build(const ImplicitObject& 
   if (!grid || camera.orthographic() || width <= 0 || height <= 0) return nullptr;
   auto spans = std::make_unique<CameraBrickSpans>();
   const int bricks = grid->resolution();
-  // What is projected: bricks, or nodes of `node` bricks a side (the last along an axis cut
-  // at the grid's edge), res a side; lattice point n of the cells is the grid's n·node.
+  // What is projected: bricks, or nodes of 2 bricks a side (the resolution is a power of two),
+  // res a side; lattice point n of the cells is the grid's stride·n.
   const bool nodes = node == 2 && bricks > 1;
   const int res = nodes ? grid->node_resolution() : bricks;
   const int stride = nodes ? 2 : 1;
   const auto lattice = [&](int i, int j, int k) {
-    return grid->corner(std::min(stride * i, bricks), std::min(stride * j, bricks),
-                        std::min(stride * k, bricks));
+    return grid->corner(stride * i, stride * j, stride * k);
   };
   const glm::dmat4& m = object.world_from_object();
   const glm::dvec3 eye = camera.eye();

@@ -15,7 +15,8 @@
 # beside the wall time.
 # Environment: SIZE (512), FRAMES (10), THREADS (all cores), SURFACES (every catalogue id),
 # STRATEGY (the scene's own; `sturm` for the issue's "default exact strategy": the strategy
-# menu's choice, which non-polynomial entries refuse with a 400 and are then skipped).
+# menu's choice, which non-polynomial entries refuse with a 400 and are then skipped),
+# SHADOWS (the scene's own; 0 or 1: the page's shadows toggle).
 set -euo pipefail
 ZS=${1:-build/release/zeroset}
 SIZE=${SIZE:-512}
@@ -28,12 +29,13 @@ PID=$!
 trap 'kill -TERM $PID 2>/dev/null; wait $PID 2>/dev/null; rm -rf "$OUT"' EXIT
 for _ in $(seq 100); do [ -s "$OUT/url" ] && break; sleep 0.1; done
 URL=$(sed 's/^zeroset view: //' "$OUT/url") SIZE=$SIZE FRAMES=$FRAMES SURFACES=${SURFACES:-} \
-  STRATEGY=${STRATEGY:-} python3 - <<'PY'
+  STRATEGY=${STRATEGY:-} SHADOWS=${SHADOWS:-} python3 - <<'PY'
 import http.client, json, os, statistics, time, urllib.parse
 url = urllib.parse.urlparse(os.environ["URL"])
 token = urllib.parse.parse_qs(url.query)["token"][0]
 size, frames = int(os.environ["SIZE"]), int(os.environ["FRAMES"])
-strategy = {"strategy": os.environ["STRATEGY"]} if os.environ.get("STRATEGY") else {}
+# What every frame asks for beyond the scene's own: the strategy, the shadows toggle.
+asked = {key.lower(): os.environ[key] for key in ("STRATEGY", "SHADOWS") if os.environ.get(key)}
 # One connection kept alive, as the page's fetch keeps one.
 connection = http.client.HTTPConnection(url.hostname, url.port, timeout=600)
 
@@ -59,9 +61,9 @@ for surface in surfaces:
     call("/open", {"id": surface}, "POST")
     row = [surface]
     for side in (size, size // 4):
-        coarse = {"coarse": 1, **strategy}
+        coarse = {"coarse": 1, **asked}
         try:
-            call("/frame", {"width": side, "height": side, "samples": 1, **strategy})  # builds the scene once
+            call("/frame", {"width": side, "height": side, "samples": 1, **asked})  # builds the scene once
         except Refused:
             row = None
             break
@@ -79,7 +81,7 @@ for surface in surfaces:
         else:
             row += [f"{fps:.1f}", f"{1e3 * statistics.median(walls):.0f}"]
     if row is None:
-        print(f"| {surface} | (refused: {strategy.get('strategy')}) |", flush=True)
+        print(f"| {surface} | (refused: {asked.get('strategy')}) |", flush=True)
         continue
     print("| " + " | ".join(row) + " |", flush=True)
 PY

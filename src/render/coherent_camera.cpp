@@ -73,7 +73,7 @@ void CoherentCamera::build_restrictions(const Scene& scene, double width, double
   }
 }
 
-CoherentCamera::Tile::Tile(const CoherentCamera& camera, int lanes)
+CoherentCamera::Tile::Tile(const CoherentCamera& camera, int lanes, bool spans)
     : camera_(camera),
       objects_(camera.objects_.size()),
       lanes_(static_cast<size_t>(lanes)),
@@ -94,7 +94,7 @@ CoherentCamera::Tile::Tile(const CoherentCamera& camera, int lanes)
     for (int lane = 0; lane < lanes; ++lane) {
       Pixel& pixel = pixels_[lane * objects_ + i];
       pixel.restriction = camera.objects_[i].get();
-      pixel.spans = camera.spans_[i].get();
+      pixel.spans = spans ? camera.spans_[i].get() : nullptr;
       pointers_[lane * objects_ + i] = &pixel;
     }
   }

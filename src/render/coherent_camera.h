@@ -41,7 +41,9 @@ class CoherentCamera {
   class Tile {
    public:
     /// `lanes` sets of sources live at once: one per ray of a packet (render/packet).
-    explicit Tile(const CoherentCamera& camera, int lanes = 1);
+    /// `spans` false: the pixels leave out the brick spans (a probe tile without them,
+    /// RenderOptions::brick_spans_probe), as a camera built without them.
+    explicit Tile(const CoherentCamera& camera, int lanes = 1, bool spans = true);
     /// Per object (indexed like the scene's objects) the source for the camera ray through
     /// image position (px, py); null when the camera has no restriction at all. Valid until
     /// the next call for the same `lane` (0 ≤ lane < lanes).

@@ -13,6 +13,8 @@ CoherentShadows::CoherentShadows(const Scene& scene, ObjectStats& stats, bool en
       pointers_(pencils_.size(), nullptr),
       lit_(scene.lights.size(), false) {
   if (enabled) build_pencils(scene, stats);
+  pencil_pointers_ = pointers_;
+  pencil_lit_ = lit_;
   if (!light_spans) return;
   // The objects with bricks and no pencil: their shadow rays toward a point light read the
   // light's spans instead of walking the grid.
@@ -67,9 +69,10 @@ void CoherentShadows::build_pencils(const Scene& scene, ObjectStats& stats) {
   }
 }
 
-const PolynomialSource* const* CoherentShadows::sources(size_t light) const {
-  if (light >= lit_.size() || !lit_[light]) return nullptr;
-  return pointers_.data() + light * objects_;
+const PolynomialSource* const* CoherentShadows::sources(size_t light, bool spans) const {
+  const std::vector<bool>& lit = spans ? lit_ : pencil_lit_;
+  if (light >= lit.size() || !lit[light]) return nullptr;
+  return (spans ? pointers_ : pencil_pointers_).data() + light * objects_;
 }
 
 }  // namespace zs

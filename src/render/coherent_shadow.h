@@ -43,8 +43,9 @@ class CoherentShadows {
   /// Per object (indexed like the scene's objects) the source for shadow rays toward light
   /// `light` (index into scene.lights), null entries where there is none; null when no object
   /// has one. Rays toward the light: from any point, along the light's position minus it (point
-  /// light) or against its direction (directional light).
-  const PolynomialSource* const* sources(size_t light) const;
+  /// light) or against its direction (directional light). `spans` false: the pencils only, as
+  /// without light_spans.
+  const PolynomialSource* const* sources(size_t light, bool spans = true) const;
 
  private:
   void build_pencils(const Scene& scene, ObjectStats& stats);
@@ -53,7 +54,9 @@ class CoherentShadows {
   std::vector<std::unique_ptr<LinePencil>> pencils_;  ///< [light·objects + object], null: none
   std::vector<std::unique_ptr<LightBrickSpans>> spans_;  ///< the pairs with brick spans
   std::vector<const PolynomialSource*> pointers_;     ///< pencils or spans, as sources
-  std::vector<bool> lit_;                             ///< per light: any pencil
+  std::vector<bool> lit_;                             ///< per light: any pencil or spans
+  std::vector<const PolynomialSource*> pencil_pointers_;  ///< pointers_ without the spans
+  std::vector<bool> pencil_lit_;                          ///< per light: any pencil
   int active_ = 0;
   int fits_ = 0;
 };

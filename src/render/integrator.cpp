@@ -64,6 +64,10 @@ struct WorkerStats {
   /// The worker's packet shader (with packet shading), reused tile after tile: its lanes'
   /// arrays are ~6 KB that a shader made per tile zeroed 1024 times a 512² frame.
   std::unique_ptr<PacketShader> shader;
+  /// The same for the probe tiles' shading without the lights' spans (made on the first one).
+  std::unique_ptr<PacketShader> probe_shader;
+  int probe_tiles[2] = {0, 0};
+  double probe_seconds[2] = {0, 0};
 };
 
 double radical_inverse_base2(uint32_t k) {
@@ -116,6 +120,8 @@ struct Context {
   /// The film's colour of a pixel whose samples all missed, where that is one colour for the
   /// frame (no environment, no volume: each sample adds the background); null otherwise.
   const FilmColour* missed = nullptr;
+  /// Camera rays read their tile's brick spans (false: a probe tile, RenderOptions::brick_spans_probe).
+  bool camera_spans = true;
 };
 
 glm::dvec3 escaped(const Context& c, const glm::dvec3& direction, const RayCone& cone) {
@@ -282,7 +288,7 @@ void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, T
   auto unresolved = [&stats] { return tile_work(stats, &EvalStats::unresolved); };
   auto steps = [&stats] { return tile_work(stats, &EvalStats::steps); };
   std::optional<CoherentCamera::Tile> coherent;
-  if (c.coherent) coherent.emplace(*c.coherent, std::max(c.packets.lanes(), 1));
+  if (c.coherent) coherent.emplace(*c.coherent, std::max(c.packets.lanes(), 1), c.camera_spans);
   if (c.packets.on()) {
     // Blocks of pixels, each sample of a block's pixels traced as one packet; every lane
     // shaded as a single ray is (with packet shading, the hits together, to the same bits). A
@@ -350,6 +356,10 @@ void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, T
 }
 
 }  // namespace
+
+bool spans_probe_tile(int column, int row, int every) {
+  return (column + 3 * row) % every == 0;
+}
 
 void sample_offset(int k, int n, double& sx, double& sy) {
   sx = (k + 0.5) / n;
@@ -436,6 +446,20 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
     missed = film_colour(context, none);
     context.missed = &missed;
   }
+  // A probe's tiles without the spans: the camera's Tile leaves them out, and the lights'
+  // sources are those of a render without them (CoherentShadows::sources).
+  const int probe_every = options.brick_spans ? std::max(options.brick_spans_probe, 0) : 0;
+  std::optional<ShadeContext> probe_shading;
+  std::optional<Context> probe_context;
+  if (probe_every > 0) {
+    probe_shading.emplace(shading);
+    probe_shading->light_spans = false;
+    probe_context.emplace(Context{scene, accel, camera, environment.get(), *probe_shading,
+                                  context.coherent, context.packets, context.packet_shading,
+                                  context.planes, context.samples, context.inv_samples,
+                                  context.max_depth, context.background, context.srgb8,
+                                  context.missed, false});
+  }
   const auto start = clock::now();
   const double cpu_start = process_cpu_seconds();
 
@@ -449,6 +473,18 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
       w.shader = std::make_unique<PacketShader>(shading, context.planes.work());
     return w;
   });
+  // A probe's tile of either kind, timed (steady_clock: a few ns a tile).
+  auto probe_tile = [&](int tile, WorkerStats& w) {
+    const bool without = spans_probe_tile(tile % grid.columns, tile / grid.columns, probe_every);
+    if (without && !w.probe_shader && context.packets.on() && context.packet_shading)
+      w.probe_shader = std::make_unique<PacketShader>(*probe_shading, context.planes.work());
+    const auto tile_start = clock::now();
+    render_tile(without ? *probe_context : context, grid, tile, result.film, w.tile,
+                without ? w.probe_shader.get() : w.shader.get());
+    const int kind = without ? 0 : 1;
+    ++w.probe_tiles[kind];
+    w.probe_seconds[kind] += std::chrono::duration<double>(clock::now() - tile_start).count();
+  };
   std::vector<double> doubling_sums(static_cast<size_t>(grid.count()), 0.0);
   Progress progress(grid.count(), options.progress);
 
@@ -465,7 +501,8 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
                           w.tile.render = {};
                           w.tile.shade = {};
                           for (EvalStats& e : w.tile.objects) e = {};
-                          render_tile(context, grid, tile, result.film, w.tile, w.shader.get());
+                          if (probe_every > 0) probe_tile(tile, w);
+                          else render_tile(context, grid, tile, result.film, w.tile, w.shader.get());
                           doubling_sums[static_cast<size_t>(tile)] =
                               w.tile.shade.volume.doubling_sum;
                           add(w.sum, w.tile);
@@ -479,7 +516,13 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
   RenderStats& total = result.stats;
   TileStats tiles;
   tiles.objects = coherent_stats;
-  for (const WorkerStats& w : workers) add(tiles, w.sum);
+  for (const WorkerStats& w : workers) {
+    add(tiles, w.sum);
+    for (int kind = 0; kind < 2; ++kind) {
+      result.stats.probe_tiles[kind] += w.probe_tiles[kind];
+      result.stats.probe_seconds[kind] += w.probe_seconds[kind];
+    }
+  }
   tiles.shade.volume.doubling_sum = 0;
   for (const double d : doubling_sums) tiles.shade.volume.doubling_sum += d;
   total.per_object = tiles.objects;

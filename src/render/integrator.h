@@ -49,6 +49,12 @@ struct RenderOptions {
   /// the lattice points, shadow rays that march a little more). The view's coarse frames take
   /// it: the lights follow the camera, so every frame builds them again (app/view/view_frames).
   int light_spans_node = 1;
+  /// With brick_spans: one tile in this many (0: none), spread over the image in a diagonal
+  /// pattern, renders without the spans, its camera and shadow rays walking the grid
+  /// themselves, each of its pixels as a render without them makes it. RenderStats::probe_tiles
+  /// and probe_seconds give each kind's tile time: the view measures both ways on one coarse
+  /// frame (app/view/view_frames).
+  int brick_spans_probe = 0;
   /// A packet's camera rays search an object together where its strategy has a wide path
   /// (roots/march_wide: the march-* strategies), with the hits and counts of one by one.
   bool wide = true;
@@ -84,6 +90,10 @@ struct RenderStats {
   uint64_t camera_packets = 0;   ///< Embree packets of camera rays (0: traced one by one)
   uint64_t shadow_packets = 0;   ///< Embree packets of shadow rays (0: packets shaded lane by lane)
   bool cancelled = false;        ///< RenderOptions::cancel stopped it: the film is incomplete
+  /// With RenderOptions::brick_spans_probe: the tiles rendered without [0] and with [1] the
+  /// spans, and the wall time each kind's tiles took, summed over the threads.
+  int probe_tiles[2] = {0, 0};
+  double probe_seconds[2] = {0, 0};
   EvalStats eval;                     ///< all objects together
   std::vector<EvalStats> per_object;  ///< indexed like the scene's objects
   VolumeStats volumes;                ///< ray marching through [[volume]]s
@@ -102,6 +112,10 @@ struct RenderResult {
 RenderResult render(const Scene& scene, const RenderOptions& options = {});
 /// Renders `scene` as `camera` sees it (a stereo eye, see render/stereo).
 RenderResult render(const Scene& scene, const Camera& camera, const RenderOptions& options = {});
+
+/// Whether tile (column, row) is one of RenderOptions::brick_spans_probe's tiles without the
+/// spans, one in `every` (> 0): those whose column + 3·row is a multiple of it.
+bool spans_probe_tile(int column, int row, int every);
 
 /// Sample k of n in the unit square: a Hammersley point set shifted to be centred, so one
 /// sample sits at the pixel centre and n = 4 gives four rooks.

@@ -267,7 +267,7 @@ bool light_ray(const Light& light, const LitPoint& point, LightRay& ray) {
 }
 
 const PolynomialSource* const* light_sources(const ShadeContext& context, size_t light) {
-  return context.shadows ? context.shadows->sources(light) : nullptr;
+  return context.shadows ? context.shadows->sources(light, context.light_spans) : nullptr;
 }
 
 void add_light(const ShadeContext& context, const Light& light, const LightRay& ray,

@@ -45,6 +45,9 @@ struct ShadeContext {
   std::vector<int> material_texture;  ///< texture id per material, −1 for none
   const VolumeSet* volumes = nullptr;  ///< null when the scene has no volume
   const CoherentShadows* shadows = nullptr;  ///< shadow rays' restrictions per light, or null
+  /// Shadow rays read the lights' brick spans (false: a probe tile without them,
+  /// RenderOptions::brick_spans_probe; CoherentShadows::sources).
+  bool light_spans = true;
   RayCone camera_cone;  ///< a camera sample's cone (render/footprint): the MIP level of textures
   // Per-render constants of every hit's shading, read once here instead of per hit.
   glm::dvec3 frame_origin{0};  ///< accel.frame_origin(): where spawned origins are rounded

@@ -304,48 +304,54 @@ TEST(View, CoarseFramesTakeTheFasterWayOfBrickSpans) {
   const long small = 128 * 128, large = 512 * 512;
   CoarseSpansChoice choice;
   // Below 256² samples never: their fixed cost exceeds what a small frame's rays save.
-  EXPECT_FALSE(choice.next(small));
-  EXPECT_FALSE(choice.next(CoarseSpansChoice::kMinSamples - 1));
-  // From there each way once, spans first.
-  ASSERT_TRUE(choice.next(large));
-  choice.record(true, 114);
-  ASSERT_FALSE(choice.next(large));
-  choice.record(false, 181);
-  // Then the faster one, the other tried again after probe_every − 1 frames.
+  EXPECT_FALSE(choice.next(small).spans);
+  EXPECT_FALSE(choice.next(small).probe);
+  EXPECT_FALSE(choice.next(CoarseSpansChoice::kMinSamples - 1).spans);
+  // From there the first frame is a probe: the spans, a share of its tiles without them.
+  CoarseSpansChoice::Way way = choice.next(large);
+  ASSERT_TRUE(way.spans);
+  ASSERT_TRUE(way.probe);
+  choice.record_probe(181, 114);
+  // Then the faster way, probed again after probe_every − 1 frames.
   int with = 0;
   for (int frame = 1; frame < CoarseSpansChoice::probe_every; ++frame) {
-    with += choice.next(large);
+    way = choice.next(large);
+    EXPECT_FALSE(way.probe) << frame;
+    with += way.spans;
     choice.record(true, 110 + frame % 3);
   }
   EXPECT_EQ(with, CoarseSpansChoice::probe_every - 1);
-  ASSERT_FALSE(choice.next(large));  // the probe
-  choice.record(false, 90);          // now faster: the load or the view changed
-  EXPECT_FALSE(choice.next(large));
+  ASSERT_TRUE(choice.next(large).probe);
+  choice.record_probe(90, 112);  // without now faster: the load or the view changed
+  way = choice.next(large);
+  EXPECT_FALSE(way.spans);
+  EXPECT_FALSE(way.probe);
   choice.record(false, 92);
-  EXPECT_FALSE(choice.next(large));
-  EXPECT_FALSE(choice.next(small));
-  // A surface whose spans cost more than they save (clebsch_cubic at 512²).
+  EXPECT_FALSE(choice.next(large).spans);
+  EXPECT_FALSE(choice.next(small).spans);
+  // A surface whose spans cost more than they save (clebsch_cubic at 512², session 11).
   CoarseSpansChoice other;
-  other.record(other.next(large), 285);
-  other.record(other.next(large), 127);
-  EXPECT_FALSE(other.next(large));
+  ASSERT_TRUE(other.next(large).probe);
+  other.record_probe(127, 285);
+  EXPECT_FALSE(other.next(large).spans);
 }
 
 TEST(View, ProbesOfAClearlySlowerWayOfBrickSpansSpaceOut) {
-  // A probe frame may take twice the others (a hitch in the drag): each that finds the slower
-  // way clearly slower doubles the frames to the next, up to max_probe_every.
+  // Each probe that finds the faster way clearly faster doubles the frames to the next, up to
+  // max_probe_every.
   const long large = 512 * 512;
   CoarseSpansChoice choice;
-  choice.record(choice.next(large), 50);   // spans
-  choice.record(choice.next(large), 130);  // without: the first measure of each way
-  // Frames with the faster way (spans) until the next probe; the probe's ms.
-  auto frames_to_probe = [&](double probe_ms) {
+  ASSERT_TRUE(choice.next(large).probe);
+  choice.record_probe(130, 50);  // the first measures of both ways
+  // Frames with the faster way (spans) until the next probe; the probe's estimate without.
+  auto frames_to_probe = [&](double without_ms) {
     int frames = 0;
-    while (choice.next(large)) {
+    while (!choice.next(large).probe) {
+      EXPECT_TRUE(choice.next(large).spans);
       choice.record(true, 50);
       if (++frames > 4 * CoarseSpansChoice::max_probe_every) return -1;
     }
-    choice.record(false, probe_ms);
+    choice.record_probe(without_ms, 50);
     return frames;
   };
   const int first = CoarseSpansChoice::probe_every - 1;
@@ -360,35 +366,59 @@ TEST(View, ProbesOfAClearlySlowerWayOfBrickSpansSpaceOut) {
   EXPECT_EQ(choice.probe_interval(), CoarseSpansChoice::probe_every);
   EXPECT_EQ(frames_to_probe(130), first);
   EXPECT_EQ(choice.probe_interval(), 2 * CoarseSpansChoice::probe_every);
-  // A probe that finds the other way faster changes the choice and starts again from
-  // probe_every.
-  EXPECT_EQ(frames_to_probe(40), 2 * first + 1);
-  EXPECT_FALSE(choice.next(large));
+  // A probe that finds the other way faster, clearly or not, changes the choice and starts
+  // again from probe_every.
+  EXPECT_EQ(frames_to_probe(20), 2 * first + 1);
+  EXPECT_FALSE(choice.next(large).spans);
   EXPECT_EQ(choice.probe_interval(), CoarseSpansChoice::probe_every);
 }
 
 TEST(View, AFrameThatChangesTheChoiceOfBrickSpansProbesSoonAgain) {
-  // Probes spaced out to 128 frames; then one frame with spans (the faster way) comes out slower
-  // than the last one without (the machine's load): the choice changes, and spans are tried
-  // again after probe_every frames, not 128.
+  // Probes spaced out to 256 frames; then one frame with spans (the faster way) comes out slower
+  // than the last estimate without (the machine's load): the choice changes, and the next probe
+  // comes after probe_every frames, not 256.
   const long large = 512 * 512;
   CoarseSpansChoice choice;
-  choice.record(choice.next(large), 50);
-  choice.record(choice.next(large), 130);
+  ASSERT_TRUE(choice.next(large).probe);
+  choice.record_probe(130, 50);
   for (int probes = 0; probes < 3; ++probes) {
-    while (choice.next(large)) choice.record(true, 50);
-    choice.record(false, 130);
+    while (!choice.next(large).probe) choice.record(true, 50);
+    choice.record_probe(130, 50);
   }
   ASSERT_EQ(choice.probe_interval(), 8 * CoarseSpansChoice::probe_every);
-  ASSERT_TRUE(choice.next(large));
+  ASSERT_TRUE(choice.next(large).spans);
+  ASSERT_FALSE(choice.next(large).probe);
   choice.record(true, 140);
   EXPECT_EQ(choice.probe_interval(), CoarseSpansChoice::probe_every);
   int without = 0;
-  while (!choice.next(large) && without < 1000) {
+  while (!choice.next(large).probe && without < 1000) {
+    EXPECT_FALSE(choice.next(large).spans);
     ++without;
     choice.record(false, 130);
   }
   EXPECT_EQ(without, CoarseSpansChoice::probe_every - 1);
+}
+
+TEST(View, AProbeFrameEstimatesBothWaysFromItsTiles) {
+  // 8 tiles without the spans took 4 ms each, 56 with them 1 ms: a frame all without would
+  // have taken 4 times one all with; the pixel loop (24 ms) shared out so, the setup (3 ms) to
+  // the way with spans, which built them.
+  RenderStats stats;
+  stats.seconds = 0.024;
+  stats.setup_seconds = 0.003;
+  stats.probe_tiles[0] = 8;
+  stats.probe_tiles[1] = 56;
+  stats.probe_seconds[0] = 8 * 0.004;
+  stats.probe_seconds[1] = 56 * 0.001;
+  const auto estimate = probe_estimate(stats);
+  ASSERT_TRUE(estimate);
+  // 64 tiles: 88 ms of tile time over a 24 ms loop; all without 256 ms, all with 64 ms.
+  EXPECT_NEAR(estimate->without_ms, 24.0 / 88 * 256, 1e-9);
+  EXPECT_NEAR(estimate->with_ms, 3 + 24.0 / 88 * 64, 1e-9);
+  // No tile of one kind (no probe asked for, or a frame of one tile): no estimate.
+  stats.probe_tiles[0] = 0;
+  stats.probe_seconds[0] = 0;
+  EXPECT_FALSE(probe_estimate(stats));
 }
 
 TEST(View, SigtermStopsCleanly) {

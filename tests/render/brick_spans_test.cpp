@@ -3,7 +3,8 @@
 // grid: every occupied brick a ray meets lies within its tile's spans, and a render through
 // them finds the closed-form sphere. The same for a point light's spans and the shadow rays
 // toward it: every brick such a ray meets lies within them, and the shadows cast through them
-// are the closed-form ones.
+// are the closed-form ones. A probe frame's tiles without the spans are those of a render
+// without them.
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -394,6 +395,59 @@ TEST(LightBrickSpans, ShadowsThroughThemAreTheClosedFormOnes) {
   ObjectStats stats(scene.objects.size());
   EXPECT_EQ(CoherentShadows(scene, stats, true, true).light_spans(), 2);
   EXPECT_EQ(CoherentShadows(scene, stats, true, false).light_spans(), 0);
+}
+
+TEST(BrickSpansProbe, ItsTilesAreARenderWithoutTheSpansAndTheOthersOneWithThem) {
+  // A probe frame (RenderOptions::brick_spans_probe) renders one tile in `every` as a render
+  // without the spans does (the camera's and the light's), the rest as one with them: per
+  // pixel the same marching steps as the one or the other, and each kind's tiles timed.
+  const Scene scene = build_scene(parse_scene_text(kShadowedSphere, "shadow.toml"));
+  const RenderOptions with{.threads = 2, .planes = FilmPlanes::all(), .brick_spans = true};
+  RenderOptions without = with, probe = with;
+  without.brick_spans = false;
+  constexpr int every = 4;
+  probe.brick_spans_probe = every;
+  const RenderResult a = render(scene, with), b = render(scene, without), p = render(scene, probe);
+  const int tile = scene.desc.render.tile_size, width = p.film.width(), height = p.film.height();
+  const int columns = (width + tile - 1) / tile, rows = (height + tile - 1) / tile;
+  int probe_tiles = 0, differ[2] = {0, 0};
+  for (int row = 0; row < rows; ++row)
+    for (int column = 0; column < columns; ++column) {
+      const bool without_spans = spans_probe_tile(column, row, every);
+      probe_tiles += without_spans;
+      const Film& expected = without_spans ? b.film : a.film;
+      for (int y = row * tile; y < std::min(height, (row + 1) * tile); ++y)
+        for (int x = column * tile; x < std::min(width, (column + 1) * tile); ++x) {
+          EXPECT_EQ(p.film.steps(x, y), expected.steps(x, y)) << x << ", " << y;
+          EXPECT_EQ(p.film.rgba(x, y), expected.rgba(x, y)) << x << ", " << y;
+          differ[without_spans] += a.film.steps(x, y) != b.film.steps(x, y);
+        }
+    }
+  // The two ways march differently on both kinds of tile, so the comparison tells them apart.
+  EXPECT_GT(differ[0], 100);
+  EXPECT_GT(differ[1], 100);
+  EXPECT_GT(probe_tiles, 0);
+  EXPECT_EQ(p.stats.probe_tiles[0], probe_tiles);
+  EXPECT_EQ(p.stats.probe_tiles[1], columns * rows - probe_tiles);
+  EXPECT_GT(p.stats.probe_seconds[0], 0);
+  EXPECT_GT(p.stats.probe_seconds[1], 0);
+  EXPECT_EQ(a.stats.probe_tiles[0] + a.stats.probe_tiles[1], 0);  // no probe asked for
+}
+
+TEST(BrickSpansProbe, ItsTilesSpreadOverTheImage) {
+  // One in `every` of any row's or column's tiles, give or take one.
+  for (const int every : {4, 8}) {
+    for (int row = 0; row < 40; ++row) {
+      int in_row = 0;
+      for (int column = 0; column < 40; ++column) in_row += spans_probe_tile(column, row, every);
+      EXPECT_NEAR(in_row, 40.0 / every, 1) << every << " row " << row;
+    }
+    for (int column = 0; column < 40; ++column) {
+      int in_column = 0;
+      for (int row = 0; row < 40; ++row) in_column += spans_probe_tile(column, row, every);
+      EXPECT_NEAR(in_column, 40.0 / every, 1) << every << " column " << column;
+    }
+  }
 }
 
 }  // namespace

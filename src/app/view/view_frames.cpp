@@ -73,32 +73,44 @@ ViewFigures figures_of(const RenderStats& s) {
 
 }  // namespace
 
-bool CoarseSpansChoice::next(long samples) const {
-  if (samples < kMinSamples) return false;
-  if (ms_[1] < 0) return true;
-  if (ms_[0] < 0) return false;
-  const bool faster = ms_[1] < ms_[0];
-  return since_probe_ + 1 >= interval_ ? !faster : faster;
+CoarseSpansChoice::Way CoarseSpansChoice::next(long samples) const {
+  if (samples < kMinSamples) return {};
+  if (ms_[0] < 0 || ms_[1] < 0 || since_probe_ + 1 >= interval_) return {true, true};
+  return {ms_[1] < ms_[0], false};
 }
 
 void CoarseSpansChoice::record(bool spans, double ms) {
-  // The first try of each way counts as a probe, as does a try of the slower way.
-  const bool first = ms_[0] < 0 || ms_[1] < 0;
-  const bool probe = first || spans != (ms_[1] < ms_[0]);
   ms_[spans ? 1 : 0] = ms;
-  if (!probe) {
-    ++since_probe_;
-    // A frame of the faster way that came out slower than the other's last measure changes the
-    // choice too: the way left measures again soon, not after a spaced-out interval.
-    if (spans != (ms_[1] < ms_[0])) since_probe_ = 0, interval_ = probe_every;
-    return;
-  }
+  ++since_probe_;
+  // A frame of the faster way that came out slower than the other's last measure changes the
+  // choice: the next probe comes soon, not after a spaced-out interval.
+  if (spans != (ms_[1] < ms_[0])) since_probe_ = 0, interval_ = probe_every;
+}
+
+void CoarseSpansChoice::record_probe(double without_ms, double with_ms) {
+  const bool first = ms_[0] < 0 || ms_[1] < 0;
+  const bool spans_were_faster = ms_[1] < ms_[0];
+  ms_[0] = without_ms;
+  ms_[1] = with_ms;
   since_probe_ = 0;
-  if (first) return;  // a way's first measure: the interval is still probe_every
-  // A probe of the slower way that stays clearly slower than the other spaces the probes out;
-  // anything closer (or a change of choice) measures again soon.
-  const bool clear = ms >= clear_margin * ms_[spans ? 0 : 1];
-  interval_ = clear ? std::min(2 * interval_, max_probe_every) : probe_every;
+  if (first) return;  // the first measures: the interval is still probe_every
+  // A probe that finds the faster way still clearly faster spaces the probes out; anything
+  // closer, or a change of choice, measures again soon.
+  const bool spans_faster = with_ms < without_ms;
+  const bool clear = std::max(with_ms, without_ms) >= clear_margin * std::min(with_ms, without_ms);
+  interval_ = clear && spans_faster == spans_were_faster ? std::min(2 * interval_, max_probe_every)
+                                                         : probe_every;
+}
+
+std::optional<ProbeEstimate> probe_estimate(const RenderStats& stats) {
+  const double n0 = stats.probe_tiles[0], n1 = stats.probe_tiles[1];
+  if (!(n0 > 0 && n1 > 0)) return std::nullopt;
+  const double mean0 = stats.probe_seconds[0] / n0, mean1 = stats.probe_seconds[1] / n1;
+  const double spent = n0 * mean0 + n1 * mean1;
+  if (!(spent > 0)) return std::nullopt;
+  // The pixel loop's ms per second of tile time, times the tile time of all tiles of a kind.
+  const double loop_ms = 1e3 * stats.seconds, per = loop_ms / spent * (n0 + n1);
+  return ProbeEstimate{per * mean0, 1e3 * stats.setup_seconds + per * mean1};
 }
 
 std::vector<uint8_t> film_rgba(const Film& film) {
@@ -131,12 +143,15 @@ RenderOptions ViewRenderer::options(const std::atomic<bool>* cancel, const ViewR
   // spans project the grid's 2 × 2 × 2 nodes, which cost the shadow rays fewer steps than the
   // projections they save (session 17).
   if (coarse) {
-    o.brick_spans = spans_choice_.next(static_cast<long>(coarse->width) * coarse->height *
-                                       coarse->samples);
+    const CoarseSpansChoice::Way way =
+        spans_choice_.next(static_cast<long>(coarse->width) * coarse->height * coarse->samples);
+    o.brick_spans = way.spans;
+    o.brick_spans_probe = way.probe ? CoarseSpansChoice::probe_tiles : 0;
     o.brick_spans_share = 0.25;
     o.light_spans_node = 2;
   }
   apply_tuning(tuning_, o);
+  if (tuning_.brick_spans) o.brick_spans_probe = 0;  // --tune chose the way
   o.cancel = cancel;
   return o;
 }
@@ -205,8 +220,11 @@ ViewFrame ViewRenderer::frame(const ViewScene& scene, const ViewRequest& request
     frame.superseded = true;
     return frame;
   }
-  if (coarse)
-    spans_choice_.record(o.brick_spans, 1e3 * (run.stats.seconds + run.stats.setup_seconds));
+  if (coarse) {
+    const auto probe = o.brick_spans_probe > 0 ? probe_estimate(run.stats) : std::nullopt;
+    if (probe) spans_choice_.record_probe(probe->without_ms, probe->with_ms);
+    else spans_choice_.record(o.brick_spans, 1e3 * (run.stats.seconds + run.stats.setup_seconds));
+  }
   frame.width = run.film.width();
   frame.height = run.film.height();
   frame.figures = figures_of(run.stats);

@@ -41,32 +41,55 @@ struct ViewFrame {
 /// and most at 320² (clebsch_cubic 285 against 127 ms at 512²). Since session 16's faster build,
 /// with them every one of thirteen is faster from 256² (gyroid 41 against 29 fps, clebsch 36.5
 /// against 32) and at 512² (clebsch 76 against 112 ms), and about half of eleven still at 160².
-/// So: never below kMinSamples; from there, measured per scene and frame size —
-/// each way once, then the faster one, the other tried again after probe_every frames (the view
-/// changes as the user drags; so may the machine's load). A probe is a frame that may take two
-/// or three times the others (a march without spans walks the grid per ray: gyroid 133 against
-/// 52 ms, one thread), a hitch in the drag: each probe that finds the slower way clearly slower
-/// (by clear_margin) doubles the frames to the next one, up to max_probe_every; one that does
-/// not, or any frame that changes the choice, starts again from probe_every.
+/// So: never below kMinSamples; from there, measured per scene and frame size — both ways on
+/// the first frame, then the faster one, both again after probe_every frames (the view changes
+/// as the user drags; so may the machine's load). A probe is a frame with the spans whose every
+/// probe_tiles-th tile renders without them (RenderOptions::brick_spans_probe): the two kinds'
+/// tile times say what each way would have cost the whole frame (probe_estimate). A frame
+/// without the spans takes two or three times one with them on these surfaces (a march without
+/// spans walks the grid per ray: gyroid 133 against 52 ms, one thread), so a whole one was a
+/// hitch in the drag; an eighth of one is a small one. Each probe that finds one way clearly
+/// faster (by clear_margin) than the other, as before, doubles the frames to the next one, up
+/// to max_probe_every; one that does not, or any frame that changes the choice, starts again
+/// from probe_every.
 class CoarseSpansChoice {
  public:
   static constexpr long kMinSamples = 256L * 256;
   static constexpr int probe_every = 32;
   static constexpr int max_probe_every = 512;
   static constexpr double clear_margin = 1.25;
+  /// A probe's tiles without the spans: one in this many.
+  static constexpr int probe_tiles = 8;
 
-  /// Whether the next coarse frame of `samples` (width · height · samples) uses the spans.
-  bool next(long samples) const;
+  /// What the next coarse frame does: the spans or not, and whether it is a probe (the spans,
+  /// with one tile in probe_tiles without).
+  struct Way {
+    bool spans = false;
+    bool probe = false;
+  };
+  /// The next coarse frame's way, for `samples` (width · height · samples).
+  Way next(long samples) const;
   /// A coarse frame's cost (setup and pixel loop, ms) with or without the spans.
   void record(bool spans, double ms);
+  /// A probe's estimates of both ways' cost of the whole frame (ms, probe_estimate).
+  void record_probe(double without_ms, double with_ms);
   /// The frames from one probe to the next, now.
   int probe_interval() const { return interval_; }
 
  private:
-  double ms_[2] = {-1, -1};  ///< the latest frame's cost without [0] and with [1] the spans
-  int since_probe_ = 0;      ///< frames since the slower way was last tried
+  double ms_[2] = {-1, -1};  ///< the latest cost without [0] and with [1] the spans
+  int since_probe_ = 0;      ///< frames since the last probe
   int interval_ = probe_every;
 };
+
+/// What a probe frame (RenderOptions::brick_spans_probe) says each way would have cost: its
+/// pixel loop shared out as the two kinds' mean tile times, as if all its tiles were of the
+/// one kind or of the other; the setup (which built the spans) to the way with them. Null
+/// without tiles of both kinds.
+struct ProbeEstimate {
+  double without_ms = 0, with_ms = 0;
+};
+std::optional<ProbeEstimate> probe_estimate(const RenderStats& stats);
 
 class ViewRenderer {
  public:

@@ -1,6 +1,7 @@
 #include "render/coherent_camera.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include <glm/geometric.hpp>
@@ -35,10 +36,12 @@ CoherentCamera::CoherentCamera(const Scene& scene, const Camera& camera, ObjectS
       hints_(root_hints) {
   const double width = scene.desc.render.width, height = scene.desc.render.height;
   if (brick_spans) {
+    const auto start = std::chrono::steady_clock::now();
     const double budget = spans_share * CameraBrickSpans::default_budget;
     for (size_t i = 0; i < scene.objects.size(); ++i)
       spans_[i] = CameraBrickSpans::build(*scene.objects[i], camera, scene.desc.render.width,
                                           scene.desc.render.height, budget);
+    spans_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   if (enabled) build_restrictions(scene, width, height, stats);
   // The objects served: by spans, a restriction or both.

@@ -36,6 +36,8 @@ class CoherentCamera {
                  bool root_hints = true, bool brick_spans = true, double spans_share = 1);
 
   bool empty() const { return active_ == 0; }
+  /// The wall time building the brick spans took (s; 0 without them).
+  double spans_seconds() const { return spans_seconds_; }
 
   /// The per-tile state: a small cache of image rows per object, and the pixel sources.
   class Tile {
@@ -112,6 +114,7 @@ class CoherentCamera {
   std::vector<std::unique_ptr<CameraBrickSpans>> spans_;       ///< null where none
   AffineRays world_;  ///< the camera's rays in world space
   int active_ = 0;
+  double spans_seconds_ = 0;
   /// Whether a pixel's source hints the strategy with the root of the ray traced before it
   /// (RayPolynomial::hint; off when ZS_ROOT_HINTS=0). The hint makes the last bits of a root
   /// depend on the order a tile is traced in — fixed by the tile and packet shape, never by

@@ -1,5 +1,7 @@
 #include "render/coherent_shadow.h"
 
+#include <chrono>
+
 #include <glm/matrix.hpp>
 #include <tbb/parallel_for.h>
 
@@ -16,6 +18,7 @@ CoherentShadows::CoherentShadows(const Scene& scene, ObjectStats& stats, bool en
   pencil_pointers_ = pointers_;
   pencil_lit_ = lit_;
   if (!light_spans) return;
+  const auto start = std::chrono::steady_clock::now();
   // The objects with bricks and no pencil: their shadow rays toward a point light read the
   // light's spans instead of walking the grid.
   std::vector<size_t> slots;
@@ -38,6 +41,7 @@ CoherentShadows::CoherentShadows(const Scene& scene, ObjectStats& stats, bool en
     lit_[slots[k] / objects_] = true;
     spans_.push_back(std::move(built[k]));
   }
+  spans_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 void CoherentShadows::build_pencils(const Scene& scene, ObjectStats& stats) {

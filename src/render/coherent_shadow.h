@@ -39,6 +39,8 @@ class CoherentShadows {
   int light_spans() const { return static_cast<int>(spans_.size()); }
   /// Whether any light has a source for any object (pencil or spans).
   bool serves_any() const { return active_ > 0 || !spans_.empty(); }
+  /// The wall time building the lights' brick spans took (s; 0 without them).
+  double spans_seconds() const { return spans_seconds_; }
 
   /// Per object (indexed like the scene's objects) the source for shadow rays toward light
   /// `light` (index into scene.lights), null entries where there is none; null when no object
@@ -59,6 +61,7 @@ class CoherentShadows {
   std::vector<bool> pencil_lit_;                          ///< per light: any pencil
   int active_ = 0;
   int fits_ = 0;
+  double spans_seconds_ = 0;
 };
 
 }  // namespace zs

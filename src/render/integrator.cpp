@@ -539,6 +539,7 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
   for (const auto& o : total.per_object) total.eval += o;
   total.threads = arena.max_concurrency();
   total.shadow_pencils = shadows.count();
+  total.spans_setup_seconds = std::max(coherent.spans_seconds(), shadows.spans_seconds());
   total.mesh_prototypes = accel.mesh_prototype_count();
   total.embree = accel.uses_embree();
   total.device_seconds = accel.device_seconds();

@@ -94,6 +94,9 @@ struct RenderStats {
   /// spans, and the wall time each kind's tiles took, summed over the threads.
   int probe_tiles[2] = {0, 0};
   double probe_seconds[2] = {0, 0};
+  /// Of setup_seconds: building the camera's and the lights' brick spans, the longer of the
+  /// two (they are built side by side).
+  double spans_setup_seconds = 0;
   EvalStats eval;                     ///< all objects together
   std::vector<EvalStats> per_object;  ///< indexed like the scene's objects
   VolumeStats volumes;                ///< ray marching through [[volume]]s
@@ -114,7 +117,8 @@ RenderResult render(const Scene& scene, const RenderOptions& options = {});
 RenderResult render(const Scene& scene, const Camera& camera, const RenderOptions& options = {});
 
 /// Whether tile (column, row) is one of RenderOptions::brick_spans_probe's tiles without the
-/// spans, one in `every` (> 0): those whose column + 3·row is a multiple of it.
+/// spans, one in `every` (> 0): those whose column + 3·row is a multiple of it, one in `every`
+/// of each row and each column where `every` has no factor 3 (the view's is 8).
 bool spans_probe_tile(int column, int row, int every);
 
 /// Sample k of n in the unit square: a Hammersley point set shifted to be centred, so one

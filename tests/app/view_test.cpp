@@ -373,10 +373,10 @@ TEST(View, ProbesOfAClearlySlowerWayOfBrickSpansSpaceOut) {
   EXPECT_EQ(choice.probe_interval(), CoarseSpansChoice::probe_every);
 }
 
-TEST(View, AFrameThatChangesTheChoiceOfBrickSpansProbesSoonAgain) {
+TEST(View, AFrameThatChangesTheChoiceOfBrickSpansProbesAtOnce) {
   // Probes spaced out to 256 frames; then one frame with spans (the faster way) comes out slower
-  // than the last estimate without (the machine's load): the choice changes, and the next probe
-  // comes after probe_every frames, not 256.
+  // than the last estimate without (the machine's load): the next frame probes both ways again,
+  // rather than render whole frames without spans on an estimate 256 frames old.
   const long large = 512 * 512;
   CoarseSpansChoice choice;
   ASSERT_TRUE(choice.next(large).probe);
@@ -389,23 +389,27 @@ TEST(View, AFrameThatChangesTheChoiceOfBrickSpansProbesSoonAgain) {
   ASSERT_TRUE(choice.next(large).spans);
   ASSERT_FALSE(choice.next(large).probe);
   choice.record(true, 140);
+  EXPECT_TRUE(choice.next(large).probe);
   EXPECT_EQ(choice.probe_interval(), CoarseSpansChoice::probe_every);
-  int without = 0;
-  while (!choice.next(large).probe && without < 1000) {
-    EXPECT_FALSE(choice.next(large).spans);
-    ++without;
-    choice.record(false, 130);
+  // The load passed: spans are faster again, and probed again after probe_every frames.
+  choice.record_probe(130, 50);
+  int with = 0;
+  while (!choice.next(large).probe && with < 1000) {
+    EXPECT_TRUE(choice.next(large).spans);
+    ++with;
+    choice.record(true, 50);
   }
-  EXPECT_EQ(without, CoarseSpansChoice::probe_every - 1);
+  EXPECT_EQ(with, CoarseSpansChoice::probe_every - 1);
 }
 
 TEST(View, AProbeFrameEstimatesBothWaysFromItsTiles) {
   // 8 tiles without the spans took 4 ms each, 56 with them 1 ms: a frame all without would
   // have taken 4 times one all with; the pixel loop (24 ms) shared out so, the setup (3 ms) to
-  // the way with spans, which built them.
+  // the way with spans, less the spans' build (2 ms) to the way without.
   RenderStats stats;
   stats.seconds = 0.024;
   stats.setup_seconds = 0.003;
+  stats.spans_setup_seconds = 0.002;
   stats.probe_tiles[0] = 8;
   stats.probe_tiles[1] = 56;
   stats.probe_seconds[0] = 8 * 0.004;
@@ -413,7 +417,7 @@ TEST(View, AProbeFrameEstimatesBothWaysFromItsTiles) {
   const auto estimate = probe_estimate(stats);
   ASSERT_TRUE(estimate);
   // 64 tiles: 88 ms of tile time over a 24 ms loop; all without 256 ms, all with 64 ms.
-  EXPECT_NEAR(estimate->without_ms, 24.0 / 88 * 256, 1e-9);
+  EXPECT_NEAR(estimate->without_ms, 1 + 24.0 / 88 * 256, 1e-9);
   EXPECT_NEAR(estimate->with_ms, 3 + 24.0 / 88 * 64, 1e-9);
   // No tile of one kind (no probe asked for, or a frame of one tile): no estimate.
   stats.probe_tiles[0] = 0;

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
 
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
@@ -397,17 +398,19 @@ TEST(LightBrickSpans, ShadowsThroughThemAreTheClosedFormOnes) {
   EXPECT_EQ(CoherentShadows(scene, stats, true, false).light_spans(), 0);
 }
 
-TEST(BrickSpansProbe, ItsTilesAreARenderWithoutTheSpansAndTheOthersOneWithThem) {
-  // A probe frame (RenderOptions::brick_spans_probe) renders one tile in `every` as a render
-  // without the spans does (the camera's and the light's), the rest as one with them: per
-  // pixel the same marching steps as the one or the other, and each kind's tiles timed.
-  const Scene scene = build_scene(parse_scene_text(kShadowedSphere, "shadow.toml"));
-  const RenderOptions with{.threads = 2, .planes = FilmPlanes::all(), .brick_spans = true};
-  RenderOptions without = with, probe = with;
-  without.brick_spans = false;
+/// That a probe render of `scene` (RenderOptions::brick_spans_probe) under `options` renders
+/// one tile in `every` as a render without the spans does (the camera's and the lights'), the
+/// rest as one with them: per pixel the same colour, marching steps and evaluations as the one
+/// or the other, and each kind's tiles timed.
+void expect_probe_tiles_are_each_ways(const Scene& scene, RenderOptions options) {
   constexpr int every = 4;
+  options.threads = 2;
+  options.planes = FilmPlanes::all();
+  options.brick_spans = true;
+  RenderOptions without = options, probe = options;
+  without.brick_spans = false;
   probe.brick_spans_probe = every;
-  const RenderResult a = render(scene, with), b = render(scene, without), p = render(scene, probe);
+  const RenderResult a = render(scene, options), b = render(scene, without), p = render(scene, probe);
   const int tile = scene.desc.render.tile_size, width = p.film.width(), height = p.film.height();
   const int columns = (width + tile - 1) / tile, rows = (height + tile - 1) / tile;
   int probe_tiles = 0, differ[2] = {0, 0};
@@ -419,6 +422,7 @@ TEST(BrickSpansProbe, ItsTilesAreARenderWithoutTheSpansAndTheOthersOneWithThem) 
       for (int y = row * tile; y < std::min(height, (row + 1) * tile); ++y)
         for (int x = column * tile; x < std::min(width, (column + 1) * tile); ++x) {
           EXPECT_EQ(p.film.steps(x, y), expected.steps(x, y)) << x << ", " << y;
+          EXPECT_EQ(p.film.evals(x, y), expected.evals(x, y)) << x << ", " << y;
           EXPECT_EQ(p.film.rgba(x, y), expected.rgba(x, y)) << x << ", " << y;
           differ[without_spans] += a.film.steps(x, y) != b.film.steps(x, y);
         }
@@ -431,7 +435,37 @@ TEST(BrickSpansProbe, ItsTilesAreARenderWithoutTheSpansAndTheOthersOneWithThem) 
   EXPECT_EQ(p.stats.probe_tiles[1], columns * rows - probe_tiles);
   EXPECT_GT(p.stats.probe_seconds[0], 0);
   EXPECT_GT(p.stats.probe_seconds[1], 0);
+  EXPECT_GT(p.stats.spans_setup_seconds, 0);
+  EXPECT_LE(p.stats.spans_setup_seconds, p.stats.setup_seconds);
   EXPECT_EQ(a.stats.probe_tiles[0] + a.stats.probe_tiles[1], 0);  // no probe asked for
+  EXPECT_EQ(b.stats.spans_setup_seconds, 0);
+}
+
+TEST(BrickSpansProbe, ItsTilesAreARenderWithoutTheSpansAndTheOthersOneWithThem) {
+  const Scene scene = build_scene(parse_scene_text(kShadowedSphere, "shadow.toml"));
+  expect_probe_tiles_are_each_ways(scene, {});
+  // Camera rays one by one, each hit shaded alone (the scalar shade).
+  expect_probe_tiles_are_each_ways(scene, {.packets = {0, 0}, .packet_shadows = PacketShading::off});
+}
+
+TEST(BrickSpansProbe, ItsTilesKeepTheLightsPencils) {
+  // The caster under sturm: no bricks, its shadow rays restricted by the light's pencil in
+  // either way (a Jet restriction instead would count an evaluation a shadow ray).
+  std::string text = kShadowedSphere;
+  const std::string caster = "name = \"caster\"\n";
+  text.replace(text.find(caster), caster.size(), caster + "strategy = \"sturm\"\n");
+  const Scene scene = build_scene(parse_scene_text(text, "shadow.toml"));
+  ASSERT_EQ(scene.objects.at(1)->bricks(), nullptr);
+  expect_probe_tiles_are_each_ways(scene, {});
+  ObjectStats stats(scene.objects.size());
+  const CoherentShadows shadows(scene, stats, true, true);
+  ASSERT_EQ(shadows.count(), 1);       // the caster's pencil
+  ASSERT_EQ(shadows.light_spans(), 1);  // the floor's spans
+  const PolynomialSource* const* pencils = shadows.sources(0, false);
+  ASSERT_NE(pencils, nullptr);
+  EXPECT_EQ(pencils[0], nullptr);
+  EXPECT_NE(pencils[1], nullptr);
+  EXPECT_EQ(pencils[1], shadows.sources(0, true)[1]);
 }
 
 TEST(BrickSpansProbe, ItsTilesSpreadOverTheImage) {

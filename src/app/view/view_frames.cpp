@@ -82,9 +82,13 @@ CoarseSpansChoice::Way CoarseSpansChoice::next(long samples) const {
 void CoarseSpansChoice::record(bool spans, double ms) {
   ms_[spans ? 1 : 0] = ms;
   ++since_probe_;
-  // A frame of the faster way that came out slower than the other's last measure changes the
-  // choice: the next probe comes soon, not after a spaced-out interval.
-  if (spans != (ms_[1] < ms_[0])) since_probe_ = 0, interval_ = probe_every;
+  // A frame of the faster way that came out slower than the other's last measure (the view or
+  // the machine's load changed): the next frame probes both again, rather than render whole
+  // frames the other way on a measure that may be hundreds of frames old.
+  if (spans != (ms_[1] < ms_[0])) {
+    interval_ = probe_every;
+    since_probe_ = interval_ - 1;  // next() probes
+  }
 }
 
 void CoarseSpansChoice::record_probe(double without_ms, double with_ms) {
@@ -110,7 +114,9 @@ std::optional<ProbeEstimate> probe_estimate(const RenderStats& stats) {
   if (!(spent > 0)) return std::nullopt;
   // The pixel loop's ms per second of tile time, times the tile time of all tiles of a kind.
   const double loop_ms = 1e3 * stats.seconds, per = loop_ms / spent * (n0 + n1);
-  return ProbeEstimate{per * mean0, 1e3 * stats.setup_seconds + per * mean1};
+  const double setup_ms = 1e3 * stats.setup_seconds;
+  const double without_setup_ms = std::max(0.0, setup_ms - 1e3 * stats.spans_setup_seconds);
+  return ProbeEstimate{without_setup_ms + per * mean0, setup_ms + per * mean1};
 }
 
 std::vector<uint8_t> film_rgba(const Film& film) {

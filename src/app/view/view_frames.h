@@ -48,10 +48,10 @@ struct ViewFrame {
 /// tile times say what each way would have cost the whole frame (probe_estimate). A frame
 /// without the spans takes two or three times one with them on these surfaces (a march without
 /// spans walks the grid per ray: gyroid 133 against 52 ms, one thread), so a whole one was a
-/// hitch in the drag; an eighth of one is a small one. Each probe that finds one way clearly
-/// faster (by clear_margin) than the other, as before, doubles the frames to the next one, up
-/// to max_probe_every; one that does not, or any frame that changes the choice, starts again
-/// from probe_every.
+/// hitch in the drag; an eighth of one is a small one. Each probe that finds the same way as
+/// before clearly faster (by clear_margin) doubles the frames to the next one, up to
+/// max_probe_every; one that does not starts again from probe_every. A frame of the chosen way
+/// that comes out slower than the other way's last estimate makes the next frame a probe.
 class CoarseSpansChoice {
  public:
   static constexpr long kMinSamples = 256L * 256;
@@ -78,14 +78,14 @@ class CoarseSpansChoice {
 
  private:
   double ms_[2] = {-1, -1};  ///< the latest cost without [0] and with [1] the spans
-  int since_probe_ = 0;      ///< frames since the last probe
+  int since_probe_ = 0;      ///< frames since the last probe (interval_ − 1: probe next)
   int interval_ = probe_every;
 };
 
 /// What a probe frame (RenderOptions::brick_spans_probe) says each way would have cost: its
 /// pixel loop shared out as the two kinds' mean tile times, as if all its tiles were of the
-/// one kind or of the other; the setup (which built the spans) to the way with them. Null
-/// without tiles of both kinds.
+/// one kind or of the other; its setup to the way with the spans, less the spans' build
+/// (RenderStats::spans_setup_seconds) to the way without. Null without tiles of both kinds.
 struct ProbeEstimate {
   double without_ms = 0, with_ms = 0;
 };

@@ -47,6 +47,23 @@ if(ZS_NATIVE)
   # benchmarks run each BatchIsa (expr/batch_eval.h) by name.
   target_compile_definitions(zs_options INTERFACE HWY_WANT_AVX3_DL HWY_COMPILE_ALL_ATTAINABLE)
 endif()
+# Profile-guided optimisation (scripts/build-pgo): `generate` instruments the build, whose runs
+# write a profile to ZS_PGO_DIR; `use` compiles the same build directory again with it, so the
+# profile's file names (the objects' mangled paths) match. The same images either way: no
+# fused multiply-adds are allowed, so only inlining, layout and branches change.
+set(ZS_PGO "" CACHE STRING "Profile-guided optimisation: generate, use, or empty")
+set(ZS_PGO_DIR "${PROJECT_BINARY_DIR}/pgo-profile" CACHE PATH "Where ZS_PGO keeps the profile")
+if(ZS_PGO STREQUAL "generate")
+  target_compile_options(zs_options INTERFACE -fprofile-generate -fprofile-update=atomic
+    "-fprofile-dir=${ZS_PGO_DIR}")
+  target_link_options(zs_options INTERFACE -fprofile-generate)
+elseif(ZS_PGO STREQUAL "use")
+  # Partial training: code the training never ran is optimised as without a profile.
+  target_compile_options(zs_options INTERFACE -fprofile-use -fprofile-partial-training
+    "-fprofile-dir=${ZS_PGO_DIR}" -Wno-missing-profile)
+elseif(NOT ZS_PGO STREQUAL "")
+  message(FATAL_ERROR "ZS_PGO must be generate, use or empty, not '${ZS_PGO}'")
+endif()
 if(ZS_SANITIZE)
   target_compile_options(zs_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(zs_options INTERFACE -fsanitize=address,undefined)

@@ -58,9 +58,11 @@ if(ZS_PGO STREQUAL "generate")
     "-fprofile-dir=${ZS_PGO_DIR}")
   target_link_options(zs_options INTERFACE -fprofile-generate)
 elseif(ZS_PGO STREQUAL "use")
-  # Partial training: code the training never ran is optimised as without a profile.
+  # Partial training: code the training never ran is optimised as without a profile. A source
+  # changed since the profile was made is compiled with what still matches (a warning, not
+  # GCC's default error); scripts/build-pgo makes a new one.
   target_compile_options(zs_options INTERFACE -fprofile-use -fprofile-partial-training
-    "-fprofile-dir=${ZS_PGO_DIR}" -Wno-missing-profile)
+    "-fprofile-dir=${ZS_PGO_DIR}" -Wno-missing-profile -Wno-error=coverage-mismatch)
 elseif(NOT ZS_PGO STREQUAL "")
   message(FATAL_ERROR "ZS_PGO must be generate, use or empty, not '${ZS_PGO}'")
 endif()

@@ -95,7 +95,8 @@ struct RenderStats {
   int probe_tiles[2] = {0, 0};
   double probe_seconds[2] = {0, 0};
   /// Of setup_seconds: building the camera's and the lights' brick spans, the longer of the
-  /// two (they are built side by side).
+  /// two. They are built side by side, the camera's before its restrictions and the lights'
+  /// after their pencils, so setup less this is only about what a render without them sets up.
   double spans_setup_seconds = 0;
   EvalStats eval;                     ///< all objects together
   std::vector<EvalStats> per_object;  ///< indexed like the scene's objects

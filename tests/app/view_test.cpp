@@ -390,16 +390,36 @@ TEST(View, AFrameThatChangesTheChoiceOfBrickSpansProbesAtOnce) {
   ASSERT_FALSE(choice.next(large).probe);
   choice.record(true, 140);
   EXPECT_TRUE(choice.next(large).probe);
+  EXPECT_TRUE(choice.next(large).spans);  // the frame alone chose nothing
   EXPECT_EQ(choice.probe_interval(), CoarseSpansChoice::probe_every);
-  // The load passed: spans are faster again, and probed again after probe_every frames.
+  // The load passed: the probe finds spans still clearly faster, so the interval doubles
+  // from probe_every.
   choice.record_probe(130, 50);
-  int with = 0;
-  while (!choice.next(large).probe && with < 1000) {
-    EXPECT_TRUE(choice.next(large).spans);
-    ++with;
-    choice.record(true, 50);
+  auto frames_with_spans = [&] {
+    int with = 0;
+    while (!choice.next(large).probe && with < 1000) {
+      EXPECT_TRUE(choice.next(large).spans);
+      ++with;
+      choice.record(true, 50);
+    }
+    return with;
+  };
+  EXPECT_EQ(frames_with_spans(), 2 * CoarseSpansChoice::probe_every - 1);
+  // Again a slow frame, and this time the probe finds the way without spans faster: the choice
+  // changes, and the next probe comes after probe_every frames.
+  choice.record_probe(130, 50);
+  ASSERT_FALSE(choice.next(large).probe);
+  choice.record(true, 140);
+  ASSERT_TRUE(choice.next(large).probe);
+  choice.record_probe(100, 120);
+  EXPECT_FALSE(choice.next(large).spans);
+  EXPECT_EQ(choice.probe_interval(), CoarseSpansChoice::probe_every);
+  int without = 0;
+  while (!choice.next(large).probe && without < 1000) {
+    ++without;
+    choice.record(false, 100);
   }
-  EXPECT_EQ(with, CoarseSpansChoice::probe_every - 1);
+  EXPECT_EQ(without, CoarseSpansChoice::probe_every - 1);
 }
 
 TEST(View, AProbeFrameEstimatesBothWaysFromItsTiles) {

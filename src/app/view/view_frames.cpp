@@ -76,16 +76,17 @@ ViewFigures figures_of(const RenderStats& s) {
 CoarseSpansChoice::Way CoarseSpansChoice::next(long samples) const {
   if (samples < kMinSamples) return {};
   if (ms_[0] < 0 || ms_[1] < 0 || since_probe_ + 1 >= interval_) return {true, true};
-  return {ms_[1] < ms_[0], false};
+  return {spans_, false};
 }
 
 void CoarseSpansChoice::record(bool spans, double ms) {
   ms_[spans ? 1 : 0] = ms;
   ++since_probe_;
-  // A frame of the faster way that came out slower than the other's last measure (the view or
+  // A frame of the chosen way that came out slower than the other's last estimate (the view or
   // the machine's load changed): the next frame probes both again, rather than render whole
-  // frames the other way on a measure that may be hundreds of frames old.
-  if (spans != (ms_[1] < ms_[0])) {
+  // frames the other way on an estimate that may be hundreds of frames old. Where the two are
+  // close this may probe often, and such a probe costs no more than another frame.
+  if (ms_[spans ? 1 : 0] > ms_[spans ? 0 : 1]) {
     interval_ = probe_every;
     since_probe_ = interval_ - 1;  // next() probes
   }
@@ -93,17 +94,17 @@ void CoarseSpansChoice::record(bool spans, double ms) {
 
 void CoarseSpansChoice::record_probe(double without_ms, double with_ms) {
   const bool first = ms_[0] < 0 || ms_[1] < 0;
-  const bool spans_were_faster = ms_[1] < ms_[0];
+  const bool spans_faster = with_ms < without_ms;
   ms_[0] = without_ms;
   ms_[1] = with_ms;
   since_probe_ = 0;
+  const bool kept = spans_faster == spans_;
+  spans_ = spans_faster;
   if (first) return;  // the first measures: the interval is still probe_every
-  // A probe that finds the faster way still clearly faster spaces the probes out; anything
+  // A probe that finds the chosen way still clearly faster spaces the probes out; anything
   // closer, or a change of choice, measures again soon.
-  const bool spans_faster = with_ms < without_ms;
   const bool clear = std::max(with_ms, without_ms) >= clear_margin * std::min(with_ms, without_ms);
-  interval_ = clear && spans_faster == spans_were_faster ? std::min(2 * interval_, max_probe_every)
-                                                         : probe_every;
+  interval_ = clear && kept ? std::min(2 * interval_, max_probe_every) : probe_every;
 }
 
 std::optional<ProbeEstimate> probe_estimate(const RenderStats& stats) {

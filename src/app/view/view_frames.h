@@ -48,10 +48,11 @@ struct ViewFrame {
 /// tile times say what each way would have cost the whole frame (probe_estimate). A frame
 /// without the spans takes two or three times one with them on these surfaces (a march without
 /// spans walks the grid per ray: gyroid 133 against 52 ms, one thread), so a whole one was a
-/// hitch in the drag; an eighth of one is a small one. Each probe that finds the same way as
-/// before clearly faster (by clear_margin) doubles the frames to the next one, up to
-/// max_probe_every; one that does not starts again from probe_every. A frame of the chosen way
-/// that comes out slower than the other way's last estimate makes the next frame a probe.
+/// hitch in the drag; an eighth of one is a small one. Only probes choose. Each probe that finds
+/// the chosen way still clearly faster (by clear_margin) doubles the frames to the next one, up
+/// to max_probe_every; one that does not, or that changes the choice, starts again from
+/// probe_every. A frame of the chosen way that comes out slower than the other way's last
+/// estimate makes the next frame a probe.
 class CoarseSpansChoice {
  public:
   static constexpr long kMinSamples = 256L * 256;
@@ -78,6 +79,7 @@ class CoarseSpansChoice {
 
  private:
   double ms_[2] = {-1, -1};  ///< the latest cost without [0] and with [1] the spans
+  bool spans_ = true;        ///< the way the last probe found faster: the frames' until the next
   int since_probe_ = 0;      ///< frames since the last probe (interval_ − 1: probe next)
   int interval_ = probe_every;
 };

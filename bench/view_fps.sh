@@ -6,9 +6,9 @@
 #
 # Starts `zeroset view` on a free loopback port and, for every catalogue surface (POST /open),
 # asks for FRAMES coarse frames (coarse=1: the page's previews) of SIZE² pixels at 1 sample with
-# the scene's strategy (or STRATEGY), each with another trackball drag from the entry's camera (so each is a new
-# view of the scene built once), one request at a time as the page sends them, over one kept-alive
-# connection as the page's fetch. Per surface: fps = frames / wall time, and the
+# the scene's strategy (or STRATEGY), each with another trackball drag from the entry's camera
+# (so each is a new view of the scene built once), one request at a time as the page sends them,
+# over one kept-alive connection as the page's fetch. Per surface: fps = frames / wall time, and the
 # latency from sending the request to the last byte of the frame (median and max): what a drag
 # waits for. Also the same at SIZE/4 (for 512, the page's smallest coarse frames; docs/view.md).
 # The server's pixel-loop time (X-Ms) and the render's setup before it (X-Setup-Ms) are shown

@@ -144,7 +144,10 @@ void apply_tuning(const Tuning& t, RenderOptions& options) {
   if (t.coherent) options.coherent = options.coherent && *t.coherent;
   if (t.coherent_shadows) options.coherent_shadows = options.coherent_shadows && *t.coherent_shadows;
   if (t.root_hints) options.root_hints = *t.root_hints;
-  if (t.brick_spans) options.brick_spans = *t.brick_spans;
+  if (t.brick_spans) {
+    options.brick_spans = *t.brick_spans;
+    options.brick_spans_probe = 0;  // the way is chosen: nothing to measure
+  }
   if (t.wide) options.wide = *t.wide;
   if (t.embree_config) options.embree_config = *t.embree_config;
   if (t.embree_implicits)

@@ -25,7 +25,7 @@ struct Tuning {
   std::optional<bool> coherent_shadows;    ///< coherent_shadows = on | off
   std::optional<bool> root_hints;          ///< root_hints = on | off
   std::optional<int> bricks;               ///< bricks = auto | 0 (off) | 1, 2, 4 … 128
-  std::optional<bool> brick_spans;         ///< brick_spans = on | off (off: camera rays walk the grid)
+  std::optional<bool> brick_spans;         ///< brick_spans = on | off (off: camera rays walk the grid; either: no probe)
   std::optional<bool> wide;                ///< wide = on | off (off: a packet's rays searched one by one)
   std::optional<std::string> embree_config;  ///< embree_config = Embree's rtcNewDevice string
   std::optional<bool> embree_implicits;      ///< traversal = auto | embree (implicit objects as

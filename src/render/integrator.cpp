@@ -66,8 +66,7 @@ struct WorkerStats {
   std::unique_ptr<PacketShader> shader;
   /// The same for the probe tiles' shading without the lights' spans (made on the first one).
   std::unique_ptr<PacketShader> probe_shader;
-  int probe_tiles[2] = {0, 0};
-  double probe_seconds[2] = {0, 0};
+  SpansProbe probe;
 };
 
 double radical_inverse_base2(uint32_t k) {
@@ -357,6 +356,14 @@ void render_tile(const Context& c, const TileGrid& grid, int tile, Film& film, T
 
 }  // namespace
 
+SpansProbe& SpansProbe::operator+=(const SpansProbe& other) {
+  for (int kind = 0; kind < 2; ++kind) {
+    tiles[kind] += other.tiles[kind];
+    seconds[kind] += other.seconds[kind];
+  }
+  return *this;
+}
+
 bool spans_probe_tile(int column, int row, int every) {
   return (column + 3 * row) % every == 0;
 }
@@ -482,8 +489,8 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
     render_tile(without ? *probe_context : context, grid, tile, result.film, w.tile,
                 without ? w.probe_shader.get() : w.shader.get());
     const int kind = without ? 0 : 1;
-    ++w.probe_tiles[kind];
-    w.probe_seconds[kind] += std::chrono::duration<double>(clock::now() - tile_start).count();
+    ++w.probe.tiles[kind];
+    w.probe.seconds[kind] += std::chrono::duration<double>(clock::now() - tile_start).count();
   };
   std::vector<double> doubling_sums(static_cast<size_t>(grid.count()), 0.0);
   Progress progress(grid.count(), options.progress);
@@ -518,10 +525,7 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
   tiles.objects = coherent_stats;
   for (const WorkerStats& w : workers) {
     add(tiles, w.sum);
-    for (int kind = 0; kind < 2; ++kind) {
-      result.stats.probe_tiles[kind] += w.probe_tiles[kind];
-      result.stats.probe_seconds[kind] += w.probe_seconds[kind];
-    }
+    total.probe += w.probe;
   }
   tiles.shade.volume.doubling_sum = 0;
   for (const double d : doubling_sums) tiles.shade.volume.doubling_sum += d;

@@ -51,8 +51,8 @@ struct RenderOptions {
   int light_spans_node = 1;
   /// With brick_spans: one tile in this many (0: none), spread over the image in a diagonal
   /// pattern, renders without the spans, its camera and shadow rays walking the grid
-  /// themselves, each of its pixels as a render without them makes it. RenderStats::probe_tiles
-  /// and probe_seconds give each kind's tile time: the view measures both ways on one coarse
+  /// themselves, each of its pixels as a render without them makes it. RenderStats::probe gives
+  /// each kind's tile time: the view measures both ways on one coarse
   /// frame (app/view/view_frames).
   int brick_spans_probe = 0;
   /// A packet's camera rays search an object together where its strategy has a wide path
@@ -66,6 +66,14 @@ struct RenderOptions {
   /// Checked before each tile: once it reads true the remaining tiles are skipped and the
   /// result says `cancelled` (zeroset view drops a frame a newer request supersedes). Null: none.
   const std::atomic<bool>* cancel = nullptr;
+};
+
+/// A probe's tiles (RenderOptions::brick_spans_probe) rendered without [0] and with [1] the
+/// spans, and the wall time each kind's tiles took, summed over the threads.
+struct SpansProbe {
+  int tiles[2] = {0, 0};
+  double seconds[2] = {0, 0};
+  SpansProbe& operator+=(const SpansProbe& other);
 };
 
 /// What a render cost and found.
@@ -90,10 +98,7 @@ struct RenderStats {
   uint64_t camera_packets = 0;   ///< Embree packets of camera rays (0: traced one by one)
   uint64_t shadow_packets = 0;   ///< Embree packets of shadow rays (0: packets shaded lane by lane)
   bool cancelled = false;        ///< RenderOptions::cancel stopped it: the film is incomplete
-  /// With RenderOptions::brick_spans_probe: the tiles rendered without [0] and with [1] the
-  /// spans, and the wall time each kind's tiles took, summed over the threads.
-  int probe_tiles[2] = {0, 0};
-  double probe_seconds[2] = {0, 0};
+  SpansProbe probe;  ///< with RenderOptions::brick_spans_probe
   /// Of setup_seconds: building the camera's and the lights' brick spans, the longer of the
   /// two. They are built side by side, the camera's before its restrictions and the lights'
   /// after their pencils, so setup less this is only about what a render without them sets up.

@@ -23,10 +23,7 @@ void add(RenderStats& total, const RenderStats& s) {
   total.per_object.resize(s.per_object.size());
   for (size_t i = 0; i < s.per_object.size(); ++i) total.per_object[i] += s.per_object[i];
   total.volumes += s.volumes;
-  for (int kind = 0; kind < 2; ++kind) {
-    total.probe_tiles[kind] += s.probe_tiles[kind];
-    total.probe_seconds[kind] += s.probe_seconds[kind];
-  }
+  total.probe += s.probe;
   total.spans_setup_seconds += s.spans_setup_seconds;
 }
 

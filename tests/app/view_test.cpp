@@ -430,18 +430,18 @@ TEST(View, AProbeFrameEstimatesBothWaysFromItsTiles) {
   stats.seconds = 0.024;
   stats.setup_seconds = 0.003;
   stats.spans_setup_seconds = 0.002;
-  stats.probe_tiles[0] = 8;
-  stats.probe_tiles[1] = 56;
-  stats.probe_seconds[0] = 8 * 0.004;
-  stats.probe_seconds[1] = 56 * 0.001;
+  stats.probe.tiles[0] = 8;
+  stats.probe.tiles[1] = 56;
+  stats.probe.seconds[0] = 8 * 0.004;
+  stats.probe.seconds[1] = 56 * 0.001;
   const auto estimate = probe_estimate(stats);
   ASSERT_TRUE(estimate);
   // 64 tiles: 88 ms of tile time over a 24 ms loop; all without 256 ms, all with 64 ms.
   EXPECT_NEAR(estimate->without_ms, 1 + 24.0 / 88 * 256, 1e-9);
   EXPECT_NEAR(estimate->with_ms, 3 + 24.0 / 88 * 64, 1e-9);
   // No tile of one kind (no probe asked for, or a frame of one tile): no estimate.
-  stats.probe_tiles[0] = 0;
-  stats.probe_seconds[0] = 0;
+  stats.probe.tiles[0] = 0;
+  stats.probe.seconds[0] = 0;
   EXPECT_FALSE(probe_estimate(stats));
 }
 

@@ -431,13 +431,13 @@ void expect_probe_tiles_are_each_ways(const Scene& scene, RenderOptions options)
   EXPECT_GT(differ[0], 100);
   EXPECT_GT(differ[1], 100);
   EXPECT_GT(probe_tiles, 0);
-  EXPECT_EQ(p.stats.probe_tiles[0], probe_tiles);
-  EXPECT_EQ(p.stats.probe_tiles[1], columns * rows - probe_tiles);
-  EXPECT_GT(p.stats.probe_seconds[0], 0);
-  EXPECT_GT(p.stats.probe_seconds[1], 0);
+  EXPECT_EQ(p.stats.probe.tiles[0], probe_tiles);
+  EXPECT_EQ(p.stats.probe.tiles[1], columns * rows - probe_tiles);
+  EXPECT_GT(p.stats.probe.seconds[0], 0);
+  EXPECT_GT(p.stats.probe.seconds[1], 0);
   EXPECT_GT(p.stats.spans_setup_seconds, 0);
   EXPECT_LE(p.stats.spans_setup_seconds, p.stats.setup_seconds);
-  EXPECT_EQ(a.stats.probe_tiles[0] + a.stats.probe_tiles[1], 0);  // no probe asked for
+  EXPECT_EQ(a.stats.probe.tiles[0] + a.stats.probe.tiles[1], 0);  // no probe asked for
   EXPECT_EQ(b.stats.spans_setup_seconds, 0);
 }
 

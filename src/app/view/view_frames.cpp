@@ -108,9 +108,9 @@ void CoarseSpansChoice::record_probe(double without_ms, double with_ms) {
 }
 
 std::optional<ProbeEstimate> probe_estimate(const RenderStats& stats) {
-  const double n0 = stats.probe_tiles[0], n1 = stats.probe_tiles[1];
+  const double n0 = stats.probe.tiles[0], n1 = stats.probe.tiles[1];
   if (!(n0 > 0 && n1 > 0)) return std::nullopt;
-  const double mean0 = stats.probe_seconds[0] / n0, mean1 = stats.probe_seconds[1] / n1;
+  const double mean0 = stats.probe.seconds[0] / n0, mean1 = stats.probe.seconds[1] / n1;
   const double spent = n0 * mean0 + n1 * mean1;
   if (!(spent > 0)) return std::nullopt;
   // The pixel loop's ms per second of tile time, times the tile time of all tiles of a kind.
@@ -157,8 +157,7 @@ RenderOptions ViewRenderer::options(const std::atomic<bool>* cancel, const ViewR
     o.brick_spans_share = 0.25;
     o.light_spans_node = 2;
   }
-  apply_tuning(tuning_, o);
-  if (tuning_.brick_spans) o.brick_spans_probe = 0;  // --tune chose the way
+  apply_tuning(tuning_, o);  // --tune brick_spans chooses the way, and then no frame probes
   o.cancel = cancel;
   return o;
 }

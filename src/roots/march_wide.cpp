@@ -178,8 +178,9 @@ class WideMarch {
     }
     // The run's samples next, next + 1, …; past n the block repeats t1, as UniformBrackets does.
     // A marching ray takes more samples a pass than a refining one: a pass's cost is mostly per
-    // ray, and the samples past a sign change are only a run's last pass.
-    const int width = lane.width = march_width_;
+    // ray, and the samples past a sign change are only a run's last pass. A run with no more
+    // than K samples left takes K: the lanes past its end would only repeat t1.
+    const int width = lane.width = lane.n - lane.next < K ? K : march_width_;
     // t_at(min(i, n)) for i = next, next + 1, …: t0 + i·h, the product rounded, then the sum,
     // with t0 itself at i = 0 and t1 from n on; in lanes while every i is exact in T.
     if (lane.n + KM > (long{1} << std::numeric_limits<T>::digits)) {

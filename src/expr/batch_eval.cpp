@@ -18,6 +18,8 @@
 //     in math_fast against long double; outside those ranges, and for NaN, ±inf, ±0 and
 //     subnormal arguments, libm lane by lane, so special values come out exactly where the
 //     scalar interpreter has them.
+//   - a SIN and a COS of the same operand in double (TapeProgram::sincos_partners, as in the
+//     gyroid): both from one reduction (sin_cos_fast), within 2 ulp, in the same ranges.
 #include "expr/batch_eval.h"
 
 #include <algorithm>
@@ -39,6 +41,7 @@
 #include "hwy/contrib/math/math-inl.h"
 #include "hwy/highway.h"
 #include "expr/batch_simd-inl.h"
+#include "expr/sin_cos-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace zs::expr {
@@ -198,6 +201,40 @@ HWY_INLINE void math_lanes(T* HWY_RESTRICT r, const T* HWY_RESTRICT a) {
     if (!math_in_range_lane<op>(a[l])) r[l] = apply<T>(op, a[l], a[l], a[l], 0.0);
 }
 
+/// A paired SIN or COS at instruction i (`partner` its other half, or 0): at the earlier of the
+/// two both slots are written, from sin_cos_fast (expr/sin_cos-inl.h) where math_in_range holds and from libm lane
+/// by lane elsewhere (as math_lanes); the later one has nothing left to do. False where the
+/// instruction is not paired (or T is float): math_lanes computes it alone.
+template <Op op, class T, int N, int S>
+HWY_INLINE bool paired_sin_cos(uint32_t partner, size_t i, T* HWY_RESTRICT s, const T* HWY_RESTRICT a) {
+  if constexpr (!std::is_same_v<T, double>) {
+    return false;
+  } else {
+    if (partner == 0) return false;
+    if (partner < i) return true;
+    T* sin_slot = s + (op == Op::SIN ? i : partner) * S;
+    T* cos_slot = s + (op == Op::SIN ? partner : i) * S;
+    using Ln = Lanes<T, N>;
+    const typename Ln::D d;
+    bool all = true;
+    for (int l = 0; l < N; l += Ln::L) {
+      const auto v = hn::LoadU(d, a + l);
+      hn::Vec<typename Ln::D> sin_v, cos_v;
+      sin_cos_fast(d, v, sin_v, cos_v);
+      hn::StoreU(sin_v, d, sin_slot + l);
+      hn::StoreU(cos_v, d, cos_slot + l);
+      all = all && hn::AllTrue(d, math_in_range<Op::SIN>(d, v));
+    }
+    if (HWY_LIKELY(all)) return true;
+    for (int l = 0; l < N; ++l)
+      if (!math_in_range_lane<Op::SIN>(a[l])) {
+        sin_slot[l] = apply<T>(Op::SIN, a[l], a[l], a[l], 0.0);
+        cos_slot[l] = apply<T>(Op::COS, a[l], a[l], a[l], 0.0);
+      }
+    return true;
+  }
+}
+
 /// op_POW_INT on N lanes: the exponent is the same in every lane, so ipow's squaring schedule is
 /// too, and runs as whole-vector multiplications in the order ipow (math/dual.h) does them.
 template <class D, class V = hn::Vec<D>>
@@ -213,8 +250,10 @@ HWY_INLINE V pow_int(D d, V a, double k) {
 /// Instructions 3 … n − 1 over slots whose x, y and z (slots 0, 1, 2) are filled; with
 /// `constants` false the CONST slots are taken as already holding their values (BatchFrame).
 /// The first N lanes of slots S lanes apart (a frame's lane count may exceed a block's).
+/// `partner`: TapeProgram::sincos_partners.
 template <class T, int N, bool constants, int S = N>
-HWY_INLINE void run_code(const Instruction* code, size_t n, T* HWY_RESTRICT s) {
+HWY_INLINE void run_code(const Instruction* code, size_t n, const uint32_t* partner,
+                         T* HWY_RESTRICT s) {
   static_assert(N <= S);
   using Ln = Lanes<T, N>;
   const typename Ln::D d;
@@ -255,7 +294,9 @@ HWY_INLINE void run_code(const Instruction* code, size_t n, T* HWY_RESTRICT s) {
         hn::StoreU(vector_op<Op::ID>(d, hn::LoadU(d, a + l), hn::LoadU(d, b + l),         \
                                      hn::LoadU(d, c + l)),                                \
                    d, r + l);                                                             \
-    } else if constexpr (vector_math(Op::ID)) {                                         \
+    } else if constexpr (vector_math(Op::ID)) {                                           \
+      if constexpr (Op::ID == Op::SIN || Op::ID == Op::COS)                               \
+        if (paired_sin_cos<Op::ID, T, N, S>(partner[i], i, s, a)) break;                  \
       math_lanes<Op::ID, T, N>(r, a);                                                     \
     } else {                                                                              \
       for (int l = 0; l < N; ++l) r[l] = apply<T>(Op::ID, a[l], b[l], c[l], in.k);        \
@@ -279,8 +320,8 @@ HWY_INLINE void run_code(const Instruction* code, size_t n, T* HWY_RESTRICT s) {
 }
 
 template <class T, int N>
-HWY_INLINE void run(const Instruction* code, size_t n, uint32_t result, T* HWY_RESTRICT s,
-                    const T* x, const T* y, const T* z, T* out) {
+HWY_INLINE void run(const Instruction* code, size_t n, const uint32_t* partner, uint32_t result,
+                    T* HWY_RESTRICT s, const T* x, const T* y, const T* z, T* out) {
   using Ln = Lanes<T, N>;
   const typename Ln::D d;
   constexpr int L = Ln::L;
@@ -289,7 +330,7 @@ HWY_INLINE void run(const Instruction* code, size_t n, uint32_t result, T* HWY_R
     hn::StoreU(hn::LoadU(d, y + l), d, s + N + l);
     hn::StoreU(hn::LoadU(d, z + l), d, s + 2 * N + l);
   }
-  run_code<T, N, true>(code, n, s);
+  run_code<T, N, true>(code, n, partner, s);
   const T* f = s + size_t{result} * N;
   for (int l = 0; l < N; l += L) hn::StoreU(hn::LoadU(d, f + l), d, out + l);
 }
@@ -301,13 +342,15 @@ HWY_INLINE void run_buffered(const TapeProgram& program, const T* x, const T* y,
   constexpr size_t stack_slots = stack_bytes / (sizeof(T) * N);
   if (n <= stack_slots) {
     alignas(64) T slots[stack_slots * N];
-    run<T, N>(program.code().data(), n, program.result(), slots, x, y, z, out);
+    run<T, N>(program.code().data(), n, program.sincos_partners().data(), program.result(), slots,
+              x, y, z, out);
     return;
   }
   // Large tapes: one growing buffer per thread, type and width, so steady state never allocates.
   thread_local std::vector<T> scratch;
   if (scratch.size() < n * N) scratch.resize(n * N);
-  run<T, N>(program.code().data(), n, program.result(), scratch.data(), x, y, z, out);
+  run<T, N>(program.code().data(), n, program.sincos_partners().data(), program.result(),
+            scratch.data(), x, y, z, out);
 }
 
 }  // namespace
@@ -348,7 +391,8 @@ void FrameFillF128(const TapeProgram& program, float* slots) { fill_constants<fl
 void FrameFillD128(const TapeProgram& program, double* slots) { fill_constants<double, 128>(program, slots); }
 #define ZS_FRAME(NAME, T, N, S)                                                     \
   void NAME(const TapeProgram& program, T* slots) {                                 \
-    run_code<T, N, false, S>(program.code().data(), program.code().size(), slots); \
+    run_code<T, N, false, S>(program.code().data(), program.code().size(),            \
+                             program.sincos_partners().data(), slots);                 \
   }
 ZS_FRAME(FrameF64x32, float, 32, 64)
 ZS_FRAME(FrameF64, float, 64, 64)

@@ -1,7 +1,9 @@
 #include "expr/tape.h"
 
-#include <atomic>
 #include <algorithm>
+#include <atomic>
+#include <unordered_map>
+#include <utility>
 
 #include "expr/expr.h"
 
@@ -20,6 +22,21 @@ TapeProgram::TapeProgram(std::vector<Instruction> code, uint32_t result, int deg
     }
     continuous_ = continuous_ && continuous_op(in);
   }
+  // The first SIN and the first COS of each operand slot, then the pairs among them.
+  sincos_partners_.assign(code_.size(), 0);
+  std::unordered_map<uint32_t, std::pair<uint32_t, uint32_t>> trig;  // operand → (sin, cos)
+  for (uint32_t i = 3; i < code_.size(); ++i) {
+    const Instruction& in = code_[i];
+    if (in.op != Op::SIN && in.op != Op::COS) continue;
+    auto& [sin, cos] = trig[in.a];
+    uint32_t& own = in.op == Op::SIN ? sin : cos;
+    if (own == 0) own = i;
+  }
+  for (const auto& [operand, pair] : trig)
+    if (pair.first != 0 && pair.second != 0) {
+      sincos_partners_[pair.first] = pair.second;
+      sincos_partners_[pair.second] = pair.first;
+    }
 }
 
 bool TapeProgram::continuous_op(const Instruction& in) const {

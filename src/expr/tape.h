@@ -48,6 +48,12 @@ class TapeProgram {
   /// constant, no negative or varying power, no tan, log, atan2, floor, sign or mod. Such an f
   /// has no pole, so a sign change along a ray brackets a root (no pole test needed there).
   bool continuous() const { return continuous_; }
+  /// Per instruction, the other half of a pair sin(a), cos(a) of the same operand slot: the COS
+  /// instruction's index for the SIN and the SIN's for the COS, 0 for every other instruction
+  /// (and for a second sin or cos of an operand already paired). The batched interpreter computes
+  /// a pair's two values from one reduction (expr/batch_eval), at the earlier of the two; in
+  /// SSA the later one's slot is written by nothing else.
+  const std::vector<uint32_t>& sincos_partners() const { return sincos_partners_; }
   /// A number no program made by another construction has: programs of the same id hold the
   /// same instructions (copies share it), so what is derived from a program's instructions can
   /// be kept by id (expr::BatchFrame::bind) even where another program reuses its address.
@@ -62,6 +68,7 @@ class TapeProgram {
   std::string text_;
   size_t libm_calls_ = 0;
   bool continuous_ = true;
+  std::vector<uint32_t> sincos_partners_;
   uint64_t id_;
 };
 

@@ -309,6 +309,76 @@ TEST(BatchEval, VectorMathIsWithinItsStatedUlp) {
   check_vector_math<float>(Op::LOG, 1e-30, 1e30);
 }
 
+/// x, y, z, sin(x), cos(x): the pair the batched interpreter computes from one reduction
+/// (TapeProgram::sincos_partners), f the one of them `result` says (3 sin, 4 cos).
+TapeProgram sin_cos_pair(uint32_t result) {
+  std::vector<Instruction> code(5);
+  code[0].op = Op::VAR_X;
+  code[1].op = Op::VAR_Y;
+  code[2].op = Op::VAR_Z;
+  code[3].op = Op::SIN;
+  code[4].op = Op::COS;
+  return TapeProgram(std::move(code), result, -1, result == 3 ? "sin(x) [cos(x)]" : "[sin(x)] cos(x)");
+}
+
+TEST(BatchEval, EachSinIsPairedWithTheCosOfItsOperand) {
+  const Tape gyroid = compile("sin(2*x)*cos(2*y) + sin(2*y)*cos(2*z) + sin(2*z)*cos(2*x)", SourceLoc{});
+  const std::vector<Instruction>& code = gyroid.program().code();
+  const std::vector<uint32_t>& partner = gyroid.program().sincos_partners();
+  ASSERT_EQ(partner.size(), code.size());
+  int pairs = 0;
+  for (size_t i = 0; i < code.size(); ++i) {
+    if (partner[i] == 0) {
+      EXPECT_NE(code[i].op, Op::SIN) << i;  // every sin here has its cos
+      EXPECT_NE(code[i].op, Op::COS) << i;
+      continue;
+    }
+    const Instruction& other = code[partner[i]];
+    EXPECT_EQ(partner[partner[i]], i);
+    EXPECT_EQ(other.a, code[i].a);
+    EXPECT_EQ(code[i].op == Op::SIN ? Op::COS : Op::SIN, other.op);
+    pairs += code[i].op == Op::SIN;
+  }
+  EXPECT_EQ(pairs, 3);
+  // Other operands pair nothing.
+  const Tape apart = compile("sin(x)*cos(y) + cos(2*x)", SourceLoc{});
+  for (uint32_t p : apart.program().sincos_partners()) EXPECT_EQ(p, 0u);
+}
+
+TEST(BatchEval, PairedSinAndCosAreWithinTheirUlp) {
+  // Against long double over |x| ≤ 39000, uniform and log-uniform (as check_vector_math), on
+  // every target: 2 ulp, the bound batch_eval.cpp states for sin_cos_fast.
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> unit(0, 1);
+  const int n = 1 << 15;
+  std::vector<double> x(n);
+  for (int i = 0; i < n; ++i) {
+    const double u = unit(rng);
+    x[i] = i % 2 ? -39000 + u * 78000 : (i % 4 == 0 ? -1 : 1) * 39000 * std::pow(1e-12, u);
+  }
+  for (uint32_t result : {3u, 4u}) {
+    const TapeProgram program = sin_cos_pair(result);
+    ASSERT_NE(program.sincos_partners()[3], 0u);
+    int bad = 0;
+    for (BatchIsa isa : batch_isas())
+      for (int i = 0; i + 16 <= n; i += 16) {
+        double out[16];
+        eval_batch<double, 16>(isa, program, &x[i], &x[i], &x[i], out);
+        for (int l = 0; l < 16; ++l) {
+          const long double a = x[i + l], want = result == 3 ? sinl(a) : cosl(a);
+          if (std::fabs(out[l] - want) <= 2 * ulp<double>(want)) continue;
+          if (++bad <= 5)
+            ADD_FAILURE() << program.text() << " [" << to_string(isa) << "] at " << x[i + l]
+                          << ": " << out[l] << ", long double " << static_cast<double>(want);
+        }
+      }
+    EXPECT_EQ(bad, 0);
+    // NaN, ±inf, ±0 and subnormal lanes as the scalar interpreter has them (libm's), the rest
+    // within the pair's 2 ulp and the scalar libm's 1: whole-tape bounds of 3 + 1 hold them.
+    check_every_width<double>(program, program.text(), 31 + result);
+  }
+}
+
 TEST(BatchEval, SminSelectsPerLaneOnTheSignOfK) {
   // op_SMIN branches on k > 0 (k ≤ 0 and NaN k: plain min); the batch computes both sides and
   // selects, so lanes with k of either sign must meet in one block.

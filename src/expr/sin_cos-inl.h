@@ -18,12 +18,14 @@ namespace hn = hwy::HWY_NAMESPACE;
 
 /// sin(a) and cos(a) from one reduction, for a tape's SIN and COS of the same operand
 /// (TapeProgram::sincos_partners): a reduced by π/2 as Highway's Cos reduces it (q the integer
-/// nearest 2a/π, rounded into the low bits of 1.5·2⁵², and π/2 in four parts, each product
-/// exact in its FMA), then fdlibm's kernels on |r| ≤ π/4 (k_sin.c and k_cos.c in FMA form:
-/// degree 13 and 14, within 0.67 and 0.74 ulp there), swapped and negated by q mod 4. Two
-/// Highway calls reduce twice and run a degree-19 polynomial each. Double only. The max error
-/// against long double, measured on 4·10⁶ arguments uniform and log-uniform over |a| ≤ 39000:
-/// 1.46 ulp for either → 2 (tests/expr/batch_eval_test.cpp, PairedSinAndCosAreWithinTheirUlp).
+/// nearest 2a/π, rounded into the low bits of 1.5·2⁵², and π/2 in four parts of few enough bits
+/// that each product with q is exact), then fdlibm's kernels on |r| ≤ π/4 (k_sin.c and k_cos.c
+/// written with MulAdd: degree 13 and 14, within 0.67 and 0.74 ulp there), swapped and negated
+/// by q mod 4. Two Highway calls reduce twice and run a degree-19 polynomial each. Double only.
+/// The max error against long double, measured on 4·10⁶ arguments uniform and log-uniform over
+/// |a| ≤ 39000: 1.46 ulp for either where MulAdd is one fused operation (AVX2, AVX-512), 1.52
+/// where it is a product and a sum (SSE4, the scalar target) → 2 (tests/expr/batch_eval_test.cpp,
+/// PairedSinAndCosAreWithinTheirUlp).
 /// The caller sends NaN, ±inf, ±0, subnormal and |a| > 39000 lanes to libm.
 template <class D, class V = hn::Vec<D>>
 HWY_INLINE void sin_cos_fast(D d, V a, V& sin_a, V& cos_a) {

@@ -42,7 +42,8 @@ class TapeProgram {
   /// The printed equation.
   const std::string& text() const { return text_; }
   /// Instructions that still call libm lane by lane in a batched evaluation (pow, atan2: no
-  /// vector version in Highway 1.0.3; expr/batch_eval runs sin … log on Highway's vector math).
+  /// vector version in Highway 1.0.3; expr/batch_eval runs sin … log on Highway's vector math,
+  /// and a sin and cos pair on its own kernel).
   size_t libm_calls() const { return libm_calls_; }
   /// Whether every instruction is continuous wherever it is defined: no division but by a
   /// constant, no negative or varying power, no tan, log, atan2, floor, sign or mod. Such an f

@@ -1,6 +1,7 @@
 // roots/march_wide: the uniform march (UniformMarch, every refiner) for up to eight rays at
 // once — each pass over the tape evaluates the next sixteen march samples of every ray still
-// marching (eight where the tape's libm calls run lane by lane) and march-bisect's eight
+// marching (eight where the tape's libm calls run lane by lane, or where no more than eight
+// are left in the ray's run) and march-bisect's eight
 // multisection points of every ray refining, as one block of up to 128 lanes
 // (expr/batch_eval); Illinois, TOMS 748 and Newton refine a ray's bracket one point at a time,
 // as they do for one ray. The block is up to eight times wider than one ray's sixteen lanes, so

@@ -20,6 +20,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "expr/expr.h"
@@ -309,16 +310,19 @@ TEST(BatchEval, VectorMathIsWithinItsStatedUlp) {
   check_vector_math<float>(Op::LOG, 1e-30, 1e30);
 }
 
-/// x, y, z, sin(x), cos(x): the pair the batched interpreter computes from one reduction
-/// (TapeProgram::sincos_partners), f the one of them `result` says (3 sin, 4 cos).
-TapeProgram sin_cos_pair(uint32_t result) {
+/// x, y, z, then sin(x) and cos(x) (cos first when `cos_first`): the pair the batched
+/// interpreter computes from one reduction at the earlier of the two
+/// (TapeProgram::sincos_partners), f the sin or the cos (`sin_result`).
+TapeProgram sin_cos_pair(bool sin_result, bool cos_first) {
   std::vector<Instruction> code(5);
   code[0].op = Op::VAR_X;
   code[1].op = Op::VAR_Y;
   code[2].op = Op::VAR_Z;
-  code[3].op = Op::SIN;
-  code[4].op = Op::COS;
-  return TapeProgram(std::move(code), result, -1, result == 3 ? "sin(x) [cos(x)]" : "[sin(x)] cos(x)");
+  code[3].op = cos_first ? Op::COS : Op::SIN;
+  code[4].op = cos_first ? Op::SIN : Op::COS;
+  const uint32_t result = sin_result == !cos_first ? 3 : 4;
+  return TapeProgram(std::move(code), result, -1,
+                     std::string(sin_result ? "sin(x)" : "cos(x)") + (cos_first ? " [cos first]" : " [sin first]"));
 }
 
 TEST(BatchEval, EachSinIsPairedWithTheCosOfItsOperand) {
@@ -340,6 +344,16 @@ TEST(BatchEval, EachSinIsPairedWithTheCosOfItsOperand) {
     pairs += code[i].op == Op::SIN;
   }
   EXPECT_EQ(pairs, 3);
+  // A cos lowered before its sin is paired the same way.
+  const Tape cos_first = compile("cos(2*x)*y + sin(2*x)*z", SourceLoc{});
+  const std::vector<Instruction>& cf = cos_first.program().code();
+  const std::vector<uint32_t>& cf_partner = cos_first.program().sincos_partners();
+  size_t cos_at = 0;
+  for (size_t i = 0; i < cf.size() && cos_at == 0; ++i)
+    if (cf[i].op == Op::COS) cos_at = i;
+  ASSERT_NE(cos_at, 0u);
+  ASSERT_GT(cf_partner[cos_at], cos_at);
+  EXPECT_EQ(cf[cf_partner[cos_at]].op, Op::SIN);
   // Other operands pair nothing.
   const Tape apart = compile("sin(x)*cos(y) + cos(2*x)", SourceLoc{});
   for (uint32_t p : apart.program().sincos_partners()) EXPECT_EQ(p, 0u);
@@ -356,16 +370,17 @@ TEST(BatchEval, PairedSinAndCosAreWithinTheirUlp) {
     const double u = unit(rng);
     x[i] = i % 2 ? -39000 + u * 78000 : (i % 4 == 0 ? -1 : 1) * 39000 * std::pow(1e-12, u);
   }
-  for (uint32_t result : {3u, 4u}) {
-    const TapeProgram program = sin_cos_pair(result);
-    ASSERT_NE(program.sincos_partners()[3], 0u);
+  for (const auto& [sin_result, cos_first] : {std::pair{true, false}, std::pair{false, false},
+                                                std::pair{true, true}, std::pair{false, true}}) {
+    const TapeProgram program = sin_cos_pair(sin_result, cos_first);
+    ASSERT_EQ(program.sincos_partners()[3], 4u);
     int bad = 0;
     for (BatchIsa isa : batch_isas())
       for (int i = 0; i + 16 <= n; i += 16) {
         double out[16];
         eval_batch<double, 16>(isa, program, &x[i], &x[i], &x[i], out);
         for (int l = 0; l < 16; ++l) {
-          const long double a = x[i + l], want = result == 3 ? sinl(a) : cosl(a);
+          const long double a = x[i + l], want = sin_result ? sinl(a) : cosl(a);
           if (std::fabs(out[l] - want) <= 2 * ulp<double>(want)) continue;
           if (++bad <= 5)
             ADD_FAILURE() << program.text() << " [" << to_string(isa) << "] at " << x[i + l]
@@ -375,7 +390,7 @@ TEST(BatchEval, PairedSinAndCosAreWithinTheirUlp) {
     EXPECT_EQ(bad, 0);
     // NaN, ±inf, ±0 and subnormal lanes as the scalar interpreter has them (libm's), the rest
     // within the pair's 2 ulp and the scalar libm's 1: whole-tape bounds of 3 + 1 hold them.
-    check_every_width<double>(program, program.text(), 31 + result);
+    check_every_width<double>(program, program.text(), 31 + 2 * sin_result + cos_first);
   }
 }
 
@@ -485,12 +500,14 @@ void check_frame(const TapeProgram& program, const std::string& name, uint64_t s
 }
 
 TEST(BatchEval, AFrameGivesEvalBatchsBitsBlockAfterBlock) {
-  // Constants on both sides of every op, f = x itself, and a tape past the frame's own slots.
+  // Constants on both sides of every op, f = x itself, a tape past the frame's own slots, and
+  // paired and lone sines.
   std::string long_text = "0";
   for (int k = 1; k <= 40; ++k) long_text += " + " + std::to_string(k) + "*x*y - z/" + std::to_string(k + 1);
   const char* texts[] = {
       "(1 + 2*1.618)*(x^2 + y^2 + z^2 - 1)^2 - 4*(2.618*x^2 - y^2)*(2.618*y^2 - z^2)*(2.618*z^2 - x^2)",
-      "x", "3", "sin(x) + exp(y - 2) * 0.5 + atan2(z, 1.5)", long_text.c_str()};
+      "x", "3", "sin(x) + exp(y - 2) * 0.5 + atan2(z, 1.5)", long_text.c_str(),
+      "cos(2*x)*y + sin(2*x)*z - sin(y)"};  // a sin-cos pair (the cos first) and a lone sin
   for (const char* text : texts) {
     const Tape tape = compile(text, SourceLoc{});
     check_frame<double>(tape.program(), text, 11);

@@ -202,11 +202,12 @@ HWY_INLINE void math_lanes(T* HWY_RESTRICT r, const T* HWY_RESTRICT a) {
 }
 
 /// A paired SIN or COS at instruction i (`partner` its other half, or 0): at the earlier of the
-/// two both slots are written, from sin_cos_fast (expr/sin_cos-inl.h) where math_in_range holds and from libm lane
-/// by lane elsewhere (as math_lanes); the later one has nothing left to do. False where the
-/// instruction is not paired (or T is float): math_lanes computes it alone.
+/// two both slots are written, from sin_cos_fast (expr/sin_cos-inl.h) where math_in_range
+/// holds and from libm lane by lane elsewhere (as math_lanes); the later one has nothing left
+/// to do. False where the instruction is not paired (or T is float): math_lanes computes it.
 template <Op op, class T, int N, int S>
-HWY_INLINE bool paired_sin_cos(uint32_t partner, size_t i, T* HWY_RESTRICT s, const T* HWY_RESTRICT a) {
+HWY_INLINE bool paired_sin_cos(uint32_t partner, size_t i, T* HWY_RESTRICT s,
+                               const T* HWY_RESTRICT a) {
   if constexpr (!std::is_same_v<T, double>) {
     return false;
   } else {

@@ -40,7 +40,8 @@ HWY_INLINE void sin_cos_fast(D d, V a, V& sin_a, V& cos_a) {
   r = hn::MulAdd(q, hn::Set(d, -0.5 * 1.2736634327021899816e-24), r);
   const V z = hn::Mul(r, r);
   // sin r = r + r³·(S1 + z·(S2 + … + z·S6))
-  V ps = hn::MulAdd(z, hn::Set(d, 1.58969099521155010221e-10), hn::Set(d, -2.50507602534068634195e-08));
+  V ps = hn::MulAdd(z, hn::Set(d, 1.58969099521155010221e-10),
+                    hn::Set(d, -2.50507602534068634195e-08));
   ps = hn::MulAdd(z, ps, hn::Set(d, 2.75573137070700676789e-06));
   ps = hn::MulAdd(z, ps, hn::Set(d, -1.98412698298579493134e-04));
   ps = hn::MulAdd(z, ps, hn::Set(d, 8.33333333332248946124e-03));
@@ -48,7 +49,8 @@ HWY_INLINE void sin_cos_fast(D d, V a, V& sin_a, V& cos_a) {
   const V sin_r = hn::MulAdd(hn::Mul(z, r), ps, r);
   // cos r = w + (((1 − w) − z/2) + z²·(C1 + z·(C2 + … + z·C6))), w = 1 − z/2 (the rounding of
   // w carried along)
-  V pc = hn::MulAdd(z, hn::Set(d, -1.13596475577881948265e-11), hn::Set(d, 2.08757232129817482790e-09));
+  V pc = hn::MulAdd(z, hn::Set(d, -1.13596475577881948265e-11),
+                    hn::Set(d, 2.08757232129817482790e-09));
   pc = hn::MulAdd(z, pc, hn::Set(d, -2.75573143513906633035e-07));
   pc = hn::MulAdd(z, pc, hn::Set(d, 2.48015872894767294178e-05));
   pc = hn::MulAdd(z, pc, hn::Set(d, -1.38888888888741095749e-03));
@@ -61,7 +63,8 @@ HWY_INLINE void sin_cos_fast(D d, V a, V& sin_a, V& cos_a) {
   const auto bits = hn::BitCast(du, t);
   const auto odd = hn::RebindMask(d, hn::TestBit(bits, hn::Set(du, 1)));
   const auto sin_negative = hn::RebindMask(d, hn::TestBit(bits, hn::Set(du, 2)));
-  const auto cos_negative = hn::RebindMask(d, hn::TestBit(hn::Add(bits, hn::Set(du, 1)), hn::Set(du, 2)));
+  const auto cos_negative =
+      hn::RebindMask(d, hn::TestBit(hn::Add(bits, hn::Set(du, 1)), hn::Set(du, 2)));
   const V s = hn::IfThenElse(odd, cos_r, sin_r), c = hn::IfThenElse(odd, sin_r, cos_r);
   sin_a = hn::IfThenElse(sin_negative, hn::Neg(s), s);
   cos_a = hn::IfThenElse(cos_negative, hn::Neg(c), c);

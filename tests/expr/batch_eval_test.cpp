@@ -321,12 +321,14 @@ TapeProgram sin_cos_pair(bool sin_result, bool cos_first) {
   code[3].op = cos_first ? Op::COS : Op::SIN;
   code[4].op = cos_first ? Op::SIN : Op::COS;
   const uint32_t result = sin_result == !cos_first ? 3 : 4;
-  return TapeProgram(std::move(code), result, -1,
-                     std::string(sin_result ? "sin(x)" : "cos(x)") + (cos_first ? " [cos first]" : " [sin first]"));
+  const std::string text = std::string(sin_result ? "sin(x)" : "cos(x)") +
+                           (cos_first ? " [cos first]" : " [sin first]");
+  return TapeProgram(std::move(code), result, -1, text);
 }
 
 TEST(BatchEval, EachSinIsPairedWithTheCosOfItsOperand) {
-  const Tape gyroid = compile("sin(2*x)*cos(2*y) + sin(2*y)*cos(2*z) + sin(2*z)*cos(2*x)", SourceLoc{});
+  const Tape gyroid =
+      compile("sin(2*x)*cos(2*y) + sin(2*y)*cos(2*z) + sin(2*z)*cos(2*x)", SourceLoc{});
   const std::vector<Instruction>& code = gyroid.program().code();
   const std::vector<uint32_t>& partner = gyroid.program().sincos_partners();
   ASSERT_EQ(partner.size(), code.size());

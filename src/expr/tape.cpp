@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <unordered_map>
-#include <utility>
 
 #include "expr/expr.h"
 
@@ -22,20 +20,20 @@ TapeProgram::TapeProgram(std::vector<Instruction> code, uint32_t result, int deg
     }
     continuous_ = continuous_ && continuous_op(in);
   }
-  // The first SIN and the first COS of each operand slot, then the pairs among them.
-  sincos_partners_.assign(code_.size(), 0);
-  std::unordered_map<uint32_t, std::pair<uint32_t, uint32_t>> trig;  // operand → (sin, cos)
-  for (uint32_t i = 3; i < code_.size(); ++i) {
+  // Per operand slot, its first SIN and its first COS (0: none; slots 0 … 2 are x, y, z, never
+  // a SIN or COS), then the pairs among them.
+  const size_t n = code_.size();
+  std::vector<uint32_t> sin_of(n, 0), cos_of(n, 0);
+  for (uint32_t i = 3; i < n; ++i) {
     const Instruction& in = code_[i];
-    if (in.op != Op::SIN && in.op != Op::COS) continue;
-    auto& [sin, cos] = trig[in.a];
-    uint32_t& own = in.op == Op::SIN ? sin : cos;
-    if (own == 0) own = i;
+    uint32_t* first = in.op == Op::SIN ? &sin_of[in.a] : in.op == Op::COS ? &cos_of[in.a] : nullptr;
+    if (first && *first == 0) *first = i;
   }
-  for (const auto& [operand, pair] : trig)
-    if (pair.first != 0 && pair.second != 0) {
-      sincos_partners_[pair.first] = pair.second;
-      sincos_partners_[pair.second] = pair.first;
+  sincos_partners_.assign(n, 0);
+  for (size_t a = 0; a < n; ++a)
+    if (sin_of[a] != 0 && cos_of[a] != 0) {
+      sincos_partners_[sin_of[a]] = cos_of[a];
+      sincos_partners_[cos_of[a]] = sin_of[a];
     }
 }
 

@@ -1,12 +1,11 @@
 // roots/march_wide: the uniform march (UniformMarch, every refiner) for up to eight rays at
 // once — each pass over the tape evaluates the next sixteen march samples of every ray still
 // marching (eight where the tape's libm calls run lane by lane, or where no more than eight
-// are left in the ray's run) and march-bisect's eight
-// multisection points of every ray refining, as one block of up to 128 lanes
-// (expr/batch_eval); Illinois, TOMS 748 and Newton refine a ray's bracket one point at a time,
-// as they do for one ray. The block is up to eight times wider than one ray's sixteen lanes, so
-// the interpreter's cost per instruction is shared by that many more samples
-// (docs/architecture.md §7, "Rays in lanes").
+// are left in the ray's run) and march-bisect's eight multisection points of every ray
+// refining, as one block of up to 128 lanes (expr/batch_eval); Illinois, TOMS 748 and Newton
+// refine a ray's bracket one point at a time, as they do for one ray. The block is up to eight
+// times wider than one ray's sixteen lanes, so the interpreter's cost per instruction is shared
+// by that many more samples (docs/architecture.md §7, "Rays in lanes").
 //
 // Each ray's samples, brackets, roots and counts are the ones UniformMarch::first_root gives
 // over each of its runs in turn (the same t, the same arithmetic, lane for lane): the wide path
